@@ -1,0 +1,582 @@
+//! Arenas as data: a TOML format, its validation, and the built-in presets.
+//!
+//! An arena file lists walls (polylines, rectangles, circular enclosures), obstacles (cylinders,
+//! boxes), dark floor tracks (polylines with a width, rings) and a start pose:
+//!
+//! ```toml
+//! name = "example"
+//! description = "a 1 m box with one cylinder and a ring track"
+//! [[rectangle]]          # a walled rectangle outline
+//! min = [0.0, 0.0]
+//! max = [1.0, 1.0]
+//! [[wall]]               # a polyline wall; two points make one segment
+//! points = [[0.5, 0.0], [0.5, 0.4]]
+//! [[cylinder]]
+//! center = [0.25, 0.75]
+//! radius = 0.04
+//! [[box]]
+//! center = [0.75, 0.75]
+//! size = [0.1, 0.05]
+//! angle_deg = 30.0
+//! [[ring]]               # a dark ring on the floor
+//! center = [0.5, 0.5]
+//! radius = 0.3
+//! width = 0.05
+//! [start]
+//! x = 0.25
+//! y = 0.25
+//! theta_deg = 0.0
+//! ```
+//!
+//! Every file is parsed into [`ArenaSpec`] (what the user wrote) and then compiled into an
+//! [`Arena`] (segments and circles ready for ray casting) after [`ArenaSpec::validate`] has checked
+//! every field. Errors name the file, the field and the fix.
+
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+use crate::error::SimError;
+use crate::geometry::{Circle, Segment, Vec2};
+
+/// A polyline wall.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WallSpec {
+    /// Two or more points, metres.
+    pub points: Vec<[f64; 2]>,
+    /// Join the last point to the first (default false).
+    #[serde(default)]
+    pub closed: bool,
+}
+
+/// A walled, axis-aligned rectangle outline (the robot lives inside or outside it).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RectangleSpec {
+    pub min: [f64; 2],
+    pub max: [f64; 2],
+}
+
+/// A circular wall enclosing the arena (the robot lives inside).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EnclosureSpec {
+    pub center: [f64; 2],
+    pub radius: f64,
+}
+
+/// A solid cylinder.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CylinderSpec {
+    pub center: [f64; 2],
+    pub radius: f64,
+}
+
+/// A solid box (rectangle seen from above), rotated by `angle_deg` about its centre.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BoxSpec {
+    pub center: [f64; 2],
+    /// Full width (along the box's x axis) and height, metres.
+    pub size: [f64; 2],
+    #[serde(default)]
+    pub angle_deg: f64,
+}
+
+/// A dark track on the floor along a polyline.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TrackSpec {
+    pub points: Vec<[f64; 2]>,
+    /// Full width of the track, metres.
+    pub width: f64,
+    #[serde(default)]
+    pub closed: bool,
+}
+
+/// A dark ring on the floor.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RingSpec {
+    pub center: [f64; 2],
+    /// Radius of the ring's centre line, metres.
+    pub radius: f64,
+    /// Full width of the ring, metres.
+    pub width: f64,
+}
+
+/// The robot's start pose.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StartSpec {
+    pub x: f64,
+    pub y: f64,
+    /// Heading, degrees counter-clockwise from +x (default 0).
+    #[serde(default)]
+    pub theta_deg: f64,
+}
+
+/// An arena as written in a file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ArenaSpec {
+    pub name: String,
+    #[serde(default)]
+    pub description: String,
+    #[serde(default)]
+    pub rectangle: Vec<RectangleSpec>,
+    #[serde(default)]
+    pub wall: Vec<WallSpec>,
+    #[serde(default)]
+    pub enclosure: Vec<EnclosureSpec>,
+    #[serde(default)]
+    pub cylinder: Vec<CylinderSpec>,
+    #[serde(default, rename = "box")]
+    pub boxes: Vec<BoxSpec>,
+    #[serde(default)]
+    pub track: Vec<TrackSpec>,
+    #[serde(default)]
+    pub ring: Vec<RingSpec>,
+    pub start: StartSpec,
+}
+
+/// A dark floor region, compiled.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Track {
+    /// Points within `half_width` of any of the segments.
+    Polyline {
+        segments: Vec<Segment>,
+        half_width: f64,
+    },
+    /// Points whose distance to `center` is within `half_width` of `radius`.
+    Ring {
+        center: Vec2,
+        radius: f64,
+        half_width: f64,
+    },
+}
+
+impl Track {
+    /// Whether the floor at `p` is dark.
+    #[inline]
+    pub fn contains(&self, p: Vec2) -> bool {
+        match self {
+            Track::Polyline {
+                segments,
+                half_width,
+            } => {
+                let hw2 = half_width * half_width;
+                segments.iter().any(|s| s.dist2(p) <= hw2)
+            }
+            Track::Ring {
+                center,
+                radius,
+                half_width,
+            } => ((p - *center).norm() - radius).abs() <= *half_width,
+        }
+    }
+}
+
+/// A compiled arena: the geometry the simulator casts rays and collides against.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Arena {
+    pub name: String,
+    pub description: String,
+    /// All straight walls, including rectangle outlines and box sides.
+    pub segments: Vec<Segment>,
+    /// Solid discs (cylinders).
+    pub cylinders: Vec<Circle>,
+    /// Circular walls that enclose the arena.
+    pub enclosures: Vec<Circle>,
+    pub tracks: Vec<Track>,
+    /// Start pose `(x, y, θ)`, θ in radians.
+    pub start: (f64, f64, f64),
+    /// Bounding box of all geometry `(min, max)`, for drawing and opportunity maps.
+    pub bounds: (Vec2, Vec2),
+    /// The spec this arena was compiled from.
+    pub spec: ArenaSpec,
+}
+
+/// The built-in presets: `(name, TOML text)`.
+pub const PRESETS: [(&str, &str); 5] = [
+    ("open-5m", include_str!("../arenas/open-5m.toml")),
+    ("small-25cm", include_str!("../arenas/small-25cm.toml")),
+    ("maze", include_str!("../arenas/maze.toml")),
+    ("obstacles", include_str!("../arenas/obstacles.toml")),
+    ("circular-track", include_str!("../arenas/circular-track.toml")),
+];
+
+fn v(p: [f64; 2]) -> Vec2 {
+    Vec2::new(p[0], p[1])
+}
+
+impl ArenaSpec {
+    /// Parses TOML text; `origin` names the file in error messages.
+    pub fn from_toml(text: &str, origin: &str) -> Result<Self, SimError> {
+        toml::from_str(text).map_err(|e| SimError::Parse {
+            file: origin.to_string(),
+            message: e.to_string(),
+        })
+    }
+
+    /// Checks every field: finite numbers, positive sizes, enough points, a start pose that is
+    /// free and enclosed. `body_radius` is the robot's, for the start-pose check.
+    pub fn validate(&self, origin: &str, body_radius: f64) -> Result<(), SimError> {
+        let bad = |field: String, problem: String, fix: &str| SimError::Invalid {
+            file: origin.to_string(),
+            field,
+            problem,
+            fix: fix.to_string(),
+        };
+        let finite = |field: String, xs: &[f64]| -> Result<(), SimError> {
+            if xs.iter().all(|x| x.is_finite()) {
+                Ok(())
+            } else {
+                Err(bad(
+                    field,
+                    "is not a finite number".into(),
+                    "write a finite number of metres (no nan or inf)",
+                ))
+            }
+        };
+        let positive = |field: String, x: f64| -> Result<(), SimError> {
+            if x.is_finite() && x > 0.0 {
+                Ok(())
+            } else {
+                Err(bad(
+                    field,
+                    format!("must be > 0, got {x}"),
+                    "give a positive size in metres",
+                ))
+            }
+        };
+        if self.name.trim().is_empty() {
+            return Err(bad("name".into(), "is empty".into(), "give the arena a name"));
+        }
+        for (i, r) in self.rectangle.iter().enumerate() {
+            finite(format!("rectangle[{i}]"), &[r.min[0], r.min[1], r.max[0], r.max[1]])?;
+            if !(r.max[0] > r.min[0] && r.max[1] > r.min[1]) {
+                return Err(bad(
+                    format!("rectangle[{i}].max"),
+                    "must be greater than min on both axes".into(),
+                    "swap min and max or fix the corner coordinates",
+                ));
+            }
+        }
+        for (i, w) in self.wall.iter().enumerate() {
+            if w.points.len() < 2 {
+                return Err(bad(
+                    format!("wall[{i}].points"),
+                    format!("has {} point(s)", w.points.len()),
+                    "give at least two points, e.g. points = [[0, 0], [1, 0]]",
+                ));
+            }
+            let flat: Vec<f64> = w.points.iter().flatten().copied().collect();
+            finite(format!("wall[{i}].points"), &flat)?;
+        }
+        for (i, e) in self.enclosure.iter().enumerate() {
+            finite(format!("enclosure[{i}].center"), &e.center)?;
+            positive(format!("enclosure[{i}].radius"), e.radius)?;
+        }
+        for (i, c) in self.cylinder.iter().enumerate() {
+            finite(format!("cylinder[{i}].center"), &c.center)?;
+            positive(format!("cylinder[{i}].radius"), c.radius)?;
+        }
+        for (i, b) in self.boxes.iter().enumerate() {
+            finite(format!("box[{i}].center"), &b.center)?;
+            finite(format!("box[{i}].angle_deg"), &[b.angle_deg])?;
+            positive(format!("box[{i}].size[0]"), b.size[0])?;
+            positive(format!("box[{i}].size[1]"), b.size[1])?;
+        }
+        for (i, t) in self.track.iter().enumerate() {
+            if t.points.len() < 2 {
+                return Err(bad(
+                    format!("track[{i}].points"),
+                    format!("has {} point(s)", t.points.len()),
+                    "give at least two points",
+                ));
+            }
+            let flat: Vec<f64> = t.points.iter().flatten().copied().collect();
+            finite(format!("track[{i}].points"), &flat)?;
+            positive(format!("track[{i}].width"), t.width)?;
+        }
+        for (i, r) in self.ring.iter().enumerate() {
+            finite(format!("ring[{i}].center"), &r.center)?;
+            positive(format!("ring[{i}].radius"), r.radius)?;
+            positive(format!("ring[{i}].width"), r.width)?;
+        }
+        finite(
+            "start".into(),
+            &[self.start.x, self.start.y, self.start.theta_deg],
+        )?;
+        if self.rectangle.is_empty() && self.wall.is_empty() && self.enclosure.is_empty() {
+            return Err(bad(
+                "rectangle".into(),
+                "the arena has no walls".into(),
+                "add a [[rectangle]] outline, an [[enclosure]] or [[wall]] polylines around the start",
+            ));
+        }
+        // The compiled geometry answers the remaining questions.
+        let arena = self.compile_unchecked();
+        let p = Vec2::new(self.start.x, self.start.y);
+        if let Some(d) = arena.clearance(p) {
+            if d < body_radius {
+                return Err(bad(
+                    "start".into(),
+                    format!(
+                        "the robot (radius {body_radius} m) at ({}, {}) overlaps a wall or obstacle (clearance {d:.4} m)",
+                        self.start.x, self.start.y
+                    ),
+                    "move the start pose into free space",
+                ));
+            }
+        }
+        // Enclosed: rays in every direction from the start must hit something.
+        for k in 0..32 {
+            let a = k as f64 * std::f64::consts::TAU / 32.0;
+            let dir = Vec2::new(a.cos(), a.sin());
+            if arena.ray(p, dir, 1e6).is_none() {
+                return Err(bad(
+                    "start".into(),
+                    format!("the arena is open: a ray from the start at {:.0}° escapes", a.to_degrees()),
+                    "close the walls around the start pose (e.g. with a [[rectangle]])",
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    fn compile_unchecked(&self) -> Arena {
+        let mut segments = Vec::new();
+        for r in &self.rectangle {
+            let (a, b) = (r.min, r.max);
+            let pts = [[a[0], a[1]], [b[0], a[1]], [b[0], b[1]], [a[0], b[1]]];
+            for i in 0..4 {
+                segments.push(Segment::new(v(pts[i]), v(pts[(i + 1) % 4])));
+            }
+        }
+        for w in &self.wall {
+            for p in w.points.windows(2) {
+                segments.push(Segment::new(v(p[0]), v(p[1])));
+            }
+            if w.closed && w.points.len() > 2 {
+                segments.push(Segment::new(v(w.points[w.points.len() - 1]), v(w.points[0])));
+            }
+        }
+        for b in &self.boxes {
+            let (c, s) = (b.angle_deg.to_radians().cos(), b.angle_deg.to_radians().sin());
+            let (hx, hy) = (b.size[0] / 2.0, b.size[1] / 2.0);
+            let corners: Vec<Vec2> = [(-hx, -hy), (hx, -hy), (hx, hy), (-hx, hy)]
+                .iter()
+                .map(|&(x, y)| v(b.center) + Vec2::new(x, y).rotate(c, s))
+                .collect();
+            for i in 0..4 {
+                segments.push(Segment::new(corners[i], corners[(i + 1) % 4]));
+            }
+        }
+        let cylinders: Vec<Circle> = self
+            .cylinder
+            .iter()
+            .map(|c| Circle {
+                c: v(c.center),
+                r: c.radius,
+            })
+            .collect();
+        let enclosures: Vec<Circle> = self
+            .enclosure
+            .iter()
+            .map(|c| Circle {
+                c: v(c.center),
+                r: c.radius,
+            })
+            .collect();
+        let mut tracks = Vec::new();
+        for t in &self.track {
+            let mut segs: Vec<Segment> = t
+                .points
+                .windows(2)
+                .map(|p| Segment::new(v(p[0]), v(p[1])))
+                .collect();
+            if t.closed && t.points.len() > 2 {
+                segs.push(Segment::new(v(t.points[t.points.len() - 1]), v(t.points[0])));
+            }
+            tracks.push(Track::Polyline {
+                segments: segs,
+                half_width: t.width / 2.0,
+            });
+        }
+        for r in &self.ring {
+            tracks.push(Track::Ring {
+                center: v(r.center),
+                radius: r.radius,
+                half_width: r.width / 2.0,
+            });
+        }
+        // Bounds of everything solid.
+        let mut lo = Vec2::new(f64::INFINITY, f64::INFINITY);
+        let mut hi = Vec2::new(f64::NEG_INFINITY, f64::NEG_INFINITY);
+        let mut grow = |p: Vec2| {
+            lo = Vec2::new(lo.x.min(p.x), lo.y.min(p.y));
+            hi = Vec2::new(hi.x.max(p.x), hi.y.max(p.y));
+        };
+        for s in &segments {
+            grow(s.a);
+            grow(s.b);
+        }
+        for c in cylinders.iter().chain(&enclosures) {
+            grow(c.c - Vec2::new(c.r, c.r));
+            grow(c.c + Vec2::new(c.r, c.r));
+        }
+        grow(Vec2::new(self.start.x, self.start.y));
+        Arena {
+            name: self.name.clone(),
+            description: self.description.clone(),
+            segments,
+            cylinders,
+            enclosures,
+            tracks,
+            start: (self.start.x, self.start.y, self.start.theta_deg.to_radians()),
+            bounds: (lo, hi),
+            spec: self.clone(),
+        }
+    }
+
+    /// Validates and compiles.
+    pub fn compile(&self, origin: &str, body_radius: f64) -> Result<Arena, SimError> {
+        self.validate(origin, body_radius)?;
+        Ok(self.compile_unchecked())
+    }
+}
+
+impl Arena {
+    /// A built-in preset by name.
+    pub fn preset(name: &str) -> Result<Arena, SimError> {
+        let (_, text) = PRESETS
+            .iter()
+            .find(|(n, _)| *n == name)
+            .ok_or_else(|| SimError::UnknownPreset {
+                name: name.to_string(),
+                known: PRESETS.iter().map(|p| p.0).collect::<Vec<_>>().join(", "),
+            })?;
+        let origin = format!("preset {name}");
+        ArenaSpec::from_toml(text, &origin)?.compile(&origin, crate::EpuckParams::default().body_radius)
+    }
+
+    /// A preset name, or else a path to a TOML file.
+    pub fn load(name_or_path: &str, body_radius: f64) -> Result<Arena, SimError> {
+        if PRESETS.iter().any(|(n, _)| *n == name_or_path) {
+            return Arena::preset(name_or_path);
+        }
+        let path = Path::new(name_or_path);
+        if !path.exists() {
+            return Err(SimError::UnknownPreset {
+                name: name_or_path.to_string(),
+                known: PRESETS.iter().map(|p| p.0).collect::<Vec<_>>().join(", "),
+            });
+        }
+        let text = std::fs::read_to_string(path).map_err(|e| SimError::Io {
+            file: name_or_path.to_string(),
+            message: e.to_string(),
+        })?;
+        ArenaSpec::from_toml(&text, name_or_path)?.compile(name_or_path, body_radius)
+    }
+
+    /// Distance from `p` to the nearest solid surface, or `None` when the arena has no geometry.
+    pub fn clearance(&self, p: Vec2) -> Option<f64> {
+        let mut best = f64::INFINITY;
+        for s in &self.segments {
+            best = best.min(s.dist2(p).sqrt());
+        }
+        for c in &self.cylinders {
+            best = best.min((p - c.c).norm() - c.r);
+        }
+        for e in &self.enclosures {
+            best = best.min(e.r - (p - e.c).norm());
+        }
+        best.is_finite().then_some(best)
+    }
+
+    /// First hit along a ray over all geometry.
+    pub fn ray(&self, o: Vec2, dir: Vec2, max: f64) -> Option<f64> {
+        let mut best: Option<f64> = None;
+        let mut take = |t: Option<f64>| {
+            if let Some(t) = t {
+                best = Some(best.map_or(t, |b: f64| b.min(t)));
+            }
+        };
+        for s in &self.segments {
+            take(s.ray(o, dir, max));
+        }
+        for c in &self.cylinders {
+            take(c.ray_outside(o, dir, max));
+        }
+        for e in &self.enclosures {
+            take(e.ray_inside(o, dir, max));
+        }
+        best
+    }
+
+    /// Whether the floor at `p` is dark (on any track).
+    pub fn is_dark(&self, p: Vec2) -> bool {
+        self.tracks.iter().any(|t| t.contains(p))
+    }
+
+    /// Whether a disc of `radius` at `p` is free of all geometry and inside the walls the start
+    /// pose is inside (checked with a few rays, as in validation).
+    pub fn is_free(&self, p: Vec2, radius: f64) -> bool {
+        self.clearance(p).is_none_or(|d| d >= radius)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_preset_compiles() {
+        for (name, _) in PRESETS {
+            let a = Arena::preset(name).unwrap();
+            assert_eq!(a.name, name);
+        }
+    }
+
+    #[test]
+    fn unknown_preset_lists_the_known_ones() {
+        let e = Arena::preset("moon").unwrap_err().to_string();
+        assert!(e.contains("moon") && e.contains("open-5m"), "{e}");
+    }
+
+    #[test]
+    fn malformed_files_name_the_field_and_the_fix() {
+        let t = "name = 'x'\n[[rectangle]]\nmin = [0, 0]\nmax = [1, 1]\n[[cylinder]]\ncenter = [0.5, 0.5]\nradius = -1\n[start]\nx = 0.2\ny = 0.2\n";
+        let e = ArenaSpec::from_toml(t, "bad.toml")
+            .unwrap()
+            .compile("bad.toml", 0.037)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("bad.toml") && e.contains("cylinder[0].radius") && e.contains("positive"), "{e}");
+
+        let t = "name = 'x'\n[[rectangle]]\nmin = [0, 0]\nmax = [1, 1]\n[start]\nx = 0.01\ny = 0.5\n";
+        let e = ArenaSpec::from_toml(t, "f.toml").unwrap().compile("f.toml", 0.037).unwrap_err().to_string();
+        assert!(e.contains("start") && e.contains("overlaps"), "{e}");
+
+        let t = "name = 'x'\n[[wall]]\npoints = [[0, 0], [1, 0]]\n[start]\nx = 0.5\ny = 0.5\n";
+        let e = ArenaSpec::from_toml(t, "f.toml").unwrap().compile("f.toml", 0.037).unwrap_err().to_string();
+        assert!(e.contains("open"), "{e}");
+
+        let t = "name = 'x'\n[[rectangle]]\nmin = [0, 0]\nmax = [1, 1]\nsize = 3\n[start]\nx = 0.5\ny = 0.5\n";
+        let e = ArenaSpec::from_toml(t, "f.toml").unwrap_err().to_string();
+        assert!(e.contains("f.toml") && e.contains("size"), "{e}");
+    }
+
+    #[test]
+    fn tracks_are_dark_where_drawn() {
+        let a = Arena::preset("circular-track").unwrap();
+        let Track::Ring { center, radius, .. } = &a.tracks[0] else {
+            panic!("expected a ring");
+        };
+        assert!(a.is_dark(*center + Vec2::new(*radius, 0.0)));
+        assert!(!a.is_dark(*center));
+    }
+}

@@ -1,0 +1,631 @@
+//! The stepper: motors, kinematics, collisions and sensing over one control period.
+//!
+//! State is kept apart from stepping (as in rapier's pipeline): a [`RobotState`] is plain,
+//! serialisable data; a [`Simulator`] holds only the arena and the parameters and advances a state
+//! by one control period. A run is a pure function of the arena, the parameters, the commands
+//! and the seed of the generator passed in.
+//!
+//! One step:
+//! 1. **Motors.** Each wheel's true speed follows its target through the [`MotorModel`] over the
+//!    period; the encoder integrates the wheel angle and the *measured* speed is the count
+//!    difference over the period (the mean speed, quantised to the encoder's resolution).
+//! 2. **Kinematics.** The unicycle model is integrated exactly over the period: with constant
+//!    wheel speeds the body follows a circular arc (a straight line when the speeds are equal).
+//!    The period's mean wheel speeds are used, which is exact for the instantaneous motor and the
+//!    odometry a real robot would compute otherwise.
+//! 3. **Collisions.** The disc is pushed out of every wall and obstacle it overlaps, along the
+//!    contact normal, so it slides along surfaces; pushing straight into a wall leaves it in place
+//!    while the wheels (and the encoders) keep turning. Moves longer than a quarter of the radius
+//!    are split so the body cannot tunnel through thin walls.
+//! 4. **Sensing.** Eight IR rays from their mounts against the shapes near the robot (a distance
+//!    cull skips the rest, so an open arena costs almost nothing), the Webots lookup table for the
+//!    raw value, a binary reading at the configured range; three ground sensors test the floor.
+
+use rand::Rng;
+use rand_distr::{Distribution, Normal};
+use serde::{Deserialize, Serialize};
+
+use crate::arena::Arena;
+use crate::error::SimError;
+use crate::geometry::{wrap_angle, Vec2};
+use crate::params::{EpuckParams, MotorModel};
+
+/// Left and right wheel indices into [`RobotState::wheels`].
+pub const LEFT: usize = 0;
+pub const RIGHT: usize = 1;
+
+/// One wheel: its command, its true speed and its encoder.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct Wheel {
+    /// Commanded speed, rad/s (already clamped to the motor limit).
+    pub target: f64,
+    /// True speed at the end of the last period, rad/s.
+    pub speed: f64,
+    /// Wheel angle integrated since the start, rad.
+    pub angle: f64,
+    /// Encoder count at the end of the last period.
+    pub counts: i64,
+    /// Measured speed over the last period, rad/s: what the state reports.
+    pub measured: f64,
+}
+
+/// What the sensors read at the current pose.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Readings {
+    /// Distance from each IR sensor ps0..ps7 to the first surface along its ray, m
+    /// (`f64::INFINITY` beyond the ray's length).
+    pub ir_distance: [f64; 8],
+    /// Raw IR values ps0..ps7 from the lookup table (noise included when enabled).
+    pub ir_raw: [f64; 8],
+    /// Binary IR readings: bit `i` is ps`i` within the binary range.
+    pub ir_binary: u8,
+    /// Ground sensors: bit 0 gs0 (left), bit 1 gs1 (centre), bit 2 gs2 (right); 1 = dark.
+    pub ground: u8,
+}
+
+impl Default for Readings {
+    fn default() -> Self {
+        Self {
+            ir_distance: [f64::INFINITY; 8],
+            ir_raw: [0.0; 8],
+            ir_binary: 0,
+            ground: 0,
+        }
+    }
+}
+
+impl Readings {
+    /// Binary reading of IR sensor `ps` (0..8).
+    #[inline]
+    pub fn ir(&self, ps: usize) -> bool {
+        self.ir_binary >> ps & 1 == 1
+    }
+    /// Ground sensor `gs` (0 left, 1 centre, 2 right) on a dark track.
+    #[inline]
+    pub fn dark(&self, gs: usize) -> bool {
+        self.ground >> gs & 1 == 1
+    }
+}
+
+/// The robot's full state: plain data, serialisable, restorable.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct RobotState {
+    pub x: f64,
+    pub y: f64,
+    /// Heading, rad, in `[-π, π]`.
+    pub theta: f64,
+    pub wheels: [Wheel; 2],
+    pub readings: Readings,
+    /// Whether the last step was stopped or deflected by a wall or an obstacle.
+    pub blocked: bool,
+    /// Number of steps taken.
+    pub steps: u64,
+}
+
+impl RobotState {
+    pub fn position(&self) -> Vec2 {
+        Vec2::new(self.x, self.y)
+    }
+}
+
+/// Advances robot states in one arena with one set of parameters.
+#[derive(Debug, Clone)]
+pub struct Simulator {
+    arena: Arena,
+    params: EpuckParams,
+    /// Ray directions in the robot frame (unit vectors).
+    ir_dirs: [Vec2; 8],
+    /// Distance from the centre within which a shape can be seen by some IR ray.
+    sense_reach: f64,
+    ray_max: f64,
+    /// Raw value reported when nothing is within the ray's length.
+    raw_far: f64,
+    /// Encoder resolution, rad per count (0: not quantised).
+    encoder_res: f64,
+}
+
+/// Mean and end speed of a wheel over a period of `dt` starting at `w0` with command `u`.
+#[inline]
+fn motor_response(model: MotorModel, w0: f64, u: f64, dt: f64) -> (f64, f64) {
+    match model {
+        MotorModel::Instantaneous => (u, u),
+        MotorModel::FirstOrder { tau } => {
+            // ω(t) = u + (ω0 − u)·e^(−t/τ); the mean over [0, dt] is u + (ω0 − u)·τ/dt·(1 − e^(−dt/τ)).
+            let e = (-dt / tau).exp();
+            let mean = u + (w0 - u) * tau / dt * (1.0 - e);
+            (mean, u + (w0 - u) * e)
+        }
+        MotorModel::AccelLimited { max_accel } => {
+            let gap = u - w0;
+            let t_reach = gap.abs() / max_accel;
+            if t_reach >= dt {
+                let end = w0 + gap.signum() * max_accel * dt;
+                ((w0 + end) / 2.0, end)
+            } else {
+                let mean = ((w0 + u) / 2.0 * t_reach + u * (dt - t_reach)) / dt;
+                (mean, u)
+            }
+        }
+    }
+}
+
+/// Pose after moving for `dt` with constant wheel speeds: the exact unicycle arc.
+///
+/// `v = r(ωR + ωL)/2`, `w = r(ωR − ωL)/L`; for `w ≠ 0`
+/// `x' = x + v/w (sin(θ + w dt) − sin θ)`, `y' = y − v/w (cos(θ + w dt) − cos θ)`.
+#[inline]
+pub fn arc(x: f64, y: f64, theta: f64, v: f64, w: f64, dt: f64) -> (f64, f64, f64) {
+    let dth = w * dt;
+    if dth.abs() < 1e-9 {
+        // Second-order expansion of the arc; exact to rounding for straight motion.
+        let mid = theta + 0.5 * dth;
+        let (s, c) = mid.sin_cos();
+        (x + v * dt * c, y + v * dt * s, theta + dth)
+    } else {
+        let (s0, c0) = theta.sin_cos();
+        let (s1, c1) = (theta + dth).sin_cos();
+        let k = v / w;
+        (x + k * (s1 - s0), y - k * (c1 - c0), theta + dth)
+    }
+}
+
+impl Simulator {
+    /// A simulator for `arena` with checked `params`.
+    pub fn new(arena: Arena, params: EpuckParams) -> Result<Self, SimError> {
+        params.check().map_err(|(field, problem)| SimError::Invalid {
+            file: "robot parameters".into(),
+            field,
+            problem,
+            fix: "see EpuckParams' documentation for the valid range".into(),
+        })?;
+        let ir_dirs = params
+            .ir
+            .mounts
+            .map(|m| Vec2::new(m.heading.cos(), m.heading.sin()));
+        let ray_max = params.ir.max_range();
+        let mount_r = params
+            .ir
+            .mounts
+            .iter()
+            .map(|m| m.pos.norm())
+            .fold(0.0, f64::max);
+        let raw_far = params.ir.raw_value(f64::INFINITY);
+        let encoder_res = if params.motor.encoder_steps_per_rev > 0 {
+            std::f64::consts::TAU / params.motor.encoder_steps_per_rev as f64
+        } else {
+            0.0
+        };
+        Ok(Self {
+            arena,
+            sense_reach: mount_r + ray_max,
+            ray_max,
+            raw_far,
+            encoder_res,
+            ir_dirs,
+            params,
+        })
+    }
+
+    pub fn arena(&self) -> &Arena {
+        &self.arena
+    }
+
+    pub fn params(&self) -> &EpuckParams {
+        &self.params
+    }
+
+    /// The robot at the arena's start pose, wheels stopped, sensors read.
+    pub fn initial_state(&self) -> RobotState {
+        let (x, y, theta) = self.arena.start;
+        let mut s = RobotState {
+            x,
+            y,
+            theta: wrap_angle(theta),
+            wheels: [Wheel::default(); 2],
+            readings: Readings::default(),
+            blocked: false,
+            steps: 0,
+        };
+        self.sense_noiseless(&mut s);
+        s
+    }
+
+    /// Advances `state` by one control period with wheel commands (rad/s, clamped to the motor
+    /// limit). `rng` is drawn from only when noise is enabled.
+    pub fn step<R: Rng + ?Sized>(&self, state: &mut RobotState, left: f64, right: f64, rng: &mut R) {
+        let p = &self.params;
+        let dt = p.dt;
+        let max = p.motor.max_speed;
+        let mut ground_speed = [0.0; 2];
+        for (i, cmd) in [left, right].into_iter().enumerate() {
+            let w = &mut state.wheels[i];
+            w.target = if cmd.is_nan() { 0.0 } else { cmd.clamp(-max, max) };
+            let (mean, end) = motor_response(p.motor.model, w.speed, w.target, dt);
+            w.speed = end;
+            w.angle += mean * dt;
+            if self.encoder_res > 0.0 {
+                let counts = (w.angle / self.encoder_res).floor() as i64;
+                w.measured = (counts - w.counts) as f64 * self.encoder_res / dt;
+                w.counts = counts;
+            } else {
+                w.measured = mean;
+            }
+            ground_speed[i] = mean;
+        }
+        if p.motor.speed_noise_sd > 0.0 {
+            let n = Normal::new(0.0, p.motor.speed_noise_sd).expect("checked sd");
+            for g in &mut ground_speed {
+                *g += n.sample(rng);
+            }
+        }
+        let r = p.wheel_radius;
+        let v = r * (ground_speed[RIGHT] + ground_speed[LEFT]) / 2.0;
+        let w = r * (ground_speed[RIGHT] - ground_speed[LEFT]) / p.axle_length;
+
+        // Split long moves so that no sub-move exceeds a quarter of the body radius.
+        let dist = (v * dt).abs();
+        let n_sub = ((dist / (0.25 * p.body_radius)).ceil() as usize).max(1);
+        let h = dt / n_sub as f64;
+        let mut blocked = false;
+        let (mut x, mut y, mut th) = (state.x, state.y, state.theta);
+        for _ in 0..n_sub {
+            let (nx, ny, nth) = arc(x, y, th, v, w, h);
+            let (q, hit) = self.resolve(Vec2::new(x, y), Vec2::new(nx, ny));
+            blocked |= hit;
+            x = q.x;
+            y = q.y;
+            th = nth;
+        }
+        state.x = x;
+        state.y = y;
+        state.theta = wrap_angle(th);
+        state.blocked = blocked;
+        state.steps += 1;
+        self.sense(state, rng);
+    }
+
+    /// Pushes a disc moved from `from` (free) to `to` out of all geometry; returns the free
+    /// position and whether any contact occurred.
+    fn resolve(&self, from: Vec2, to: Vec2) -> (Vec2, bool) {
+        let rad = self.params.body_radius;
+        let a = &self.arena;
+        let mut p = to;
+        let mut hit = false;
+        for _ in 0..6 {
+            let mut moved = false;
+            for s in &a.segments {
+                let c = s.closest_point(p);
+                let d = p - c;
+                let d2 = d.norm2();
+                if d2 < rad * rad {
+                    let dn = d2.sqrt();
+                    if dn < 1e-12 {
+                        return (from, true);
+                    }
+                    p = c + d * (rad / dn);
+                    moved = true;
+                }
+            }
+            for c in &a.cylinders {
+                let d = p - c.c;
+                let min = rad + c.r;
+                let d2 = d.norm2();
+                if d2 < min * min {
+                    let dn = d2.sqrt();
+                    if dn < 1e-12 {
+                        return (from, true);
+                    }
+                    p = c.c + d * (min / dn);
+                    moved = true;
+                }
+            }
+            for e in &a.enclosures {
+                let d = p - e.c;
+                let max = e.r - rad;
+                if d.norm2() > max * max {
+                    p = e.c + d * (max / d.norm());
+                    moved = true;
+                }
+            }
+            if !moved {
+                return (p, hit);
+            }
+            hit = true;
+        }
+        // Still overlapping after the iterations (a gap narrower than the body): stay put.
+        if self.overlaps(p) {
+            (from, true)
+        } else {
+            (p, true)
+        }
+    }
+
+    /// Whether the body at `p` overlaps any geometry (with a tolerance for rounding).
+    pub fn overlaps(&self, p: Vec2) -> bool {
+        let rad = self.params.body_radius - 1e-9;
+        self.arena.clearance(p).is_some_and(|c| c < rad)
+    }
+
+    fn sense_noiseless(&self, state: &mut RobotState) {
+        self.read_sensors(state, None::<&mut rand_xoshiro::Xoshiro256PlusPlus>);
+    }
+
+    /// Reads all sensors at the current pose (noise drawn from `rng` when enabled).
+    pub fn sense<R: Rng + ?Sized>(&self, state: &mut RobotState, rng: &mut R) {
+        self.read_sensors(state, Some(rng));
+    }
+
+    fn read_sensors<R: Rng + ?Sized>(&self, state: &mut RobotState, rng: Option<&mut R>) {
+        let a = &self.arena;
+        let p = state.position();
+        let (s, c) = state.theta.sin_cos();
+        let reach2 = self.sense_reach * self.sense_reach;
+        let rmax = self.ray_max;
+
+        // Cull: only shapes within reach of some ray are tested (fixed-size lists, no allocation).
+        let mut near_seg = [0u16; 64];
+        let mut n_seg = 0;
+        let mut all_seg = false;
+        for (i, sg) in a.segments.iter().enumerate() {
+            if sg.dist2(p) <= reach2 {
+                if n_seg == near_seg.len() {
+                    all_seg = true;
+                    break;
+                }
+                near_seg[n_seg] = i as u16;
+                n_seg += 1;
+            }
+        }
+        let near_cyl = a.cylinders.iter().any(|cy| {
+            let lim = self.sense_reach + cy.r;
+            (p - cy.c).norm2() <= lim * lim
+        });
+        let near_enc = a.enclosures.iter().any(|e| {
+            let lim = (e.r - self.sense_reach).max(0.0);
+            (p - e.c).norm2() >= lim * lim
+        });
+
+        let r = &mut state.readings;
+        r.ir_binary = 0;
+        let any = n_seg > 0 || all_seg || near_cyl || near_enc;
+        if !any {
+            r.ir_distance = [f64::INFINITY; 8];
+            r.ir_raw = [self.raw_far; 8];
+        }
+        for i in (0..8).filter(|_| any) {
+            let m = &self.params.ir.mounts[i];
+            let o = p + m.pos.rotate(c, s);
+            let dir = self.ir_dirs[i].rotate(c, s);
+            let mut best = f64::INFINITY;
+            if all_seg {
+                for sg in &a.segments {
+                    if let Some(t) = sg.ray(o, dir, rmax) {
+                        best = best.min(t);
+                    }
+                }
+            } else {
+                for &k in &near_seg[..n_seg] {
+                    if let Some(t) = a.segments[k as usize].ray(o, dir, rmax) {
+                        best = best.min(t);
+                    }
+                }
+            }
+            if near_cyl {
+                for cy in &a.cylinders {
+                    if let Some(t) = cy.ray_outside(o, dir, rmax) {
+                        best = best.min(t);
+                    }
+                }
+            }
+            if near_enc {
+                for e in &a.enclosures {
+                    if let Some(t) = e.ray_inside(o, dir, rmax) {
+                        best = best.min(t);
+                    }
+                }
+            }
+            r.ir_distance[i] = best;
+            r.ir_raw[i] = if best.is_finite() {
+                self.params.ir.raw_value(best)
+            } else {
+                self.raw_far
+            };
+            if best < self.params.ir.binary_range {
+                r.ir_binary |= 1 << i;
+            }
+        }
+        if let Some(rng) = rng {
+            if self.params.ir.noise_rel_sd > 0.0 {
+                let n = Normal::new(0.0, self.params.ir.noise_rel_sd).expect("checked sd");
+                for v in &mut r.ir_raw {
+                    *v = (*v * (1.0 + n.sample(rng))).max(0.0);
+                }
+            }
+        }
+
+        r.ground = 0;
+        if !a.tracks.is_empty() {
+            for (i, g) in self.params.ground_mounts.iter().enumerate() {
+                if a.is_dark(p + g.rotate(c, s)) {
+                    r.ground |= 1 << i;
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::arena::ArenaSpec;
+    use crate::params::MotorParams;
+    use rand::SeedableRng;
+    use rand_xoshiro::Xoshiro256PlusPlus;
+    use std::f64::consts::PI;
+
+    fn instant() -> EpuckParams {
+        EpuckParams {
+            motor: MotorParams {
+                model: MotorModel::Instantaneous,
+                encoder_steps_per_rev: 0,
+                ..MotorParams::default()
+            },
+            ..EpuckParams::default()
+        }
+    }
+
+    fn sim_in(toml: &str, params: EpuckParams) -> Simulator {
+        let spec = ArenaSpec::from_toml(toml, "test").unwrap();
+        Simulator::new(spec.compile("test", params.body_radius).unwrap(), params).unwrap()
+    }
+
+    #[test]
+    fn arc_matches_the_closed_form_circle() {
+        // Constant v, w: the centre of rotation is fixed and the radius is v / w.
+        let (v, w, dt) = (0.05, 0.8, 0.3);
+        let (x0, y0, th0): (f64, f64, f64) = (1.0, 2.0, 0.4);
+        let (cx, cy) = (x0 - v / w * th0.sin(), y0 + v / w * th0.cos());
+        let (x, y, th) = arc(x0, y0, th0, v, w, dt);
+        let r = ((x - cx).powi(2) + (y - cy).powi(2)).sqrt();
+        assert!((r - v / w).abs() < 1e-12);
+        assert!((th - (th0 + w * dt)).abs() < 1e-15);
+        // Composition: two half steps equal one step.
+        let (xa, ya, tha) = arc(x0, y0, th0, v, w, dt / 2.0);
+        let (xb, yb, thb) = arc(xa, ya, tha, v, w, dt / 2.0);
+        assert!((xb - x).abs() < 1e-12 && (yb - y).abs() < 1e-12 && (thb - th).abs() < 1e-12);
+        // Straight line.
+        let (x, y, th) = arc(0.0, 0.0, PI / 2.0, 0.1, 0.0, 2.0);
+        assert!(x.abs() < 1e-12 && (y - 0.2).abs() < 1e-12 && th == PI / 2.0);
+    }
+
+    #[test]
+    fn motor_models_reach_and_average_correctly() {
+        let (m, e) = motor_response(MotorModel::Instantaneous, 0.0, 2.0, 0.1);
+        assert_eq!((m, e), (2.0, 2.0));
+        let (m, e) = motor_response(MotorModel::FirstOrder { tau: 0.1 }, 0.0, 1.0, 0.1);
+        assert!((e - (1.0 - (-1f64).exp())).abs() < 1e-12);
+        assert!((m - (-1f64).exp()).abs() < 1e-12); // 1 − (1 − e^-1) = e^-1
+        let (m, e) = motor_response(MotorModel::AccelLimited { max_accel: 10.0 }, 0.0, 3.0, 0.1);
+        assert!((e - 1.0).abs() < 1e-12 && (m - 0.5).abs() < 1e-12);
+        let (m, e) = motor_response(MotorModel::AccelLimited { max_accel: 100.0 }, 0.0, 5.0, 0.1);
+        // Reaches 5 at t = 0.05: mean = (2.5·0.05 + 5·0.05)/0.1 = 3.75.
+        assert!((e - 5.0).abs() < 1e-12 && (m - 3.75).abs() < 1e-12);
+    }
+
+    const BOX: &str = "name='t'\n[[rectangle]]\nmin=[0,0]\nmax=[1,1]\n[start]\nx=0.5\ny=0.5\n";
+
+    #[test]
+    fn ir_reads_the_lookup_table_at_known_distances_from_a_wall() {
+        // Facing the right wall (x = 1) head on: ps0 and ps7 look 17° off the axis.
+        let sim = sim_in(BOX, instant());
+        for gap in [0.0, 0.004, 0.01, 0.025, 0.05, 0.065] {
+            let mut s = sim.initial_state();
+            // Place the robot so that sensor ps7's mount is `gap` from the wall along its ray.
+            let m = sim.params().ir.mounts[7];
+            let along = gap * m.heading.cos(); // x-distance for a ray at 17.1°
+            s.x = 1.0 - m.pos.x - along;
+            s.y = 0.5;
+            s.theta = 0.0;
+            sim.sense_noiseless(&mut s);
+            let d = s.readings.ir_distance[7];
+            assert!((d - gap).abs() < 1e-9, "gap {gap}: distance {d}");
+            let want = sim.params().ir.raw_value(gap);
+            assert!((s.readings.ir_raw[7] - want).abs() < 1e-9);
+            assert_eq!(s.readings.ir(7), gap < 0.06);
+            // The rear and side sensors see nothing.
+            assert!(!s.readings.ir(3) && !s.readings.ir(4) && !s.readings.ir(2) && !s.readings.ir(5));
+        }
+    }
+
+    #[test]
+    fn ir_reads_the_lookup_table_from_a_cylinder_at_several_headings() {
+        let t = "name='t'\n[[rectangle]]\nmin=[0,0]\nmax=[2,2]\n[[cylinder]]\ncenter=[1.0,1.0]\nradius=0.05\n[start]\nx=0.5\ny=0.5\n";
+        let sim = sim_in(t, instant());
+        let ir = sim.params().ir.clone();
+        for ps in 0..8 {
+            for gap in [0.003, 0.02, 0.045] {
+                // Put the sensor's ray straight at the cylinder's centre, `gap` from its surface.
+                let m = ir.mounts[ps];
+                for theta in [-2.0f64, 0.0, 1.3] {
+                    let h = theta + m.heading;
+                    let dir = Vec2::new(h.cos(), h.sin());
+                    let origin = Vec2::new(1.0, 1.0) - dir * (0.05 + gap);
+                    let mount = m.pos.rotate(theta.cos(), theta.sin());
+                    let mut s = sim.initial_state();
+                    s.x = origin.x - mount.x;
+                    s.y = origin.y - mount.y;
+                    s.theta = theta;
+                    if sim.overlaps(s.position()) {
+                        continue;
+                    }
+                    sim.sense_noiseless(&mut s);
+                    let d = s.readings.ir_distance[ps];
+                    assert!((d - gap).abs() < 1e-9, "ps{ps} θ {theta} gap {gap}: {d}");
+                    assert!((s.readings.ir_raw[ps] - ir.raw_value(gap)).abs() < 1e-9);
+                    assert!(s.readings.ir(ps));
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn ground_sensors_see_the_track_under_them() {
+        let t = "name='t'\n[[rectangle]]\nmin=[0,0]\nmax=[1,1]\n[[track]]\npoints=[[0.5,0.1],[0.5,0.9]]\nwidth=0.01\n[start]\nx=0.2\ny=0.2\n";
+        let sim = sim_in(t, instant());
+        let mut s = sim.initial_state();
+        assert_eq!(s.readings.ground, 0);
+        // Facing +y at x such that gs1 (0.03 ahead) is on the track line x = 0.5: heading +y
+        // maps robot-frame +x to world +y and robot-frame +y (left) to world −x.
+        s.theta = PI / 2.0;
+        s.x = 0.5;
+        s.y = 0.5;
+        sim.sense_noiseless(&mut s);
+        assert_eq!(s.readings.ground, 0b010, "only the centre sensor on a 1 cm track");
+        s.x = 0.5 + 0.010; // gs0 (left, world −x) now over the line
+        sim.sense_noiseless(&mut s);
+        assert_eq!(s.readings.ground, 0b001);
+        s.x = 0.5 - 0.010;
+        sim.sense_noiseless(&mut s);
+        assert_eq!(s.readings.ground, 0b100);
+        s.x = 0.3;
+        sim.sense_noiseless(&mut s);
+        assert_eq!(s.readings.ground, 0);
+    }
+
+    #[test]
+    fn pushing_into_a_wall_keeps_the_robot_in_place_with_wheels_turning() {
+        let sim = sim_in(BOX, instant());
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(1);
+        let mut s = sim.initial_state();
+        s.theta = 0.0;
+        for _ in 0..2000 {
+            sim.step(&mut s, PI, PI, &mut rng);
+        }
+        assert!((s.x - (1.0 - 0.037)).abs() < 1e-9, "x {}", s.x);
+        assert!((s.y - 0.5).abs() < 1e-9);
+        assert!(s.blocked);
+        assert!((s.wheels[0].measured - PI).abs() < 1e-12);
+        // Turning in place against the wall still works.
+        let th = s.theta;
+        sim.step(&mut s, -PI, PI, &mut rng);
+        assert!(s.theta > th + 0.1);
+        assert!((s.x - (1.0 - 0.037)).abs() < 1e-6);
+    }
+
+    #[test]
+    fn the_robot_slides_along_a_wall() {
+        let sim = sim_in(BOX, instant());
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(1);
+        let mut s = sim.initial_state();
+        s.x = 1.0 - 0.037;
+        s.theta = 0.3; // into the wall at an angle
+        let y0 = s.y;
+        for _ in 0..50 {
+            sim.step(&mut s, PI, PI, &mut rng);
+            // Cancel the small turn the collision does not cause (wheels equal: no turn).
+            assert!((s.theta - 0.3).abs() < 1e-12);
+        }
+        assert!(s.y > y0 + 0.02, "slid {}", s.y - y0);
+        assert!(s.x <= 1.0 - 0.037 + 1e-12);
+    }
+}

@@ -122,16 +122,28 @@ pub struct Simulator {
     raw_far: f64,
     /// Encoder resolution, rad per count (0: not quantised).
     encoder_res: f64,
+    /// `e^(−dt/τ)` of the first-order motor model.
+    motor_decay: f64,
 }
 
 /// Mean and end speed of a wheel over a period of `dt` starting at `w0` with command `u`.
-#[inline]
+#[cfg(test)]
 fn motor_response(model: MotorModel, w0: f64, u: f64, dt: f64) -> (f64, f64) {
+    let decay = match model {
+        MotorModel::FirstOrder { tau } => (-dt / tau).exp(),
+        _ => 0.0,
+    };
+    motor_response_with(model, decay, w0, u, dt)
+}
+
+/// [`motor_response`] with the first-order model's `e^(−dt/τ)` precomputed.
+#[inline]
+fn motor_response_with(model: MotorModel, decay: f64, w0: f64, u: f64, dt: f64) -> (f64, f64) {
     match model {
         MotorModel::Instantaneous => (u, u),
         MotorModel::FirstOrder { tau } => {
             // ω(t) = u + (ω0 − u)·e^(−t/τ); the mean over [0, dt] is u + (ω0 − u)·τ/dt·(1 − e^(−dt/τ)).
-            let e = (-dt / tau).exp();
+            let e = decay;
             let mean = u + (w0 - u) * tau / dt * (1.0 - e);
             (mean, u + (w0 - u) * e)
         }
@@ -195,8 +207,13 @@ impl Simulator {
         } else {
             0.0
         };
+        let motor_decay = match params.motor.model {
+            MotorModel::FirstOrder { tau } => (-params.dt / tau).exp(),
+            _ => 0.0,
+        };
         Ok(Self {
             arena,
+            motor_decay,
             sense_reach: mount_r + ray_max,
             ray_max,
             raw_far,
@@ -240,7 +257,7 @@ impl Simulator {
         for (i, cmd) in [left, right].into_iter().enumerate() {
             let w = &mut state.wheels[i];
             w.target = if cmd.is_nan() { 0.0 } else { cmd.clamp(-max, max) };
-            let (mean, end) = motor_response(p.motor.model, w.speed, w.target, dt);
+            let (mean, end) = motor_response_with(p.motor.model, self.motor_decay, w.speed, w.target, dt);
             w.speed = end;
             w.angle += mean * dt;
             if self.encoder_res > 0.0 {

@@ -1,1 +1,42 @@
+//! # goalrl
+//!
+//! Open-ended reinforcement learning with task-independent rewards, after Dhakan, Merrick, Rano
+//! and Siddique, "Intrinsic Rewards for Maintenance, Approach, Avoidance and Achievement Goal
+//! Types". The pipeline:
+//!
+//! 1. **experience** — a robot moves at random; states and events are recorded;
+//! 2. **goals** — clustering turns them into goals ([`goal`]);
+//! 3. **reward** — a goal and its type give a reward function ([`reward`]), or if-then rules
+//!    combine several ([`compound`]);
+//! 4. **learning** — tabular Dyna-Q ([`dynaq`]) in trials ([`trial`]);
+//! 5. **measurement** — metrics M1–M7 ([`metrics`]).
+//!
+//! ```
+//! use goalrl::{env::{ActionSet, EpuckEnv}, goal::Catalog, reward::{GoalType, Primitive, RewardParams}};
+//! use goalrl::{dynaq::{DynaQ, DynaQParams}, space::StateSpace, trial::run_trial};
+//! use goalrl_sim::{Arena, EpuckParams, Simulator};
+//!
+//! let sim = Simulator::new(Arena::preset("open-5m")?, EpuckParams::default())?;
+//! let mut env = EpuckEnv::new(sim, StateSpace::section4(), ActionSet::section4(), 1)?;
+//! let g1 = Catalog::load("paper-table1")?.get("G1").unwrap().values.clone();
+//! let reward = Primitive::new(GoalType::Maintenance, g1, RewardParams::default(), &StateSpace::section4())?;
+//! let mut agent = DynaQ::new(DynaQParams::default(), StateSpace::section4().num_states(), 5)?;
+//! let mut rng = goalrl::rng::rng(7);
+//! let result = run_trial(&mut env, &reward, &mut agent, 2_000, 1_000, &mut rng, |_, _, _| {});
+//! assert!(result.metrics.m2 <= 2_000.0);
+//! # Ok::<(), goalrl::Error>(())
+//! ```
 
+pub mod compound;
+pub mod dynaq;
+pub mod env;
+pub mod error;
+pub mod goal;
+pub mod metrics;
+pub mod reward;
+pub mod rng;
+pub mod space;
+pub mod testing;
+pub mod trial;
+
+pub use error::{Error, Result};

@@ -1,0 +1,332 @@
+//! Compound rewards: ordered if-then rules over primitive rewards (the paper's Section 5).
+//!
+//! Each rule has a condition on the *current* state and a primitive reward (a goal type and a
+//! goal); the first rule whose condition holds gives the step's reward. When no rule holds the
+//! step earns φ. Rules are data:
+//!
+//! ```toml
+//! name = "wall-following"
+//! space = "section5"
+//! goals = ["section5-goals", "section5-events"]   # catalogs: built-in names or paths
+//!
+//! [[rule]]
+//! when = "sL == 1 and sFL == 0"    # comparisons joined by `and` / `or` (`and` binds tighter)
+//! type = "achievement"
+//! goal = "turn-left"
+//! paper = "if obstacle on the left: aG17 - achieve turning left"   # optional note
+//! ```
+//!
+//! A condition is `true`, or comparisons `attribute op number` with `op` one of
+//! `== != < <= > >=`, joined by `and`/`or` (`&&`/`||` also read).
+
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+use crate::error::{Error, Result};
+use crate::goal::{Catalog, GoalKind};
+use crate::reward::{GoalType, Outcome, Primitive, RewardFunction, RewardParams};
+use crate::space::StateSpace;
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Op {
+    Eq,
+    Ne,
+    Lt,
+    Le,
+    Gt,
+    Ge,
+}
+
+/// One comparison `attr op value`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Cmp {
+    attr: usize,
+    op: Op,
+    value: f64,
+}
+
+impl Cmp {
+    #[inline]
+    fn holds(&self, s: &[f64]) -> bool {
+        let x = s[self.attr];
+        match self.op {
+            Op::Eq => x == self.value,
+            Op::Ne => x != self.value,
+            Op::Lt => x < self.value,
+            Op::Le => x <= self.value,
+            Op::Gt => x > self.value,
+            Op::Ge => x >= self.value,
+        }
+    }
+}
+
+/// A condition in disjunctive normal form: any of the conjunctions holds.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Condition {
+    any: Vec<Vec<Cmp>>,
+    text: String,
+}
+
+impl Condition {
+    /// Parses a condition over the attributes of `space`.
+    pub fn parse(text: &str, space: &StateSpace) -> std::result::Result<Self, String> {
+        let norm = text.replace("&&", " and ").replace("||", " or ");
+        let t = norm.trim();
+        if t.eq_ignore_ascii_case("true") || t.eq_ignore_ascii_case("else") {
+            return Ok(Condition { any: vec![vec![]], text: text.to_string() });
+        }
+        let mut any = Vec::new();
+        for disj in split_word(t, "or") {
+            let mut all = Vec::new();
+            for c in split_word(&disj, "and") {
+                all.push(parse_cmp(c.trim(), space)?);
+            }
+            any.push(all);
+        }
+        Ok(Condition { any, text: text.to_string() })
+    }
+
+    #[inline]
+    pub fn holds(&self, s: &[f64]) -> bool {
+        self.any.iter().any(|all| all.iter().all(|c| c.holds(s)))
+    }
+
+    pub fn text(&self) -> &str {
+        &self.text
+    }
+}
+
+fn split_word(s: &str, word: &str) -> Vec<String> {
+    let mut parts = vec![String::new()];
+    for tok in s.split_whitespace() {
+        if tok.eq_ignore_ascii_case(word) {
+            parts.push(String::new());
+        } else {
+            let last = parts.last_mut().expect("non-empty");
+            if !last.is_empty() {
+                last.push(' ');
+            }
+            last.push_str(tok);
+        }
+    }
+    parts
+}
+
+fn parse_cmp(c: &str, space: &StateSpace) -> std::result::Result<Cmp, String> {
+    const OPS: [(&str, Op); 6] = [
+        ("==", Op::Eq),
+        ("!=", Op::Ne),
+        ("<=", Op::Le),
+        (">=", Op::Ge),
+        ("<", Op::Lt),
+        (">", Op::Gt),
+    ];
+    for (sym, op) in OPS {
+        if let Some((lhs, rhs)) = c.split_once(sym) {
+            let name = lhs.trim();
+            let attr = space.position(name).ok_or_else(|| {
+                format!("`{name}` is not an attribute of `{}` ({})", space.name, space.names().join(", "))
+            })?;
+            let value: f64 = rhs
+                .trim()
+                .parse()
+                .map_err(|_| format!("`{}` in `{c}` is not a number", rhs.trim()))?;
+            if !value.is_finite() {
+                return Err(format!("`{c}` compares with a non-finite number"));
+            }
+            return Ok(Cmp { attr, op, value });
+        }
+    }
+    Err(format!("`{c}` is not a comparison like `sL == 1`"))
+}
+
+/// One rule as written.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RuleSpec {
+    pub when: String,
+    #[serde(rename = "type")]
+    pub ty: GoalType,
+    pub goal: String,
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub paper: String,
+}
+
+/// A rules file as written.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RulesSpec {
+    pub name: String,
+    #[serde(default)]
+    pub description: String,
+    pub space: String,
+    pub goals: Vec<String>,
+    #[serde(rename = "rule")]
+    pub rules: Vec<RuleSpec>,
+}
+
+/// The paper's three rule sets, shipped with the library.
+pub const BUILTIN_RULES: [(&str, &str); 3] = [
+    ("wall-following", include_str!("../../../rules/wall-following.toml")),
+    ("obstacle-avoidance", include_str!("../../../rules/obstacle-avoidance.toml")),
+    ("track-following", include_str!("../../../rules/track-following.toml")),
+];
+
+/// A compiled rule.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Rule {
+    pub condition: Condition,
+    pub reward: Primitive,
+    pub goal_id: String,
+}
+
+/// An ordered list of rules: the first whose condition holds gives the reward.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Compound {
+    pub name: String,
+    pub rules: Vec<Rule>,
+    phi: f64,
+}
+
+impl Compound {
+    /// Compiles a rules spec. Catalog names are built-in names or paths relative to `base`.
+    pub fn from_spec(spec: &RulesSpec, origin: &str, base: Option<&Path>, params: &RewardParams) -> Result<Self> {
+        let space = StateSpace::preset(&spec.space)
+            .map_err(|_| Error::invalid(origin, "space", format!("`{}` is not a known state space", spec.space), "use `section4` or `section5`"))?;
+        params.validate(origin, space.len())?;
+        let mut catalogs = Vec::new();
+        for (i, g) in spec.goals.iter().enumerate() {
+            let path = match base {
+                Some(b) if !matches!(g.as_str(), "paper-table1" | "paper-table4" | "section5-goals" | "section5-events") => {
+                    b.join(g).display().to_string()
+                }
+                _ => g.clone(),
+            };
+            let c = Catalog::load(&path).map_err(|e| Error::invalid(origin, format!("goals[{i}]"), format!("cannot load `{g}`: {e}"), "name a built-in catalog or a catalog file"))?;
+            if c.state_space().names() != space.names() {
+                return Err(Error::invalid(
+                    origin,
+                    format!("goals[{i}]"),
+                    format!("catalog `{}` is in space `{}`, the rules in `{}`", c.name, c.state_space().name, space.name),
+                    "use goals written in the rules' state space",
+                ));
+            }
+            catalogs.push(c);
+        }
+        if spec.rules.is_empty() {
+            return Err(Error::invalid(origin, "rule", "has no rules", "add at least one [[rule]]"));
+        }
+        let mut rules = Vec::new();
+        for (i, r) in spec.rules.iter().enumerate() {
+            let condition = Condition::parse(&r.when, &space)
+                .map_err(|m| Error::invalid(origin, format!("rule[{i}].when"), m, "write comparisons like `sL == 1 and sFL == 0`"))?;
+            let (cat, goal) = catalogs
+                .iter()
+                .find_map(|c| c.get(&r.goal).map(|g| (c, g)))
+                .ok_or_else(|| Error::invalid(origin, format!("rule[{i}].goal"), format!("`{}` is in none of the goal catalogs", r.goal), "name a goal id from the catalogs listed in `goals`"))?;
+            let want = if r.ty == GoalType::Achievement { GoalKind::Event } else { GoalKind::State };
+            if cat.kind != want {
+                return Err(Error::invalid(
+                    origin,
+                    format!("rule[{i}].goal"),
+                    format!("`{}` is a {:?} goal but a {} reward needs a {:?} goal", r.goal, cat.kind, r.ty.as_str(), want),
+                    "achievement rules take event goals; the others take state goals",
+                ));
+            }
+            rules.push(Rule {
+                condition,
+                reward: Primitive::new(r.ty, goal.values.clone(), params.clone(), &space)?,
+                goal_id: r.goal.clone(),
+            });
+        }
+        Ok(Compound { name: spec.name.clone(), rules, phi: params.phi })
+    }
+
+    /// Loads a built-in rule set by name, or a rules file.
+    pub fn load(name_or_path: &str, params: &RewardParams) -> Result<Self> {
+        if let Some((_, text)) = BUILTIN_RULES.iter().find(|(n, _)| *n == name_or_path) {
+            let origin = format!("rules/{name_or_path}.toml");
+            let spec = parse_rules(text, &origin)?;
+            return Self::from_spec(&spec, &origin, None, params);
+        }
+        let text = std::fs::read_to_string(name_or_path).map_err(|e| Error::io(name_or_path, e))?;
+        let spec = parse_rules(&text, name_or_path)?;
+        Self::from_spec(&spec, name_or_path, Path::new(name_or_path).parent(), params)
+    }
+
+    /// The index of the rule that applies to `state`.
+    #[inline]
+    pub fn rule_for(&self, state: &[f64]) -> Option<usize> {
+        self.rules.iter().position(|r| r.condition.holds(state))
+    }
+}
+
+/// Parses a rules file's text.
+pub fn parse_rules(text: &str, origin: &str) -> Result<RulesSpec> {
+    toml::from_str(text).map_err(|e| Error::Parse { file: origin.to_string(), message: e.to_string() })
+}
+
+impl RewardFunction for Compound {
+    #[inline]
+    fn evaluate(&self, prev: &[f64], cur: &[f64]) -> Outcome {
+        match self.rule_for(cur) {
+            Some(i) => {
+                let o = self.rules[i].reward.evaluate(prev, cur);
+                Outcome { within: false, ..o }
+            }
+            None => Outcome { reward: self.phi, success: false, within: false },
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn conditions_parse_and_bind_and_tighter_than_or() {
+        let s = StateSpace::section5();
+        let c = Condition::parse("sL == 1 and sFL == 0 or sR >= 1", &s).unwrap();
+        let mut v = vec![0.0; 11];
+        assert!(!c.holds(&v));
+        v[2] = 1.0; // sL
+        assert!(c.holds(&v));
+        v[4] = 1.0; // sFL
+        assert!(!c.holds(&v));
+        v[3] = 1.0; // sR
+        assert!(c.holds(&v));
+        assert!(Condition::parse("true", &s).unwrap().holds(&v));
+        assert!(Condition::parse("sL && sR", &s).is_err());
+        let e = Condition::parse("sX == 1", &s).unwrap_err();
+        assert!(e.contains("sX") && e.contains("sFL"), "{e}");
+    }
+
+    #[test]
+    fn the_papers_rule_sets_compile_and_the_first_matching_rule_wins() {
+        let p = RewardParams::default();
+        for (name, _) in BUILTIN_RULES {
+            let c = Compound::load(name, &p).unwrap();
+            assert!(!c.rules.is_empty());
+            // Every state has a rule: the last one is the catch-all.
+            assert!(c.rule_for(&[1.0; 11]).is_some() || name == "track-following");
+        }
+        let wf = Compound::load("wall-following", &p).unwrap();
+        let free = [1.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+        let i = wf.rule_for(&free).unwrap();
+        assert_eq!(wf.rules[i].goal_id, "forward");
+        let o = wf.evaluate(&free, &free);
+        assert!(o.success && o.reward == 1.0);
+    }
+
+    #[test]
+    fn a_rule_naming_a_missing_goal_is_refused() {
+        let t = "name='x'\nspace='section5'\ngoals=['section5-goals']\n[[rule]]\nwhen='true'\ntype='maintenance'\ngoal='nope'\n";
+        let spec = parse_rules(t, "r.toml").unwrap();
+        let e = Compound::from_spec(&spec, "r.toml", None, &RewardParams::default()).unwrap_err().to_string();
+        assert!(e.contains("r.toml") && e.contains("rule[0].goal") && e.contains("nope"), "{e}");
+        let t = "name='x'\nspace='section5'\ngoals=['section5-goals']\n[[rule]]\nwhen='true'\ntype='achievement'\ngoal='forward'\n";
+        let spec = parse_rules(t, "r.toml").unwrap();
+        let e = Compound::from_spec(&spec, "r.toml", None, &RewardParams::default()).unwrap_err().to_string();
+        assert!(e.contains("event goals"), "{e}");
+    }
+}

@@ -1,0 +1,356 @@
+//! Environments: the small trait the learner needs, and the e-puck environment.
+//!
+//! The learner sees an environment through [`Environment`]: a discrete action set, a state space
+//! and the current state vector. Rewards are *not* part of the environment — they are computed
+//! from the goal and the transition (SPEC §5) — so the same environment serves every goal type,
+//! and the agent works on any discrete-action problem (a gridworld in the tests).
+//!
+//! [`EpuckEnv`] drives the simulator. Its state vector is built attribute by attribute from the
+//! robot through [`Observable`], chosen by attribute name, so a user can define a state space of
+//! their own from the same observables.
+
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+use goalrl_sim::{RobotState, Simulator, LEFT, RIGHT};
+
+use crate::error::{Error, Result};
+use crate::rng::Rng;
+use crate::space::StateSpace;
+
+/// A discrete-action environment with a named state space.
+pub trait Environment {
+    /// Number of actions; actions are `0..num_actions()`.
+    fn num_actions(&self) -> usize;
+    /// The state space the observation lives in.
+    fn space(&self) -> &StateSpace;
+    /// The current state vector.
+    fn observation(&self) -> &[f64];
+    /// Applies an action and advances one step.
+    fn step(&mut self, action: usize);
+    /// The discrete index of the current state (defaults to the space's mixed-radix index).
+    fn state_index(&self) -> u64 {
+        self.space().index(self.observation())
+    }
+}
+
+/// What one state attribute reads from the robot, by name.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Observable {
+    /// Measured right (`wR`) or left (`wL`) wheel speed, rad/s.
+    WheelSpeed(usize),
+    /// Wheel direction, 1 = forward (measured speed ≥ 0): `wR_dir`, `wL_dir`.
+    WheelDir(usize),
+    /// Orientation θ in `[-π, π]`: `theta`.
+    Theta,
+    /// Binary IR sensor ps`i`: `sL` (ps5), `sR` (ps2), `sFL` (ps7), `sFR` (ps0), `sRL` (ps4),
+    /// `sRR` (ps3), or `ps0`..`ps7`.
+    Ir(usize),
+    /// Ground sensor: `gL` (gs0), `gC` (gs1), `gR` (gs2); 1 = dark.
+    Ground(usize),
+    /// Position x or y, metres (`x`, `y`), for spaces of one's own.
+    Position(usize),
+}
+
+impl Observable {
+    /// The observable an attribute name stands for.
+    pub fn from_name(name: &str) -> Option<Self> {
+        use Observable::*;
+        Some(match name {
+            "wR" => WheelSpeed(RIGHT),
+            "wL" => WheelSpeed(LEFT),
+            "wR_dir" => WheelDir(RIGHT),
+            "wL_dir" => WheelDir(LEFT),
+            "theta" => Theta,
+            "sL" => Ir(5),
+            "sR" => Ir(2),
+            "sFL" => Ir(7),
+            "sFR" => Ir(0),
+            "sRL" => Ir(4),
+            "sRR" => Ir(3),
+            "gL" => Ground(0),
+            "gC" => Ground(1),
+            "gR" => Ground(2),
+            "x" => Position(0),
+            "y" => Position(1),
+            _ => {
+                let n = name.strip_prefix("ps")?.parse::<usize>().ok()?;
+                if n < 8 {
+                    Ir(n)
+                } else {
+                    return None;
+                }
+            }
+        })
+    }
+
+    /// The names understood by [`Observable::from_name`].
+    pub const NAMES: &'static str =
+        "wR, wL, wR_dir, wL_dir, theta, sL, sR, sFL, sFR, sRL, sRR, ps0..ps7, gL, gC, gR, x, y";
+
+    #[inline]
+    pub fn read(&self, r: &RobotState) -> f64 {
+        match *self {
+            Observable::WheelSpeed(w) => r.wheels[w].measured,
+            Observable::WheelDir(w) => (r.wheels[w].measured >= 0.0) as u8 as f64,
+            Observable::Theta => r.theta,
+            Observable::Ir(i) => r.readings.ir(i) as u8 as f64,
+            Observable::Ground(g) => r.readings.dark(g) as u8 as f64,
+            Observable::Position(0) => r.x,
+            Observable::Position(_) => r.y,
+        }
+    }
+}
+
+/// The action sets of the paper.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum ActionSet {
+    /// Section 4: `1` left +δ, `2` right +δ, `3` left −δ, `4` right −δ, `5` no change (here
+    /// numbered 0..5). Targets are clamped to `[-limit, limit]` (the paper: δ = π/2, limit π).
+    WheelIncrements { delta: f64, limit: f64 },
+    /// Section 5: `1` turn left, `2` move forward, `3` turn right (here 0..3). Turning spins in
+    /// place: the inner wheel at −`turn`, the outer at +`turn`; forward drives both at `forward`.
+    Steering { forward: f64, turn: f64 },
+}
+
+impl ActionSet {
+    /// Section 4's set with δ = π/2 and the range `[-π, π]`.
+    pub fn section4() -> Self {
+        ActionSet::WheelIncrements {
+            delta: PI / 2.0,
+            limit: PI,
+        }
+    }
+
+    /// Section 5's set. The paper gives no speeds; the project drives forward at π rad/s (the top
+    /// of Section 4's range) and turns at ±π/2 rad/s (one δ): a 90° turn takes ~20 steps of 64 ms.
+    pub fn section5() -> Self {
+        ActionSet::Steering {
+            forward: PI,
+            turn: PI / 2.0,
+        }
+    }
+
+    pub fn preset(name: &str) -> Result<Self> {
+        match name {
+            "section4" => Ok(Self::section4()),
+            "section5" => Ok(Self::section5()),
+            _ => Err(Error::invalid(
+                "action set",
+                "actions",
+                format!("`{name}` is not a known action set"),
+                "use `section4` or `section5`",
+            )),
+        }
+    }
+
+    pub fn len(&self) -> usize {
+        match self {
+            ActionSet::WheelIncrements { .. } => 5,
+            ActionSet::Steering { .. } => 3,
+        }
+    }
+
+    pub fn is_empty(&self) -> bool {
+        false
+    }
+
+    /// New wheel targets `(left, right)` after `action` from the current targets.
+    #[inline]
+    pub fn apply(&self, action: usize, targets: [f64; 2]) -> [f64; 2] {
+        match *self {
+            ActionSet::WheelIncrements { delta, limit } => {
+                let [mut l, mut r] = targets;
+                match action {
+                    0 => l += delta,
+                    1 => r += delta,
+                    2 => l -= delta,
+                    3 => r -= delta,
+                    _ => {}
+                }
+                [l.clamp(-limit, limit), r.clamp(-limit, limit)]
+            }
+            ActionSet::Steering { forward, turn } => match action {
+                0 => [-turn, turn],
+                1 => [forward, forward],
+                _ => [turn, -turn],
+            },
+        }
+    }
+
+    /// The largest change of one wheel's target in one step.
+    pub fn max_target_change(&self) -> f64 {
+        match *self {
+            ActionSet::WheelIncrements { delta, .. } => delta,
+            ActionSet::Steering { forward, turn } => (forward + turn).max(2.0 * turn),
+        }
+    }
+
+    /// Human names of the actions.
+    pub fn names(&self) -> Vec<&'static str> {
+        match self {
+            ActionSet::WheelIncrements { .. } => vec!["left+", "right+", "left-", "right-", "none"],
+            ActionSet::Steering { .. } => vec!["turn-left", "forward", "turn-right"],
+        }
+    }
+
+    pub fn validate(&self, origin: &str) -> Result<()> {
+        let ok = match *self {
+            ActionSet::WheelIncrements { delta, limit } => {
+                delta.is_finite() && delta > 0.0 && limit.is_finite() && limit > 0.0
+            }
+            ActionSet::Steering { forward, turn } => {
+                forward.is_finite() && turn.is_finite() && turn > 0.0
+            }
+        };
+        if ok {
+            Ok(())
+        } else {
+            Err(Error::invalid(
+                origin,
+                "actions",
+                format!("{self:?} has a non-finite or non-positive speed"),
+                "give finite, positive speeds in rad/s",
+            ))
+        }
+    }
+}
+
+/// The e-puck in an arena, seen through a state space, driven by an action set.
+#[derive(Debug, Clone)]
+pub struct EpuckEnv {
+    sim: Simulator,
+    robot: RobotState,
+    space: StateSpace,
+    observables: Vec<Observable>,
+    actions: ActionSet,
+    targets: [f64; 2],
+    obs: Vec<f64>,
+    rng: Rng,
+}
+
+impl EpuckEnv {
+    /// An environment at the arena's start pose. `seed` drives the simulator's noise (if any).
+    pub fn new(sim: Simulator, space: StateSpace, actions: ActionSet, seed: u64) -> Result<Self> {
+        let observables = space
+            .attributes
+            .iter()
+            .enumerate()
+            .map(|(i, a)| {
+                Observable::from_name(&a.name).ok_or_else(|| {
+                    Error::invalid(
+                        &space.name,
+                        format!("attributes[{i}].name"),
+                        format!("`{}` is not something the e-puck observes", a.name),
+                        format!("use one of: {}", Observable::NAMES),
+                    )
+                })
+            })
+            .collect::<Result<Vec<_>>>()?;
+        let robot = sim.initial_state();
+        let mut env = Self {
+            obs: vec![0.0; space.len()],
+            sim,
+            robot,
+            space,
+            observables,
+            actions,
+            targets: [0.0; 2],
+            rng: crate::rng::rng(seed),
+        };
+        env.observe();
+        Ok(env)
+    }
+
+    fn observe(&mut self) {
+        for (o, obs) in self.obs.iter_mut().zip(&self.observables) {
+            *o = obs.read(&self.robot);
+        }
+    }
+
+    pub fn robot(&self) -> &RobotState {
+        &self.robot
+    }
+
+    pub fn simulator(&self) -> &Simulator {
+        &self.sim
+    }
+
+    pub fn actions(&self) -> &ActionSet {
+        &self.actions
+    }
+
+    /// Current wheel targets `(left, right)`.
+    pub fn targets(&self) -> [f64; 2] {
+        self.targets
+    }
+
+    /// Puts the robot in a given state (e.g. carried over from the previous trial). The wheel
+    /// targets follow the state's.
+    pub fn set_robot(&mut self, robot: RobotState) {
+        self.targets = [robot.wheels[LEFT].target, robot.wheels[RIGHT].target];
+        self.robot = robot;
+        self.observe();
+    }
+}
+
+impl Environment for EpuckEnv {
+    fn num_actions(&self) -> usize {
+        self.actions.len()
+    }
+    fn space(&self) -> &StateSpace {
+        &self.space
+    }
+    fn observation(&self) -> &[f64] {
+        &self.obs
+    }
+    #[inline]
+    fn step(&mut self, action: usize) {
+        self.targets = self.actions.apply(action, self.targets);
+        self.sim
+            .step(&mut self.robot, self.targets[LEFT], self.targets[RIGHT], &mut self.rng);
+        self.observe();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use goalrl_sim::{Arena, EpuckParams};
+
+    #[test]
+    fn section4_actions_step_and_clamp() {
+        let a = ActionSet::section4();
+        let t = a.apply(0, [0.0, 0.0]);
+        assert_eq!(t, [PI / 2.0, 0.0]);
+        let t = a.apply(0, a.apply(0, a.apply(0, t)));
+        assert_eq!(t, [PI, 0.0]);
+        assert_eq!(a.apply(4, t), t);
+        assert_eq!(a.apply(3, t), [PI, -PI / 2.0]);
+    }
+
+    #[test]
+    fn observables_read_the_paper_sensor_order() {
+        // Section 4: sensors clockwise FR ps0, R ps2, RR ps3, RL ps4, L ps5, FL ps7.
+        assert_eq!(Observable::from_name("sFR"), Some(Observable::Ir(0)));
+        assert_eq!(Observable::from_name("sL"), Some(Observable::Ir(5)));
+        assert_eq!(Observable::from_name("ps6"), Some(Observable::Ir(6)));
+        assert_eq!(Observable::from_name("ps8"), None);
+    }
+
+    #[test]
+    fn the_epuck_env_observes_measured_speeds() {
+        let sim = Simulator::new(Arena::preset("open-5m").unwrap(), EpuckParams::default()).unwrap();
+        let mut env = EpuckEnv::new(sim, StateSpace::section4(), ActionSet::section4(), 1).unwrap();
+        assert_eq!(env.observation()[0], 0.0);
+        env.step(1); // right +δ
+        let w_r = env.observation()[0];
+        assert!(w_r > 0.0 && w_r < PI / 2.0, "a lagging motor measures less than the target: {w_r}");
+        for _ in 0..30 {
+            env.step(4);
+        }
+        assert!((env.observation()[0] - PI / 2.0).abs() < 0.15);
+        assert_eq!(env.observation()[1], 0.0);
+    }
+}

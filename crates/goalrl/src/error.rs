@@ -1,0 +1,48 @@
+//! The library's typed errors. Messages name the file, the field and the fix.
+
+use thiserror::Error;
+
+/// Everything that can go wrong building or running an experiment.
+#[derive(Debug, Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// A file is not valid TOML or does not match its format.
+    #[error("{file}: {message}")]
+    Parse { file: String, message: String },
+    /// A field has a value that cannot be used.
+    #[error("{file}: field `{field}` {problem}; fix: {fix}")]
+    Invalid {
+        file: String,
+        field: String,
+        problem: String,
+        fix: String,
+    },
+    /// A file could not be read or written.
+    #[error("{file}: {message}")]
+    Io { file: String, message: String },
+    /// An error from the simulator (arena files, robot parameters).
+    #[error(transparent)]
+    Sim(#[from] goalrl_sim::SimError),
+}
+
+impl Error {
+    /// Shorthand for [`Error::Invalid`].
+    pub fn invalid(file: &str, field: impl Into<String>, problem: impl Into<String>, fix: impl Into<String>) -> Self {
+        Error::Invalid {
+            file: file.to_string(),
+            field: field.into(),
+            problem: problem.into(),
+            fix: fix.into(),
+        }
+    }
+
+    /// Wraps an I/O error with the file it concerns.
+    pub fn io(file: impl AsRef<std::path::Path>, e: std::io::Error) -> Self {
+        Error::Io {
+            file: file.as_ref().display().to_string(),
+            message: e.to_string(),
+        }
+    }
+}
+
+pub type Result<T, E = Error> = std::result::Result<T, E>;

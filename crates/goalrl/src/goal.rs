@@ -1,0 +1,218 @@
+//! Goals and goal catalogs.
+//!
+//! A goal is a point in a named state space: a *state* goal (to maintain, approach or avoid) or an
+//! *event* goal (a change `E_t = S_t − S_{t−1}` to achieve). Catalogs are TOML files; the paper's
+//! Table 1 and Table 4 ship in `catalog/`, and generated catalogs use the same format:
+//!
+//! ```toml
+//! name = "paper-table1"
+//! kind = "state"            # or "event"
+//! space = "section4"        # a preset, or an inline [space] table
+//! source = "Dhakan et al., Table 1"
+//!
+//! [[goal]]
+//! id = "G1"
+//! values = [2.5, 2.5, 1.8, 0, 0, 0, 0, 0, 0]
+//! meaning = "Move forward at high speed"
+//! valid = true              # the paper's "Is Goal Valid?" column, when known
+//! note = ""                 # transcription notes
+//! cluster_size = 0          # provenance, for generated goals
+//! ```
+
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use crate::error::{Error, Result};
+use crate::space::StateSpace;
+
+/// State goals are maintained, approached or avoided; event goals are achieved.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum GoalKind {
+    State,
+    Event,
+}
+
+/// One goal.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Goal {
+    pub id: String,
+    /// Attribute values, in the catalog's state space order.
+    pub values: Vec<f64>,
+    /// A human description ("move forward at high speed").
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub meaning: String,
+    /// Whether the goal is valid (the paper's column, or the screening's verdict).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub valid: Option<bool>,
+    /// Why it is not valid, or a transcription note.
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub note: String,
+    /// Number of experiences in the goal's cluster, for generated goals.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cluster_size: Option<u64>,
+}
+
+/// The space of a catalog: a preset name, or inline.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum SpaceRef {
+    Preset(String),
+    Inline(StateSpace),
+}
+
+impl SpaceRef {
+    pub fn resolve(&self) -> Result<StateSpace> {
+        match self {
+            SpaceRef::Preset(n) => StateSpace::preset(n),
+            SpaceRef::Inline(s) => Ok(s.clone()),
+        }
+    }
+}
+
+/// A set of goals in one state space.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Catalog {
+    pub name: String,
+    pub kind: GoalKind,
+    pub space: SpaceRef,
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub source: String,
+    /// Settings of the run that generated the catalog (free-form, for provenance).
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub generation: BTreeMap<String, toml::Value>,
+    #[serde(rename = "goal")]
+    pub goals: Vec<Goal>,
+}
+
+/// The paper's catalogs, shipped with the library.
+pub const PAPER_TABLE1: &str = include_str!("../../../catalog/paper-table1.toml");
+pub const PAPER_TABLE4: &str = include_str!("../../../catalog/paper-table4.toml");
+pub const SECTION5_GOALS: &str = include_str!("../../../catalog/section5-goals.toml");
+pub const SECTION5_EVENTS: &str = include_str!("../../../catalog/section5-events.toml");
+
+impl Catalog {
+    /// Parses and validates catalog text; `origin` names the file in errors.
+    pub fn from_toml(text: &str, origin: &str) -> Result<Self> {
+        let c: Catalog = toml::from_str(text).map_err(|e| Error::Parse {
+            file: origin.to_string(),
+            message: e.to_string(),
+        })?;
+        c.validate(origin)?;
+        Ok(c)
+    }
+
+    /// Reads a catalog file, or one of the built-in names `paper-table1`, `paper-table4`,
+    /// `section5-goals`, `section5-events`.
+    pub fn load(name_or_path: &str) -> Result<Self> {
+        match name_or_path {
+            "paper-table1" => return Self::from_toml(PAPER_TABLE1, "catalog/paper-table1.toml"),
+            "paper-table4" => return Self::from_toml(PAPER_TABLE4, "catalog/paper-table4.toml"),
+            "section5-goals" => return Self::from_toml(SECTION5_GOALS, "catalog/section5-goals.toml"),
+            "section5-events" => return Self::from_toml(SECTION5_EVENTS, "catalog/section5-events.toml"),
+            _ => {}
+        }
+        let text = std::fs::read_to_string(Path::new(name_or_path)).map_err(|e| Error::io(name_or_path, e))?;
+        Self::from_toml(&text, name_or_path)
+    }
+
+    /// Checks ids, lengths and values against the space.
+    pub fn validate(&self, origin: &str) -> Result<()> {
+        let space = self.space.resolve().map_err(|_| {
+            Error::invalid(
+                origin,
+                "space",
+                format!("{:?} is not a known state space", self.space),
+                "use `section4`, `section5` or an inline [space] table",
+            )
+        })?;
+        space.validate(origin)?;
+        let mut ids = std::collections::BTreeSet::new();
+        for (i, g) in self.goals.iter().enumerate() {
+            if g.id.trim().is_empty() {
+                return Err(Error::invalid(origin, format!("goal[{i}].id"), "is empty", "give every goal an id"));
+            }
+            if !ids.insert(g.id.as_str()) {
+                return Err(Error::invalid(
+                    origin,
+                    format!("goal[{i}].id"),
+                    format!("`{}` appears twice", g.id),
+                    "give every goal a unique id",
+                ));
+            }
+            if g.values.len() != space.len() {
+                return Err(Error::invalid(
+                    origin,
+                    format!("goal[{i}] ({}).values", g.id),
+                    format!(
+                        "has {} values but the space `{}` has {} attributes ({})",
+                        g.values.len(),
+                        space.name,
+                        space.len(),
+                        space.names().join(", ")
+                    ),
+                    format!("write exactly {} values, one per attribute", space.len()),
+                ));
+            }
+            if let Some(k) = g.values.iter().position(|v| !v.is_finite()) {
+                return Err(Error::invalid(
+                    origin,
+                    format!("goal[{i}] ({}).values[{k}]", g.id),
+                    "is not a finite number",
+                    "write a finite number (no nan or inf)",
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// The resolved state space.
+    pub fn state_space(&self) -> StateSpace {
+        self.space.resolve().expect("validated at load")
+    }
+
+    pub fn get(&self, id: &str) -> Option<&Goal> {
+        self.goals.iter().find(|g| g.id == id)
+    }
+
+    /// TOML text of the catalog.
+    pub fn to_toml(&self) -> String {
+        toml::to_string(self).expect("catalogs serialise")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_paper_catalogs_load() {
+        let t1 = Catalog::load("paper-table1").unwrap();
+        assert_eq!(t1.goals.len(), 12);
+        assert_eq!(t1.kind, GoalKind::State);
+        let t4 = Catalog::load("paper-table4").unwrap();
+        assert_eq!(t4.goals.len(), 22);
+        assert_eq!(t4.kind, GoalKind::Event);
+        Catalog::load("section5-goals").unwrap();
+    }
+
+    #[test]
+    fn a_goal_of_the_wrong_length_is_refused_with_the_fix() {
+        let t = "name='x'\nkind='state'\nspace='section4'\n[[goal]]\nid='G1'\nvalues=[1,2,3]\n";
+        let e = Catalog::from_toml(t, "mine.toml").unwrap_err().to_string();
+        assert!(e.contains("mine.toml") && e.contains("goal[0] (G1).values") && e.contains("exactly 9"), "{e}");
+        let t = "name='x'\nkind='state'\nspace='section4'\n[[goal]]\nid='G1'\nvalues=[nan,0,0,0,0,0,0,0,0]\n";
+        let e = Catalog::from_toml(t, "mine.toml").unwrap_err().to_string();
+        assert!(e.contains("values[0]") && e.contains("finite"), "{e}");
+    }
+
+    #[test]
+    fn catalogs_round_trip_through_toml() {
+        let t1 = Catalog::load("paper-table1").unwrap();
+        let back = Catalog::from_toml(&t1.to_toml(), "rt").unwrap();
+        assert_eq!(t1, back);
+    }
+}

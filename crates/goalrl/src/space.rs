@@ -1,0 +1,242 @@
+//! State spaces: named attributes, the state vector, and its discretisation to one dense index.
+//!
+//! Two things are kept apart (SPEC §3). The **state vector** holds what the agent perceives —
+//! continuous wheel speeds and orientation, binary sensors — and goals, events and distances are
+//! computed on it. The **learning state** is its discretisation: each attribute is cut into bins
+//! (the paper: speeds and orientation in 9 equal bins over `[-π, π]`, binary attributes in 2) and
+//! the bin numbers are combined in mixed radix into one integer, the Q-table's index.
+
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+use crate::error::{Error, Result};
+
+/// How an attribute is discretised.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum Binning {
+    /// `bins` equal bins over `[min, max]`; values outside fall in the end bins.
+    Uniform { min: f64, max: f64, bins: u32 },
+    /// Two bins: `value >= 0.5` is 1.
+    Binary,
+}
+
+impl Binning {
+    pub fn bins(&self) -> u32 {
+        match *self {
+            Binning::Uniform { bins, .. } => bins,
+            Binning::Binary => 2,
+        }
+    }
+
+    /// The bin of a value.
+    #[inline]
+    pub fn bin(&self, v: f64) -> u32 {
+        match *self {
+            Binning::Uniform { min, max, bins } => {
+                let f = (v - min) / (max - min) * bins as f64;
+                // NaN maps to bin 0 (`as` saturates); values at max fall in the last bin.
+                (f.max(0.0) as u32).min(bins - 1)
+            }
+            Binning::Binary => (v >= 0.5) as u32,
+        }
+    }
+
+    /// Width of one bin (1 for binary attributes).
+    pub fn granularity(&self) -> f64 {
+        match *self {
+            Binning::Uniform { min, max, bins } => (max - min) / bins as f64,
+            Binning::Binary => 1.0,
+        }
+    }
+}
+
+/// One named attribute of a state space.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Attribute {
+    /// The name, which also says what is observed (see [`crate::env::Observable`]).
+    pub name: String,
+    pub binning: Binning,
+    /// Whether the value is an angle in `[-π, π]` (for angle-aware distances).
+    #[serde(default)]
+    pub angle: bool,
+}
+
+/// An ordered list of named attributes.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StateSpace {
+    pub name: String,
+    pub attributes: Vec<Attribute>,
+}
+
+fn uniform(name: &str, angle: bool) -> Attribute {
+    Attribute {
+        name: name.into(),
+        binning: Binning::Uniform {
+            min: -PI,
+            max: PI,
+            bins: 9,
+        },
+        angle,
+    }
+}
+
+fn binary(name: &str) -> Attribute {
+    Attribute {
+        name: name.into(),
+        binning: Binning::Binary,
+        angle: false,
+    }
+}
+
+impl StateSpace {
+    /// Section 4's space: `[ωR, ωL, θ, sL, sR, sFL, sFR, sRL, sRR]`, speeds and θ in 9 bins over
+    /// `[-π, π]`, six binary proximity sensors: 9·9·9·2⁶ = 46,656 states.
+    pub fn section4() -> Self {
+        let mut a = vec![uniform("wR", false), uniform("wL", false), uniform("theta", true)];
+        a.extend(["sL", "sR", "sFL", "sFR", "sRL", "sRR"].map(binary));
+        StateSpace {
+            name: "section4".into(),
+            attributes: a,
+        }
+    }
+
+    /// Section 5's space: `[ωR-dir, ωL-dir, sL, sR, sFL, sFR, sRL, sRR, gL, gC, gR]`, all binary
+    /// (wheel direction 1 = forward; ground 1 = dark): 2¹¹ = 2,048 states.
+    pub fn section5() -> Self {
+        let a = [
+            "wR_dir", "wL_dir", "sL", "sR", "sFL", "sFR", "sRL", "sRR", "gL", "gC", "gR",
+        ]
+        .map(binary)
+        .to_vec();
+        StateSpace {
+            name: "section5".into(),
+            attributes: a,
+        }
+    }
+
+    /// A preset by name (`section4`, `section5`).
+    pub fn preset(name: &str) -> Result<Self> {
+        match name {
+            "section4" => Ok(Self::section4()),
+            "section5" => Ok(Self::section5()),
+            _ => Err(Error::invalid(
+                "state space",
+                "space",
+                format!("`{name}` is not a known state space"),
+                "use `section4` or `section5`, or define the attributes inline",
+            )),
+        }
+    }
+
+    pub fn len(&self) -> usize {
+        self.attributes.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.attributes.is_empty()
+    }
+
+    /// Position of an attribute by name.
+    pub fn position(&self, name: &str) -> Option<usize> {
+        self.attributes.iter().position(|a| a.name == name)
+    }
+
+    pub fn names(&self) -> Vec<&str> {
+        self.attributes.iter().map(|a| a.name.as_str()).collect()
+    }
+
+    /// Number of discrete states (the product of the bin counts), saturating at `u64::MAX`.
+    pub fn num_states(&self) -> u64 {
+        self.attributes
+            .iter()
+            .fold(1u64, |n, a| n.saturating_mul(a.binning.bins() as u64))
+    }
+
+    /// The dense index of a state vector: bins combined in mixed radix, first attribute most
+    /// significant.
+    #[inline]
+    pub fn index(&self, v: &[f64]) -> u64 {
+        debug_assert_eq!(v.len(), self.attributes.len());
+        let mut idx = 0u64;
+        for (a, &x) in self.attributes.iter().zip(v) {
+            idx = idx * a.binning.bins() as u64 + a.binning.bin(x) as u64;
+        }
+        idx
+    }
+
+    /// Whether attribute `i` is an angle.
+    pub fn is_angle(&self, i: usize) -> bool {
+        self.attributes[i].angle
+    }
+
+    /// Checks bins and ranges; `origin` names the file in errors.
+    pub fn validate(&self, origin: &str) -> Result<()> {
+        if self.attributes.is_empty() {
+            return Err(Error::invalid(origin, "attributes", "is empty", "list at least one attribute"));
+        }
+        for (i, a) in self.attributes.iter().enumerate() {
+            if let Binning::Uniform { min, max, bins } = a.binning {
+                if !(min.is_finite() && max.is_finite() && max > min) {
+                    return Err(Error::invalid(
+                        origin,
+                        format!("attributes[{i}] ({})", a.name),
+                        format!("has range [{min}, {max}]"),
+                        "give finite min < max",
+                    ));
+                }
+                if bins == 0 {
+                    return Err(Error::invalid(
+                        origin,
+                        format!("attributes[{i}] ({}).bins", a.name),
+                        "is 0",
+                        "use at least one bin",
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn section4_has_the_papers_size_and_a_dense_index() {
+        let s = StateSpace::section4();
+        assert_eq!(s.num_states(), 46_656);
+        let lo = [-PI, -PI, -PI, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+        let hi = [PI, PI, PI, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0];
+        assert_eq!(s.index(&lo), 0);
+        assert_eq!(s.index(&hi), 46_655);
+        assert_eq!(StateSpace::section5().num_states(), 2048);
+    }
+
+    #[test]
+    fn nine_bins_have_the_papers_granularity() {
+        // Section 4.4: "the range of 2π radians into 9 buckets gives the granularity of 0.7".
+        let b = StateSpace::section4().attributes[0].binning;
+        assert!((b.granularity() - 0.698).abs() < 1e-3);
+        assert_eq!(b.bin(0.0), 4);
+        assert_eq!(b.bin(0.34), 4);
+        assert_eq!(b.bin(0.35), 5);
+        assert_eq!(b.bin(-10.0), 0);
+        assert_eq!(b.bin(f64::NAN), 0);
+    }
+
+    #[test]
+    fn every_index_is_reached_exactly_once() {
+        let s = StateSpace::section5();
+        let mut seen = vec![false; 2048];
+        for i in 0..2048u64 {
+            let v: Vec<f64> = (0..11).rev().map(|k| ((i >> k) & 1) as f64).collect();
+            let idx = s.index(&v) as usize;
+            assert!(!seen[idx]);
+            seen[idx] = true;
+        }
+    }
+}

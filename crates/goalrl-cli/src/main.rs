@@ -1,1 +1,256 @@
-fn main(){}
+//! The `goalrl` command line: glue only. Every computation lives in `goalrl-sim` and `goalrl`;
+//! this crate parses flags, shows progress, and writes files (atomically).
+
+mod draw;
+
+use anyhow::{bail, Context, Result};
+use clap::{Parser, Subcommand};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use goalrl::dynaq::{DynaQ, DynaQParams};
+use goalrl::env::{ActionSet, EpuckEnv};
+use goalrl::goal::Catalog;
+use goalrl::reward::{GoalType, Primitive, RewardParams};
+use goalrl::space::StateSpace;
+use goalrl::trial::run_trial;
+use goalrl_sim::{Arena, EpuckParams, SimRng, Simulator, PRESETS};
+use rand::{RngExt, SeedableRng};
+
+#[derive(Parser)]
+#[command(
+    name = "goalrl",
+    version,
+    about = "Open-ended RL with task-independent goal-type rewards, on a built-in e-puck simulator"
+)]
+struct Cli {
+    #[command(subcommand)]
+    cmd: Cmd,
+}
+
+#[derive(Subcommand)]
+enum Cmd {
+    /// List, check and draw arenas.
+    Arena {
+        #[command(subcommand)]
+        cmd: ArenaCmd,
+    },
+    /// Run a random walk and write the trajectory as CSV.
+    Sim {
+        /// Preset name or arena TOML file.
+        #[arg(long, default_value = "open-5m")]
+        arena: String,
+        #[arg(long, default_value_t = 10_000)]
+        steps: u64,
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Output CSV (time, x, y, theta, wheel speeds, sensors).
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// Measure speed; prints one JSON object.
+    Bench {
+        #[command(subcommand)]
+        cmd: BenchCmd,
+    },
+}
+
+#[derive(Subcommand)]
+enum ArenaCmd {
+    /// List the built-in presets.
+    List,
+    /// Draw an arena, the robot at its start pose and its sensor rays, as SVG.
+    Draw {
+        /// Preset name or arena TOML file.
+        arena: String,
+        #[arg(long)]
+        out: PathBuf,
+    },
+}
+
+#[derive(Subcommand)]
+enum BenchCmd {
+    /// Simulator steps per second: new random wheel speeds every step, all sensors read.
+    Sim {
+        #[arg(long, default_value = "open-5m")]
+        arena: String,
+        #[arg(long, default_value_t = 5_000_000)]
+        steps: u64,
+    },
+    /// Dyna-Q (n = 25) on Section 4's space driving the e-puck with a maintenance goal (G1), in
+    /// trials of the paper's length with a fresh agent each.
+    Learn {
+        #[arg(long, default_value = "open-5m")]
+        arena: String,
+        /// Steps per trial (the paper: 25,000).
+        #[arg(long, default_value_t = 25_000)]
+        steps: u64,
+        #[arg(long, default_value_t = 10)]
+        trials: u64,
+    },
+}
+
+fn main() {
+    let cli = Cli::parse();
+    if let Err(e) = run(cli) {
+        eprintln!("error: {e:#}");
+        std::process::exit(2);
+    }
+}
+
+fn run(cli: Cli) -> Result<()> {
+    match cli.cmd {
+        Cmd::Arena { cmd: ArenaCmd::List } => {
+            for (name, _) in PRESETS {
+                let a = Arena::preset(name)?;
+                let (lo, hi) = a.bounds;
+                println!(
+                    "{name:<15} {:.2} m x {:.2} m  {:>2} walls/sides, {} cylinders, {} tracks  {}",
+                    hi.x - lo.x,
+                    hi.y - lo.y,
+                    a.segments.len() + a.enclosures.len(),
+                    a.cylinders.len(),
+                    a.tracks.len(),
+                    a.description
+                );
+            }
+            Ok(())
+        }
+        Cmd::Arena {
+            cmd: ArenaCmd::Draw { arena, out },
+        } => {
+            let params = EpuckParams::default();
+            let a = Arena::load(&arena, params.body_radius)?;
+            let sim = Simulator::new(a, params)?;
+            let svg = draw::arena_svg(&sim, &sim.initial_state(), &[]);
+            write_atomic(&out, svg.as_bytes())?;
+            eprintln!("wrote {}", out.display());
+            Ok(())
+        }
+        Cmd::Sim {
+            arena,
+            steps,
+            seed,
+            out,
+        } => {
+            let params = EpuckParams::default();
+            let sim = Simulator::new(Arena::load(&arena, params.body_radius)?, params)?;
+            let mut rng = SimRng::seed_from_u64(seed);
+            let mut s = sim.initial_state();
+            let max = std::f64::consts::PI;
+            let mut csv = String::with_capacity(steps as usize * 80);
+            csv.push_str("t,x,y,theta,wL,wR,ps0,ps1,ps2,ps3,ps4,ps5,ps6,ps7,gs0,gs1,gs2\n");
+            let dt = sim.params().dt;
+            let row = |csv: &mut String, t: u64, s: &goalrl_sim::RobotState| {
+                use std::fmt::Write as _;
+                let _ = write!(
+                    csv,
+                    "{:.3},{:.6},{:.6},{:.6},{:.4},{:.4}",
+                    t as f64 * dt,
+                    s.x,
+                    s.y,
+                    s.theta,
+                    s.wheels[0].measured,
+                    s.wheels[1].measured
+                );
+                for i in 0..8 {
+                    let _ = write!(csv, ",{}", s.readings.ir(i) as u8);
+                }
+                for i in 0..3 {
+                    let _ = write!(csv, ",{}", s.readings.dark(i) as u8);
+                }
+                csv.push('\n');
+            };
+            row(&mut csv, 0, &s);
+            for t in 1..=steps {
+                let l = rng.random_range(-max..=max);
+                let r = rng.random_range(-max..=max);
+                sim.step(&mut s, l, r, &mut rng);
+                row(&mut csv, t, &s);
+            }
+            write_atomic(&out, csv.as_bytes())?;
+            eprintln!("wrote {} ({} steps)", out.display(), steps);
+            Ok(())
+        }
+        Cmd::Bench {
+            cmd: BenchCmd::Sim { arena, steps },
+        } => {
+            let params = EpuckParams::default();
+            let sim = Simulator::new(Arena::load(&arena, params.body_radius)?, params)?;
+            let mut rng = SimRng::seed_from_u64(1);
+            let mut s = sim.initial_state();
+            let max = std::f64::consts::PI;
+            let t0 = Instant::now();
+            for _ in 0..steps {
+                let l = rng.random_range(-max..max);
+                let r = rng.random_range(-max..max);
+                sim.step(&mut s, l, r, &mut rng);
+            }
+            let secs = t0.elapsed().as_secs_f64();
+            std::hint::black_box(&s);
+            println!(
+                "{}",
+                serde_json::json!({"arena": arena, "steps": steps, "seconds": secs, "steps_per_s": steps as f64 / secs, "threads": 1})
+            );
+            Ok(())
+        }
+        Cmd::Bench {
+            cmd: BenchCmd::Learn { arena, steps, trials },
+        } => {
+            let params = EpuckParams::default();
+            let sim = Simulator::new(Arena::load(&arena, params.body_radius)?, params)?;
+            let space = StateSpace::section4();
+            let g = Catalog::load("paper-table1")?
+                .get("G1")
+                .context("G1 in the catalog")?
+                .values
+                .clone();
+            let reward = Primitive::new(GoalType::Maintenance, g, RewardParams::default(), &space)?;
+            let dp = DynaQParams::default();
+            let mut agent = DynaQ::new(dp, space.num_states(), 5)?;
+            let mut env = EpuckEnv::new(sim, space, ActionSet::section4(), 1)?;
+            let mut rng = goalrl::rng::rng(1);
+            let t0 = Instant::now();
+            let (mut updates, mut states) = (0u64, 0usize);
+            for _ in 0..trials {
+                agent.reset();
+                let res = run_trial(&mut env, &reward, &mut agent, steps, 1000, &mut rng, |_, _, _| {});
+                std::hint::black_box(res);
+                updates += agent.updates();
+                states += agent.states_seen();
+            }
+            let secs = t0.elapsed().as_secs_f64();
+            let total = steps * trials;
+            println!(
+                "{}",
+                serde_json::json!({
+                    "arena": arena, "steps_per_trial": steps, "trials": trials, "planning_steps": dp.planning_steps,
+                    "seconds": secs, "real_steps_per_s": total as f64 / secs, "q_updates_per_s": updates as f64 / secs,
+                    "mean_states_seen": states as f64 / trials as f64, "threads": 1
+                })
+            );
+            Ok(())
+        }
+    }
+}
+
+/// Writes a file atomically: a temporary file beside it, then a rename, so that an interrupted
+/// run never leaves a half-written result.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    }
+    let name = path.file_name().map(|n| n.to_string_lossy().into_owned());
+    let Some(name) = name else {
+        bail!("{}: not a file path", path.display())
+    };
+    let tmp = path.with_file_name(format!(".{name}.tmp{}", std::process::id()));
+    let mut f = std::fs::File::create(&tmp).with_context(|| format!("creating {}", tmp.display()))?;
+    f.write_all(bytes)
+        .with_context(|| format!("writing {}", tmp.display()))?;
+    f.sync_all().ok();
+    drop(f);
+    std::fs::rename(&tmp, path).with_context(|| format!("renaming {} to {}", tmp.display(), path.display()))?;
+    Ok(())
+}

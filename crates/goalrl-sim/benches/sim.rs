@@ -17,8 +17,8 @@ fn steps(c: &mut Criterion) {
                 || (sim.initial_state(), SimRng::seed_from_u64(1)),
                 |(mut s, mut rng)| {
                     for _ in 0..N {
-                        let l = rng.random_range(-3.14..3.14);
-                        let r = rng.random_range(-3.14..3.14);
+                        let l = rng.random_range(-std::f64::consts::PI..std::f64::consts::PI);
+                        let r = rng.random_range(-std::f64::consts::PI..std::f64::consts::PI);
                         sim.step(&mut s, l, r, &mut rng);
                     }
                     s
@@ -51,7 +51,10 @@ fn geometry(c: &mut Criterion) {
             best
         })
     });
-    let circle = Circle { c: Vec2::new(5.0, 2.5), r: 0.04 };
+    let circle = Circle {
+        c: Vec2::new(5.0, 2.5),
+        r: 0.04,
+    };
     g.bench_function("ray_vs_circle", |b| {
         b.iter(|| black_box(circle).ray_outside(black_box(o), black_box(d), 0.07))
     });

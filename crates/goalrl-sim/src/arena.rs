@@ -145,16 +145,9 @@ pub struct ArenaSpec {
 #[derive(Debug, Clone, PartialEq)]
 pub enum Track {
     /// Points within `half_width` of any of the segments.
-    Polyline {
-        segments: Vec<Segment>,
-        half_width: f64,
-    },
+    Polyline { segments: Vec<Segment>, half_width: f64 },
     /// Points whose distance to `center` is within `half_width` of `radius`.
-    Ring {
-        center: Vec2,
-        radius: f64,
-        half_width: f64,
-    },
+    Ring { center: Vec2, radius: f64, half_width: f64 },
 }
 
 impl Track {
@@ -162,10 +155,7 @@ impl Track {
     #[inline]
     pub fn contains(&self, p: Vec2) -> bool {
         match self {
-            Track::Polyline {
-                segments,
-                half_width,
-            } => {
+            Track::Polyline { segments, half_width } => {
                 let hw2 = half_width * half_width;
                 segments.iter().any(|s| s.dist2(p) <= hw2)
             }
@@ -306,10 +296,7 @@ impl ArenaSpec {
             positive(format!("ring[{i}].radius"), r.radius)?;
             positive(format!("ring[{i}].width"), r.width)?;
         }
-        finite(
-            "start".into(),
-            &[self.start.x, self.start.y, self.start.theta_deg],
-        )?;
+        finite("start".into(), &[self.start.x, self.start.y, self.start.theta_deg])?;
         if self.rectangle.is_empty() && self.wall.is_empty() && self.enclosure.is_empty() {
             return Err(bad(
                 "rectangle".into(),
@@ -339,7 +326,10 @@ impl ArenaSpec {
             if arena.ray(p, dir, 1e6).is_none() {
                 return Err(bad(
                     "start".into(),
-                    format!("the arena is open: a ray from the start at {:.0}° escapes", a.to_degrees()),
+                    format!(
+                        "the arena is open: a ray from the start at {:.0}° escapes",
+                        a.to_degrees()
+                    ),
                     "close the walls around the start pose (e.g. with a [[rectangle]])",
                 ));
             }
@@ -393,11 +383,7 @@ impl ArenaSpec {
             .collect();
         let mut tracks = Vec::new();
         for t in &self.track {
-            let mut segs: Vec<Segment> = t
-                .points
-                .windows(2)
-                .map(|p| Segment::new(v(p[0]), v(p[1])))
-                .collect();
+            let mut segs: Vec<Segment> = t.points.windows(2).map(|p| Segment::new(v(p[0]), v(p[1]))).collect();
             if t.closed && t.points.len() > 2 {
                 segs.push(Segment::new(v(t.points[t.points.len() - 1]), v(t.points[0])));
             }
@@ -555,14 +541,25 @@ mod tests {
             .compile("bad.toml", 0.037)
             .unwrap_err()
             .to_string();
-        assert!(e.contains("bad.toml") && e.contains("cylinder[0].radius") && e.contains("positive"), "{e}");
+        assert!(
+            e.contains("bad.toml") && e.contains("cylinder[0].radius") && e.contains("positive"),
+            "{e}"
+        );
 
         let t = "name = 'x'\n[[rectangle]]\nmin = [0, 0]\nmax = [1, 1]\n[start]\nx = 0.01\ny = 0.5\n";
-        let e = ArenaSpec::from_toml(t, "f.toml").unwrap().compile("f.toml", 0.037).unwrap_err().to_string();
+        let e = ArenaSpec::from_toml(t, "f.toml")
+            .unwrap()
+            .compile("f.toml", 0.037)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("start") && e.contains("overlaps"), "{e}");
 
         let t = "name = 'x'\n[[wall]]\npoints = [[0, 0], [1, 0]]\n[start]\nx = 0.5\ny = 0.5\n";
-        let e = ArenaSpec::from_toml(t, "f.toml").unwrap().compile("f.toml", 0.037).unwrap_err().to_string();
+        let e = ArenaSpec::from_toml(t, "f.toml")
+            .unwrap()
+            .compile("f.toml", 0.037)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("open"), "{e}");
 
         let t = "name = 'x'\n[[rectangle]]\nmin = [0, 0]\nmax = [1, 1]\nsize = 3\n[start]\nx = 0.5\ny = 0.5\n";

@@ -203,13 +203,9 @@ mod tests {
             c: Vec2::new(2.0, 0.0),
             r: 0.5,
         };
-        let t = c
-            .ray_outside(Vec2::new(0.0, 0.0), Vec2::new(1.0, 0.0), 5.0)
-            .unwrap();
+        let t = c.ray_outside(Vec2::new(0.0, 0.0), Vec2::new(1.0, 0.0), 5.0).unwrap();
         assert!((t - 1.5).abs() < 1e-12);
-        let t = c
-            .ray_inside(Vec2::new(2.0, 0.0), Vec2::new(0.0, 1.0), 5.0)
-            .unwrap();
+        let t = c.ray_inside(Vec2::new(2.0, 0.0), Vec2::new(0.0, 1.0), 5.0).unwrap();
         assert!((t - 0.5).abs() < 1e-12);
     }
 

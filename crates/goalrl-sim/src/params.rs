@@ -25,14 +25,38 @@ const fn deg(d: f64) -> f64 {
 
 /// The eight e-puck IR sensors ps0..ps7 (Webots `E-puck.proto`).
 pub const EPUCK_IR_MOUNTS: [IrMount; 8] = [
-    IrMount { pos: Vec2::new(0.030, -0.010), heading: deg(-17.2) }, // ps0 front-right
-    IrMount { pos: Vec2::new(0.022, -0.025), heading: deg(-45.9) }, // ps1
-    IrMount { pos: Vec2::new(0.000, -0.031), heading: deg(-90.0) }, // ps2 right
-    IrMount { pos: Vec2::new(-0.030, -0.015), heading: deg(-151.5) }, // ps3 rear-right
-    IrMount { pos: Vec2::new(-0.030, 0.015), heading: deg(151.2) }, // ps4 rear-left
-    IrMount { pos: Vec2::new(0.000, 0.031), heading: deg(90.0) }, // ps5 left
-    IrMount { pos: Vec2::new(0.022, 0.025), heading: deg(45.8) }, // ps6
-    IrMount { pos: Vec2::new(0.030, 0.010), heading: deg(17.1) }, // ps7 front-left
+    IrMount {
+        pos: Vec2::new(0.030, -0.010),
+        heading: deg(-17.2),
+    }, // ps0 front-right
+    IrMount {
+        pos: Vec2::new(0.022, -0.025),
+        heading: deg(-45.9),
+    }, // ps1
+    IrMount {
+        pos: Vec2::new(0.000, -0.031),
+        heading: deg(-90.0),
+    }, // ps2 right
+    IrMount {
+        pos: Vec2::new(-0.030, -0.015),
+        heading: deg(-151.5),
+    }, // ps3 rear-right
+    IrMount {
+        pos: Vec2::new(-0.030, 0.015),
+        heading: deg(151.2),
+    }, // ps4 rear-left
+    IrMount {
+        pos: Vec2::new(0.000, 0.031),
+        heading: deg(90.0),
+    }, // ps5 left
+    IrMount {
+        pos: Vec2::new(0.022, 0.025),
+        heading: deg(45.8),
+    }, // ps6
+    IrMount {
+        pos: Vec2::new(0.030, 0.010),
+        heading: deg(17.1),
+    }, // ps7 front-left
 ];
 
 /// The e-puck IR lookup table of the Webots model: (distance from the sensor in m, raw value).
@@ -51,11 +75,7 @@ pub const EPUCK_IR_LOOKUP: [(f64, f64); 10] = [
 ];
 
 /// The three ground sensors gs0 (left), gs1 (centre), gs2 (right), robot frame (Webots model).
-pub const EPUCK_GROUND_MOUNTS: [Vec2; 3] = [
-    Vec2::new(0.030, 0.010),
-    Vec2::new(0.030, 0.0),
-    Vec2::new(0.030, -0.010),
-];
+pub const EPUCK_GROUND_MOUNTS: [Vec2; 3] = [Vec2::new(0.030, 0.010), Vec2::new(0.030, 0.0), Vec2::new(0.030, -0.010)];
 
 /// How the measured wheel speed follows the commanded (target) speed.
 ///
@@ -111,6 +131,8 @@ impl Default for MotorParams {
     fn default() -> Self {
         Self {
             model: MotorModel::default(),
+            // 6.28 as written in the proto, not 2π.
+            #[allow(clippy::approx_constant)]
             max_speed: 6.28,
             encoder_steps_per_rev: 1000,
             speed_noise_sd: 0.0,
@@ -243,7 +265,8 @@ impl EpuckParams {
             return Err(("ir.lookup".into(), "needs at least two rows".into()));
         }
         for w in self.ir.lookup.windows(2) {
-            if !(w[0].0 < w[1].0) || !w[1].1.is_finite() || !w[0].1.is_finite() {
+            let increasing = w[0].0 < w[1].0 && w[0].0.is_finite() && w[1].0.is_finite();
+            if !increasing || !w[1].1.is_finite() || !w[0].1.is_finite() {
                 return Err((
                     "ir.lookup".into(),
                     "distances must be finite and strictly increasing".into(),
@@ -272,8 +295,10 @@ mod tests {
     #[test]
     fn defaults_pass_their_own_check() {
         assert_eq!(EpuckParams::default().check(), Ok(()));
-        let mut p = EpuckParams::default();
-        p.dt = f64::NAN;
+        let p = EpuckParams {
+            dt: f64::NAN,
+            ..EpuckParams::default()
+        };
         assert_eq!(p.check().unwrap_err().0, "dt");
     }
 

@@ -190,17 +190,9 @@ impl Simulator {
             problem,
             fix: "see EpuckParams' documentation for the valid range".into(),
         })?;
-        let ir_dirs = params
-            .ir
-            .mounts
-            .map(|m| Vec2::new(m.heading.cos(), m.heading.sin()));
+        let ir_dirs = params.ir.mounts.map(|m| Vec2::new(m.heading.cos(), m.heading.sin()));
         let ray_max = params.ir.max_range();
-        let mount_r = params
-            .ir
-            .mounts
-            .iter()
-            .map(|m| m.pos.norm())
-            .fold(0.0, f64::max);
+        let mount_r = params.ir.mounts.iter().map(|m| m.pos.norm()).fold(0.0, f64::max);
         let raw_far = params.ir.raw_value(f64::INFINITY);
         let encoder_res = if params.motor.encoder_steps_per_rev > 0 {
             std::f64::consts::TAU / params.motor.encoder_steps_per_rev as f64

@@ -20,7 +20,12 @@ fn walk_stays_inside(sim: &Simulator, steps: u64, seed: u64) -> Result<RobotStat
             return Err(format!("{}: step {t}: overlap at ({}, {})", sim.arena().name, s.x, s.y));
         }
         if s.x < lo.x + r - 1e-9 || s.x > hi.x - r + 1e-9 || s.y < lo.y + r - 1e-9 || s.y > hi.y - r + 1e-9 {
-            return Err(format!("{}: step {t}: left the arena at ({}, {})", sim.arena().name, s.x, s.y));
+            return Err(format!(
+                "{}: step {t}: left the arena at ({}, {})",
+                sim.arena().name,
+                s.x,
+                s.y
+            ));
         }
     }
     Ok(s)

@@ -73,7 +73,10 @@ impl Condition {
         let norm = text.replace("&&", " and ").replace("||", " or ");
         let t = norm.trim();
         if t.eq_ignore_ascii_case("true") || t.eq_ignore_ascii_case("else") {
-            return Ok(Condition { any: vec![vec![]], text: text.to_string() });
+            return Ok(Condition {
+                any: vec![vec![]],
+                text: text.to_string(),
+            });
         }
         let mut any = Vec::new();
         for disj in split_word(t, "or") {
@@ -83,7 +86,10 @@ impl Condition {
             }
             any.push(all);
         }
-        Ok(Condition { any, text: text.to_string() })
+        Ok(Condition {
+            any,
+            text: text.to_string(),
+        })
     }
 
     #[inline]
@@ -125,7 +131,11 @@ fn parse_cmp(c: &str, space: &StateSpace) -> std::result::Result<Cmp, String> {
         if let Some((lhs, rhs)) = c.split_once(sym) {
             let name = lhs.trim();
             let attr = space.position(name).ok_or_else(|| {
-                format!("`{name}` is not an attribute of `{}` ({})", space.name, space.names().join(", "))
+                format!(
+                    "`{name}` is not an attribute of `{}` ({})",
+                    space.name,
+                    space.names().join(", ")
+                )
             })?;
             let value: f64 = rhs
                 .trim()
@@ -168,7 +178,10 @@ pub struct RulesSpec {
 /// The paper's three rule sets, shipped with the library.
 pub const BUILTIN_RULES: [(&str, &str); 3] = [
     ("wall-following", include_str!("../../../rules/wall-following.toml")),
-    ("obstacle-avoidance", include_str!("../../../rules/obstacle-avoidance.toml")),
+    (
+        "obstacle-avoidance",
+        include_str!("../../../rules/obstacle-avoidance.toml"),
+    ),
     ("track-following", include_str!("../../../rules/track-following.toml")),
 ];
 
@@ -191,45 +204,96 @@ pub struct Compound {
 impl Compound {
     /// Compiles a rules spec. Catalog names are built-in names or paths relative to `base`.
     pub fn from_spec(spec: &RulesSpec, origin: &str, base: Option<&Path>, params: &RewardParams) -> Result<Self> {
-        let space = StateSpace::preset(&spec.space)
-            .map_err(|_| Error::invalid(origin, "space", format!("`{}` is not a known state space", spec.space), "use `section4` or `section5`"))?;
+        let space = StateSpace::preset(&spec.space).map_err(|_| {
+            Error::invalid(
+                origin,
+                "space",
+                format!("`{}` is not a known state space", spec.space),
+                "use `section4` or `section5`",
+            )
+        })?;
         params.validate(origin, space.len())?;
         let mut catalogs = Vec::new();
         for (i, g) in spec.goals.iter().enumerate() {
             let path = match base {
-                Some(b) if !matches!(g.as_str(), "paper-table1" | "paper-table4" | "section5-goals" | "section5-events") => {
+                Some(b)
+                    if !matches!(
+                        g.as_str(),
+                        "paper-table1" | "paper-table4" | "section5-goals" | "section5-events"
+                    ) =>
+                {
                     b.join(g).display().to_string()
                 }
                 _ => g.clone(),
             };
-            let c = Catalog::load(&path).map_err(|e| Error::invalid(origin, format!("goals[{i}]"), format!("cannot load `{g}`: {e}"), "name a built-in catalog or a catalog file"))?;
+            let c = Catalog::load(&path).map_err(|e| {
+                Error::invalid(
+                    origin,
+                    format!("goals[{i}]"),
+                    format!("cannot load `{g}`: {e}"),
+                    "name a built-in catalog or a catalog file",
+                )
+            })?;
             if c.state_space().names() != space.names() {
                 return Err(Error::invalid(
                     origin,
                     format!("goals[{i}]"),
-                    format!("catalog `{}` is in space `{}`, the rules in `{}`", c.name, c.state_space().name, space.name),
+                    format!(
+                        "catalog `{}` is in space `{}`, the rules in `{}`",
+                        c.name,
+                        c.state_space().name,
+                        space.name
+                    ),
                     "use goals written in the rules' state space",
                 ));
             }
             catalogs.push(c);
         }
         if spec.rules.is_empty() {
-            return Err(Error::invalid(origin, "rule", "has no rules", "add at least one [[rule]]"));
+            return Err(Error::invalid(
+                origin,
+                "rule",
+                "has no rules",
+                "add at least one [[rule]]",
+            ));
         }
         let mut rules = Vec::new();
         for (i, r) in spec.rules.iter().enumerate() {
-            let condition = Condition::parse(&r.when, &space)
-                .map_err(|m| Error::invalid(origin, format!("rule[{i}].when"), m, "write comparisons like `sL == 1 and sFL == 0`"))?;
+            let condition = Condition::parse(&r.when, &space).map_err(|m| {
+                Error::invalid(
+                    origin,
+                    format!("rule[{i}].when"),
+                    m,
+                    "write comparisons like `sL == 1 and sFL == 0`",
+                )
+            })?;
             let (cat, goal) = catalogs
                 .iter()
                 .find_map(|c| c.get(&r.goal).map(|g| (c, g)))
-                .ok_or_else(|| Error::invalid(origin, format!("rule[{i}].goal"), format!("`{}` is in none of the goal catalogs", r.goal), "name a goal id from the catalogs listed in `goals`"))?;
-            let want = if r.ty == GoalType::Achievement { GoalKind::Event } else { GoalKind::State };
+                .ok_or_else(|| {
+                    Error::invalid(
+                        origin,
+                        format!("rule[{i}].goal"),
+                        format!("`{}` is in none of the goal catalogs", r.goal),
+                        "name a goal id from the catalogs listed in `goals`",
+                    )
+                })?;
+            let want = if r.ty == GoalType::Achievement {
+                GoalKind::Event
+            } else {
+                GoalKind::State
+            };
             if cat.kind != want {
                 return Err(Error::invalid(
                     origin,
                     format!("rule[{i}].goal"),
-                    format!("`{}` is a {:?} goal but a {} reward needs a {:?} goal", r.goal, cat.kind, r.ty.as_str(), want),
+                    format!(
+                        "`{}` is a {:?} goal but a {} reward needs a {:?} goal",
+                        r.goal,
+                        cat.kind,
+                        r.ty.as_str(),
+                        want
+                    ),
                     "achievement rules take event goals; the others take state goals",
                 ));
             }
@@ -239,7 +303,11 @@ impl Compound {
                 goal_id: r.goal.clone(),
             });
         }
-        Ok(Compound { name: spec.name.clone(), rules, phi: params.phi })
+        Ok(Compound {
+            name: spec.name.clone(),
+            rules,
+            phi: params.phi,
+        })
     }
 
     /// Loads a built-in rule set by name, or a rules file.
@@ -263,7 +331,10 @@ impl Compound {
 
 /// Parses a rules file's text.
 pub fn parse_rules(text: &str, origin: &str) -> Result<RulesSpec> {
-    toml::from_str(text).map_err(|e| Error::Parse { file: origin.to_string(), message: e.to_string() })
+    toml::from_str(text).map_err(|e| Error::Parse {
+        file: origin.to_string(),
+        message: e.to_string(),
+    })
 }
 
 impl RewardFunction for Compound {
@@ -274,7 +345,11 @@ impl RewardFunction for Compound {
                 let o = self.rules[i].reward.evaluate(prev, cur);
                 Outcome { within: false, ..o }
             }
-            None => Outcome { reward: self.phi, success: false, within: false },
+            None => Outcome {
+                reward: self.phi,
+                success: false,
+                within: false,
+            },
         }
     }
 }
@@ -322,11 +397,18 @@ mod tests {
     fn a_rule_naming_a_missing_goal_is_refused() {
         let t = "name='x'\nspace='section5'\ngoals=['section5-goals']\n[[rule]]\nwhen='true'\ntype='maintenance'\ngoal='nope'\n";
         let spec = parse_rules(t, "r.toml").unwrap();
-        let e = Compound::from_spec(&spec, "r.toml", None, &RewardParams::default()).unwrap_err().to_string();
-        assert!(e.contains("r.toml") && e.contains("rule[0].goal") && e.contains("nope"), "{e}");
+        let e = Compound::from_spec(&spec, "r.toml", None, &RewardParams::default())
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("r.toml") && e.contains("rule[0].goal") && e.contains("nope"),
+            "{e}"
+        );
         let t = "name='x'\nspace='section5'\ngoals=['section5-goals']\n[[rule]]\nwhen='true'\ntype='achievement'\ngoal='forward'\n";
         let spec = parse_rules(t, "r.toml").unwrap();
-        let e = Compound::from_spec(&spec, "r.toml", None, &RewardParams::default()).unwrap_err().to_string();
+        let e = Compound::from_spec(&spec, "r.toml", None, &RewardParams::default())
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("event goals"), "{e}");
     }
 }

@@ -78,7 +78,12 @@ impl Epsilon {
         if fine {
             Ok(())
         } else {
-            Err(Error::invalid(origin, "learner.epsilon", format!("{self:?} is outside [0, 1]"), "use exploration rates between 0 and 1"))
+            Err(Error::invalid(
+                origin,
+                "learner.epsilon",
+                format!("{self:?} is outside [0, 1]"),
+                "use exploration rates between 0 and 1",
+            ))
         }
     }
 }
@@ -118,7 +123,11 @@ impl Default for DynaQParams {
             alpha: 0.1,
             gamma: 0.95,
             planning_steps: 25,
-            epsilon: Epsilon::Linear { start: 0.15, end: 0.0, steps: None },
+            epsilon: Epsilon::Linear {
+                start: 0.15,
+                end: 0.0,
+                steps: None,
+            },
             planning: Planning::Book,
             q_init: 0.0,
         }
@@ -128,13 +137,28 @@ impl Default for DynaQParams {
 impl DynaQParams {
     pub fn validate(&self, origin: &str) -> Result<()> {
         if !(self.alpha.is_finite() && self.alpha > 0.0 && self.alpha <= 1.0) {
-            return Err(Error::invalid(origin, "learner.alpha", format!("is {}", self.alpha), "use a step size in (0, 1]"));
+            return Err(Error::invalid(
+                origin,
+                "learner.alpha",
+                format!("is {}", self.alpha),
+                "use a step size in (0, 1]",
+            ));
         }
         if !(self.gamma.is_finite() && (0.0..=1.0).contains(&self.gamma)) {
-            return Err(Error::invalid(origin, "learner.gamma", format!("is {}", self.gamma), "use a discount in [0, 1]"));
+            return Err(Error::invalid(
+                origin,
+                "learner.gamma",
+                format!("is {}", self.gamma),
+                "use a discount in [0, 1]",
+            ));
         }
         if !self.q_init.is_finite() {
-            return Err(Error::invalid(origin, "learner.q_init", "is not finite", "use a finite initial value"));
+            return Err(Error::invalid(
+                origin,
+                "learner.q_init",
+                "is not finite",
+                "use a finite initial value",
+            ));
         }
         self.epsilon.validate(origin)
     }
@@ -184,7 +208,12 @@ impl DynaQ {
     pub fn new(params: DynaQParams, num_states: u64, num_actions: usize) -> Result<Self> {
         params.validate("learner")?;
         if num_actions == 0 || num_actions > 64 {
-            return Err(Error::invalid("learner", "num_actions", format!("is {num_actions}"), "use between 1 and 64 actions"));
+            return Err(Error::invalid(
+                "learner",
+                "num_actions",
+                format!("is {num_actions}"),
+                "use between 1 and 64 actions",
+            ));
         }
         let map = if num_states <= DENSE_LIMIT {
             StateMap::Dense(vec![u32::MAX; num_states as usize])
@@ -235,9 +264,13 @@ impl DynaQ {
             return *slot;
         }
         *slot = fresh;
-        let e = Entry { reward: 0.0, next: UNSEEN };
+        let e = Entry {
+            reward: 0.0,
+            next: UNSEEN,
+        };
         self.entries.extend(std::iter::repeat_n(e, self.num_actions));
-        self.q.extend(std::iter::repeat_n(self.params.q_init as f32, self.num_actions));
+        self.q
+            .extend(std::iter::repeat_n(self.params.q_init as f32, self.num_actions));
         self.slot.push(u32::MAX);
         fresh
     }
@@ -314,14 +347,19 @@ impl DynaQ {
 
     /// `Q(s, a)`, or the initial value for a state never seen.
     pub fn q(&self, s: u64, a: usize) -> f64 {
-        self.lookup(s)
-            .map_or(self.params.q_init, |id| self.q[id as usize * self.num_actions + a] as f64)
+        self.lookup(s).map_or(self.params.q_init, |id| {
+            self.q[id as usize * self.num_actions + a] as f64
+        })
     }
 
     /// One Q-learning update of entry `k = id * A + a` toward `r + γ max Q(next)`.
     #[inline]
     fn update(&mut self, k: usize, r: f32, next: u32) {
-        let boot = if next == TERMINAL { 0.0 } else { self.params.gamma as f32 * self.max_q(next) };
+        let boot = if next == TERMINAL {
+            0.0
+        } else {
+            self.params.gamma as f32 * self.max_q(next)
+        };
         let q = &mut self.q[k];
         *q += self.params.alpha as f32 * (r + boot - *q);
         self.updates += 1;
@@ -416,18 +454,31 @@ mod tests {
 
     #[test]
     fn epsilon_schedules() {
-        let l = Epsilon::Linear { start: 0.15, end: 0.0, steps: None };
+        let l = Epsilon::Linear {
+            start: 0.15,
+            end: 0.0,
+            steps: None,
+        };
         assert_eq!(l.at(0, 100), 0.15);
         assert!((l.at(50, 100) - 0.075).abs() < 1e-12);
         assert_eq!(l.at(100, 100), 0.0);
-        let l = Epsilon::Linear { start: 1.0, end: 0.5, steps: Some(10) };
+        let l = Epsilon::Linear {
+            start: 1.0,
+            end: 0.5,
+            steps: Some(10),
+        };
         assert_eq!(l.at(20, 100), 0.5);
         assert_eq!(Epsilon::Constant { value: 0.1 }.at(7, 9), 0.1);
     }
 
     #[test]
     fn one_update_follows_equation_6_8() {
-        let p = DynaQParams { planning_steps: 0, alpha: 0.5, gamma: 0.9, ..Default::default() };
+        let p = DynaQParams {
+            planning_steps: 0,
+            alpha: 0.5,
+            gamma: 0.9,
+            ..Default::default()
+        };
         let mut a = DynaQ::new(p, 4, 2).unwrap();
         let mut rng = crate::rng::rng(1);
         a.learn(0, 1, 1.0, 1, false, &mut rng);
@@ -443,7 +494,10 @@ mod tests {
     #[test]
     fn planning_replays_the_model() {
         // A two-state loop with reward 1: with planning, values grow without new real steps.
-        let p = DynaQParams { planning_steps: 50, ..Default::default() };
+        let p = DynaQParams {
+            planning_steps: 50,
+            ..Default::default()
+        };
         let mut a = DynaQ::new(p, 2, 1).unwrap();
         let mut rng = crate::rng::rng(2);
         a.learn(0, 0, 1.0, 1, false, &mut rng);
@@ -477,11 +531,27 @@ mod tests {
 
     #[test]
     fn bad_parameters_are_refused() {
-        let e = DynaQ::new(DynaQParams { alpha: 0.0, ..Default::default() }, 4, 2).unwrap_err().to_string();
+        let e = DynaQ::new(
+            DynaQParams {
+                alpha: 0.0,
+                ..Default::default()
+            },
+            4,
+            2,
+        )
+        .unwrap_err()
+        .to_string();
         assert!(e.contains("learner.alpha"), "{e}");
-        let e = DynaQ::new(DynaQParams { epsilon: Epsilon::Constant { value: 2.0 }, ..Default::default() }, 4, 2)
-            .unwrap_err()
-            .to_string();
+        let e = DynaQ::new(
+            DynaQParams {
+                epsilon: Epsilon::Constant { value: 2.0 },
+                ..Default::default()
+            },
+            4,
+            2,
+        )
+        .unwrap_err()
+        .to_string();
         assert!(e.contains("learner.epsilon"), "{e}");
     }
 }

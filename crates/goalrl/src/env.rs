@@ -200,9 +200,7 @@ impl ActionSet {
             ActionSet::WheelIncrements { delta, limit } => {
                 delta.is_finite() && delta > 0.0 && limit.is_finite() && limit > 0.0
             }
-            ActionSet::Steering { forward, turn } => {
-                forward.is_finite() && turn.is_finite() && turn > 0.0
-            }
+            ActionSet::Steering { forward, turn } => forward.is_finite() && turn.is_finite() && turn > 0.0,
         };
         if ok {
             Ok(())
@@ -346,7 +344,10 @@ mod tests {
         assert_eq!(env.observation()[0], 0.0);
         env.step(1); // right +δ
         let w_r = env.observation()[0];
-        assert!(w_r > 0.0 && w_r < PI / 2.0, "a lagging motor measures less than the target: {w_r}");
+        assert!(
+            w_r > 0.0 && w_r < PI / 2.0,
+            "a lagging motor measures less than the target: {w_r}"
+        );
         for _ in 0..30 {
             env.step(4);
         }

@@ -133,7 +133,12 @@ impl Catalog {
         let mut ids = std::collections::BTreeSet::new();
         for (i, g) in self.goals.iter().enumerate() {
             if g.id.trim().is_empty() {
-                return Err(Error::invalid(origin, format!("goal[{i}].id"), "is empty", "give every goal an id"));
+                return Err(Error::invalid(
+                    origin,
+                    format!("goal[{i}].id"),
+                    "is empty",
+                    "give every goal an id",
+                ));
             }
             if !ids.insert(g.id.as_str()) {
                 return Err(Error::invalid(
@@ -203,7 +208,10 @@ mod tests {
     fn a_goal_of_the_wrong_length_is_refused_with_the_fix() {
         let t = "name='x'\nkind='state'\nspace='section4'\n[[goal]]\nid='G1'\nvalues=[1,2,3]\n";
         let e = Catalog::from_toml(t, "mine.toml").unwrap_err().to_string();
-        assert!(e.contains("mine.toml") && e.contains("goal[0] (G1).values") && e.contains("exactly 9"), "{e}");
+        assert!(
+            e.contains("mine.toml") && e.contains("goal[0] (G1).values") && e.contains("exactly 9"),
+            "{e}"
+        );
         let t = "name='x'\nkind='state'\nspace='section4'\n[[goal]]\nid='G1'\nvalues=[nan,0,0,0,0,0,0,0,0]\n";
         let e = Catalog::from_toml(t, "mine.toml").unwrap_err().to_string();
         assert!(e.contains("values[0]") && e.contains("finite"), "{e}");

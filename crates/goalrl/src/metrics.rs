@@ -100,7 +100,11 @@ impl MetricsAccumulator {
         Metrics {
             m1,
             m2,
-            m3: if self.periods == 0 { 0.0 } else { m2 / self.periods as f64 },
+            m3: if self.periods == 0 {
+                0.0
+            } else {
+                m2 / self.periods as f64
+            },
             m4: self.longest as f64,
             m5: 100.0 * m2 / t,
             m6: 100.0 * m1 / t,
@@ -141,7 +145,12 @@ impl Summary {
     pub fn of(values: &[f64]) -> Summary {
         let n = values.len();
         if n == 0 {
-            return Summary { mean: 0.0, sd: 0.0, ci95: 0.0, values: vec![] };
+            return Summary {
+                mean: 0.0,
+                sd: 0.0,
+                ci95: 0.0,
+                values: vec![],
+            };
         }
         let mean = values.iter().sum::<f64>() / n as f64;
         let sd = if n > 1 {
@@ -149,8 +158,17 @@ impl Summary {
         } else {
             0.0
         };
-        let ci95 = if n > 1 { t975(n - 1) * sd / (n as f64).sqrt() } else { 0.0 };
-        Summary { mean, sd, ci95, values: values.to_vec() }
+        let ci95 = if n > 1 {
+            t975(n - 1) * sd / (n as f64).sqrt()
+        } else {
+            0.0
+        };
+        Summary {
+            mean,
+            sd,
+            ci95,
+            values: values.to_vec(),
+        }
     }
 }
 
@@ -178,7 +196,7 @@ mod tests {
         assert_eq!(m.m5, 60.0);
         assert_eq!(m.m6, 20.0);
         assert_eq!(m.consecutive_steps, 3.0); // the paper's literal formula: t = 3, 9, 10
-        // A success at t = 1 opens a period.
+                                              // A success at t = 1 opens a period.
         let m = run("1");
         assert_eq!((m.m1, m.m2, m.m3, m.m4), (0.0, 1.0, 1.0, 1.0));
         // No success: M3 is 0, not NaN.
@@ -186,7 +204,10 @@ mod tests {
         assert_eq!((m.m1, m.m2, m.m3, m.m4, m.m7), (0.0, 0.0, 0.0, 0.0, 2.0));
         // All successes: one period as long as the trial.
         let m = run(&"1".repeat(25_000));
-        assert_eq!((m.m1, m.m2, m.m3, m.m4, m.m5), (1.0, 25_000.0, 25_000.0, 25_000.0, 100.0));
+        assert_eq!(
+            (m.m1, m.m2, m.m3, m.m4, m.m5),
+            (1.0, 25_000.0, 25_000.0, 25_000.0, 100.0)
+        );
     }
 
     #[test]

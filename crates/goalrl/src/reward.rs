@@ -52,10 +52,7 @@ impl Distance {
         match self {
             Distance::Euclidean => (0..n).map(|i| (x(i) - g[i]).powi(2)).sum::<f64>().sqrt(),
             Distance::Manhattan => (0..n).map(|i| (x(i) - g[i]).abs()).sum(),
-            Distance::Weighted { weights } => (0..n)
-                .map(|i| weights[i] * (x(i) - g[i]).powi(2))
-                .sum::<f64>()
-                .sqrt(),
+            Distance::Weighted { weights } => (0..n).map(|i| weights[i] * (x(i) - g[i]).powi(2)).sum::<f64>().sqrt(),
             Distance::AngleAware => (0..n)
                 .map(|i| {
                     let d = x(i) - g[i];
@@ -77,7 +74,18 @@ impl Distance {
     #[inline]
     pub fn event(&self, prev: &[f64], cur: &[f64], g: &[f64], angles: &[bool]) -> f64 {
         if matches!(self, Distance::AngleAware) {
-            self.eval_with(g.len(), |i| if angles[i] { wrap(cur[i] - prev[i]) } else { cur[i] - prev[i] }, g, angles)
+            self.eval_with(
+                g.len(),
+                |i| {
+                    if angles[i] {
+                        wrap(cur[i] - prev[i])
+                    } else {
+                        cur[i] - prev[i]
+                    }
+                },
+                g,
+                angles,
+            )
         } else {
             self.eval_with(g.len(), |i| cur[i] - prev[i], g, angles)
         }
@@ -134,7 +142,11 @@ impl Default for RewardParams {
 impl RewardParams {
     /// Checks `ρ > 0`, `φ < σ`, all finite.
     pub fn validate(&self, origin: &str, n: usize) -> Result<()> {
-        for (name, v) in [("reward.rho", self.rho), ("reward.sigma", self.sigma), ("reward.phi", self.phi)] {
+        for (name, v) in [
+            ("reward.rho", self.rho),
+            ("reward.sigma", self.sigma),
+            ("reward.phi", self.phi),
+        ] {
             if !v.is_finite() {
                 return Err(Error::invalid(origin, name, format!("is {v}"), "write a finite number"));
             }
@@ -236,7 +248,12 @@ impl Primitive {
             return Err(Error::invalid(
                 "reward",
                 "goal",
-                format!("has {} values for the {} attributes of `{}`", goal.len(), space.len(), space.name),
+                format!(
+                    "has {} values for the {} attributes of `{}`",
+                    goal.len(),
+                    space.len(),
+                    space.name
+                ),
                 "use a goal from a catalog of the same state space",
             ));
         }
@@ -311,7 +328,11 @@ mod tests {
             name: "line".into(),
             attributes: vec![Attribute {
                 name: "x".into(),
-                binning: Binning::Uniform { min: -10.0, max: 10.0, bins: 20 },
+                binning: Binning::Uniform {
+                    min: -10.0,
+                    max: 10.0,
+                    bins: 20,
+                },
                 angle: false,
             }],
         }
@@ -375,7 +396,10 @@ mod tests {
         assert!(ok(&r, -2.0, -1.5));
         assert!(ok(&r, 0.0, 1.89));
         // The boundary, with a ρ and values exact in binary: d(E, G) = ρ is not achieved.
-        let rp = RewardParams { rho: 0.5, ..Default::default() };
+        let rp = RewardParams {
+            rho: 0.5,
+            ..Default::default()
+        };
         let r = Primitive::new(GoalType::Achievement, vec![1.0], rp, &line()).unwrap();
         assert!(!ok(&r, 0.0, 1.5), "d(E, G) = ρ");
         assert!(!ok(&r, 2.0, 2.5));
@@ -396,20 +420,40 @@ mod tests {
         let zero = [0.0; 9];
         assert!(Distance::AngleAware.event(&a, &b, &zero, &angles) < 0.1);
         assert!((Distance::Manhattan.state(&[1.0, -2.0], &[0.0, 0.0], &[false; 2]) - 3.0).abs() < 1e-12);
-        let w = Distance::Weighted { weights: vec![4.0, 0.0] };
+        let w = Distance::Weighted {
+            weights: vec![4.0, 0.0],
+        };
         assert!((w.state(&[1.0, 5.0], &[0.0, 0.0], &[false; 2]) - 2.0).abs() < 1e-12);
     }
 
     #[test]
     fn bad_parameters_are_refused_with_the_fix() {
-        let bad = |rp: RewardParams| Primitive::new(GoalType::Maintenance, vec![0.0], rp, &line()).unwrap_err().to_string();
-        let e = bad(RewardParams { phi: 1.0, ..Default::default() });
+        let bad = |rp: RewardParams| {
+            Primitive::new(GoalType::Maintenance, vec![0.0], rp, &line())
+                .unwrap_err()
+                .to_string()
+        };
+        let e = bad(RewardParams {
+            phi: 1.0,
+            ..Default::default()
+        });
         assert!(e.contains("reward.phi") && e.contains("phi < sigma"), "{e}");
-        let e = bad(RewardParams { rho: -0.5, ..Default::default() });
+        let e = bad(RewardParams {
+            rho: -0.5,
+            ..Default::default()
+        });
         assert!(e.contains("reward.rho") && e.contains("> 0"), "{e}");
-        let e = bad(RewardParams { sigma: f64::NAN, ..Default::default() });
+        let e = bad(RewardParams {
+            sigma: f64::NAN,
+            ..Default::default()
+        });
         assert!(e.contains("reward.sigma") && e.contains("finite"), "{e}");
-        let e = bad(RewardParams { distance: Distance::Weighted { weights: vec![1.0, 2.0] }, ..Default::default() });
+        let e = bad(RewardParams {
+            distance: Distance::Weighted {
+                weights: vec![1.0, 2.0],
+            },
+            ..Default::default()
+        });
         assert!(e.contains("weights"), "{e}");
     }
 }

@@ -175,7 +175,12 @@ impl StateSpace {
     /// Checks bins and ranges; `origin` names the file in errors.
     pub fn validate(&self, origin: &str) -> Result<()> {
         if self.attributes.is_empty() {
-            return Err(Error::invalid(origin, "attributes", "is empty", "list at least one attribute"));
+            return Err(Error::invalid(
+                origin,
+                "attributes",
+                "is empty",
+                "list at least one attribute",
+            ));
         }
         for (i, a) in self.attributes.iter().enumerate() {
             if let Binning::Uniform { min, max, bins } = a.binning {

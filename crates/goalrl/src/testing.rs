@@ -24,16 +24,29 @@ pub fn check_env<E: Environment + Clone>(env: &E, steps: usize) -> Result<(), St
         b.step(act);
         let obs = a.observation();
         if obs.len() != space.len() {
-            return Err(format!("step {t}: observation has {} values, the space {}", obs.len(), space.len()));
+            return Err(format!(
+                "step {t}: observation has {} values, the space {}",
+                obs.len(),
+                space.len()
+            ));
         }
         if let Some(i) = obs.iter().position(|v| !v.is_finite()) {
-            return Err(format!("step {t}: attribute {} ({}) is {}", i, space.attributes[i].name, obs[i]));
+            return Err(format!(
+                "step {t}: attribute {} ({}) is {}",
+                i, space.attributes[i].name, obs[i]
+            ));
         }
         if a.state_index() >= space.num_states() {
-            return Err(format!("step {t}: state index {} out of range {}", a.state_index(), space.num_states()));
+            return Err(format!(
+                "step {t}: state index {} out of range {}",
+                a.state_index(),
+                space.num_states()
+            ));
         }
         if obs.iter().zip(b.observation()).any(|(p, q)| p.to_bits() != q.to_bits()) {
-            return Err(format!("step {t}: two copies stepped alike diverged (not deterministic)"));
+            return Err(format!(
+                "step {t}: two copies stepped alike diverged (not deterministic)"
+            ));
         }
     }
     Ok(())
@@ -50,16 +63,23 @@ pub fn check_reward<R: RewardFunction + ?Sized>(r: &R, transitions: &[(Vec<f64>,
         if o1 != o2 {
             return Err(format!("transition {i}: two evaluations differ"));
         }
-        let slot = if o1.success { &mut success_reward } else { &mut fail_reward };
+        let slot = if o1.success {
+            &mut success_reward
+        } else {
+            &mut fail_reward
+        };
         if let Some(v) = *slot {
             if v != o1.reward {
-                return Err(format!("transition {i}: reward {} differs from earlier {}", o1.reward, v));
+                return Err(format!(
+                    "transition {i}: reward {} differs from earlier {}",
+                    o1.reward, v
+                ));
             }
         }
         *slot = Some(o1.reward);
     }
     if let (Some(s), Some(f)) = (success_reward, fail_reward) {
-        if !(f < s) {
+        if f >= s || f.is_nan() || s.is_nan() {
             return Err(format!("failure reward {f} is not below success reward {s}"));
         }
     }
@@ -88,13 +108,20 @@ impl DynaMaze {
     pub fn new() -> Self {
         let attr = |name: &str, n: i32| Attribute {
             name: name.into(),
-            binning: Binning::Uniform { min: 0.0, max: n as f64, bins: n as u32 },
+            binning: Binning::Uniform {
+                min: 0.0,
+                max: n as f64,
+                bins: n as u32,
+            },
             angle: false,
         };
         let mut m = Self {
             pos: Self::START,
             obs: [0.0; 2],
-            space: StateSpace { name: "dyna-maze".into(), attributes: vec![attr("x", Self::WIDTH), attr("y", Self::HEIGHT)] },
+            space: StateSpace {
+                name: "dyna-maze".into(),
+                attributes: vec![attr("x", Self::WIDTH), attr("y", Self::HEIGHT)],
+            },
         };
         m.reset();
         m

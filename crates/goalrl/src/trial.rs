@@ -63,5 +63,8 @@ where
     if steps % window != 0 {
         curve.push(window_sum);
     }
-    TrialResult { metrics: acc.finish(), curve }
+    TrialResult {
+        metrics: acc.finish(),
+        curve,
+    }
 }

@@ -2,7 +2,7 @@
 //! the e-puck.
 
 use goalrl::dynaq::{DynaQ, DynaQParams, Epsilon};
-use goalrl::env::{ActionSet, EpuckEnv, Environment};
+use goalrl::env::{ActionSet, Environment, EpuckEnv};
 use goalrl::goal::Catalog;
 use goalrl::reward::{GoalType, Primitive, RewardParams};
 use goalrl::space::StateSpace;
@@ -12,7 +12,13 @@ use goalrl_sim::{Arena, EpuckParams, Simulator};
 
 /// Runs `episodes` episodes of the Dyna maze; returns the steps each took.
 fn maze_episodes(n: u32, episodes: usize, seed: u64) -> (Vec<usize>, DynaQ) {
-    let p = DynaQParams { alpha: 0.1, gamma: 0.95, planning_steps: n, epsilon: Epsilon::Constant { value: 0.1 }, ..Default::default() };
+    let p = DynaQParams {
+        alpha: 0.1,
+        gamma: 0.95,
+        planning_steps: n,
+        epsilon: Epsilon::Constant { value: 0.1 },
+        ..Default::default()
+    };
     let mut env = DynaMaze::new();
     let mut agent = DynaQ::new(p, env.space().num_states(), 4).unwrap();
     let mut rng = goalrl::rng::rng(seed);
@@ -52,7 +58,11 @@ fn dyna_q_finds_the_shortest_path_in_the_dyna_maze() {
 fn planning_needs_far_fewer_episodes_than_q_learning() {
     // S&B Figure 8.2: with n = 50 the agent is near-optimal by episode 3; with n = 0 it takes ~25.
     // Averaged over seeds: total steps over episodes 2..10.
-    let total = |n| (0..5).map(|s| maze_episodes(n, 10, s).0[1..].iter().sum::<usize>()).sum::<usize>();
+    let total = |n| {
+        (0..5)
+            .map(|s| maze_episodes(n, 10, s).0[1..].iter().sum::<usize>())
+            .sum::<usize>()
+    };
     let (planning, direct) = (total(50), total(0));
     assert!(planning * 5 < direct, "planning {planning} vs direct {direct}");
 }
@@ -66,7 +76,11 @@ fn epuck(arena: &str) -> EpuckEnv {
 fn the_epuck_environments_pass_the_checker() {
     check_env(&epuck("open-5m"), 2000).unwrap();
     let sim = Simulator::new(Arena::preset("maze").unwrap(), EpuckParams::default()).unwrap();
-    check_env(&EpuckEnv::new(sim, StateSpace::section5(), ActionSet::section5(), 1).unwrap(), 2000).unwrap();
+    check_env(
+        &EpuckEnv::new(sim, StateSpace::section5(), ActionSet::section5(), 1).unwrap(),
+        2000,
+    )
+    .unwrap();
 }
 
 #[test]

@@ -5,7 +5,7 @@
 //!
 //! `cargo run --release -p goalrl --example motor_evidence`
 
-use goalrl::env::{ActionSet, EpuckEnv, Environment};
+use goalrl::env::{ActionSet, Environment, EpuckEnv};
 use goalrl::space::StateSpace;
 use goalrl_sim::{Arena, EpuckParams, MotorModel, MotorParams, Simulator};
 use rand::RngExt;
@@ -14,14 +14,29 @@ fn main() {
     let models = [
         ("instantaneous", MotorModel::Instantaneous, 0),
         ("first-order tau=0.05", MotorModel::FirstOrder { tau: 0.05 }, 1000),
-        ("first-order tau=0.1 (default)", MotorModel::FirstOrder { tau: 0.1 }, 1000),
+        (
+            "first-order tau=0.1 (default)",
+            MotorModel::FirstOrder { tau: 0.1 },
+            1000,
+        ),
         ("first-order tau=0.2", MotorModel::FirstOrder { tau: 0.2 }, 1000),
-        ("accel-limited 20 rad/s^2", MotorModel::AccelLimited { max_accel: 20.0 }, 1000),
+        (
+            "accel-limited 20 rad/s^2",
+            MotorModel::AccelLimited { max_accel: 20.0 },
+            1000,
+        ),
     ];
     println!("| motor model | distinct wR values | steps with wR in 2.5±0.2 | steps raising both wheels > 0.3 | max |dwR| in one step |");
     println!("|---|---|---|---|---|");
     for (name, model, enc) in models {
-        let params = EpuckParams { motor: MotorParams { model, encoder_steps_per_rev: enc, ..MotorParams::default() }, ..EpuckParams::default() };
+        let params = EpuckParams {
+            motor: MotorParams {
+                model,
+                encoder_steps_per_rev: enc,
+                ..MotorParams::default()
+            },
+            ..EpuckParams::default()
+        };
         let sim = Simulator::new(Arena::preset("open-5m").unwrap(), params).unwrap();
         let mut env = EpuckEnv::new(sim, StateSpace::section4(), ActionSet::section4(), 1).unwrap();
         let mut rng = goalrl::rng::rng(3);
@@ -42,6 +57,12 @@ fn main() {
             max_jump = max_jump.max((o[0] - prev[0]).abs());
             prev.copy_from_slice(o);
         }
-        println!("| {name} | {} | {:.2}% | {:.2}% | {:.2} |", values.len(), 100.0 * near_g1 as f64 / n as f64, 100.0 * both_up as f64 / n as f64, max_jump);
+        println!(
+            "| {name} | {} | {:.2}% | {:.2}% | {:.2} |",
+            values.len(),
+            100.0 * near_g1 as f64 / n as f64,
+            100.0 * both_up as f64 / n as f64,
+            max_jump
+        );
     }
 }

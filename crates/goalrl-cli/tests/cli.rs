@@ -1,0 +1,103 @@
+//! The binary end to end: outputs exist and are deterministic, bad input fails clearly.
+
+use std::process::Command;
+
+fn goalrl() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_goalrl"))
+}
+
+fn tmp(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("goalrl-cli-test-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d.join(name)
+}
+
+#[test]
+fn sim_writes_the_same_csv_for_the_same_seed() {
+    let (a, b, c) = (tmp("a.csv"), tmp("b.csv"), tmp("c.csv"));
+    for (out, seed) in [(&a, "5"), (&b, "5"), (&c, "6")] {
+        let st = goalrl()
+            .args([
+                "sim",
+                "--arena",
+                "obstacles",
+                "--steps",
+                "2000",
+                "--seed",
+                seed,
+                "--out",
+            ])
+            .arg(out)
+            .status()
+            .unwrap();
+        assert!(st.success());
+    }
+    let (ta, tb, tc) = (
+        std::fs::read(&a).unwrap(),
+        std::fs::read(&b).unwrap(),
+        std::fs::read(&c).unwrap(),
+    );
+    assert_eq!(ta, tb);
+    assert_ne!(ta, tc);
+    let text = String::from_utf8(ta).unwrap();
+    assert_eq!(text.lines().count(), 2002);
+    assert!(text.starts_with("t,x,y,theta,wL,wR,ps0"));
+}
+
+#[test]
+fn arena_draw_writes_an_svg_with_the_rays() {
+    let out = tmp("maze.svg");
+    assert!(goalrl()
+        .args(["arena", "draw", "maze", "--out"])
+        .arg(&out)
+        .status()
+        .unwrap()
+        .success());
+    let svg = std::fs::read_to_string(&out).unwrap();
+    assert!(svg.starts_with("<svg") && svg.contains("ps7") && svg.trim_end().ends_with("</svg>"));
+}
+
+#[test]
+fn a_malformed_arena_file_is_refused_naming_file_field_and_fix() {
+    let f = tmp("bad-arena.toml");
+    std::fs::write(&f, "name = 'bad'\n[[rectangle]]\nmin = [0, 0]\nmax = [1, 1]\n[[cylinder]]\ncenter = [0.5, 0.5]\nradius = nan\n[start]\nx = 0.2\ny = 0.2\n").unwrap();
+    let out = goalrl()
+        .args(["arena", "draw"])
+        .arg(&f)
+        .args(["--out"])
+        .arg(tmp("never.svg"))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("bad-arena.toml") && err.contains("cylinder[0].radius") && err.contains("fix"),
+        "{err}"
+    );
+    assert!(!tmp("never.svg").exists());
+    let out = goalrl()
+        .args(["sim", "--arena", "moon", "--out"])
+        .arg(tmp("x.csv"))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("unknown arena `moon`"));
+}
+
+#[test]
+fn bench_prints_one_json_object() {
+    let out = goalrl()
+        .args(["bench", "sim", "--arena", "open-5m", "--steps", "10000"])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["arena"], "open-5m");
+    assert!(v["steps_per_s"].as_f64().unwrap() > 0.0);
+    let out = goalrl()
+        .args(["bench", "learn", "--steps", "2000", "--trials", "2"])
+        .output()
+        .unwrap();
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(v["real_steps_per_s"].as_f64().unwrap() > 0.0 && v["q_updates_per_s"].as_f64().unwrap() > 0.0);
+}

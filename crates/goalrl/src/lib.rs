@@ -35,6 +35,7 @@ pub mod goal;
 pub mod metrics;
 pub mod reward;
 pub mod rng;
+pub mod sart;
 pub mod space;
 pub mod testing;
 pub mod trial;

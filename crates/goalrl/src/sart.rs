@@ -1,0 +1,374 @@
+//! SART: Simplified Adaptive Resonance Theory clustering (Baraldi & Alpaydin, "Simplified ART:
+//! a new class of ART algorithms", ICSI TR-98-004, 1998; "Constructive feedforward ART
+//! clustering networks", IEEE TNN 13(3), 2002).
+//!
+//! An online, constructive network: it starts with no prototypes; each input is compared with
+//! every prototype through one *symmetric* similarity in `[0, 1]`, which serves both as the
+//! activation (choosing the best match) and as the match test, so there is no ART-1 search
+//! cycle. If the best match's similarity reaches the **vigilance** — a similarity threshold in
+//! `[0, 1]`: higher vigilance, more and finer clusters — the prototype moves toward the input;
+//! otherwise the input becomes a new prototype.
+//!
+//! Options, with the defaults and why:
+//! - [`Normalisation::Range`] (default): each attribute is scaled to `[0, 1]` over a given range
+//!   (for goal generation, the state space's range: `[-π, π]` for speeds and θ, `[0, 1]` for
+//!   binary sensors), so that one similarity threshold means the same on every attribute;
+//!   `None` clusters raw values.
+//! - [`Similarity::Euclidean`] (default): `1 − ‖x − w‖ / √n` on normalised vectors, which is
+//!   the distance the paper's rewards use, turned into a similarity; `Gaussian` and `Manhattan`
+//!   are the alternatives Merrick et al. compare.
+//! - [`Update::RunningMean`] (default): the prototype is the mean of the inputs it has taken, so
+//!   cluster centres are averages — the paper's centres (2.5, 0.4, −0.8, …) read as averages of
+//!   measured speeds; `FixedRate(η)` moves it by a fixed fraction.
+//!
+//! Merrick, Siddique & Rano (2016) do not report their exact settings; the defaults are the
+//! project's, documented in `docs/REPRODUCTION.md`.
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::{Error, Result};
+
+/// How similar an input is to a prototype, in `[0, 1]`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum Similarity {
+    /// `1 − ‖x − w‖₂ / √n`.
+    #[default]
+    Euclidean,
+    /// `1 − ‖x − w‖₁ / n`.
+    Manhattan,
+    /// `exp(−‖x − w‖₂² / (2 width²))`.
+    Gaussian { width: f64 },
+}
+
+/// How a winning prototype moves toward the input.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum Update {
+    /// `w ← w + (x − w) / (count + 1)`: the running mean.
+    #[default]
+    RunningMean,
+    /// `w ← w + η (x − w)`.
+    FixedRate { rate: f64 },
+}
+
+/// How attributes are scaled before comparing.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum Normalisation {
+    /// Raw values.
+    None,
+    /// Each attribute scaled to `[0, 1]` over `(min, max)`.
+    #[default]
+    Range,
+}
+
+/// SART's parameters.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SartParams {
+    /// Vigilance: the similarity a prototype must reach to take an input, in `[0, 1]`; higher
+    /// gives more clusters (default 0.85).
+    pub vigilance: f64,
+    pub similarity: Similarity,
+    pub update: Update,
+    pub normalisation: Normalisation,
+}
+
+impl Default for SartParams {
+    fn default() -> Self {
+        Self {
+            vigilance: 0.85,
+            similarity: Similarity::Euclidean,
+            update: Update::RunningMean,
+            normalisation: Normalisation::Range,
+        }
+    }
+}
+
+impl SartParams {
+    pub fn validate(&self, origin: &str) -> Result<()> {
+        if !(self.vigilance.is_finite() && (0.0..=1.0).contains(&self.vigilance)) {
+            return Err(Error::invalid(
+                origin,
+                "sart.vigilance",
+                format!("is {}", self.vigilance),
+                "use a similarity threshold in [0, 1] (higher: more clusters)",
+            ));
+        }
+        if let Similarity::Gaussian { width } = self.similarity {
+            if !(width.is_finite() && width > 0.0) {
+                return Err(Error::invalid(
+                    origin,
+                    "sart.similarity.width",
+                    format!("is {width}"),
+                    "use a width > 0",
+                ));
+            }
+        }
+        if let Update::FixedRate { rate } = self.update {
+            if !(rate.is_finite() && rate > 0.0 && rate <= 1.0) {
+                return Err(Error::invalid(
+                    origin,
+                    "sart.update.rate",
+                    format!("is {rate}"),
+                    "use a rate in (0, 1]",
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// A SART network over vectors of `n` attributes.
+#[derive(Debug, Clone)]
+pub struct Sart {
+    params: SartParams,
+    n: usize,
+    lo: Vec<f64>,
+    scale: Vec<f64>,
+    /// Prototypes, normalised, flat `[j * n + i]`.
+    protos: Vec<f64>,
+    counts: Vec<u64>,
+}
+
+impl Sart {
+    /// A network for `ranges.len()` attributes; `ranges[i] = (min, max)` is used by
+    /// [`Normalisation::Range`].
+    pub fn new(params: SartParams, ranges: &[(f64, f64)]) -> Result<Self> {
+        params.validate("sart")?;
+        let n = ranges.len();
+        let (lo, scale) = match params.normalisation {
+            Normalisation::None => (vec![0.0; n], vec![1.0; n]),
+            Normalisation::Range => {
+                for (i, &(a, b)) in ranges.iter().enumerate() {
+                    if !(a.is_finite() && b.is_finite() && b > a) {
+                        return Err(Error::invalid(
+                            "sart",
+                            format!("ranges[{i}]"),
+                            format!("is ({a}, {b})"),
+                            "give finite ranges with min < max",
+                        ));
+                    }
+                }
+                (
+                    ranges.iter().map(|r| r.0).collect(),
+                    ranges.iter().map(|r| 1.0 / (r.1 - r.0)).collect(),
+                )
+            }
+        };
+        Ok(Self {
+            params,
+            n,
+            lo,
+            scale,
+            protos: Vec::new(),
+            counts: Vec::new(),
+        })
+    }
+
+    fn similarity(&self, x: &[f64], j: usize) -> f64 {
+        let w = &self.protos[j * self.n..(j + 1) * self.n];
+        match self.params.similarity {
+            Similarity::Euclidean => {
+                let d2: f64 = x.iter().zip(w).map(|(a, b)| (a - b) * (a - b)).sum();
+                1.0 - (d2 / self.n as f64).sqrt()
+            }
+            Similarity::Manhattan => 1.0 - x.iter().zip(w).map(|(a, b)| (a - b).abs()).sum::<f64>() / self.n as f64,
+            Similarity::Gaussian { width } => {
+                let d2: f64 = x.iter().zip(w).map(|(a, b)| (a - b) * (a - b)).sum();
+                (-d2 / (2.0 * width * width)).exp()
+            }
+        }
+    }
+
+    /// Presents one input; returns the index of the cluster that took it.
+    pub fn present(&mut self, raw: &[f64]) -> usize {
+        debug_assert_eq!(raw.len(), self.n);
+        let mut x = [0.0f64; 64];
+        let x = if self.n <= 64 {
+            &mut x[..self.n]
+        } else {
+            return self.present_long(raw);
+        };
+        for i in 0..self.n {
+            x[i] = (raw[i] - self.lo[i]) * self.scale[i];
+        }
+        self.present_normalised(x)
+    }
+
+    fn present_long(&mut self, raw: &[f64]) -> usize {
+        let x: Vec<f64> = (0..self.n).map(|i| (raw[i] - self.lo[i]) * self.scale[i]).collect();
+        self.present_normalised(&x)
+    }
+
+    fn present_normalised(&mut self, x: &[f64]) -> usize {
+        let mut best = (f64::NEG_INFINITY, usize::MAX);
+        for j in 0..self.counts.len() {
+            let s = self.similarity(x, j);
+            if s > best.0 {
+                best = (s, j);
+            }
+        }
+        if best.1 != usize::MAX && best.0 >= self.params.vigilance {
+            let j = best.1;
+            self.counts[j] += 1;
+            let eta = match self.params.update {
+                Update::RunningMean => 1.0 / self.counts[j] as f64,
+                Update::FixedRate { rate } => rate,
+            };
+            for (w, &xi) in self.protos[j * self.n..(j + 1) * self.n].iter_mut().zip(x) {
+                *w += eta * (xi - *w);
+            }
+            j
+        } else {
+            self.protos.extend_from_slice(x);
+            self.counts.push(1);
+            self.counts.len() - 1
+        }
+    }
+
+    /// Presents every row of `data` (flat, `n` values a row), in order.
+    pub fn fit(&mut self, data: &[f64]) {
+        for row in data.chunks_exact(self.n) {
+            self.present(row);
+        }
+    }
+
+    pub fn len(&self) -> usize {
+        self.counts.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.counts.is_empty()
+    }
+
+    /// Cluster sizes.
+    pub fn counts(&self) -> &[u64] {
+        &self.counts
+    }
+
+    /// Cluster centres in the inputs' units.
+    pub fn centres(&self) -> Vec<Vec<f64>> {
+        self.protos
+            .chunks_exact(self.n)
+            .map(|w| {
+                w.iter()
+                    .enumerate()
+                    .map(|(i, v)| v / self.scale[i] + self.lo[i])
+                    .collect()
+            })
+            .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::RngExt;
+
+    /// Points around `centres` with uniform noise of half-width `spread`.
+    fn blobs(centres: &[[f64; 3]], per: usize, spread: f64, seed: u64) -> Vec<f64> {
+        let mut r = crate::rng::rng(seed);
+        let mut v = Vec::new();
+        for _ in 0..per {
+            for c in centres {
+                for &ci in c {
+                    v.push(ci + r.random_range(-spread..spread));
+                }
+            }
+        }
+        v
+    }
+
+    const C: [[f64; 3]; 4] = [[0.1, 0.1, 0.1], [0.9, 0.1, 0.5], [0.5, 0.9, 0.9], [0.1, 0.8, 0.2]];
+
+    #[test]
+    fn known_clusters_are_recovered() {
+        let data = blobs(&C, 500, 0.05, 1);
+        let mut s = Sart::new(
+            SartParams {
+                vigilance: 0.8,
+                ..Default::default()
+            },
+            &[(0.0, 1.0); 3],
+        )
+        .unwrap();
+        s.fit(&data);
+        assert_eq!(s.len(), 4, "{:?}", s.centres());
+        for c in &C {
+            let near = s
+                .centres()
+                .iter()
+                .map(|w| w.iter().zip(c).map(|(a, b)| (a - b).powi(2)).sum::<f64>().sqrt())
+                .fold(f64::INFINITY, f64::min);
+            assert!(near < 0.02, "centre {c:?} recovered within {near}");
+        }
+        assert_eq!(s.counts().iter().sum::<u64>(), 2000);
+    }
+
+    #[test]
+    fn more_vigilance_never_gives_fewer_clusters() {
+        let data = blobs(&C, 300, 0.2, 2);
+        let mut last = 0;
+        for k in 0..=20 {
+            let v = k as f64 / 20.0;
+            let mut s = Sart::new(
+                SartParams {
+                    vigilance: v,
+                    ..Default::default()
+                },
+                &[(0.0, 1.0); 3],
+            )
+            .unwrap();
+            s.fit(&data);
+            assert!(s.len() >= last, "vigilance {v}: {} < {last}", s.len());
+            last = s.len();
+        }
+        assert!(last > 4);
+    }
+
+    #[test]
+    fn separated_clusters_do_not_depend_on_presentation_order() {
+        let data = blobs(&C, 300, 0.05, 3);
+        let mut rows: Vec<&[f64]> = data.chunks_exact(3).collect();
+        let mut r = crate::rng::rng(9);
+        for i in (1..rows.len()).rev() {
+            rows.swap(i, r.random_range(0..=i));
+        }
+        let shuffled: Vec<f64> = rows.concat();
+        let run = |d: &[f64]| {
+            let mut s = Sart::new(
+                SartParams {
+                    vigilance: 0.8,
+                    ..Default::default()
+                },
+                &[(0.0, 1.0); 3],
+            )
+            .unwrap();
+            s.fit(d);
+            let mut c = s.centres();
+            c.sort_by(|a, b| a.partial_cmp(b).unwrap());
+            c
+        };
+        let (a, b) = (run(&data), run(&shuffled));
+        assert_eq!(a.len(), b.len());
+        for (x, y) in a.iter().zip(&b) {
+            assert!(x.iter().zip(y).all(|(p, q)| (p - q).abs() < 0.01), "{x:?} vs {y:?}");
+        }
+    }
+
+    #[test]
+    fn vigilance_outside_the_unit_interval_is_refused() {
+        let e = Sart::new(
+            SartParams {
+                vigilance: 1.5,
+                ..Default::default()
+            },
+            &[(0.0, 1.0)],
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("sart.vigilance") && e.contains("[0, 1]"), "{e}");
+    }
+}

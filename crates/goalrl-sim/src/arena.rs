@@ -508,8 +508,7 @@ impl Arena {
         self.tracks.iter().any(|t| t.contains(p))
     }
 
-    /// Whether a disc of `radius` at `p` is free of all geometry and inside the walls the start
-    /// pose is inside (checked with a few rays, as in validation).
+    /// Whether a disc of `radius` at `p` overlaps no wall or obstacle.
     pub fn is_free(&self, p: Vec2, radius: f64) -> bool {
         self.clearance(p).is_none_or(|d| d >= radius)
     }

@@ -216,14 +216,7 @@ impl Compound {
         let mut catalogs = Vec::new();
         for (i, g) in spec.goals.iter().enumerate() {
             let path = match base {
-                Some(b)
-                    if !matches!(
-                        g.as_str(),
-                        "paper-table1" | "paper-table4" | "section5-goals" | "section5-events"
-                    ) =>
-                {
-                    b.join(g).display().to_string()
-                }
+                Some(b) if !Catalog::BUILTIN.contains(&g.as_str()) => b.join(g).display().to_string(),
                 _ => g.clone(),
             };
             let c = Catalog::load(&path).map_err(|e| {

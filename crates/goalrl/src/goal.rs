@@ -105,6 +105,9 @@ impl Catalog {
         Ok(c)
     }
 
+    /// The built-in catalogs' names, which [`Catalog::load`] resolves before any path.
+    pub const BUILTIN: [&'static str; 4] = ["paper-table1", "paper-table4", "section5-goals", "section5-events"];
+
     /// Reads a catalog file, or one of the built-in names `paper-table1`, `paper-table4`,
     /// `section5-goals`, `section5-events`.
     pub fn load(name_or_path: &str) -> Result<Self> {

@@ -2,6 +2,8 @@
 //! this crate parses flags, shows progress, and writes files (atomically).
 
 mod draw;
+mod report;
+mod reproduce;
 
 use anyhow::{bail, Context, Result};
 use clap::{Parser, Subcommand};
@@ -49,11 +51,75 @@ enum Cmd {
         #[arg(long)]
         out: PathBuf,
     },
+    /// Reproduce the paper: run every built-in experiment (Tables 1-5, Section 4.1's small
+    /// arena, the figures) and write results.json, tables/, figures/, report.md and report.html.
+    Reproduce {
+        #[command(flatten)]
+        run: RunArgs,
+    },
+    /// Run experiment files (or built-in experiment ids) and write the same outputs.
+    Run {
+        /// Experiment TOML files, or built-in ids (table1-maintenance, …).
+        #[arg(required = true)]
+        experiments: Vec<String>,
+        #[command(flatten)]
+        run: RunArgs,
+    },
     /// Measure speed; prints one JSON object.
     Bench {
         #[command(subcommand)]
         cmd: BenchCmd,
     },
+}
+
+#[derive(clap::Args)]
+struct RunArgs {
+    /// Output directory (created; an interrupted run in it is resumed).
+    #[arg(long, default_value = "out")]
+    out: PathBuf,
+    /// A small budget for testing: 2 trials x 2,000 steps, long runs of 4,000 steps.
+    #[arg(long)]
+    quick: bool,
+    /// Trials per row (overrides the files and --quick).
+    #[arg(long)]
+    trials: Option<u32>,
+    /// Steps per trial (overrides the files and --quick).
+    #[arg(long)]
+    steps: Option<u64>,
+    /// Worker threads (default: one per core). Results do not depend on it.
+    #[arg(long)]
+    threads: Option<usize>,
+}
+
+impl RunArgs {
+    fn options(&self) -> Result<reproduce::Options> {
+        if self.trials == Some(0) {
+            bail!("--trials 0: run at least one trial");
+        }
+        if self.steps == Some(0) {
+            bail!("--steps 0: run at least one step");
+        }
+        if self.threads == Some(0) {
+            bail!("--threads 0: use at least one thread, or omit it for one per core");
+        }
+        let mut budget = if self.quick {
+            reproduce::QUICK
+        } else {
+            goalrl::experiment::Budget::default()
+        };
+        if self.trials.is_some() {
+            budget.trials = self.trials;
+        }
+        if self.steps.is_some() {
+            budget.steps = self.steps;
+        }
+        Ok(reproduce::Options {
+            out: self.out.clone(),
+            budget,
+            quick: self.quick,
+            threads: self.threads,
+        })
+    }
 }
 
 #[derive(Subcommand)]
@@ -101,6 +167,30 @@ fn main() {
 
 fn run(cli: Cli) -> Result<()> {
     match cli.cmd {
+        Cmd::Reproduce { run } => {
+            let opts = run.options()?;
+            let exps = goalrl::experiment::Experiment::builtin()?;
+            reproduce::execute(&exps, &opts)
+        }
+        Cmd::Run { experiments, run } => {
+            let opts = run.options()?;
+            // Validate every file before any work starts.
+            let exps = experiments
+                .iter()
+                .map(|p| goalrl::experiment::Experiment::load(p))
+                .collect::<std::result::Result<Vec<_>, _>>()?;
+            let mut ids = std::collections::BTreeSet::new();
+            for e in &exps {
+                if !ids.insert(e.spec.id.clone()) {
+                    bail!(
+                        "{}: id `{}` is used by two experiments; fix: give each experiment its own id",
+                        e.origin,
+                        e.spec.id
+                    );
+                }
+            }
+            reproduce::execute(&exps, &opts)
+        }
         Cmd::Arena { cmd: ArenaCmd::List } => {
             for (name, _) in PRESETS {
                 let a = Arena::preset(name)?;

@@ -1,0 +1,368 @@
+//! The reproduction's tables and reports, built from `results.json`'s data only.
+//!
+//! For every experiment: a CSV table, and in `report.md` / `report.html` the paper's value beside
+//! ours for each metric the paper prints, a verdict on the *pattern* (is the goal learned in both,
+//! in neither, or in one only), the differences that are large enough to notice (the rule is
+//! printed in the report), and the explanations written in the experiment files.
+
+use std::fmt::Write;
+
+use goalrl::experiment::Spread;
+use goalrl::results::{ExperimentResult, GoalResult, Results};
+
+/// A figure as embedded in the reports.
+pub struct FigureRef {
+    pub experiment: String,
+    pub id: String,
+    pub caption: String,
+    /// The SVG text (inlined in the HTML report).
+    pub svg: String,
+}
+
+fn num(v: f64) -> String {
+    if v.abs() >= 100.0 || v == v.round() {
+        format!("{v:.0}")
+    } else if v.abs() >= 10.0 {
+        format!("{v:.1}")
+    } else {
+        format!("{v:.2}")
+    }
+}
+
+/// Ours as `mean ± spread`, the spread of the paper's kind.
+fn ours(e: &ExperimentResult, g: &GoalResult, m: &str) -> String {
+    let s = &g.metrics[m];
+    let spread = match e.spread {
+        Spread::Sd => s.sd,
+        Spread::Ci95 => s.ci95,
+    };
+    format!("{} ± {}", num(s.mean), num(spread))
+}
+
+fn paper(g: &GoalResult, m: &str) -> String {
+    match g.paper.get(m) {
+        Some(p) => match p.spread {
+            Some(s) => format!("{} ± {}", num(p.mean), num(s)),
+            None => num(p.mean),
+        },
+        None => "—".into(),
+    }
+}
+
+/// Whether a goal counts as learned, by the paper's own reading of each table.
+pub fn learned(reward: &str, steps: u64, g: &GoalResult, paper: bool) -> Option<bool> {
+    let get = |m: &str| -> Option<f64> {
+        if paper {
+            g.paper.get(m).map(|p| p.mean)
+        } else {
+            g.metrics.get(m).map(|s| s.mean)
+        }
+    };
+    match reward {
+        // Section 4.1: M1 "high" for the learned goals (≥ 37), "very low" (≤ 1) otherwise.
+        "maintenance" => get("M1").map(|m1| m1 >= 5.0),
+        // Section 4.4: aG1 and aG5 "easily achieved"; the others a few times or never.
+        "achievement" => get("M2").map(|m2| m2 >= 0.01 * steps as f64),
+        // Sections 4.2, 4.3: every goal attained (M5 around a third of the steps).
+        "approach" | "avoidance" => get("M5").map(|m5| m5 >= 10.0),
+        _ => get("M2").map(|m2| m2 >= 0.25 * steps as f64),
+    }
+}
+
+/// The rule for a notable difference: beyond two combined spreads, beyond 10% of the larger
+/// value, and at least 2 (counts) or 2 percentage points.
+pub fn notable(e: &ExperimentResult, g: &GoalResult, m: &str) -> Option<String> {
+    let p = g.paper.get(m)?;
+    let s = &g.metrics[m];
+    let ours_spread = match e.spread {
+        Spread::Sd => s.sd,
+        Spread::Ci95 => s.ci95,
+    };
+    let diff = s.mean - p.mean;
+    let band = 2.0 * (p.spread.unwrap_or(0.0).powi(2) + ours_spread.powi(2)).sqrt();
+    if diff.abs() > band && diff.abs() > 0.1 * p.mean.abs().max(s.mean.abs()) && diff.abs() >= 2.0 {
+        let how = if p.mean.abs() > 1e-9 {
+            format!("{:.2}× the paper's", s.mean / p.mean)
+        } else {
+            "where the paper has 0".to_string()
+        };
+        Some(format!(
+            "{m}: ours {} vs the paper's {} ({how})",
+            ours(e, g, m),
+            paper(g, m)
+        ))
+    } else {
+        None
+    }
+}
+
+const RULE: &str = "A difference is listed when it exceeds twice the combined spread (the paper's ± and ours, \
+of the same kind), 10% of the larger value, and 2 units. \"Learned\" follows the paper's own reading: \
+maintenance M1 ≥ 5 periods; achievement M2 ≥ 1% of the steps; approach and avoidance M5 ≥ 10%; \
+compound M2 ≥ 25% of the steps.";
+
+/// One experiment's table as CSV: paper and ours for every shown metric.
+pub fn csv(e: &ExperimentResult) -> String {
+    let mut s = String::from("goal,label,arena");
+    for m in &e.metrics_shown {
+        let _ = write!(s, ",paper_{m},paper_{m}_spread,{m}_mean,{m}_sd,{m}_ci95");
+    }
+    s.push('\n');
+    for g in &e.goals {
+        let _ = write!(s, "{},\"{}\",{}", g.goal, g.label.replace('"', "'"), g.arena);
+        for m in &e.metrics_shown {
+            let (pm, ps) = match g.paper.get(m) {
+                Some(p) => (p.mean.to_string(), p.spread.map(|x| x.to_string()).unwrap_or_default()),
+                None => (String::new(), String::new()),
+            };
+            let o = &g.metrics[m];
+            let _ = write!(s, ",{pm},{ps},{},{},{}", o.mean, o.sd, o.ci95);
+        }
+        s.push('\n');
+    }
+    s
+}
+
+struct Section {
+    rows: Vec<Vec<String>>,
+    header: Vec<String>,
+    agree: usize,
+    compared: usize,
+    differences: Vec<(String, String)>,
+}
+
+fn section(e: &ExperimentResult) -> Section {
+    let mut header = vec!["goal".to_string(), "meaning".to_string()];
+    let spread = match e.spread {
+        Spread::Sd => "± sd",
+        Spread::Ci95 => "± 95% CI",
+    };
+    for m in &e.metrics_shown {
+        header.push(format!("{m} paper"));
+        header.push(format!("{m} ours ({spread})"));
+    }
+    header.push("learned: paper / ours".into());
+    let (mut agree, mut compared) = (0, 0);
+    let mut rows = Vec::new();
+    let mut differences = Vec::new();
+    for g in &e.goals {
+        let mut r = vec![g.goal.clone(), g.label.clone()];
+        for m in &e.metrics_shown {
+            r.push(paper(g, m));
+            r.push(ours(e, g, m));
+        }
+        let reward = g.reward.split(':').next().unwrap_or("");
+        let lp = learned(reward, e.steps, g, true);
+        let lo = learned(reward, e.steps, g, false);
+        let yn = |b: Option<bool>| match b {
+            Some(true) => "yes",
+            Some(false) => "no",
+            None => "—",
+        };
+        let mark = match (lp, lo) {
+            (Some(a), Some(b)) => {
+                compared += 1;
+                if a == b {
+                    agree += 1;
+                    ""
+                } else {
+                    " ✗"
+                }
+            }
+            _ => "",
+        };
+        r.push(format!("{} / {}{mark}", yn(lp), yn(lo)));
+        rows.push(r);
+        let diffs: Vec<String> = e.metrics_shown.iter().filter_map(|m| notable(e, g, m)).collect();
+        if !diffs.is_empty() || g.explain.is_some() {
+            let mut text = diffs.join("; ");
+            if let Some(x) = &g.explain {
+                if !text.is_empty() {
+                    text.push_str(". ");
+                }
+                text.push_str(x);
+            } else if !diffs.is_empty() {
+                text.push_str(". See the experiment's discussion.");
+            }
+            differences.push((g.goal.clone(), text));
+        }
+    }
+    Section {
+        rows,
+        header,
+        agree,
+        compared,
+        differences,
+    }
+}
+
+fn budget_line(e: &ExperimentResult) -> String {
+    format!(
+        "{} — arena `{}`, reward {}, {} trials × {} steps per row.",
+        e.paper, e.arena, e.reward, e.trials, e.steps
+    )
+}
+
+/// `report.md`.
+pub fn markdown(r: &Results, figures: &[FigureRef]) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "# goalrl reproduction of Dhakan et al., goal-type rewards\n");
+    let _ = writeln!(
+        s,
+        "goalrl {}{}. The paper's values beside ours for every table; `results.json` holds every \
+         metric of every trial. Choices the paper does not report (control period, motor model, α, γ, \
+         arena sizes) are listed with their evidence in `docs/REPRODUCTION.md` of the project.\n",
+        r.config.goalrl,
+        if r.config.quick {
+            " — **quick run: a small budget for testing; the numbers are not comparable with the paper's**"
+        } else {
+            ""
+        }
+    );
+    let _ = writeln!(s, "{RULE}\n");
+    for e in &r.experiments {
+        let sec = section(e);
+        let _ = writeln!(s, "## {} ({})\n", e.title, e.id);
+        let _ = writeln!(s, "{}\n", budget_line(e));
+        if !e.paper_note.is_empty() {
+            let _ = writeln!(s, "{}\n", e.paper_note);
+        }
+        let _ = writeln!(s, "| {} |", sec.header.join(" | "));
+        let _ = writeln!(s, "|{}", "---|".repeat(sec.header.len()));
+        for row in &sec.rows {
+            let _ = writeln!(s, "| {} |", row.join(" | "));
+        }
+        if sec.compared > 0 {
+            let _ = writeln!(
+                s,
+                "\nPattern: learned-or-not agrees with the paper for {} of {} goals.",
+                sec.agree, sec.compared
+            );
+        }
+        if !sec.differences.is_empty() {
+            let _ = writeln!(s, "\nNotable differences and explanations:\n");
+            for (g, t) in &sec.differences {
+                let _ = writeln!(s, "- **{g}** — {t}");
+            }
+        }
+        if !e.discussion.is_empty() {
+            let _ = writeln!(s, "\n{}", e.discussion);
+        }
+        let figs: Vec<&FigureRef> = figures.iter().filter(|f| f.experiment == e.id).collect();
+        if !figs.is_empty() {
+            let _ = writeln!(s);
+            for f in figs {
+                let _ = writeln!(s, "![{}](figures/{}.svg)\n*{}: {}*\n", f.caption, f.id, f.id, f.caption);
+            }
+        }
+        let _ = writeln!(s);
+    }
+    s
+}
+
+fn h(t: &str) -> String {
+    crate::draw::esc(t)
+}
+
+/// Inline markdown (`**bold**` and `code`) to HTML, for the texts of the experiment files.
+fn inline(t: &str) -> String {
+    let mut out = String::new();
+    let mut bold = false;
+    let mut code = false;
+    let esc = h(t);
+    let mut chars = esc.chars().peekable();
+    while let Some(c) = chars.next() {
+        if c == '*' && chars.peek() == Some(&'*') {
+            chars.next();
+            out.push_str(if bold { "</b>" } else { "<b>" });
+            bold = !bold;
+        } else if c == '`' {
+            out.push_str(if code { "</code>" } else { "<code>" });
+            code = !code;
+        } else {
+            out.push(c);
+        }
+    }
+    out
+}
+
+/// `report.html`: one self-contained file (styles and figures inlined).
+pub fn html(r: &Results, figures: &[FigureRef]) -> String {
+    let mut s = String::new();
+    s.push_str(
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>goalrl reproduction</title>\n<style>\n\
+         body{font-family:system-ui,sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;color:#222;line-height:1.45}\n\
+         table{border-collapse:collapse;margin:1em 0;font-size:0.9em}th,td{border:1px solid #ccc;padding:3px 7px;text-align:right}\n\
+         td:nth-child(2),th:nth-child(2),td:first-child{text-align:left}th{background:#f0ede4}tr.bad td:last-child{color:#b00;font-weight:bold}\n\
+         figure{margin:1.5em 0}figure svg{max-width:100%;height:auto;border:1px solid #eee}figcaption{font-size:0.9em;color:#555}\n\
+         .note{background:#fff8e0;padding:0.5em 1em;border-left:4px solid #e0b000}\n</style></head><body>\n",
+    );
+    let _ = writeln!(
+        s,
+        "<h1>goalrl reproduction of Dhakan et al., goal-type rewards</h1>\n<p>goalrl {}. The paper's values beside ours \
+         for every table; <code>results.json</code> holds every metric of every trial.</p>",
+        h(&r.config.goalrl)
+    );
+    if r.config.quick {
+        s.push_str("<p class=\"note\"><b>Quick run</b>: a small budget for testing; the numbers are not comparable with the paper's.</p>\n");
+    }
+    let _ = writeln!(s, "<p>{}</p>", h(RULE));
+    for e in &r.experiments {
+        let sec = section(e);
+        let _ = writeln!(
+            s,
+            "<h2 id=\"{}\">{} ({})</h2>\n<p>{}</p>",
+            h(&e.id),
+            h(&e.title),
+            h(&e.id),
+            inline(&budget_line(e))
+        );
+        if !e.paper_note.is_empty() {
+            let _ = writeln!(s, "<p class=\"note\">{}</p>", inline(&e.paper_note));
+        }
+        s.push_str("<table><tr>");
+        for c in &sec.header {
+            let _ = write!(s, "<th>{}</th>", h(c));
+        }
+        s.push_str("</tr>\n");
+        for row in &sec.rows {
+            let bad = row.last().is_some_and(|c| c.ends_with('✗'));
+            let _ = write!(s, "<tr{}>", if bad { " class=\"bad\"" } else { "" });
+            for c in row {
+                let _ = write!(s, "<td>{}</td>", h(c));
+            }
+            s.push_str("</tr>\n");
+        }
+        s.push_str("</table>\n");
+        if sec.compared > 0 {
+            let _ = writeln!(
+                s,
+                "<p>Pattern: learned-or-not agrees with the paper for {} of {} goals.</p>",
+                sec.agree, sec.compared
+            );
+        }
+        if !sec.differences.is_empty() {
+            s.push_str("<p>Notable differences and explanations:</p><ul>\n");
+            for (g, t) in &sec.differences {
+                let _ = writeln!(s, "<li><b>{}</b> — {}</li>", h(g), inline(t));
+            }
+            s.push_str("</ul>\n");
+        }
+        if !e.discussion.is_empty() {
+            for para in e.discussion.split("\n\n") {
+                let _ = writeln!(s, "<p>{}</p>", inline(para));
+            }
+        }
+        for f in figures.iter().filter(|f| f.experiment == e.id) {
+            let svg = f.svg.trim_start_matches(|c| c != '<');
+            let _ = writeln!(
+                s,
+                "<figure>{svg}<figcaption>{}: {}</figcaption></figure>",
+                h(&f.id),
+                h(&f.caption)
+            );
+        }
+    }
+    s.push_str("</body></html>\n");
+    s
+}

@@ -1,0 +1,217 @@
+//! `goalrl run` and `goalrl reproduce`: validate everything, run (resuming from the journal),
+//! then write results, tables, figures and reports, each file atomically.
+
+use anyhow::{Context, Result};
+use indicatif::{ProgressBar, ProgressStyle};
+use rayon::prelude::*;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::time::Instant;
+
+use goalrl::experiment::{count_trials, run_all, Budget, Experiment, FigureKind, RowRun, LONG_RUN};
+use goalrl::journal::Journal;
+use goalrl::opportunity::{geometric_map, Grid};
+use goalrl::results::assemble;
+
+use crate::draw;
+use crate::report::{self, FigureRef};
+use crate::write_atomic;
+
+/// `--quick`: 2 trials × 2,000 steps, long runs of 4,000.
+pub const QUICK: Budget = Budget {
+    trials: Some(2),
+    steps: Some(2_000),
+    long_steps: Some(4_000),
+};
+
+/// Orientation samples per cell of the geometric opportunity maps.
+const MAP_SAMPLES: u32 = 8;
+
+pub struct Options {
+    pub out: PathBuf,
+    pub budget: Budget,
+    pub quick: bool,
+    pub threads: Option<usize>,
+}
+
+/// Runs experiments into `opts.out`. Every input was validated when `exps` were compiled.
+pub fn execute(exps: &[Experiment], opts: &Options) -> Result<()> {
+    let t0 = Instant::now();
+    let out = &opts.out;
+    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    let journal = Journal::open(&out.join("journal.jsonl"))?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(opts.threads.unwrap_or(0))
+        .build()
+        .context("starting the thread pool")?;
+    let threads = pool.current_num_threads();
+    let total = count_trials(exps, &opts.budget);
+    let bar = ProgressBar::new(total);
+    bar.set_style(
+        ProgressStyle::with_template(
+            "{spinner} {msg:<10} [{bar:40}] {pos}/{len} trials  {elapsed_precise} (eta {eta})",
+        )
+        .expect("valid template")
+        .progress_chars("=> "),
+    );
+    bar.set_message("running");
+    let resumed = AtomicU64::new(0);
+    let runs = pool.install(|| {
+        run_all(exps, &opts.budget, &journal, |_, was_resumed| {
+            if was_resumed {
+                resumed.fetch_add(1, Ordering::Relaxed);
+            }
+            bar.inc(1);
+        })
+    })?;
+    bar.finish_and_clear();
+    let t_run = t0.elapsed().as_secs_f64();
+
+    let results = assemble(exps, &runs, &opts.budget, opts.quick);
+    let json = serde_json::to_string_pretty(&results)? + "\n";
+    write_atomic(&out.join("results.json"), json.as_bytes())?;
+    for e in &results.experiments {
+        write_atomic(
+            &out.join("tables").join(format!("{}.csv", e.id)),
+            report::csv(e).as_bytes(),
+        )?;
+    }
+
+    let t1 = Instant::now();
+    let figures = pool.install(|| figures(exps, &runs, &opts.budget))?;
+    pool.install(|| {
+        figures.par_iter().try_for_each(|f| -> Result<()> {
+            let base = out.join("figures");
+            write_atomic(&base.join(format!("{}.svg", f.id)), f.svg.as_bytes())?;
+            let png = draw::png(&f.svg).with_context(|| format!("rasterising {}", f.id))?;
+            write_atomic(&base.join(format!("{}.png", f.id)), &png)
+        })
+    })?;
+    let t_fig = t1.elapsed().as_secs_f64();
+    write_atomic(&out.join("report.md"), report::markdown(&results, &figures).as_bytes())?;
+    write_atomic(&out.join("report.html"), report::html(&results, &figures).as_bytes())?;
+    let wall = t0.elapsed().as_secs_f64();
+    let timing = serde_json::json!({
+        "threads": threads, "trials": total, "resumed_trials": resumed.load(Ordering::Relaxed),
+        "run_seconds": t_run, "figure_seconds": t_fig, "wall_seconds": wall,
+    });
+    write_atomic(
+        &out.join("timing.json"),
+        (serde_json::to_string_pretty(&timing)? + "\n").as_bytes(),
+    )?;
+
+    summary(&results, out, total, resumed.load(Ordering::Relaxed), threads, wall);
+    Ok(())
+}
+
+fn summary(r: &goalrl::results::Results, out: &Path, total: u64, resumed: u64, threads: usize, wall: f64) {
+    eprintln!(
+        "{} trials ({} from the journal) on {} threads in {:.1} s",
+        total, resumed, threads, wall
+    );
+    for e in &r.experiments {
+        let (mut agree, mut n) = (0, 0);
+        for g in &e.goals {
+            let reward = g.reward.split(':').next().unwrap_or("");
+            if let (Some(a), Some(b)) = (
+                report::learned(reward, e.steps, g, true),
+                report::learned(reward, e.steps, g, false),
+            ) {
+                n += 1;
+                agree += (a == b) as u32;
+            }
+        }
+        let pattern = if n > 0 {
+            format!("pattern agrees for {agree}/{n} goals")
+        } else {
+            "no paper values".into()
+        };
+        eprintln!("  {:<20} {:>2} rows  {pattern}", e.id, e.goals.len());
+    }
+    eprintln!(
+        "wrote {}/report.html (and report.md, results.json, tables/, figures/)",
+        out.display()
+    );
+}
+
+/// Every figure of every experiment, plus one learning-curve chart per experiment.
+fn figures(exps: &[Experiment], runs: &[Vec<RowRun>], budget: &Budget) -> Result<Vec<FigureRef>> {
+    let mut jobs = Vec::new();
+    for (ei, e) in exps.iter().enumerate() {
+        for f in &e.spec.figures {
+            jobs.push((ei, Some(f.clone())));
+        }
+        jobs.push((ei, None));
+    }
+    jobs.par_iter()
+        .map(|(ei, f)| -> Result<FigureRef> {
+            let e = &exps[*ei];
+            let rows = &runs[*ei];
+            let Some(f) = f else {
+                let series: Vec<(String, Vec<f64>)> =
+                    e.rows.iter().zip(rows).map(|(r, run)| (r.name.clone(), run.mean_curve())).collect();
+                return Ok(FigureRef {
+                    experiment: e.spec.id.clone(),
+                    id: format!("curves-{}", e.spec.id),
+                    caption: format!("Learning curves, {}", e.spec.title),
+                    svg: draw::curves_svg(
+                        &format!("{} ({})", e.spec.title, e.spec.id),
+                        e.spec.curve_window,
+                        &series,
+                    ),
+                });
+            };
+            let ri = e.row_index(&f.row).expect("validated");
+            let row = &e.rows[ri];
+            let run = &rows[ri];
+            let svg = match f.kind {
+                FigureKind::Trajectory => {
+                    let rec = if f.steps.is_some() {
+                        run.long.iter().find(|t| t.trial == LONG_RUN)
+                    } else {
+                        run.trials.first()
+                    };
+                    let pts = rec.and_then(|t| t.trajectory.as_deref()).unwrap_or(&[]);
+                    let steps = rec.map(|t| t.steps).unwrap_or(0);
+                    let caption = format!("{}: {} ({} steps)", f.id, f.caption, steps);
+                    draw::trajectory_svg(&row.sim, pts, &caption)
+                }
+                FigureKind::Opportunity => {
+                    let goal = row.goal.as_deref().expect("validated: a goal row");
+                    let geo = geometric_map(&row.sim, &e.space, goal, MAP_SAMPLES);
+                    let grid = Grid::of(row.sim.arena());
+                    let measured: Vec<f64> = run.reward_map(grid.len()).into_iter().map(|c| c as f64).collect();
+                    let received: f64 = measured.iter().sum();
+                    let caption = format!(
+                        "{}: {} — geometry: {:.3}% of placements read the goal's sensors; chance of the goal state {:.4}% (paper's convention, 9×9 buckets); reward received on {} steps over {} trials",
+                        f.id,
+                        f.caption,
+                        100.0 * geo.coverage,
+                        100.0 * geo.state_probability,
+                        received,
+                        e.trials(budget)
+                    );
+                    draw::heatmaps_svg(
+                        &row.sim,
+                        &grid,
+                        [
+                            ("geometric opportunity (goal's sensor pattern)", &geo.value),
+                            ("measured: steps rewarded, per 0.06 m cell", &measured),
+                        ],
+                        &caption,
+                    )
+                }
+                FigureKind::Curve => {
+                    let series = vec![(row.name.clone(), run.mean_curve())];
+                    draw::curves_svg(&f.caption, e.spec.curve_window, &series)
+                }
+            };
+            Ok(FigureRef {
+                experiment: e.spec.id.clone(),
+                id: f.id.clone(),
+                caption: f.caption.clone(),
+                svg,
+            })
+        })
+        .collect()
+}

@@ -1,0 +1,943 @@
+//! Experiments as data, and the runner that executes them.
+//!
+//! An experiment file (`experiments/*.toml`) names an arena, a state space, an action set, a goal
+//! catalog and a reward type (or rows with rules files), a budget (trials × steps), the learner's
+//! and the reward's parameters, a seed, the paper's reported values and the figures to draw:
+//!
+//! ```toml
+//! id = "table1-maintenance"
+//! title = "Maintenance goals in the 5 m arena"
+//! paper = "Table 1"
+//! arena = "open-5m"            # preset or arena file (relative to this file)
+//! space = "section4"           # default
+//! actions = "section4"         # default
+//! goals = "paper-table1"       # built-in catalog or catalog file
+//! reward = "maintenance"       # maintenance | approach | avoidance | achievement
+//! trials = 10                  # default
+//! steps = 25000                # default
+//! seed = 1
+//! metrics = ["M1", "M2", "M3", "M4"]   # the columns the paper reports
+//! [reward_params]              # rho, sigma, phi, distance = { kind = "euclidean" } (the paper's defaults)
+//! [learner]                    # alpha, gamma, planning_steps, epsilon = { kind = "linear", start = 0.15 }, …
+//! [robot]                      # any e-puck parameter (defaults: Webots' e-puck)
+//! [paper_values]
+//! G1 = { M1 = [37, 8], M2 = [493, 91] }  # [mean] or [mean, ± spread]
+//! [[figure]]
+//! id = "fig2a"
+//! kind = "trajectory"          # trajectory | opportunity | curve
+//! row = "G1"
+//! ```
+//!
+//! Without `[[row]]` tables every goal of the catalog is a row (`only = [...]` picks some); a
+//! `[[row]]` may instead name its own `arena`, `rules` file (a compound reward) or `goal`.
+//!
+//! ## Runner design
+//!
+//! A *row* (one goal or one rule set) runs `trials` trials one after another, because the robot's
+//! pose at the end of a trial is the start of the next (Section 4.1); the Q-table and the model are
+//! fresh in each. Rows are independent, so the runner spreads rows (and the long figure runs) over
+//! rayon's pool. Every trial's seed is [`derive_seed`]`(seed, [experiment, row, trial])`, and the
+//! simulator's noise generator is re-seeded from it at the start of every trial, so a trial's
+//! result depends only on its coordinates and its start pose: results are bit-identical whatever
+//! the number of threads, and a journaled trial can be resumed from its recorded end pose.
+
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use goalrl_sim::{Arena, EpuckParams, RobotState, Simulator};
+
+use crate::compound::Compound;
+use crate::dynaq::{DynaQ, DynaQParams};
+use crate::env::{ActionSet, Environment, EpuckEnv};
+use crate::error::{Error, Result};
+use crate::goal::{Catalog, GoalKind};
+use crate::metrics::{Metrics, Summary, NAMES};
+use crate::opportunity::Grid;
+use crate::reward::{AvoidanceMode, GoalType, Outcome, Primitive, RewardFunction, RewardParams};
+use crate::rng::{derive_seed, hash_str, rng};
+use crate::space::StateSpace;
+use crate::trial::run_trial;
+
+/// The paper's experiments, shipped with the library (also in `experiments/`).
+pub const BUILTIN: [(&str, &str); 6] = [
+    (
+        "table1-maintenance",
+        include_str!("../../../experiments/table1-maintenance.toml"),
+    ),
+    (
+        "table2-approach",
+        include_str!("../../../experiments/table2-approach.toml"),
+    ),
+    (
+        "table3-avoidance",
+        include_str!("../../../experiments/table3-avoidance.toml"),
+    ),
+    (
+        "table4-achievement",
+        include_str!("../../../experiments/table4-achievement.toml"),
+    ),
+    ("small-arena", include_str!("../../../experiments/small-arena.toml")),
+    (
+        "table5-compound",
+        include_str!("../../../experiments/table5-compound.toml"),
+    ),
+];
+
+fn default_space() -> String {
+    "section4".into()
+}
+fn default_trials() -> u32 {
+    10
+}
+fn default_steps() -> u64 {
+    25_000
+}
+fn default_window() -> u64 {
+    1_000
+}
+
+/// How the paper's `±` figures are to be read.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum Spread {
+    /// Sample standard deviation (Tables 1, 2, 3, 5).
+    #[default]
+    Sd,
+    /// Half-width of a 95% confidence interval (Table 4).
+    Ci95,
+}
+
+/// What a figure shows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum FigureKind {
+    /// The path of the robot in one trial (the first, or a long run with `steps`).
+    Trajectory,
+    /// The opportunity map: the counting argument from the geometry beside where reward was
+    /// received.
+    Opportunity,
+    /// Reward per `curve_window` steps, mean over trials.
+    Curve,
+}
+
+/// A figure to draw from a row's results.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FigureSpec {
+    /// File stem (`fig2a`).
+    pub id: String,
+    pub kind: FigureKind,
+    /// The row it draws.
+    pub row: String,
+    /// For trajectories: a separate long run of this many steps instead of the first trial.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub steps: Option<u64>,
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub caption: String,
+}
+
+/// One row as written.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct RowSpec {
+    /// Row id (defaults to the goal id).
+    #[serde(default)]
+    pub name: Option<String>,
+    /// A human label ("Wall following").
+    #[serde(default)]
+    pub label: Option<String>,
+    /// A goal id in the experiment's catalog.
+    #[serde(default)]
+    pub goal: Option<String>,
+    /// A rules file or built-in rule set: a compound reward.
+    #[serde(default)]
+    pub rules: Option<String>,
+    /// Overrides the experiment's arena.
+    #[serde(default)]
+    pub arena: Option<String>,
+    /// Overrides the experiment's reward type.
+    #[serde(default)]
+    pub reward: Option<GoalType>,
+}
+
+/// An experiment file as written.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ExperimentSpec {
+    pub id: String,
+    #[serde(default)]
+    pub title: String,
+    /// The paper's artifact ("Table 1").
+    #[serde(default)]
+    pub paper: String,
+    /// What the paper says where it gives no numbers, and other context for the report.
+    #[serde(default)]
+    pub paper_note: String,
+    #[serde(default)]
+    pub arena: Option<String>,
+    #[serde(default = "default_space")]
+    pub space: String,
+    #[serde(default = "default_space")]
+    pub actions: String,
+    #[serde(default)]
+    pub goals: Option<String>,
+    #[serde(default)]
+    pub reward: Option<GoalType>,
+    #[serde(default)]
+    pub avoidance: AvoidanceMode,
+    /// A subset of the catalog's goals, in this order.
+    #[serde(default)]
+    pub only: Vec<String>,
+    #[serde(default, rename = "row")]
+    pub rows: Vec<RowSpec>,
+    #[serde(default = "default_trials")]
+    pub trials: u32,
+    #[serde(default = "default_steps")]
+    pub steps: u64,
+    #[serde(default)]
+    pub seed: u64,
+    /// Window of the learning curve, steps.
+    #[serde(default = "default_window")]
+    pub curve_window: u64,
+    /// Metrics the report shows (the paper's columns).
+    #[serde(default)]
+    pub metrics: Vec<String>,
+    #[serde(default)]
+    pub spread: Spread,
+    #[serde(default)]
+    pub reward_params: RewardParams,
+    #[serde(default)]
+    pub learner: DynaQParams,
+    #[serde(default)]
+    pub robot: EpuckParams,
+    /// The paper's values: row → metric → `[mean]` or `[mean, spread]`.
+    #[serde(default)]
+    pub paper_values: BTreeMap<String, BTreeMap<String, Vec<f64>>>,
+    /// Per-row explanations of differences from the paper, shown in the report.
+    #[serde(default)]
+    pub explain: BTreeMap<String, String>,
+    /// The experiment's comparison with the paper in words, shown in the report.
+    #[serde(default)]
+    pub discussion: String,
+    #[serde(default, rename = "figure")]
+    pub figures: Vec<FigureSpec>,
+}
+
+/// The reward of a row.
+#[derive(Debug, Clone, PartialEq)]
+pub enum RowReward {
+    Primitive(Primitive),
+    Compound(Compound),
+}
+
+impl RewardFunction for RowReward {
+    #[inline]
+    fn evaluate(&self, prev: &[f64], cur: &[f64]) -> Outcome {
+        match self {
+            RowReward::Primitive(p) => p.evaluate(prev, cur),
+            RowReward::Compound(c) => c.evaluate(prev, cur),
+        }
+    }
+}
+
+/// A compiled row: everything one chain of trials needs.
+#[derive(Debug, Clone)]
+pub struct Row {
+    pub name: String,
+    pub label: String,
+    pub arena: String,
+    /// `maintenance`, …, or `compound:<rules>`.
+    pub reward_name: String,
+    pub goal: Option<Vec<f64>>,
+    pub sim: Simulator,
+    pub reward: RowReward,
+    /// Hash of everything that determines this row's results (journal key).
+    pub fingerprint: u64,
+}
+
+/// A compiled, validated experiment.
+#[derive(Debug, Clone)]
+pub struct Experiment {
+    pub spec: ExperimentSpec,
+    /// The file it came from (for messages).
+    pub origin: String,
+    pub space: StateSpace,
+    pub actions: ActionSet,
+    pub rows: Vec<Row>,
+}
+
+/// Trials and steps, overriding the files' (`--quick`, `--trials`, `--steps`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub struct Budget {
+    pub trials: Option<u32>,
+    pub steps: Option<u64>,
+    /// Steps of the long figure runs (default: as written).
+    pub long_steps: Option<u64>,
+}
+
+fn resolve(base: Option<&Path>, name: &str, builtin: bool) -> String {
+    match base {
+        Some(b) if !builtin && Path::new(name).is_relative() => b.join(name).display().to_string(),
+        _ => name.to_string(),
+    }
+}
+
+fn load_arena(base: Option<&Path>, name: &str, origin: &str, field: &str, body: f64) -> Result<Arena> {
+    let builtin = goalrl_sim::PRESETS.iter().any(|(n, _)| *n == name);
+    Arena::load(&resolve(base, name, builtin), body).map_err(|e| {
+        Error::invalid(
+            origin,
+            field,
+            format!("cannot load arena `{name}`: {e}"),
+            "name a preset (`goalrl arena list`) or an arena TOML file",
+        )
+    })
+}
+
+impl Experiment {
+    /// Parses and validates an experiment; relative paths are resolved against `base`.
+    pub fn from_toml(text: &str, origin: &str, base: Option<&Path>) -> Result<Self> {
+        let spec: ExperimentSpec = toml::from_str(text).map_err(|e| Error::Parse {
+            file: origin.to_string(),
+            message: e.to_string(),
+        })?;
+        Self::compile(spec, origin, base)
+    }
+
+    /// A built-in experiment by id, or an experiment file.
+    pub fn load(name_or_path: &str) -> Result<Self> {
+        if let Some((id, text)) = BUILTIN.iter().find(|(n, _)| *n == name_or_path) {
+            return Self::from_toml(text, &format!("experiments/{id}.toml"), None);
+        }
+        let text = std::fs::read_to_string(name_or_path).map_err(|e| Error::io(name_or_path, e))?;
+        Self::from_toml(&text, name_or_path, Path::new(name_or_path).parent())
+    }
+
+    /// All the paper's experiments.
+    pub fn builtin() -> Result<Vec<Self>> {
+        BUILTIN.iter().map(|(id, _)| Self::load(id)).collect()
+    }
+
+    fn compile(spec: ExperimentSpec, origin: &str, base: Option<&Path>) -> Result<Self> {
+        if spec.id.trim().is_empty() || spec.id.contains(['/', '\\', ' ']) {
+            return Err(Error::invalid(
+                origin,
+                "id",
+                format!("`{}` is empty or holds a space or slash", spec.id),
+                "use a short id such as `table1-maintenance` (it names output files)",
+            ));
+        }
+        if spec.trials == 0 {
+            return Err(Error::invalid(origin, "trials", "is 0", "run at least one trial"));
+        }
+        if spec.steps == 0 {
+            return Err(Error::invalid(origin, "steps", "is 0", "run at least one step"));
+        }
+        if spec.curve_window == 0 {
+            return Err(Error::invalid(
+                origin,
+                "curve_window",
+                "is 0",
+                "use a window of at least one step, e.g. 1000",
+            ));
+        }
+        for (i, m) in spec.metrics.iter().enumerate() {
+            if !NAMES.contains(&m.as_str()) {
+                return Err(Error::invalid(
+                    origin,
+                    format!("metrics[{i}]"),
+                    format!("`{m}` is not a metric"),
+                    "use M1 … M7",
+                ));
+            }
+        }
+        let space = StateSpace::preset(&spec.space).map_err(|_| {
+            Error::invalid(
+                origin,
+                "space",
+                format!("`{}` is not a known state space", spec.space),
+                "use `section4` or `section5`",
+            )
+        })?;
+        let actions = ActionSet::preset(&spec.actions).map_err(|_| {
+            Error::invalid(
+                origin,
+                "actions",
+                format!("`{}` is not a known action set", spec.actions),
+                "use `section4` or `section5`",
+            )
+        })?;
+        spec.learner.validate(origin)?;
+        spec.reward_params.validate(origin, space.len())?;
+        spec.robot.check().map_err(|(field, problem)| {
+            Error::invalid(
+                origin,
+                format!("robot.{field}"),
+                problem,
+                "see `EpuckParams` for valid values",
+            )
+        })?;
+
+        let catalog = match &spec.goals {
+            Some(g) => {
+                let builtin = Catalog::BUILTIN.contains(&g.as_str());
+                let c = Catalog::load(&resolve(base, g, builtin)).map_err(|e| {
+                    Error::invalid(
+                        origin,
+                        "goals",
+                        format!("cannot load `{g}`: {e}"),
+                        "name a built-in catalog or a catalog file",
+                    )
+                })?;
+                if c.state_space().names() != space.names() {
+                    return Err(Error::invalid(
+                        origin,
+                        "goals",
+                        format!(
+                            "catalog `{}` is in space `{}`, the experiment in `{}`",
+                            c.name,
+                            c.state_space().name,
+                            space.name
+                        ),
+                        "use a catalog written in the experiment's state space",
+                    ));
+                }
+                Some(c)
+            }
+            None => None,
+        };
+
+        // Rows: written, or one per goal of the catalog.
+        let mut row_specs = spec.rows.clone();
+        if row_specs.is_empty() {
+            let Some(c) = &catalog else {
+                return Err(Error::invalid(
+                    origin,
+                    "goals",
+                    "is missing and there are no [[row]] tables",
+                    "name a goal catalog (`goals = \"paper-table1\"`) or write [[row]] tables",
+                ));
+            };
+            let ids: Vec<String> = if spec.only.is_empty() {
+                c.goals.iter().map(|g| g.id.clone()).collect()
+            } else {
+                spec.only.clone()
+            };
+            row_specs = ids
+                .into_iter()
+                .map(|id| RowSpec {
+                    goal: Some(id),
+                    ..RowSpec::default()
+                })
+                .collect();
+        }
+
+        let body = spec.robot.body_radius;
+        let mut arenas: BTreeMap<String, Arena> = BTreeMap::new();
+        let spec_json = serde_json::to_string(&spec).expect("specs serialise");
+        let mut rows = Vec::new();
+        for (i, r) in row_specs.iter().enumerate() {
+            let field = |f: &str| format!("row[{i}].{f}");
+            let arena_name = r.arena.clone().or_else(|| spec.arena.clone()).ok_or_else(|| {
+                Error::invalid(
+                    origin,
+                    field("arena"),
+                    "no arena is given",
+                    "set `arena` at the top or in the row",
+                )
+            })?;
+            if !arenas.contains_key(&arena_name) {
+                let f = if r.arena.is_some() {
+                    field("arena")
+                } else {
+                    "arena".into()
+                };
+                arenas.insert(arena_name.clone(), load_arena(base, &arena_name, origin, &f, body)?);
+            }
+            let sim = Simulator::new(arenas[&arena_name].clone(), spec.robot.clone())?;
+            let (name, label, reward_name, goal, reward) = if let Some(rules) = &r.rules {
+                let builtin = crate::compound::BUILTIN_RULES.iter().any(|(n, _)| n == rules);
+                let c = Compound::load(&resolve(base, rules, builtin), &spec.reward_params).map_err(|e| {
+                    Error::invalid(
+                        origin,
+                        field("rules"),
+                        format!("cannot load `{rules}`: {e}"),
+                        "name a built-in rule set (wall-following, obstacle-avoidance, track-following) or a rules file",
+                    )
+                })?;
+                let name = r.name.clone().unwrap_or_else(|| c.name.clone());
+                let label = r.label.clone().unwrap_or_else(|| c.name.clone());
+                (
+                    name,
+                    label,
+                    format!("compound:{}", c.name),
+                    None,
+                    RowReward::Compound(c),
+                )
+            } else {
+                let Some(goal_id) = &r.goal else {
+                    return Err(Error::invalid(
+                        origin,
+                        field("goal"),
+                        "the row names neither a goal nor rules",
+                        "give the row `goal = \"G1\"` or `rules = \"wall-following\"`",
+                    ));
+                };
+                let Some(c) = &catalog else {
+                    return Err(Error::invalid(
+                        origin,
+                        "goals",
+                        "is missing but rows name goals",
+                        "name the goal catalog with `goals = ...`",
+                    ));
+                };
+                let g = c.get(goal_id).ok_or_else(|| {
+                    Error::invalid(
+                        origin,
+                        if spec.rows.is_empty() {
+                            format!("only[{i}]")
+                        } else {
+                            field("goal")
+                        },
+                        format!("`{goal_id}` is not in catalog `{}`", c.name),
+                        format!(
+                            "use one of: {}",
+                            c.goals.iter().map(|g| g.id.as_str()).collect::<Vec<_>>().join(", ")
+                        ),
+                    )
+                })?;
+                let ty = r.reward.or(spec.reward).ok_or_else(|| {
+                    Error::invalid(
+                        origin,
+                        "reward",
+                        "is missing",
+                        "set `reward = \"maintenance\"` (or approach, avoidance, achievement)",
+                    )
+                })?;
+                let want = if ty == GoalType::Achievement {
+                    GoalKind::Event
+                } else {
+                    GoalKind::State
+                };
+                if c.kind != want {
+                    return Err(Error::invalid(
+                        origin,
+                        "reward",
+                        format!(
+                            "a {} reward needs {:?} goals but `{}` holds {:?} goals",
+                            ty.as_str(),
+                            want,
+                            c.name,
+                            c.kind
+                        ),
+                        "achievement takes event catalogs (paper-table4); the others state catalogs (paper-table1)",
+                    ));
+                }
+                let p = Primitive::new(ty, g.values.clone(), spec.reward_params.clone(), &space)?
+                    .with_avoidance(spec.avoidance);
+                let name = r.name.clone().unwrap_or_else(|| g.id.clone());
+                let label = r.label.clone().unwrap_or_else(|| g.meaning.clone());
+                (
+                    name,
+                    label,
+                    ty.as_str().to_string(),
+                    Some(g.values.clone()),
+                    RowReward::Primitive(p),
+                )
+            };
+            if rows.iter().any(|x: &Row| x.name == name) {
+                return Err(Error::invalid(
+                    origin,
+                    field("name"),
+                    format!("row `{name}` appears twice"),
+                    "give every row a unique name",
+                ));
+            }
+            let fingerprint = hash_str(&format!(
+                "{}|{spec_json}|{name}|{reward_name}|{goal:?}|{:?}|{arena_name}",
+                env!("CARGO_PKG_VERSION"),
+                reward_fingerprint(&reward),
+            ));
+            rows.push(Row {
+                name,
+                label,
+                arena: arena_name,
+                reward_name,
+                goal,
+                sim,
+                reward,
+                fingerprint,
+            });
+        }
+
+        for key in spec.paper_values.keys().chain(spec.explain.keys()) {
+            if !rows.iter().any(|r| &r.name == key) {
+                return Err(Error::invalid(
+                    origin,
+                    format!("paper_values / explain `{key}`"),
+                    format!("`{key}` is not a row of this experiment"),
+                    "key the paper's values by row name (the goal id)",
+                ));
+            }
+        }
+        for (row, vals) in &spec.paper_values {
+            for (m, v) in vals {
+                if !NAMES.contains(&m.as_str()) || v.is_empty() || v.len() > 2 || v.iter().any(|x| !x.is_finite()) {
+                    return Err(Error::invalid(
+                        origin,
+                        format!("paper_values.{row}.{m}"),
+                        format!("{v:?} is not `[mean]` or `[mean, spread]` of a metric M1…M7"),
+                        "write e.g. `M1 = [37, 8]`",
+                    ));
+                }
+            }
+        }
+        for (i, f) in spec.figures.iter().enumerate() {
+            if !rows.iter().any(|r| r.name == f.row) {
+                return Err(Error::invalid(
+                    origin,
+                    format!("figure[{i}].row"),
+                    format!("`{}` is not a row of this experiment", f.row),
+                    "name a row (the goal id, or the row's name)",
+                ));
+            }
+            if f.kind == FigureKind::Opportunity && !rows.iter().any(|r| r.name == f.row && r.goal.is_some()) {
+                return Err(Error::invalid(
+                    origin,
+                    format!("figure[{i}].kind"),
+                    "an opportunity map needs a state goal",
+                    "draw opportunity maps for goal rows only",
+                ));
+            }
+            if f.steps == Some(0) {
+                return Err(Error::invalid(
+                    origin,
+                    format!("figure[{i}].steps"),
+                    "is 0",
+                    "omit it or give a positive count",
+                ));
+            }
+        }
+        Ok(Experiment {
+            origin: origin.to_string(),
+            space,
+            actions,
+            rows,
+            spec,
+        })
+    }
+
+    /// Trials after the budget override.
+    pub fn trials(&self, b: &Budget) -> u32 {
+        b.trials.unwrap_or(self.spec.trials)
+    }
+
+    /// Steps per trial after the budget override.
+    pub fn steps(&self, b: &Budget) -> u64 {
+        b.steps.unwrap_or(self.spec.steps)
+    }
+
+    /// The long runs the figures ask for: `(row index, steps, figure id)`.
+    pub fn long_runs(&self, b: &Budget) -> Vec<(usize, u64, String)> {
+        self.spec
+            .figures
+            .iter()
+            .filter(|f| f.kind == FigureKind::Trajectory)
+            .filter_map(|f| {
+                let steps = b.long_steps.or(f.steps.map(|s| s.max(1)))?;
+                f.steps?;
+                Some((self.row_index(&f.row)?, steps, f.id.clone()))
+            })
+            .collect()
+    }
+
+    pub fn row_index(&self, name: &str) -> Option<usize> {
+        self.rows.iter().position(|r| r.name == name)
+    }
+
+    /// Whether trial `trial` of row `row` records its trajectory or where reward was received.
+    pub fn recording(&self, row: usize, trial: u32) -> Recording {
+        let name = &self.rows[row].name;
+        let figs = || self.spec.figures.iter().filter(|f| &f.row == name);
+        Recording {
+            trajectory: trial == 0 && figs().any(|f| f.kind == FigureKind::Trajectory && f.steps.is_none()),
+            rewards: figs().any(|f| f.kind == FigureKind::Opportunity),
+        }
+    }
+
+    /// The seed of trial `trial` of row `row` (`u32::MAX` names the long run).
+    pub fn trial_seed(&self, row: usize, trial: u32) -> u64 {
+        derive_seed(
+            self.spec.seed,
+            &[hash_str(&self.spec.id), hash_str(&self.rows[row].name), trial as u64],
+        )
+    }
+
+    /// Runs one trial of row `row` from `start` (the arena's start pose when `None`).
+    pub fn run_trial(
+        &self,
+        row: usize,
+        trial: u32,
+        steps: u64,
+        start: Option<&RobotState>,
+        rec: Recording,
+    ) -> Result<TrialRecord> {
+        let r = &self.rows[row];
+        let seed = self.trial_seed(row, trial);
+        let mut env = EpuckEnv::new(r.sim.clone(), self.space.clone(), self.actions, derive_seed(seed, &[1]))?;
+        if let Some(s) = start {
+            env.set_robot(*s);
+        }
+        let mut agent = DynaQ::new(self.spec.learner, self.space.num_states(), env.num_actions())?;
+        let mut rng = rng(derive_seed(seed, &[2]));
+        let stride = (steps / TRAJECTORY_POINTS).max(1);
+        let mut trajectory = Vec::new();
+        let grid = Grid::of(r.sim.arena());
+        let mut cells: BTreeMap<u32, u32> = BTreeMap::new();
+        if rec.trajectory {
+            let p = env.robot();
+            trajectory.push([p.x as f32, p.y as f32]);
+        }
+        let res = run_trial(
+            &mut env,
+            &r.reward,
+            &mut agent,
+            steps,
+            self.spec.curve_window,
+            &mut rng,
+            |t, e: &EpuckEnv, o| {
+                let p = e.robot();
+                if rec.trajectory && (t + 1) % stride == 0 {
+                    trajectory.push([p.x as f32, p.y as f32]);
+                }
+                if rec.rewards && o.success {
+                    if let Some(c) = grid.cell_of(p.x, p.y) {
+                        *cells.entry(c).or_default() += 1;
+                    }
+                }
+            },
+        );
+        Ok(TrialRecord {
+            experiment: self.spec.id.clone(),
+            row: r.name.clone(),
+            trial,
+            fingerprint: r.fingerprint,
+            steps,
+            metrics: res.metrics,
+            curve: res.curve,
+            end: *env.robot(),
+            trajectory: rec.trajectory.then_some(trajectory),
+            reward_cells: rec.rewards.then(|| cells.into_iter().map(|(c, n)| [c, n]).collect()),
+        })
+    }
+}
+
+fn reward_fingerprint(r: &RowReward) -> String {
+    match r {
+        RowReward::Primitive(p) => format!("{:?}", p),
+        RowReward::Compound(c) => format!("{:?}", c),
+    }
+}
+
+/// At most about this many points are kept of a trajectory.
+pub const TRAJECTORY_POINTS: u64 = 5_000;
+
+/// What a trial records besides its metrics.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Recording {
+    pub trajectory: bool,
+    pub rewards: bool,
+}
+
+/// One finished trial: what the journal stores and the results are built from.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TrialRecord {
+    pub experiment: String,
+    pub row: String,
+    /// Trial number; [`LONG_RUN`] for a long figure run.
+    pub trial: u32,
+    pub fingerprint: u64,
+    pub steps: u64,
+    pub metrics: Metrics,
+    pub curve: Vec<f64>,
+    /// The robot at the end: the start of the next trial.
+    pub end: RobotState,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub trajectory: Option<Vec<[f32; 2]>>,
+    /// `[cell, count]` of the steps that received σ, on [`Grid::of`] the arena.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reward_cells: Option<Vec<[u32; 2]>>,
+}
+
+/// The trial number of a long figure run.
+pub const LONG_RUN: u32 = u32::MAX;
+
+/// The finished trials of one row, in order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RowRun {
+    pub trials: Vec<TrialRecord>,
+    pub long: Vec<TrialRecord>,
+}
+
+impl RowRun {
+    /// Mean and spread of a metric over the trials.
+    pub fn summary(&self, metric: &str) -> Summary {
+        let v: Vec<f64> = self
+            .trials
+            .iter()
+            .map(|t| t.metrics.get(metric).unwrap_or(f64::NAN))
+            .collect();
+        Summary::of(&v)
+    }
+
+    /// Mean learning curve over the trials.
+    pub fn mean_curve(&self) -> Vec<f64> {
+        let n = self.trials.iter().map(|t| t.curve.len()).max().unwrap_or(0);
+        (0..n)
+            .map(|i| {
+                let v: Vec<f64> = self.trials.iter().filter_map(|t| t.curve.get(i).copied()).collect();
+                v.iter().sum::<f64>() / v.len().max(1) as f64
+            })
+            .collect()
+    }
+
+    /// Reward counts per cell summed over the trials.
+    pub fn reward_map(&self, cells: usize) -> Vec<u32> {
+        let mut m = vec![0u32; cells];
+        for t in &self.trials {
+            for [c, n] in t.reward_cells.iter().flatten() {
+                if let Some(x) = m.get_mut(*c as usize) {
+                    *x += n;
+                }
+            }
+        }
+        m
+    }
+}
+
+/// A unit of work: a row's chain of trials, or one long run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Task {
+    Chain { exp: usize, row: usize },
+    Long { exp: usize, row: usize, steps: u64 },
+}
+
+/// Where finished trials are kept and looked up (the journal; in memory for tests).
+pub trait TrialStore: Sync {
+    /// A finished trial with this fingerprint, if stored.
+    fn get(&self, experiment: &str, row: &str, trial: u32, fingerprint: u64) -> Option<TrialRecord>;
+    /// Stores a finished trial. Called from worker threads.
+    fn put(&self, record: &TrialRecord) -> Result<()>;
+}
+
+/// A store that keeps nothing.
+pub struct NoStore;
+
+impl TrialStore for NoStore {
+    fn get(&self, _: &str, _: &str, _: u32, _: u64) -> Option<TrialRecord> {
+        None
+    }
+    fn put(&self, _: &TrialRecord) -> Result<()> {
+        Ok(())
+    }
+}
+
+/// Number of trials (long runs included) a run of these experiments does.
+pub fn count_trials(exps: &[Experiment], budget: &Budget) -> u64 {
+    exps.iter()
+        .map(|e| e.rows.len() as u64 * e.trials(budget) as u64 + e.long_runs(budget).len() as u64)
+        .sum()
+}
+
+/// Runs every row of every experiment (in the current rayon pool), skipping trials the store
+/// already has. `on_trial(record, resumed)` is called after each trial. Returns, per
+/// experiment, per row, the finished trials.
+pub fn run_all<F>(exps: &[Experiment], budget: &Budget, store: &dyn TrialStore, on_trial: F) -> Result<Vec<Vec<RowRun>>>
+where
+    F: Fn(&TrialRecord, bool) + Sync,
+{
+    use rayon::prelude::*;
+    let mut tasks = Vec::new();
+    for (ei, e) in exps.iter().enumerate() {
+        for (row, steps, _) in e.long_runs(budget) {
+            tasks.push(Task::Long { exp: ei, row, steps });
+        }
+        for row in 0..e.rows.len() {
+            tasks.push(Task::Chain { exp: ei, row });
+        }
+    }
+    tasks.dedup();
+    let done: Vec<(Task, Vec<TrialRecord>)> = tasks
+        .par_iter()
+        .map(|&task| -> Result<(Task, Vec<TrialRecord>)> {
+            let mut out = Vec::new();
+            match task {
+                Task::Chain { exp, row } => {
+                    let e = &exps[exp];
+                    let r = &e.rows[row];
+                    let steps = e.steps(budget);
+                    let mut start: Option<RobotState> = None;
+                    for trial in 0..e.trials(budget) {
+                        let rec = match store.get(&e.spec.id, &r.name, trial, r.fingerprint) {
+                            Some(t) if t.steps == steps => {
+                                on_trial(&t, true);
+                                t
+                            }
+                            _ => {
+                                let t = e.run_trial(row, trial, steps, start.as_ref(), e.recording(row, trial))?;
+                                store.put(&t)?;
+                                on_trial(&t, false);
+                                t
+                            }
+                        };
+                        start = Some(rec.end);
+                        out.push(rec);
+                    }
+                }
+                Task::Long { exp, row, steps } => {
+                    let e = &exps[exp];
+                    let r = &e.rows[row];
+                    let rec = match store.get(&e.spec.id, &r.name, LONG_RUN, r.fingerprint) {
+                        Some(t) if t.steps == steps => {
+                            on_trial(&t, true);
+                            t
+                        }
+                        _ => {
+                            let rec = Recording {
+                                trajectory: true,
+                                rewards: false,
+                            };
+                            let t = e.run_trial(row, LONG_RUN, steps, None, rec)?;
+                            store.put(&t)?;
+                            on_trial(&t, false);
+                            t
+                        }
+                    };
+                    out.push(rec);
+                }
+            }
+            Ok((task, out))
+        })
+        .collect::<Result<Vec<_>>>()?;
+
+    let mut runs: Vec<Vec<RowRun>> = exps
+        .iter()
+        .map(|e| {
+            e.rows
+                .iter()
+                .map(|_| RowRun {
+                    trials: vec![],
+                    long: vec![],
+                })
+                .collect()
+        })
+        .collect();
+    for (task, recs) in done {
+        match task {
+            Task::Chain { exp, row } => runs[exp][row].trials = recs,
+            Task::Long { exp, row, .. } => runs[exp][row].long.extend(recs),
+        }
+    }
+    Ok(runs)
+}

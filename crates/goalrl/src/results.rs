@@ -1,0 +1,171 @@
+//! `results.json`: the reproduction's public, versioned output.
+//!
+//! ```text
+//! { "version": 1,
+//!   "config": { "goalrl": "0.1.0", "quick": false, "trials": null, "steps": null, "long_steps": null },
+//!   "experiments": [
+//!     { "id": "table1-maintenance", "title": …, "paper": "Table 1", "arena": "open-5m",
+//!       "reward": "maintenance", "trials": 10, "steps": 25000, "metrics_shown": ["M1", …],
+//!       "spread": "sd",
+//!       "goals": [
+//!         { "goal": "G1", "label": "Move forward at high speed", "arena": "open-5m",
+//!           "reward": "maintenance", "values": [2.5, …],
+//!           "metrics": { "M1": { "mean", "sd", "ci95", "values": [one per trial] }, … "M7": … },
+//!           "paper": { "M1": { "mean": 37, "spread": 8, "kind": "sd" }, … },
+//!           "curve": [mean reward per curve_window steps], "explain": "…" } ] } ] }
+//! ```
+//!
+//! Every metric M1–M7 is given for every row; `metrics_shown` lists the paper's columns. `paper`
+//! holds only what the paper prints (`spread` is absent where the paper prints none; `kind` says
+//! whether it is a standard deviation or a 95% confidence half-width). The file holds no times or
+//! paths, so the same configuration gives the same bytes. The `version` changes when a field
+//! changes meaning or disappears; new fields may be added within a version.
+
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+use crate::experiment::{Budget, Experiment, RowRun, Spread};
+use crate::metrics::{Summary, NAMES};
+
+/// Schema version of `results.json`.
+pub const VERSION: u32 = 1;
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Results {
+    pub version: u32,
+    pub config: RunConfig,
+    pub experiments: Vec<ExperimentResult>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunConfig {
+    pub goalrl: String,
+    pub quick: bool,
+    pub trials: Option<u32>,
+    pub steps: Option<u64>,
+    pub long_steps: Option<u64>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ExperimentResult {
+    pub id: String,
+    pub title: String,
+    pub paper: String,
+    /// The arena, or the rows' arenas joined with ", ".
+    pub arena: String,
+    /// The reward type, or `compound`.
+    pub reward: String,
+    pub trials: u32,
+    pub steps: u64,
+    pub metrics_shown: Vec<String>,
+    pub spread: Spread,
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub paper_note: String,
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub discussion: String,
+    pub goals: Vec<GoalResult>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct GoalResult {
+    pub goal: String,
+    pub label: String,
+    pub arena: String,
+    pub reward: String,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub values: Option<Vec<f64>>,
+    pub metrics: BTreeMap<String, Summary>,
+    pub paper: BTreeMap<String, PaperValue>,
+    pub curve: Vec<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub explain: Option<String>,
+}
+
+/// A value printed in the paper.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct PaperValue {
+    pub mean: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub spread: Option<f64>,
+    pub kind: Spread,
+}
+
+fn joined(items: impl Iterator<Item = String>) -> String {
+    let mut v: Vec<String> = Vec::new();
+    for i in items {
+        if !v.contains(&i) {
+            v.push(i);
+        }
+    }
+    v.join(", ")
+}
+
+/// Assembles the results of finished runs.
+pub fn assemble(exps: &[Experiment], runs: &[Vec<RowRun>], budget: &Budget, quick: bool) -> Results {
+    let experiments = exps
+        .iter()
+        .zip(runs)
+        .map(|(e, rows)| ExperimentResult {
+            id: e.spec.id.clone(),
+            title: e.spec.title.clone(),
+            paper: e.spec.paper.clone(),
+            arena: joined(e.rows.iter().map(|r| r.arena.clone())),
+            reward: joined(
+                e.rows
+                    .iter()
+                    .map(|r| r.reward_name.split(':').next().unwrap_or("").to_string()),
+            ),
+            trials: e.trials(budget),
+            steps: e.steps(budget),
+            metrics_shown: e.spec.metrics.clone(),
+            spread: e.spec.spread,
+            paper_note: e.spec.paper_note.trim().to_string(),
+            discussion: e.spec.discussion.trim().to_string(),
+            goals: e
+                .rows
+                .iter()
+                .zip(rows)
+                .map(|(r, run)| GoalResult {
+                    goal: r.name.clone(),
+                    label: r.label.clone(),
+                    arena: r.arena.clone(),
+                    reward: r.reward_name.clone(),
+                    values: r.goal.clone(),
+                    metrics: NAMES.iter().map(|m| (m.to_string(), run.summary(m))).collect(),
+                    paper: e
+                        .spec
+                        .paper_values
+                        .get(&r.name)
+                        .map(|vals| {
+                            vals.iter()
+                                .map(|(m, v)| {
+                                    (
+                                        m.clone(),
+                                        PaperValue {
+                                            mean: v[0],
+                                            spread: v.get(1).copied(),
+                                            kind: e.spec.spread,
+                                        },
+                                    )
+                                })
+                                .collect()
+                        })
+                        .unwrap_or_default(),
+                    curve: run.mean_curve(),
+                    explain: e.spec.explain.get(&r.name).map(|s| s.trim().to_string()),
+                })
+                .collect(),
+        })
+        .collect();
+    Results {
+        version: VERSION,
+        config: RunConfig {
+            goalrl: env!("CARGO_PKG_VERSION").to_string(),
+            quick,
+            trials: budget.trials,
+            steps: budget.steps,
+            long_steps: budget.long_steps,
+        },
+        experiments,
+    }
+}

@@ -220,11 +220,11 @@ pub fn trajectory_svg(sim: &Simulator, points: &[[f32; 2]], caption: &str) -> St
 }
 
 /// Two maps of the same grid side by side (values scaled to their own maximum).
-pub fn heatmaps_svg(sim: &Simulator, grid: &Grid, panels: [(&str, &[f64]); 2], caption: &str) -> String {
+pub fn heatmaps_svg(sim: &Simulator, grid: &Grid, title: &str, panels: [(&str, &[f64]); 2], caption: &str) -> String {
     let size = 420.0;
     let (_, w, h) = View::fit(sim, size, 0.0);
     let mut s = String::new();
-    header(&mut s, 2.0 * (w + 40.0), h + 84.0);
+    header(&mut s, 2.0 * (w + 40.0), h + 102.0);
     for (k, (title, vals)) in panels.iter().enumerate() {
         let (v, _, _) = View::fit(sim, size, k as f64 * (w + 40.0));
         let max = vals.iter().cloned().fold(0.0_f64, f64::max);
@@ -258,12 +258,14 @@ pub fn heatmaps_svg(sim: &Simulator, grid: &Grid, panels: [(&str, &[f64]); 2], c
             esc(title)
         );
     }
-    let _ = writeln!(
-        s,
-        r##"<text x="20" y="{:.0}" font-size="13" fill="#222">{}</text>"##,
-        h + 66.0,
-        esc(caption)
-    );
+    for (k, line) in [title, caption].iter().enumerate() {
+        let _ = writeln!(
+            s,
+            r##"<text x="20" y="{:.0}" font-size="12" fill="#222">{}</text>"##,
+            h + 66.0 + 18.0 * k as f64,
+            esc(line)
+        );
+    }
     s.push_str("</svg>\n");
     s
 }

@@ -40,6 +40,12 @@ pub fn execute(exps: &[Experiment], opts: &Options) -> Result<()> {
     let out = &opts.out;
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
     let journal = Journal::open(&out.join("journal.jsonl"))?;
+    if journal.unreadable() > 0 {
+        eprintln!(
+            "warning: {} journal lines could not be read (another version?); their trials run again",
+            journal.unreadable()
+        );
+    }
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(opts.threads.unwrap_or(0))
         .build()
@@ -183,9 +189,7 @@ fn figures(exps: &[Experiment], runs: &[Vec<RowRun>], budget: &Budget) -> Result
                     let measured: Vec<f64> = run.reward_map(grid.len()).into_iter().map(|c| c as f64).collect();
                     let received: f64 = measured.iter().sum();
                     let caption = format!(
-                        "{}: {} — geometry: {:.3}% of placements read the goal's sensors; chance of the goal state {:.4}% (paper's convention, 9×9 buckets); reward received on {} steps over {} trials",
-                        f.id,
-                        f.caption,
+                        "geometry: {:.3}% of placements read the goal's sensors; chance of the goal state {:.4}% (the paper's 9×9 buckets); reward on {} steps in {} trials",
                         100.0 * geo.coverage,
                         100.0 * geo.state_probability,
                         received,
@@ -194,6 +198,7 @@ fn figures(exps: &[Experiment], runs: &[Vec<RowRun>], budget: &Budget) -> Result
                     draw::heatmaps_svg(
                         &row.sim,
                         &grid,
+                        &format!("{}: {}", f.id, f.caption),
                         [
                             ("geometric opportunity (goal's sensor pattern)", &geo.value),
                             ("measured: steps rewarded, per 0.06 m cell", &measured),

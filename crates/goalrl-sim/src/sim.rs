@@ -53,7 +53,8 @@ pub struct Wheel {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Readings {
     /// Distance from each IR sensor ps0..ps7 to the first surface along its ray, m
-    /// (`f64::INFINITY` beyond the ray's length).
+    /// (`f64::INFINITY` beyond the ray's length; `null` in JSON, which has no infinity).
+    #[serde(with = "infinite_as_null")]
     pub ir_distance: [f64; 8],
     /// Raw IR values ps0..ps7 from the lookup table (noise included when enabled).
     pub ir_raw: [f64; 8],
@@ -61,6 +62,19 @@ pub struct Readings {
     pub ir_binary: u8,
     /// Ground sensors: bit 0 gs0 (left), bit 1 gs1 (centre), bit 2 gs2 (right); 1 = dark.
     pub ground: u8,
+}
+
+/// Serialises infinite distances as `null`, so that a state survives a JSON round trip exactly.
+mod infinite_as_null {
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    pub fn serialize<S: Serializer>(v: &[f64; 8], s: S) -> Result<S::Ok, S::Error> {
+        v.map(|x| x.is_finite().then_some(x)).serialize(s)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<[f64; 8], D::Error> {
+        Ok(<[Option<f64>; 8]>::deserialize(d)?.map(|x| x.unwrap_or(f64::INFINITY)))
+    }
 }
 
 impl Default for Readings {

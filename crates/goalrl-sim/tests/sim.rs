@@ -96,3 +96,17 @@ proptest! {
         prop_assert!(walk_stays_inside(&sim, 20_000, seed).is_ok());
     }
 }
+
+#[test]
+fn a_state_survives_a_json_round_trip_exactly() {
+    // The reproduction journals end poses as JSON; infinite ray distances must come back.
+    let sim = Simulator::new(Arena::preset("open-5m").unwrap(), EpuckParams::default()).unwrap();
+    let mut rng = SimRng::seed_from_u64(3);
+    let mut s = sim.initial_state();
+    for _ in 0..500 {
+        sim.step(&mut s, 2.0, 1.0, &mut rng);
+    }
+    assert!(s.readings.ir_distance.iter().any(|d| d.is_infinite()));
+    let back: goalrl_sim::RobotState = serde_json::from_str(&serde_json::to_string(&s).unwrap()).unwrap();
+    assert_eq!(back, s);
+}

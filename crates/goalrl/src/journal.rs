@@ -22,6 +22,7 @@ pub struct Journal {
     path: PathBuf,
     file: Mutex<File>,
     entries: HashMap<Key, TrialRecord>,
+    unreadable: usize,
 }
 
 impl Journal {
@@ -43,20 +44,30 @@ impl Journal {
         file.seek(SeekFrom::Start(complete as u64))
             .map_err(|e| Error::io(path, e))?;
         let mut entries = HashMap::new();
+        let mut unreadable = 0;
         for line in text[..complete].split(|&b| b == b'\n') {
             if line.is_empty() {
                 continue;
             }
             // A line that does not parse (another version's format) is ignored, not fatal.
-            if let Ok(r) = serde_json::from_slice::<TrialRecord>(line) {
-                entries.insert((r.experiment.clone(), r.row.clone(), r.trial), r);
+            match serde_json::from_slice::<TrialRecord>(line) {
+                Ok(r) => {
+                    entries.insert((r.experiment.clone(), r.row.clone(), r.trial), r);
+                }
+                Err(_) => unreadable += 1,
             }
         }
         Ok(Journal {
             path: path.to_path_buf(),
             file: Mutex::new(file),
             entries,
+            unreadable,
         })
+    }
+
+    /// Lines that could not be read (another version's format); their trials are run again.
+    pub fn unreadable(&self) -> usize {
+        self.unreadable
     }
 
     /// Number of trials read at opening.
@@ -84,5 +95,44 @@ impl TrialStore for Journal {
         f.write_all(&line)
             .and_then(|_| f.flush())
             .map_err(|e| Error::io(&self.path, e))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::experiment::{Experiment, Recording};
+
+    #[test]
+    fn trials_come_back_exactly_and_a_partial_last_line_is_dropped() {
+        let e = Experiment::load("small-arena").unwrap();
+        let t = e.run_trial(0, 0, 300, None, Recording::default()).unwrap();
+        let path = std::env::temp_dir().join(format!("goalrl-journal-{}.jsonl", std::process::id()));
+        let _ = std::fs::remove_file(&path);
+        {
+            let j = Journal::open(&path).unwrap();
+            j.put(&t).unwrap();
+        }
+        // An interrupted second write.
+        let mut f = OpenOptions::new().append(true).open(&path).unwrap();
+        f.write_all(b"{\"experiment\":\"small-ar").unwrap();
+        drop(f);
+        let j = Journal::open(&path).unwrap();
+        assert_eq!((j.len(), j.unreadable()), (1, 0));
+        assert_eq!(j.get("small-arena", &t.row, 0, t.fingerprint), Some(t.clone()));
+        assert_eq!(
+            j.get("small-arena", &t.row, 0, t.fingerprint ^ 1),
+            None,
+            "other settings"
+        );
+        j.put(&t).unwrap();
+        drop(j);
+        let j = Journal::open(&path).unwrap();
+        assert_eq!(
+            (j.len(), j.unreadable()),
+            (1, 0),
+            "the partial line was cut before appending"
+        );
+        let _ = std::fs::remove_file(&path);
     }
 }

@@ -8,7 +8,7 @@
 //! argument for any square arena.
 //!
 //! [`geometric_map`] does the same from the geometry instead of by hand: for every cell of a
-//! [`Grid`] it places the simulated robot at the cell's centre at orientations within the goal's
+//! [`Grid`] it places the simulated robot at 3 × 3 positions in the cell at orientations within the goal's
 //! orientation bucket and asks the simulator whether the goal's sensor pattern is what the robot
 //! would read. The fraction of matching orientations is the cell's opportunity. Beside it the
 //! reproduction draws the *measured* map: where reward was actually received
@@ -113,7 +113,8 @@ impl PaperCount {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct GeometricMap {
     pub grid: Grid,
-    /// Per cell, the fraction of sampled orientations (in the goal's orientation bucket) at which
+    /// Per cell, the fraction of sampled poses (3 × 3 positions in the cell, orientations in the
+    /// goal's orientation bucket) at which
     /// the robot would read the goal's sensor pattern; 0 where the robot does not fit.
     pub value: Vec<f64>,
     /// Mean of `value` over all cells: the chance that a uniformly placed robot, at an
@@ -160,22 +161,28 @@ pub fn geometric_map(sim: &Simulator, space: &StateSpace, goal: &[f64], samples:
     let mut state = sim.initial_state();
     let mut rng = crate::rng::rng(0);
     let n = samples.max(1);
+    // Positions on a SUB × SUB lattice inside each cell, `samples` orientations at each: a
+    // pattern such as "wall on the right only" holds in a band narrower than a cell.
+    const SUB: u32 = 3;
     let value: Vec<f64> = (0..grid.len() as u32)
         .map(|c| {
-            let (x, y) = grid.centre(c);
-            if sim.overlaps(Vec2::new(x, y)) {
-                return 0.0;
-            }
-            let hits = (0..n)
-                .filter(|k| {
+            let (cx, cy) = grid.centre(c);
+            let mut hits = 0u32;
+            for (i, j) in (0..SUB).flat_map(|i| (0..SUB).map(move |j| (i, j))) {
+                let x = cx + grid.cell * ((i as f64 + 0.5) / SUB as f64 - 0.5);
+                let y = cy + grid.cell * ((j as f64 + 0.5) / SUB as f64 - 0.5);
+                if sim.overlaps(Vec2::new(x, y)) {
+                    continue;
+                }
+                for k in 0..n {
                     state.x = x;
                     state.y = y;
-                    state.theta = lo + (hi - lo) * (*k as f64 + 0.5) / n as f64;
+                    state.theta = lo + (hi - lo) * (k as f64 + 0.5) / n as f64;
                     sim.sense(&mut state, &mut rng);
-                    checks.iter().all(|(o, want)| o.read(&state) == *want)
-                })
-                .count();
-            hits as f64 / n as f64
+                    hits += checks.iter().all(|(o, want)| o.read(&state) == *want) as u32;
+                }
+            }
+            hits as f64 / (n * SUB * SUB) as f64
         })
         .collect();
     let coverage = value.iter().sum::<f64>() / value.len().max(1) as f64;

@@ -65,6 +65,11 @@ enum Cmd {
         #[command(flatten)]
         run: RunArgs,
     },
+    /// Generate goals from experience (SART), screen them, and show catalogs.
+    Goals {
+        #[command(subcommand)]
+        cmd: GoalsCmd,
+    },
     /// Measure speed; prints one JSON object.
     Bench {
         #[command(subcommand)]
@@ -123,6 +128,36 @@ impl RunArgs {
 }
 
 #[derive(Subcommand)]
+enum GoalsCmd {
+    /// Random-policy experience, clustered into maintenance.toml (states) and achievement.toml
+    /// (events), screened and described.
+    Generate {
+        #[arg(long, default_value = "open-5m")]
+        arena: String,
+        #[arg(long, default_value_t = 100_000)]
+        steps: u64,
+        /// SART vigilance, a similarity threshold in [0, 1]: higher gives more clusters.
+        #[arg(long, default_value_t = 0.85)]
+        vigilance: f64,
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// State space (section4, section5).
+        #[arg(long, default_value = "section4")]
+        space: String,
+        /// Action set (section4, section5).
+        #[arg(long, default_value = "section4")]
+        actions: String,
+        /// Flag clusters smaller than this (default 0.02% of the steps).
+        #[arg(long)]
+        min_cluster: Option<u64>,
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// Print a catalog (a file or a built-in name) as a table.
+    Show { catalog: String },
+}
+
+#[derive(Subcommand)]
 enum ArenaCmd {
     /// List the built-in presets.
     List,
@@ -167,6 +202,59 @@ fn main() {
 
 fn run(cli: Cli) -> Result<()> {
     match cli.cmd {
+        Cmd::Goals {
+            cmd:
+                GoalsCmd::Generate {
+                    arena,
+                    steps,
+                    vigilance,
+                    seed,
+                    space,
+                    actions,
+                    min_cluster,
+                    out,
+                },
+        } => {
+            let params = EpuckParams::default();
+            let sim = Simulator::new(Arena::load(&arena, params.body_radius)?, params)?;
+            let space = StateSpace::preset(&space)?;
+            let actions = ActionSet::preset(&actions)?;
+            if steps == 0 {
+                bail!("--steps 0: gather at least one step of experience");
+            }
+            let p = goalrl::generate::GenerateParams {
+                steps,
+                seed,
+                sart: goalrl::sart::SartParams {
+                    vigilance,
+                    ..Default::default()
+                },
+                min_cluster: min_cluster.unwrap_or(0),
+                ..Default::default()
+            };
+            p.sart.validate("--vigilance")?;
+            let t0 = Instant::now();
+            let (states, events) = goalrl::generate::generate(&sim, &space, actions, &p)?;
+            for (c, f) in [(&states, "maintenance.toml"), (&events, "achievement.toml")] {
+                write_atomic(&out.join(f), c.to_toml().as_bytes())?;
+                let valid = c.goals.iter().filter(|g| g.valid == Some(true)).count();
+                eprintln!(
+                    "wrote {} ({} goals, {} valid)",
+                    out.join(f).display(),
+                    c.goals.len(),
+                    valid
+                );
+            }
+            eprintln!("{:.2} s", t0.elapsed().as_secs_f64());
+            Ok(())
+        }
+        Cmd::Goals {
+            cmd: GoalsCmd::Show { catalog },
+        } => {
+            let c = Catalog::load(&catalog)?;
+            print!("{}", show_catalog(&c));
+            Ok(())
+        }
         Cmd::Reproduce { run } => {
             let opts = run.options()?;
             let exps = goalrl::experiment::Experiment::builtin()?;
@@ -323,6 +411,65 @@ fn run(cli: Cli) -> Result<()> {
             Ok(())
         }
     }
+}
+
+/// A catalog as a text table: id, attributes, cluster size, validity (or why not), description.
+fn show_catalog(c: &Catalog) -> String {
+    use std::fmt::Write as _;
+    let space = c.state_space();
+    let mut s = format!(
+        "{} ({:?} goals in space {}: {})\n",
+        c.name,
+        c.kind,
+        space.name,
+        space.names().join(", ")
+    );
+    let rows: Vec<[String; 5]> = c
+        .goals
+        .iter()
+        .map(|g| {
+            let vals = g.values.iter().map(|v| format!("{v}")).collect::<Vec<_>>().join(", ");
+            let valid = match g.valid {
+                Some(true) => "yes".to_string(),
+                Some(false) if !g.note.is_empty() => format!("no: {}", g.note),
+                Some(false) => "no".to_string(),
+                None => "?".to_string(),
+            };
+            [
+                g.id.clone(),
+                format!("({vals})"),
+                g.cluster_size.map(|n| n.to_string()).unwrap_or_else(|| "-".into()),
+                valid,
+                g.meaning.clone(),
+            ]
+        })
+        .collect();
+    let head = ["id", "attributes", "cluster", "valid", "description"];
+    let w: Vec<usize> = (0..5)
+        .map(|i| {
+            rows.iter()
+                .map(|r| r[i].chars().count())
+                .max()
+                .unwrap_or(0)
+                .max(head[i].len())
+        })
+        .collect();
+    for r in std::iter::once(head.map(String::from)).chain(rows) {
+        let _ = writeln!(
+            s,
+            "{:<w0$}  {:<w1$}  {:>w2$}  {:<w3$}  {}",
+            r[0],
+            r[1],
+            r[2],
+            r[3],
+            r[4],
+            w0 = w[0],
+            w1 = w[1],
+            w2 = w[2],
+            w3 = w[3]
+        );
+    }
+    s
 }
 
 /// Writes a file atomically: a temporary file beside it, then a rename, so that an interrupted

@@ -101,3 +101,61 @@ fn bench_prints_one_json_object() {
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert!(v["real_steps_per_s"].as_f64().unwrap() > 0.0 && v["q_updates_per_s"].as_f64().unwrap() > 0.0);
 }
+
+#[test]
+fn generated_goals_include_the_kinds_the_paper_found() {
+    // open-5m, default motor model, 300,000 random steps, vigilance 0.93 (docs/REPRODUCTION.md).
+    let out = tmp("gen");
+    let o = goalrl()
+        .args([
+            "goals",
+            "generate",
+            "--arena",
+            "open-5m",
+            "--steps",
+            "300000",
+            "--vigilance",
+            "0.93",
+            "--seed",
+            "1",
+            "--out",
+        ])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let show = |f: &str| {
+        let o = goalrl().args(["goals", "show"]).arg(out.join(f)).output().unwrap();
+        assert!(o.status.success());
+        String::from_utf8(o.stdout).unwrap()
+    };
+    let states = show("maintenance.toml");
+    let valid: Vec<&str> = states.lines().filter(|l| l.contains(" yes ")).collect();
+    let has = |w: &str| valid.iter().any(|l| l.contains(w));
+    for speed in ["low", "moderate", "high"] {
+        assert!(
+            has(&format!("move forward at {speed} speed")),
+            "forward {speed}:\n{states}"
+        );
+        assert!(
+            has(&format!("move backward at {speed} speed")),
+            "backward {speed}:\n{states}"
+        );
+    }
+    assert!(has("stopped with an obstacle"), "stopped by a wall:\n{states}");
+    // Screening flags something, with a reason, and the catalogs carry their provenance.
+    assert!(states.contains("no: cluster of"), "{states}");
+    let events = show("achievement.toml");
+    assert!(
+        events.contains("no change") && events.contains("detect an obstacle"),
+        "{events}"
+    );
+    let text = std::fs::read_to_string(out.join("maintenance.toml")).unwrap();
+    assert!(text.contains("vigilance = 0.93") && text.contains("steps = 300000") && text.contains("cluster_size"));
+    // A generated catalog is a catalog: an experiment can use it.
+    assert!(goalrl()
+        .args(["goals", "show", "paper-table1"])
+        .status()
+        .unwrap()
+        .success());
+}

@@ -32,6 +32,7 @@ pub mod dynaq;
 pub mod env;
 pub mod error;
 pub mod experiment;
+pub mod generate;
 pub mod goal;
 pub mod journal;
 pub mod metrics;

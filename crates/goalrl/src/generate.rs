@@ -1,0 +1,554 @@
+//! Goal generation: experience gathering, SART clustering, screening and descriptions (SPEC §4).
+//!
+//! 1. **Gathering** ([`gather`]): a uniformly random policy drives the robot for N steps; every
+//!    state vector `S_t` and every event `E_t = S_t − S_{t−1}` is recorded.
+//! 2. **Clustering**: states and events are clustered separately with [`Sart`]. States are
+//!    normalised over the state space's own ranges (`[-π, π]` for speeds and θ, `[0, 1]` for
+//!    binary sensors); events over `[-b, b]` with `b` the largest change one step can cause
+//!    ([`EventBounds`]: ~1.57 rad/s for a wheel, ~0.16 rad for θ, 1 for a sensor), so that
+//!    the vigilance means the same fraction of what one action can do. Angle changes are
+//!    wrapped (turning across ±π is a small event).
+//! 3. **Centres**: a centre is the mean of its cluster; binary attributes are then shifted to the
+//!    nearest valid value (0/1 for states, −1/0/1 for events) and continuous ones rounded to
+//!    0.1, as the paper prints them — the paper's suggested fix for hybrid centroids
+//!    (Section 4.4: "shift the cluster centroids to the nearest valid attribute value").
+//! 4. **Screening** ([`screen`]), going beyond the paper: a goal is flagged invalid, with the
+//!    reason, when its cluster is below a minimum size; when an event is larger than one action
+//!    can cause in one step ([`EventBounds`], measured from the action set and the motor model by
+//!    driving the simulated wheels through every pattern of held actions); or when a state's
+//!    sensor pattern cannot be read anywhere in the arena ([`crate::opportunity`], checked by
+//!    placing the simulated robot).
+//! 5. **Descriptions** ([`describe`]): words from the attributes, as the paper wrote them by hand.
+
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+use goalrl_sim::Simulator;
+
+use crate::env::{ActionSet, Environment, EpuckEnv, Observable};
+use crate::error::Result;
+use crate::goal::{Catalog, Goal, GoalKind, SpaceRef};
+use crate::opportunity::geometric_map;
+use crate::rng::{below, rng};
+use crate::sart::{Sart, SartParams};
+use crate::space::{Binning, StateSpace};
+
+/// Goal generation's parameters.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct GenerateParams {
+    /// Random-policy steps (default 100,000: four of the paper's trials).
+    pub steps: u64,
+    pub seed: u64,
+    pub sart: SartParams,
+    /// Clusters with fewer experiences than this are flagged (default 0.02% of the steps, at
+    /// least 2 — 20 in 100,000 — the paper's suggested threshold (Section 4.4), whose value it
+    /// does not give; 0 here means that default).
+    pub min_cluster: u64,
+    /// Orientation samples per cell for the geometry check (default 8).
+    pub geometry_samples: u32,
+}
+
+impl Default for GenerateParams {
+    fn default() -> Self {
+        Self {
+            steps: 100_000,
+            seed: 1,
+            sart: SartParams::default(),
+            min_cluster: 0,
+            geometry_samples: 8,
+        }
+    }
+}
+
+impl GenerateParams {
+    pub fn min_cluster(&self) -> u64 {
+        if self.min_cluster > 0 {
+            self.min_cluster
+        } else {
+            (self.steps / 5000).max(2)
+        }
+    }
+}
+
+/// Recorded experience: flat rows of `dim` values.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Experience {
+    pub dim: usize,
+    pub states: Vec<f64>,
+    pub events: Vec<f64>,
+}
+
+/// Runs a uniformly random policy for `steps` steps and records states and events.
+pub fn gather(env: &mut EpuckEnv, steps: u64, seed: u64) -> Experience {
+    let dim = env.space().len();
+    let mut r = rng(seed);
+    let mut states = Vec::with_capacity(steps as usize * dim);
+    let mut events = Vec::with_capacity(steps as usize * dim);
+    let mut prev = env.observation().to_vec();
+    let n = env.num_actions() as u32;
+    let angles: Vec<bool> = (0..dim).map(|i| env.space().is_angle(i)).collect();
+    for _ in 0..steps {
+        env.step(below(&mut r, n) as usize);
+        let cur = env.observation();
+        states.extend_from_slice(cur);
+        // An angle's change is wrapped: turning across ±π is a small event, not a 2π one.
+        events.extend(cur.iter().zip(&prev).zip(&angles).map(
+            |((c, p), &a)| {
+                if a {
+                    goalrl_sim::wrap_angle(c - p)
+                } else {
+                    c - p
+                }
+            },
+        ));
+        prev.copy_from_slice(cur);
+    }
+    Experience { dim, states, events }
+}
+
+/// The range of each attribute of `space`.
+fn ranges(space: &StateSpace) -> Vec<(f64, f64)> {
+    space
+        .attributes
+        .iter()
+        .map(|a| match a.binning {
+            Binning::Uniform { min, max, .. } => (min, max),
+            Binning::Binary => (0.0, 1.0),
+        })
+        .collect()
+}
+
+/// Snaps a centre to valid values: binary attributes to the nearest of 0/1 (states) or
+/// −1/0/1 (events), the rest to 0.1.
+fn snap(space: &StateSpace, kind: GoalKind, c: &[f64]) -> Vec<f64> {
+    c.iter()
+        .zip(&space.attributes)
+        .map(|(&v, a)| match (a.binning, kind) {
+            (Binning::Binary, GoalKind::State) => v.round().clamp(0.0, 1.0),
+            (Binning::Binary, GoalKind::Event) => v.round().clamp(-1.0, 1.0),
+            _ => {
+                let r = (v * 10.0).round() / 10.0;
+                if r == 0.0 {
+                    0.0
+                } else {
+                    r
+                }
+            }
+        })
+        .collect()
+}
+
+/// The largest one-step change of each attribute that the action set and motor model allow.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct EventBounds {
+    /// Per attribute of the space; binary attributes have 1.
+    pub max_change: Vec<f64>,
+}
+
+impl EventBounds {
+    /// Measures the bounds by driving the simulated robot (in free space, far from walls)
+    /// through every sequence "hold action a (40 steps), hold b (40 steps), hold c (10 steps)"
+    /// and recording the largest one-step change of every continuous attribute, plus one
+    /// encoder count per control period of measurement slack.
+    pub fn measure(sim: &Simulator, space: &StateSpace, actions: ActionSet) -> Result<Self> {
+        let arena = goalrl_sim::Arena::preset("open-5m")?;
+        let free = Simulator::new(arena, sim.params().clone())?;
+        let n = actions.len();
+        let dim = space.len();
+        let mut max = vec![0.0_f64; dim];
+        for a in 0..n {
+            for b in 0..n {
+                for c in 0..n {
+                    let mut env = EpuckEnv::new(free.clone(), space.clone(), actions, 0)?;
+                    let mut prev = env.observation().to_vec();
+                    for (act, k) in [(a, 40), (b, 40), (c, 10)] {
+                        for _ in 0..k {
+                            env.step(act);
+                            let cur = env.observation();
+                            for i in 0..dim {
+                                let mut d = cur[i] - prev[i];
+                                if space.is_angle(i) {
+                                    d = goalrl_sim::geometry::wrap_angle(d);
+                                }
+                                max[i] = max[i].max(d.abs());
+                            }
+                            prev.copy_from_slice(cur);
+                        }
+                    }
+                }
+            }
+        }
+        let p = sim.params();
+        let count = 2.0 * std::f64::consts::PI / p.motor.encoder_steps_per_rev as f64 / p.dt;
+        let max_change = max
+            .iter()
+            .zip(&space.attributes)
+            .map(|(&m, a)| match a.binning {
+                Binning::Binary => 1.0,
+                _ if matches!(Observable::from_name(&a.name), Some(Observable::WheelSpeed(_))) => m + count,
+                _ => m * 1.05,
+            })
+            .collect();
+        Ok(EventBounds { max_change })
+    }
+}
+
+/// What screening checks goals against.
+#[derive(Debug, Clone, Copy)]
+pub struct Screen<'a> {
+    pub sim: &'a Simulator,
+    pub space: &'a StateSpace,
+    pub bounds: &'a EventBounds,
+    pub min_cluster: u64,
+    /// Orientation samples per cell for the geometry check.
+    pub samples: u32,
+}
+
+impl Screen<'_> {
+    /// Why a goal cannot be valid, if it cannot.
+    pub fn check(&self, kind: GoalKind, values: &[f64], cluster: u64) -> Option<String> {
+        screen(self, kind, values, cluster)
+    }
+}
+
+fn screen(sc: &Screen, kind: GoalKind, values: &[f64], cluster: u64) -> Option<String> {
+    let (sim, space, bounds, min_cluster, samples) = (sc.sim, sc.space, sc.bounds, sc.min_cluster, sc.samples);
+    if cluster < min_cluster {
+        return Some(format!(
+            "cluster of {cluster} experiences, below the minimum of {min_cluster}"
+        ));
+    }
+    match kind {
+        GoalKind::Event => {
+            for (i, (&v, &b)) in values.iter().zip(&bounds.max_change).enumerate() {
+                if v.abs() > b {
+                    return Some(format!(
+                        "a change of {v} in {} is larger than one step allows (at most {b:.2})",
+                        space.attributes[i].name
+                    ));
+                }
+            }
+            None
+        }
+        GoalKind::State => {
+            let any_sensor = space.attributes.iter().any(|a| {
+                matches!(
+                    Observable::from_name(&a.name),
+                    Some(Observable::Ir(_) | Observable::Ground(_))
+                )
+            });
+            if !any_sensor {
+                return None;
+            }
+            let map = geometric_map(sim, &strip_theta(space), &strip_theta_values(space, values), samples);
+            (map.coverage == 0.0).then(|| {
+                format!(
+                    "the sensor pattern ({}) cannot be read anywhere in arena `{}`",
+                    sensor_words(space, values).unwrap_or_else(|| "no obstacle".into()),
+                    sim.arena().name
+                )
+            })
+        }
+    }
+}
+
+/// The space without its orientation (so the geometry check samples all orientations).
+fn strip_theta(space: &StateSpace) -> StateSpace {
+    StateSpace {
+        name: space.name.clone(),
+        attributes: space
+            .attributes
+            .iter()
+            .filter(|a| Observable::from_name(&a.name) != Some(Observable::Theta))
+            .cloned()
+            .collect(),
+    }
+}
+
+fn strip_theta_values(space: &StateSpace, v: &[f64]) -> Vec<f64> {
+    space
+        .attributes
+        .iter()
+        .zip(v)
+        .filter(|(a, _)| Observable::from_name(&a.name) != Some(Observable::Theta))
+        .map(|(_, &x)| x)
+        .collect()
+}
+
+const PLACES: [(&str, &str); 9] = [
+    ("sL", "left"),
+    ("sR", "right"),
+    ("sFL", "front left"),
+    ("sFR", "front right"),
+    ("sRL", "behind left"),
+    ("sRR", "behind right"),
+    ("gL", "left ground sensor"),
+    ("gC", "centre ground sensor"),
+    ("gR", "right ground sensor"),
+];
+
+fn value_of<'a>(space: &StateSpace, v: &'a [f64], name: &str) -> Option<&'a f64> {
+    space.position(name).and_then(|i| v.get(i))
+}
+
+/// "the left and front left" for the sensors at `want` (1 or −1).
+fn places(space: &StateSpace, v: &[f64], want: f64) -> Vec<&'static str> {
+    PLACES
+        .iter()
+        .filter(|(n, _)| value_of(space, v, n).is_some_and(|x| (*x - want).abs() < 0.5))
+        .map(|(_, p)| *p)
+        .collect()
+}
+
+fn list(items: &[&str]) -> String {
+    match items {
+        [] => String::new(),
+        [a] => a.to_string(),
+        [init @ .., last] => format!("{} and {last}", init.join(", ")),
+    }
+}
+
+fn sensor_words(space: &StateSpace, v: &[f64]) -> Option<String> {
+    let p = places(space, v, 1.0);
+    (!p.is_empty()).then(|| format!("obstacle {}", list(&p)))
+}
+
+fn speed_word(s: f64) -> &'static str {
+    match s.abs() {
+        x if x < 0.8 => "low",
+        x if x < 1.8 => "moderate",
+        _ => "high",
+    }
+}
+
+/// Describes a goal in words from its attributes.
+pub fn describe(space: &StateSpace, kind: GoalKind, v: &[f64]) -> String {
+    let wr = value_of(space, v, "wR").copied();
+    let wl = value_of(space, v, "wL").copied();
+    let (dr, dl) = (
+        value_of(space, v, "wR_dir").copied(),
+        value_of(space, v, "wL_dir").copied(),
+    );
+    match kind {
+        GoalKind::State => {
+            let motion = match (wr, wl, dr, dl) {
+                (Some(r), Some(l), _, _) => {
+                    let still = 0.25;
+                    if r.abs() < still && l.abs() < still {
+                        "stopped".to_string()
+                    } else if r > still && l > still && (r - l).abs() < 0.5 {
+                        format!("move forward at {} speed", speed_word((r + l) / 2.0))
+                    } else if r < -still && l < -still && (r - l).abs() < 0.5 {
+                        format!("move backward at {} speed", speed_word((r + l) / 2.0))
+                    } else if r > 0.0 && l < 0.0 || r < 0.0 && l > 0.0 {
+                        format!("spin {}", if r > l { "left" } else { "right" })
+                    } else {
+                        let dir = if r + l >= 0.0 { "forward" } else { "backward" };
+                        let side = if (r > l) == (r + l >= 0.0) { "left" } else { "right" };
+                        format!("turn {side} moving {dir}")
+                    }
+                }
+                (_, _, Some(r), Some(l)) => match (r >= 0.5, l >= 0.5) {
+                    (true, true) => "move forward".into(),
+                    (false, false) => "move backward".into(),
+                    (true, false) => "turn left".into(),
+                    (false, true) => "turn right".into(),
+                },
+                _ => "be".into(),
+            };
+            match sensor_words(space, v) {
+                Some(s) => format!("{motion} with an {s}"),
+                None => format!("{motion} in free space"),
+            }
+        }
+        GoalKind::Event => {
+            let mut parts = Vec::new();
+            if let (Some(r), Some(l)) = (wr, wl) {
+                let t = 0.25;
+                if r > t && l > t {
+                    parts.push("speed up both wheels".to_string());
+                } else if r < -t && l < -t {
+                    parts.push("slow down both wheels".to_string());
+                } else if r - l > t {
+                    parts.push("turn left".to_string());
+                } else if l - r > t {
+                    parts.push("turn right".to_string());
+                }
+            }
+            let gained = places(space, v, 1.0);
+            if !gained.is_empty() {
+                parts.push(format!("detect an obstacle {}", list(&gained)));
+            }
+            let lost = places(space, v, -1.0);
+            if !lost.is_empty() {
+                parts.push(format!("lose the obstacle {}", list(&lost)));
+            }
+            if parts.is_empty() {
+                "no change".into()
+            } else {
+                parts.join(", ")
+            }
+        }
+    }
+}
+
+/// Generates, screens and describes state goals (maintenance) and event goals (achievement).
+pub fn generate(
+    sim: &Simulator,
+    space: &StateSpace,
+    actions: ActionSet,
+    p: &GenerateParams,
+) -> Result<(Catalog, Catalog)> {
+    p.sart.validate("goals generate")?;
+    let mut env = EpuckEnv::new(sim.clone(), space.clone(), actions, p.seed)?;
+    let exp = gather(&mut env, p.steps, p.seed);
+    let bounds = EventBounds::measure(sim, space, actions)?;
+    let state_ranges = ranges(space);
+    let event_ranges: Vec<(f64, f64)> = bounds.max_change.iter().map(|&b| (-b, b)).collect();
+    let mut generation = BTreeMap::new();
+    generation.insert("arena".to_string(), toml::Value::from(sim.arena().name.clone()));
+    generation.insert("steps".to_string(), toml::Value::from(p.steps as i64));
+    generation.insert("seed".to_string(), toml::Value::from(p.seed as i64));
+    generation.insert("vigilance".to_string(), toml::Value::from(p.sart.vigilance));
+    generation.insert(
+        "similarity".to_string(),
+        toml::Value::from(format!("{:?}", p.sart.similarity)),
+    );
+    generation.insert("update".to_string(), toml::Value::from(format!("{:?}", p.sart.update)));
+    generation.insert("min_cluster".to_string(), toml::Value::from(p.min_cluster() as i64));
+    generation.insert("policy".to_string(), toml::Value::from("uniformly random actions"));
+    generation.insert("actions".to_string(), toml::Value::from(format!("{actions:?}")));
+    generation.insert(
+        "motor".to_string(),
+        toml::Value::from(format!("{:?}", sim.params().motor.model)),
+    );
+    let mut out = Vec::new();
+    for (kind, data, rng, prefix, name) in [
+        (GoalKind::State, &exp.states, &state_ranges, "G", "maintenance"),
+        (GoalKind::Event, &exp.events, &event_ranges, "aG", "achievement"),
+    ] {
+        let mut sart = Sart::new(p.sart.clone(), rng)?;
+        sart.fit(data);
+        let mut clusters: Vec<(Vec<f64>, u64)> =
+            sart.centres().into_iter().zip(sart.counts().iter().copied()).collect();
+        clusters.sort_by_key(|c| std::cmp::Reverse(c.1));
+        let goals = clusters
+            .iter()
+            .enumerate()
+            .map(|(i, (c, n))| {
+                let values = snap(space, kind, c);
+                let why = Screen {
+                    sim,
+                    space,
+                    bounds: &bounds,
+                    min_cluster: p.min_cluster(),
+                    samples: p.geometry_samples,
+                }
+                .check(kind, &values, *n);
+                Goal {
+                    id: format!("{prefix}{}", i + 1),
+                    meaning: describe(space, kind, &values),
+                    valid: Some(why.is_none()),
+                    note: why.unwrap_or_default(),
+                    cluster_size: Some(*n),
+                    values,
+                }
+            })
+            .collect();
+        out.push(Catalog {
+            name: format!("generated-{name}"),
+            kind,
+            space: SpaceRef::Inline(space.clone()),
+            source: format!("goalrl goals generate: SART over {} random-policy steps", p.steps),
+            generation: generation.clone(),
+            goals,
+        });
+    }
+    let events = out.pop().expect("two catalogs");
+    let states = out.pop().expect("two catalogs");
+    Ok((states, events))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use goalrl_sim::{Arena, EpuckParams};
+
+    #[test]
+    fn descriptions_read_like_the_papers() {
+        let s = StateSpace::section4();
+        let d = |v: &[f64]| describe(&s, GoalKind::State, v);
+        assert_eq!(
+            d(&[2.5, 2.5, 1.8, 0., 0., 0., 0., 0., 0.]),
+            "move forward at high speed in free space"
+        );
+        assert_eq!(
+            d(&[-0.8, -0.8, 1.6, 0., 0., 0., 0., 0., 0.]),
+            "move backward at moderate speed in free space"
+        );
+        assert_eq!(
+            d(&[0.0, 0.0, -2.8, 0., 1., 0., 0., 0., 0.]),
+            "stopped with an obstacle right"
+        );
+        let e = |v: &[f64]| describe(&s, GoalKind::Event, v);
+        assert_eq!(e(&[0.9, 0.6, 0., 0., 0., 0., 0., 0., 0.]), "speed up both wheels");
+        assert_eq!(e(&[0.; 9]), "no change");
+        assert_eq!(
+            e(&[0.0, 0.5, 0.2, 0., 0., 1., 0., 0., 0.]),
+            "turn right, detect an obstacle front left"
+        );
+    }
+
+    #[test]
+    fn event_bounds_follow_the_action_set_and_motor_model() {
+        let sim = Simulator::new(Arena::preset("open-5m").unwrap(), EpuckParams::default()).unwrap();
+        let s = StateSpace::section4();
+        let b = EventBounds::measure(&sim, &s, ActionSet::section4()).unwrap();
+        // One action changes a target by δ = π/2; the lagging motor moves less in one step
+        // (measured 15 encoder counts per period, 1.47 rad/s), plus one count of slack.
+        assert!(
+            b.max_change[0] <= std::f64::consts::FRAC_PI_2 + 1e-9 && b.max_change[0] > 1.0,
+            "{:?}",
+            b
+        );
+        // θ changes by at most the top turn rate times dt: 2·r·π/axle·0.064 ≈ 0.155.
+        assert!(b.max_change[2] < 0.17 && b.max_change[2] > 0.05, "{:?}", b);
+        // The paper's aG22 (Δω_L = 2.0) is out of reach; aG5 (0.9, 0.6) is within it.
+        let t4 = Catalog::load("paper-table4").unwrap();
+        let sc = Screen {
+            sim: &sim,
+            space: &s,
+            bounds: &b,
+            min_cluster: 2,
+            samples: 4,
+        };
+        let why = |id: &str| sc.check(GoalKind::Event, &t4.get(id).unwrap().values, 100);
+        assert!(why("aG22").unwrap().contains("wL"), "{:?}", why("aG22"));
+        assert_eq!(why("aG5"), None);
+    }
+
+    #[test]
+    fn impossible_sensor_patterns_are_flagged_in_the_open_arena() {
+        let sim = Simulator::new(Arena::preset("open-5m").unwrap(), EpuckParams::default()).unwrap();
+        let s = StateSpace::section4();
+        let b = EventBounds::measure(&sim, &s, ActionSet::section4()).unwrap();
+        // Walls on the left and the right at once: impossible in a 5 m square.
+        let both = [0.0, 0.0, 0.0, 1., 1., 0., 0., 0., 0.];
+        let sc = Screen {
+            sim: &sim,
+            space: &s,
+            bounds: &b,
+            min_cluster: 2,
+            samples: 8,
+        };
+        let why = sc.check(GoalKind::State, &both, 100).unwrap();
+        assert!(why.contains("cannot be read"), "{why}");
+        let front = [0.0, 0.0, 0.0, 0., 0., 1., 1., 0., 0.];
+        assert_eq!(sc.check(GoalKind::State, &front, 100), None);
+        assert!(sc
+            .check(GoalKind::State, &front, 1)
+            .unwrap()
+            .contains("below the minimum"));
+    }
+}

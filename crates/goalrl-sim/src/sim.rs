@@ -53,8 +53,9 @@ pub struct Wheel {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Readings {
     /// Distance from each IR sensor ps0..ps7 to the first surface along its ray, m
-    /// (`f64::INFINITY` beyond the ray's length; `null` in JSON, which has no infinity).
-    #[serde(with = "infinite_as_null")]
+    /// (`f64::INFINITY` beyond the ray's length; serialised as `f64::MAX`, because JSON has
+    /// no infinity).
+    #[serde(with = "infinite_as_max")]
     pub ir_distance: [f64; 8],
     /// Raw IR values ps0..ps7 from the lookup table (noise included when enabled).
     pub ir_raw: [f64; 8],
@@ -64,16 +65,17 @@ pub struct Readings {
     pub ground: u8,
 }
 
-/// Serialises infinite distances as `null`, so that a state survives a JSON round trip exactly.
-mod infinite_as_null {
+/// Serialises infinite distances as `f64::MAX`, so that a state survives a round trip through
+/// JSON (no infinity) and TOML (no null) exactly.
+mod infinite_as_max {
     use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
     pub fn serialize<S: Serializer>(v: &[f64; 8], s: S) -> Result<S::Ok, S::Error> {
-        v.map(|x| x.is_finite().then_some(x)).serialize(s)
+        v.map(|x| if x.is_finite() { x } else { f64::MAX }).serialize(s)
     }
 
     pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<[f64; 8], D::Error> {
-        Ok(<[Option<f64>; 8]>::deserialize(d)?.map(|x| x.unwrap_or(f64::INFINITY)))
+        Ok(<[f64; 8]>::deserialize(d)?.map(|x| if x >= f64::MAX { f64::INFINITY } else { x }))
     }
 }
 

@@ -3,8 +3,9 @@
 //! The paper explains why some goals are not learned by counting: divide the 5 m arena into
 //! squares of the sensor range (0.06 m), 83 × 83 of them; the squares not touching a wall,
 //! 81 × 81, are where "no obstacle" goals can be met; with 9 orientation and 9 speed buckets the
-//! chance of a particular state is `81² / (83² · 9 · 9) = 0.13%` (G1), and for a goal beside one
-//! wall at one orientation `81 / (83² · 9 · 9) = 0.002%` (G5, G8). [`PaperCount`] computes that
+//! chance of a particular state is `81² / (83² · 9 · 9)` (G1), and for a goal beside one wall at
+//! one orientation `81 / (83² · 9 · 9)` (G5, G8). The paper prints these as 0.13% and 0.002%;
+//! the expressions evaluate to 1.18% and 0.0145%, which is what this module reports. [`PaperCount`] computes that
 //! argument for any square arena.
 //!
 //! [`geometric_map`] does the same from the geometry instead of by hand: for every cell of a
@@ -204,9 +205,11 @@ mod tests {
         let p = PaperCount::square(5.0, 0.06, 81.0);
         assert_eq!((p.per_side, p.open_per_side), (83, 81));
         assert!((p.open_fraction - 0.9523).abs() < 1e-4, "{}", p.open_fraction);
-        assert!((p.open_state * 100.0 - 0.1176).abs() < 1e-3, "{}", p.open_state * 100.0);
+        // (81 × 81) / (83 × 83 × 9 × 9) is 1.18%; the paper prints 0.13% (an arithmetic slip).
+        assert!((p.open_state * 100.0 - 1.1758).abs() < 1e-3, "{}", p.open_state * 100.0);
+        // 81 / (83 × 83 × 9 × 9) is 0.0145%; the paper prints 0.002%.
         assert!(
-            (p.wall_state * 100.0 - 0.00145).abs() < 1e-4,
+            (p.wall_state * 100.0 - 0.01452).abs() < 1e-4,
             "{}",
             p.wall_state * 100.0
         );
@@ -217,9 +220,11 @@ mod tests {
         let a = Arena::preset("open-5m").unwrap();
         let g = Grid::of(&a);
         assert_eq!((g.nx, g.ny), (83, 83));
-        let c = g.cell_of(0.01, 0.01).unwrap();
+        let (lo, _) = a.bounds;
+        let (px, py) = (lo.x + 0.1, lo.y + 0.2);
+        let c = g.cell_of(px, py).unwrap();
         let (x, y) = g.centre(c);
-        assert!((x - 0.01).abs() <= g.cell && (y - 0.01).abs() <= g.cell);
+        assert!((x - px).abs() <= g.cell / 2.0 + 1e-9 && (y - py).abs() <= g.cell / 2.0 + 1e-9);
         assert_eq!(g.cell_of(100.0, 0.0), None);
     }
 

@@ -184,6 +184,70 @@ enum StateMap {
     Sparse(HashMap<u64, u32>),
 }
 
+/// `max` of a row of Q-values (see [`DynaQ::max_q`]).
+#[inline(always)]
+fn max_row(row: &[f32]) -> f32 {
+    #[inline(always)]
+    fn mx(x: f32, y: f32) -> f32 {
+        if y > x {
+            y
+        } else {
+            x
+        }
+    }
+    match row {
+        [q0, q1, q2, q3, q4] => mx(mx(mx(*q0, *q1), mx(*q2, *q3)), *q4),
+        [q0, q1, q2] => mx(mx(*q0, *q1), *q2),
+        _ => row[1..].iter().fold(row[0], |m, &v| mx(m, v)),
+    }
+}
+
+/// Lemire's multiply-shift of one 32-bit draw `x` into `0..n`; `None` when `x` falls in the
+/// rejection zone (probability below `n / 2³²`), so the result is exactly uniform.
+#[inline(always)]
+fn lemire(x: u32, n: u32) -> Option<u32> {
+    let m = x as u64 * n as u64;
+    if (m as u32) < n && (m as u32) < n.wrapping_neg() % n {
+        return None;
+    }
+    Some((m >> 32) as u32)
+}
+
+/// The `k`-th set bit of `mask`.
+fn nth_set_bit(mask: u64, k: u32) -> usize {
+    let mut seen = 0;
+    for a in 0..64 {
+        if mask >> a & 1 == 1 {
+            if seen == k {
+                return a;
+            }
+            seen += 1;
+        }
+    }
+    unreachable!("k < popcount")
+}
+
+/// For an 8-bit mask: the positions of its set bits `[0..count]`, and its count at `[8]`.
+/// Replaces a bit loop in the planning sample (measured in `docs/PERFORMANCE.md`).
+const NTH_BIT: [[u8; 9]; 256] = {
+    let mut t = [[0u8; 9]; 256];
+    let mut m = 0;
+    while m < 256 {
+        let mut c = 0;
+        let mut b = 0;
+        while b < 8 {
+            if m >> b & 1 == 1 {
+                t[m][c] = b as u8;
+                c += 1;
+            }
+            b += 1;
+        }
+        t[m][8] = c as u8;
+        m += 1;
+    }
+    t
+};
+
 /// A Dyna-Q agent over `num_states` discrete states and `num_actions` actions (at most 64).
 #[derive(Debug, Clone)]
 pub struct DynaQ {
@@ -293,20 +357,7 @@ impl DynaQ {
     #[inline]
     fn max_q(&self, id: u32) -> f32 {
         let a = self.num_actions;
-        let row = &self.q[id as usize * a..id as usize * a + a];
-        #[inline(always)]
-        fn mx(x: f32, y: f32) -> f32 {
-            if y > x {
-                y
-            } else {
-                x
-            }
-        }
-        match row {
-            [q0, q1, q2, q3, q4] => mx(mx(mx(*q0, *q1), mx(*q2, *q3)), *q4),
-            [q0, q1, q2] => mx(mx(*q0, *q1), *q2),
-            _ => row[1..].iter().fold(row[0], |m, &v| mx(m, v)),
-        }
+        max_row(&self.q[id as usize * a..id as usize * a + a])
     }
 
     /// The greedy action in `s`, ties broken at random.
@@ -399,38 +450,77 @@ impl DynaQ {
         // of updates as drawing one and updating one — but the loads of independent samples can
         // overlap in the processor instead of waiting for each other (measured: ~1.6× faster).
         let n = self.params.planning_steps as usize;
-        let mut buf = [0u32; 32];
-        let mut done = 0;
-        while done < n {
-            let m = (n - done).min(buf.len());
-            for b in &mut buf[..m] {
-                *b = self.sample(rng) as u32;
-            }
-            for &k in &buf[..m] {
-                let Entry { reward: r, next } = self.entries[k as usize];
-                self.update(k as usize, r, next);
-            }
-            done += m;
+        // The paper's action sets get loops compiled for their size (row strides and `max`
+        // become constants; measured in docs/PERFORMANCE.md); any other size runs the same code
+        // with a run-time stride.
+        match self.num_actions {
+            5 => self.plan::<5>(n, rng),
+            3 => self.plan::<3>(n, rng),
+            _ => self.plan::<0>(n, rng),
         }
     }
 
+    /// `n` planning updates; `NA` is the number of actions, or 0 for "read it at run time".
+    #[inline(always)]
+    fn plan<const NA: usize>(&mut self, n: usize, rng: &mut Rng) {
+        let (alpha, gamma) = (self.params.alpha as f32, self.params.gamma as f32);
+        let na = if NA > 0 { NA } else { self.num_actions };
+        let mut buf = [0u32; 32];
+        let mut done = 0;
+        // A local copy of the generator's state stays in registers; through `&mut` it would be
+        // stored to memory after every draw.
+        let mut local = rng.clone();
+        while done < n {
+            let m = (n - done).min(buf.len());
+            for b in &mut buf[..m] {
+                *b = self.sample_n::<NA>(&mut local) as u32;
+            }
+            // Locals instead of `self.` fields: the compiler cannot otherwise keep α, γ and the
+            // slices in registers across the stores into `q`.
+            let (q, entries) = (&mut self.q[..], &self.entries[..]);
+            for &k in &buf[..m] {
+                let Entry { reward: r, next } = entries[k as usize];
+                let boot = if next == TERMINAL {
+                    0.0
+                } else {
+                    gamma * max_row(&q[next as usize * na..next as usize * na + na])
+                };
+                let v = &mut q[k as usize];
+                *v += alpha * (r + boot - *v);
+            }
+            done += m;
+        }
+        *rng = local;
+        self.updates += n as u64;
+    }
+
     /// A previously observed `(S, A)` entry, as [`Planning`] says.
-    #[inline]
-    fn sample(&self, rng: &mut Rng) -> usize {
-        let na = self.num_actions;
+    #[inline(always)]
+    fn sample_n<const NA: usize>(&self, rng: &mut Rng) -> usize {
+        let na = if NA > 0 { NA } else { self.num_actions };
         match self.params.planning {
             Planning::Book => {
-                let Observed { id, mask } = self.observed[below(rng, self.observed.len() as u32) as usize];
-                let count = mask.count_ones();
-                let pick = if count > 1 { below(rng, count) } else { 0 };
-                // The `pick`-th set bit of the mask, without data-dependent branches (a random
-                // trip count would mispredict on almost every sample).
-                let (mut seen, mut chosen) = (0u32, 0usize);
-                for a in 0..na {
-                    let bit = (mask >> a) as u32 & 1;
-                    chosen = if bit == 1 && seen == pick { a } else { chosen };
-                    seen += bit;
-                }
+                // One 64-bit draw serves both picks (the state from the high half, the action
+                // from the low half), each by Lemire's multiply-shift with its rejection test;
+                // the rare rejected half falls back to a fresh draw.
+                let x = rand::Rng::next_u64(rng);
+                let len = self.observed.len() as u32;
+                let si = lemire((x >> 32) as u32, len).unwrap_or_else(|| below(rng, len));
+                let Observed { id, mask } = self.observed[si as usize];
+                let chosen = if na <= 8 {
+                    let m = mask as u8 as usize;
+                    let count = NTH_BIT[m][8] as u32;
+                    let pick = if count > 1 {
+                        lemire(x as u32, count).unwrap_or_else(|| below(rng, count))
+                    } else {
+                        0
+                    };
+                    NTH_BIT[m][pick as usize] as usize
+                } else {
+                    let count = mask.count_ones();
+                    let pick = if count > 1 { below(rng, count) } else { 0 };
+                    nth_set_bit(mask, pick)
+                };
                 id as usize * na + chosen
             }
             Planning::UniformPairs => self.pairs[below(rng, self.pairs.len() as u32) as usize] as usize,

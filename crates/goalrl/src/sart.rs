@@ -127,8 +127,12 @@ pub struct Sart {
     n: usize,
     lo: Vec<f64>,
     scale: Vec<f64>,
-    /// Prototypes, normalised, flat `[j * n + i]`.
-    protos: Vec<f64>,
+    /// Prototypes, normalised, attribute-major: `cols[i][j]` is attribute `i` of prototype `j`,
+    /// so that the distances to all prototypes are computed one attribute at a time over
+    /// contiguous memory (the compiler vectorises it).
+    cols: Vec<Vec<f64>>,
+    /// Scratch: the distance of the current input to every prototype.
+    dist: Vec<f64>,
     counts: Vec<u64>,
 }
 
@@ -162,13 +166,14 @@ impl Sart {
             n,
             lo,
             scale,
-            protos: Vec::new(),
+            cols: vec![Vec::new(); n],
+            dist: Vec::new(),
             counts: Vec::new(),
         })
     }
 
     fn similarity(&self, x: &[f64], j: usize) -> f64 {
-        let w = &self.protos[j * self.n..(j + 1) * self.n];
+        let w: Vec<f64> = self.cols.iter().map(|c| c[j]).collect();
         match self.params.similarity {
             Similarity::Euclidean => {
                 let d2: f64 = x.iter().zip(w).map(|(a, b)| (a - b) * (a - b)).sum();
@@ -180,6 +185,26 @@ impl Sart {
                 (-d2 / (2.0 * width * width)).exp()
             }
         }
+    }
+
+    /// The prototype with the smallest sum of `term` over the attributes (the first on ties).
+    #[inline]
+    fn nearest(&mut self, x: &[f64], term: impl Fn(f64, f64) -> f64) -> Option<usize> {
+        let k = self.counts.len();
+        self.dist.clear();
+        self.dist.resize(k, 0.0);
+        for (col, &xi) in self.cols.iter().zip(x) {
+            for (d, &w) in self.dist.iter_mut().zip(col) {
+                *d += term(xi, w);
+            }
+        }
+        let mut best = (f64::INFINITY, None);
+        for (j, &d) in self.dist.iter().enumerate() {
+            if d < best.0 {
+                best = (d, Some(j));
+            }
+        }
+        best.1
     }
 
     /// Presents one input; returns the index of the cluster that took it.
@@ -203,13 +228,18 @@ impl Sart {
     }
 
     fn present_normalised(&mut self, x: &[f64]) -> usize {
-        let mut best = (f64::NEG_INFINITY, usize::MAX);
-        for j in 0..self.counts.len() {
-            let s = self.similarity(x, j);
-            if s > best.0 {
-                best = (s, j);
-            }
-        }
+        let best = match self.params.similarity {
+            // Both similarities fall strictly as the squared distance grows, so the best match is
+            // the nearest prototype: search on d², with no root or exponential per prototype.
+            // Measured with `cargo bench -p goalrl --bench sart` (10⁶ vectors) in
+            // docs/PERFORMANCE.md.
+            Similarity::Euclidean | Similarity::Gaussian { .. } => self.nearest(x, |a, b| (a - b) * (a - b)),
+            Similarity::Manhattan => self.nearest(x, |a, b| (a - b).abs()),
+        };
+        let best = match best {
+            Some(j) => (self.similarity(x, j), j),
+            None => (f64::NEG_INFINITY, usize::MAX),
+        };
         if best.1 != usize::MAX && best.0 >= self.params.vigilance {
             let j = best.1;
             self.counts[j] += 1;
@@ -217,12 +247,14 @@ impl Sart {
                 Update::RunningMean => 1.0 / self.counts[j] as f64,
                 Update::FixedRate { rate } => rate,
             };
-            for (w, &xi) in self.protos[j * self.n..(j + 1) * self.n].iter_mut().zip(x) {
-                *w += eta * (xi - *w);
+            for (col, &xi) in self.cols.iter_mut().zip(x) {
+                col[j] += eta * (xi - col[j]);
             }
             j
         } else {
-            self.protos.extend_from_slice(x);
+            for (col, &xi) in self.cols.iter_mut().zip(x) {
+                col.push(xi);
+            }
             self.counts.push(1);
             self.counts.len() - 1
         }
@@ -250,12 +282,10 @@ impl Sart {
 
     /// Cluster centres in the inputs' units.
     pub fn centres(&self) -> Vec<Vec<f64>> {
-        self.protos
-            .chunks_exact(self.n)
-            .map(|w| {
-                w.iter()
-                    .enumerate()
-                    .map(|(i, v)| v / self.scale[i] + self.lo[i])
+        (0..self.counts.len())
+            .map(|j| {
+                (0..self.n)
+                    .map(|i| self.cols[i][j] / self.scale[i] + self.lo[i])
                     .collect()
             })
             .collect()

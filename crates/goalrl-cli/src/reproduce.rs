@@ -62,11 +62,14 @@ pub fn execute(exps: &[Experiment], opts: &Options) -> Result<()> {
     );
     bar.set_message("running");
     let resumed = AtomicU64::new(0);
+    // Trial seconds per experiment (CPU time of the worker that ran them).
+    let per_exp = std::sync::Mutex::new(std::collections::BTreeMap::<String, f64>::new());
     let runs = pool.install(|| {
-        run_all(exps, &opts.budget, &journal, |_, was_resumed| {
+        run_all(exps, &opts.budget, &journal, |rec, was_resumed, secs| {
             if was_resumed {
                 resumed.fetch_add(1, Ordering::Relaxed);
             }
+            *per_exp.lock().expect("lock").entry(rec.experiment.clone()).or_default() += secs;
             bar.inc(1);
         })
     })?;
@@ -100,6 +103,7 @@ pub fn execute(exps: &[Experiment], opts: &Options) -> Result<()> {
     let timing = serde_json::json!({
         "threads": threads, "trials": total, "resumed_trials": resumed.load(Ordering::Relaxed),
         "run_seconds": t_run, "figure_seconds": t_fig, "wall_seconds": wall,
+        "trial_seconds_per_experiment": per_exp.into_inner().expect("lock"),
     });
     write_atomic(
         &out.join("timing.json"),

@@ -851,11 +851,12 @@ pub fn count_trials(exps: &[Experiment], budget: &Budget) -> u64 {
 }
 
 /// Runs every row of every experiment (in the current rayon pool), skipping trials the store
-/// already has. `on_trial(record, resumed)` is called after each trial. Returns, per
+/// already has. `on_trial(record, resumed, seconds)` is called after each trial (`seconds`: the
+/// time it took, 0 when resumed). Returns, per
 /// experiment, per row, the finished trials.
 pub fn run_all<F>(exps: &[Experiment], budget: &Budget, store: &dyn TrialStore, on_trial: F) -> Result<Vec<Vec<RowRun>>>
 where
-    F: Fn(&TrialRecord, bool) + Sync,
+    F: Fn(&TrialRecord, bool, f64) + Sync,
 {
     use rayon::prelude::*;
     let mut tasks = Vec::new();
@@ -881,13 +882,15 @@ where
                     for trial in 0..e.trials(budget) {
                         let rec = match store.get(&e.spec.id, &r.name, trial, r.fingerprint) {
                             Some(t) if t.steps == steps => {
-                                on_trial(&t, true);
+                                on_trial(&t, true, 0.0);
                                 t
                             }
                             _ => {
+                                let t0 = std::time::Instant::now();
                                 let t = e.run_trial(row, trial, steps, start.as_ref(), e.recording(row, trial))?;
+                                let secs = t0.elapsed().as_secs_f64();
                                 store.put(&t)?;
-                                on_trial(&t, false);
+                                on_trial(&t, false, secs);
                                 t
                             }
                         };
@@ -900,7 +903,7 @@ where
                     let r = &e.rows[row];
                     let rec = match store.get(&e.spec.id, &r.name, LONG_RUN, r.fingerprint) {
                         Some(t) if t.steps == steps => {
-                            on_trial(&t, true);
+                            on_trial(&t, true, 0.0);
                             t
                         }
                         _ => {
@@ -908,9 +911,11 @@ where
                                 trajectory: true,
                                 rewards: false,
                             };
+                            let t0 = std::time::Instant::now();
                             let t = e.run_trial(row, LONG_RUN, steps, None, rec)?;
+                            let secs = t0.elapsed().as_secs_f64();
                             store.put(&t)?;
-                            on_trial(&t, false);
+                            on_trial(&t, false, secs);
                             t
                         }
                     };

@@ -155,6 +155,8 @@ enum GoalsCmd {
     },
     /// Print a catalog (a file or a built-in name) as a table.
     Show { catalog: String },
+    /// For each goal of REFERENCE (e.g. paper-table1), the nearest valid goal of CATALOG.
+    Match { catalog: String, reference: String },
 }
 
 #[derive(Subcommand)]
@@ -246,6 +248,39 @@ fn run(cli: Cli) -> Result<()> {
                 );
             }
             eprintln!("{:.2} s", t0.elapsed().as_secs_f64());
+            Ok(())
+        }
+        Cmd::Goals {
+            cmd: GoalsCmd::Match { catalog, reference },
+        } => {
+            let (c, r) = (Catalog::load(&catalog)?, Catalog::load(&reference)?);
+            let m = goalrl::generate::match_goals(&r, &c)?;
+            let fmt = |v: &[f64]| v.iter().map(|x| format!("{x}")).collect::<Vec<_>>().join(", ");
+            println!(
+                "| {} | values | meaning | nearest in {} | values | description | distance |",
+                r.name, c.name
+            );
+            println!("|---|---|---|---|---|---|---|");
+            for (rid, best) in m {
+                let rg = r.get(&rid).expect("from the catalog");
+                match best {
+                    Some((cid, d)) => {
+                        let cg = c.get(&cid).expect("from the catalog");
+                        println!(
+                            "| {rid} | ({}) | {} | {cid} | ({}) | {} | {d:.2} |",
+                            fmt(&rg.values),
+                            rg.meaning,
+                            fmt(&cg.values),
+                            cg.meaning
+                        );
+                    }
+                    None => println!(
+                        "| {rid} | ({}) | {} | — | | no valid goal | |",
+                        fmt(&rg.values),
+                        rg.meaning
+                    ),
+                }
+            }
             Ok(())
         }
         Cmd::Goals {

@@ -470,10 +470,69 @@ pub fn generate(
     Ok((states, events))
 }
 
+/// For each goal of `reference`, the nearest valid goal of `candidates` and the Euclidean
+/// distance between their values: how a generated catalog compares with the paper's.
+pub fn match_goals(reference: &Catalog, candidates: &Catalog) -> Result<Vec<(String, Option<(String, f64)>)>> {
+    let (rs, cs) = (reference.state_space(), candidates.state_space());
+    if rs.names() != cs.names() || reference.kind != candidates.kind {
+        return Err(crate::error::Error::invalid(
+            &candidates.name,
+            "space",
+            format!(
+                "holds {:?} goals over ({}) but `{}` holds {:?} goals over ({})",
+                candidates.kind,
+                cs.names().join(", "),
+                reference.name,
+                reference.kind,
+                rs.names().join(", ")
+            ),
+            "compare catalogs of the same kind in the same state space",
+        ));
+    }
+    Ok(reference
+        .goals
+        .iter()
+        .map(|r| {
+            let best = candidates
+                .goals
+                .iter()
+                .filter(|c| c.valid != Some(false))
+                .map(|c| {
+                    let d = r
+                        .values
+                        .iter()
+                        .zip(&c.values)
+                        .map(|(a, b)| (a - b) * (a - b))
+                        .sum::<f64>()
+                        .sqrt();
+                    (c.id.clone(), d)
+                })
+                .min_by(|a, b| a.1.total_cmp(&b.1));
+            (r.id.clone(), best)
+        })
+        .collect())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use goalrl_sim::{Arena, EpuckParams};
+
+    #[test]
+    fn matching_finds_the_nearest_valid_goal() {
+        let t1 = Catalog::load("paper-table1").unwrap();
+        let mut c = t1.clone();
+        c.name = "copy".into();
+        c.goals.retain(|g| g.id == "G1" || g.id == "G12");
+        c.goals[1].valid = Some(false); // G12 is screened out
+        let m = match_goals(&t1, &c).unwrap();
+        assert_eq!(m[0], ("G1".to_string(), Some(("G1".to_string(), 0.0))));
+        // G12 (1.2, 1.2, -2.7, …) now matches G1 (2.5, 2.5, 1.8, …).
+        let (id, d) = m[11].1.clone().unwrap();
+        assert_eq!(id, "G1");
+        assert!((d - (1.3f64.powi(2) * 2.0 + 4.5f64.powi(2)).sqrt()).abs() < 1e-9);
+        assert!(match_goals(&t1, &Catalog::load("paper-table4").unwrap()).is_err());
+    }
 
     #[test]
     fn descriptions_read_like_the_papers() {

@@ -470,9 +470,12 @@ pub fn generate(
     Ok((states, events))
 }
 
+/// A reference goal's id and its nearest candidate `(id, distance)`, if any is valid.
+pub type GoalMatch = (String, Option<(String, f64)>);
+
 /// For each goal of `reference`, the nearest valid goal of `candidates` and the Euclidean
 /// distance between their values: how a generated catalog compares with the paper's.
-pub fn match_goals(reference: &Catalog, candidates: &Catalog) -> Result<Vec<(String, Option<(String, f64)>)>> {
+pub fn match_goals(reference: &Catalog, candidates: &Catalog) -> Result<Vec<GoalMatch>> {
     let (rs, cs) = (reference.state_space(), candidates.state_space());
     if rs.names() != cs.names() || reference.kind != candidates.kind {
         return Err(crate::error::Error::invalid(

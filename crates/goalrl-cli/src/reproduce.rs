@@ -136,7 +136,7 @@ fn summary(r: &goalrl::results::Results, out: &Path, total: u64, resumed: u64, t
         } else {
             "no paper values".into()
         };
-        eprintln!("  {:<20} {:>2} rows  {pattern}", e.id, e.goals.len());
+        eprintln!("  {:<24} {:>2} rows  {pattern}", e.id, e.goals.len());
     }
     eprintln!(
         "wrote {}/report.html (and report.md, results.json, tables/, figures/)",

@@ -60,7 +60,7 @@ use crate::space::StateSpace;
 use crate::trial::run_trial;
 
 /// The paper's experiments, shipped with the library (also in `experiments/`).
-pub const BUILTIN: [(&str, &str); 6] = [
+pub const BUILTIN: [(&str, &str); 7] = [
     (
         "table1-maintenance",
         include_str!("../../../experiments/table1-maintenance.toml"),
@@ -81,6 +81,10 @@ pub const BUILTIN: [(&str, &str); 6] = [
     (
         "table5-compound",
         include_str!("../../../experiments/table5-compound.toml"),
+    ),
+    (
+        "sensitivity-wheel-order",
+        include_str!("../../../experiments/sensitivity-wheel-order.toml"),
     ),
 ];
 
@@ -182,6 +186,11 @@ pub struct ExperimentSpec {
     pub actions: String,
     #[serde(default)]
     pub goals: Option<String>,
+    /// Read the catalog's values position by position in the experiment's space, even when the
+    /// catalog names another space of the same length (a sensitivity run: e.g. the paper's
+    /// goals with the wheels in the other order, `space = "section4-lr"`).
+    #[serde(default)]
+    pub relabel_goals: bool,
     #[serde(default)]
     pub reward: Option<GoalType>,
     #[serde(default)]
@@ -357,7 +366,7 @@ impl Experiment {
                 origin,
                 "space",
                 format!("`{}` is not a known state space", spec.space),
-                "use `section4` or `section5`",
+                "use `section4`, `section4-lr` or `section5`",
             )
         })?;
         let actions = ActionSet::preset(&spec.actions).map_err(|_| {
@@ -390,7 +399,12 @@ impl Experiment {
                         "name a built-in catalog or a catalog file",
                     )
                 })?;
-                if c.state_space().names() != space.names() {
+                let fits = if spec.relabel_goals {
+                    c.state_space().len() == space.len()
+                } else {
+                    c.state_space().names() == space.names()
+                };
+                if !fits {
                     return Err(Error::invalid(
                         origin,
                         "goals",
@@ -400,7 +414,8 @@ impl Experiment {
                             c.state_space().name,
                             space.name
                         ),
-                        "use a catalog written in the experiment's state space",
+                        "use a catalog written in the experiment's state space \
+                         (or `relabel_goals = true` for one of the same length)",
                     ));
                 }
                 Some(c)

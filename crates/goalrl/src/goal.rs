@@ -221,6 +221,27 @@ mod tests {
     }
 
     #[test]
+    fn the_papers_events_turn_as_if_the_wheels_were_left_then_right() {
+        // For a differential drive with θ counter-clockwise, Δθ has the sign of
+        // Δω_right − Δω_left. Count, over Table 4's events that change both, which reading of the
+        // first two attributes that sign supports (docs/REPRODUCTION.md, "Wheel order").
+        let t4 = Catalog::load("paper-table4").unwrap();
+        let (mut right_left, mut left_right) = (0, 0);
+        for g in &t4.goals {
+            let (a, b, th) = (g.values[0], g.values[1], g.values[2]);
+            if th.abs() < 0.1 || (a - b).abs() < 0.1 {
+                continue;
+            }
+            if (a - b > 0.0) == (th > 0.0) {
+                right_left += 1; // [ωR, ωL, …] as printed
+            } else {
+                left_right += 1; // [ωL, ωR, …] as listed in words
+            }
+        }
+        assert_eq!((right_left, left_right), (4, 12));
+    }
+
+    #[test]
     fn catalogs_round_trip_through_toml() {
         let t1 = Catalog::load("paper-table1").unwrap();
         let back = Catalog::from_toml(&t1.to_toml(), "rt").unwrap();

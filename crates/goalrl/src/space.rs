@@ -103,6 +103,16 @@ impl StateSpace {
         }
     }
 
+    /// Section 4's space with the wheels in the other order, `[ωL, ωR, θ, …]`: the reading under
+    /// which the paper's event goals are physically consistent (docs/REPRODUCTION.md, "Wheel
+    /// order"), for sensitivity runs.
+    pub fn section4_lr() -> Self {
+        let mut s = Self::section4();
+        s.attributes.swap(0, 1);
+        s.name = "section4-lr".into();
+        s
+    }
+
     /// Section 5's space: `[ωR-dir, ωL-dir, sL, sR, sFL, sFR, sRL, sRR, gL, gC, gR]`, all binary
     /// (wheel direction 1 = forward; ground 1 = dark): 2¹¹ = 2,048 states.
     pub fn section5() -> Self {
@@ -117,16 +127,17 @@ impl StateSpace {
         }
     }
 
-    /// A preset by name (`section4`, `section5`).
+    /// A preset by name (`section4`, `section4-lr`, `section5`).
     pub fn preset(name: &str) -> Result<Self> {
         match name {
             "section4" => Ok(Self::section4()),
+            "section4-lr" => Ok(Self::section4_lr()),
             "section5" => Ok(Self::section5()),
             _ => Err(Error::invalid(
                 "state space",
                 "space",
                 format!("`{name}` is not a known state space"),
-                "use `section4` or `section5`, or define the attributes inline",
+                "use `section4`, `section4-lr` or `section5`, or define the attributes inline",
             )),
         }
     }

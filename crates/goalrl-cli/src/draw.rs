@@ -39,6 +39,23 @@ fn header(s: &mut String, w: f64, h: f64) {
     let _ = writeln!(s, r##"<rect x="0" y="0" width="100%" height="100%" fill="#fbfaf5"/>"##);
 }
 
+/// Splits `text` into lines of at most `width` characters at spaces.
+fn wrap(text: &str, width: usize) -> Vec<String> {
+    let mut lines = vec![String::new()];
+    for word in text.split_whitespace() {
+        let cur = lines.last_mut().expect("one line");
+        if !cur.is_empty() && cur.chars().count() + 1 + word.chars().count() > width {
+            lines.push(word.to_string());
+        } else {
+            if !cur.is_empty() {
+                cur.push(' ');
+            }
+            cur.push_str(word);
+        }
+    }
+    lines
+}
+
 /// XML-escapes text.
 pub fn esc(t: &str) -> String {
     t.replace('&', "&amp;")
@@ -223,8 +240,9 @@ pub fn trajectory_svg(sim: &Simulator, points: &[[f32; 2]], caption: &str) -> St
 pub fn heatmaps_svg(sim: &Simulator, grid: &Grid, title: &str, panels: [(&str, &[f64]); 2], caption: &str) -> String {
     let size = 420.0;
     let (_, w, h) = View::fit(sim, size, 0.0);
+    let lines: Vec<String> = [title, caption].iter().flat_map(|t| wrap(t, 140)).collect();
     let mut s = String::new();
-    header(&mut s, 2.0 * (w + 40.0), h + 102.0);
+    header(&mut s, 2.0 * (w + 40.0), h + 66.0 + 18.0 * lines.len() as f64);
     for (k, (title, vals)) in panels.iter().enumerate() {
         let (v, _, _) = View::fit(sim, size, k as f64 * (w + 40.0));
         let max = vals.iter().cloned().fold(0.0_f64, f64::max);
@@ -258,7 +276,7 @@ pub fn heatmaps_svg(sim: &Simulator, grid: &Grid, title: &str, panels: [(&str, &
             esc(title)
         );
     }
-    for (k, line) in [title, caption].iter().enumerate() {
+    for (k, line) in lines.iter().enumerate() {
         let _ = writeln!(
             s,
             r##"<text x="20" y="{:.0}" font-size="12" fill="#222">{}</text>"##,
@@ -340,8 +358,13 @@ pub fn curves_svg(title: &str, window: u64, series: &[(String, Vec<f64>)]) -> St
         let (lx, ly) = (left + (k % 4) as f64 * 180.0, top + h + 50.0 + (k / 4) as f64 * 18.0);
         let _ = writeln!(
             s,
-            r##"<rect x="{lx:.0}" y="{:.0}" width="12" height="4" fill="{col}"/><text x="{:.0}" y="{ly:.0}" font-size="11" fill="#222">{}</text>"##,
+            r##"<rect x="{lx:.0}" y="{:.0}" width="12" height="4" fill="{col}"{}/><text x="{:.0}" y="{ly:.0}" font-size="11" fill="#222">{}</text>"##,
             ly - 5.0,
+            if k >= PALETTE.len() {
+                r#" fill-opacity="0.5""#
+            } else {
+                ""
+            },
             lx + 16.0,
             esc(name)
         );

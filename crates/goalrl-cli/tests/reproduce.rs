@@ -193,6 +193,19 @@ fn bad_input_is_refused_with_the_file_the_field_and_the_fix() {
 
     let e = run_bad("kind", &[("exp.toml", &GOOD.replace("maintenance", "achievement"))]);
     assert!(e.contains("reward") && e.contains("paper-table4"), "{e}");
+
+    let d = dir("missing");
+    let o = goalrl()
+        .args(["run", "no-such-experiment.toml", "--out"])
+        .arg(d.join("out"))
+        .output()
+        .unwrap();
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        e.contains("no-such-experiment.toml") && e.contains("table1-maintenance"),
+        "{e}"
+    );
 }
 
 #[test]

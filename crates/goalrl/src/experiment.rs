@@ -319,7 +319,13 @@ impl Experiment {
         if let Some((id, text)) = BUILTIN.iter().find(|(n, _)| *n == name_or_path) {
             return Self::from_toml(text, &format!("experiments/{id}.toml"), None);
         }
-        let text = std::fs::read_to_string(name_or_path).map_err(|e| Error::io(name_or_path, e))?;
+        let text = std::fs::read_to_string(name_or_path).map_err(|e| Error::Io {
+            file: name_or_path.to_string(),
+            message: format!(
+                "cannot read: {e}; fix: give an experiment TOML file or a built-in id ({})",
+                BUILTIN.iter().map(|(id, _)| *id).collect::<Vec<_>>().join(", ")
+            ),
+        })?;
         Self::from_toml(&text, name_or_path, Path::new(name_or_path).parent())
     }
 

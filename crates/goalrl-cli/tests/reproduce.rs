@@ -232,3 +232,41 @@ fn a_users_experiment_runs_with_relative_paths() {
     assert_eq!(g["metrics"]["M5"]["values"].as_array().unwrap().len(), 2);
     assert!(out.join("tables/mine.csv").exists());
 }
+
+#[test]
+fn an_experiment_can_extend_another_and_override_a_few_fields() {
+    let d = dir("extends");
+    std::fs::create_dir_all(&d).unwrap();
+    let exp = "extends = \"small-arena\"\nid = \"small-fast\"\ntrials = 2\nsteps = 400\nfigure = []\n[robot.motor]\nmodel = { kind = \"instantaneous\" }\n";
+    std::fs::write(d.join("exp.toml"), exp).unwrap();
+    let out = d.join("out");
+    let o = goalrl()
+        .arg("run")
+        .arg(d.join("exp.toml"))
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let r: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("results.json")).unwrap()).unwrap();
+    let e = &r["experiments"][0];
+    assert_eq!(e["id"], "small-fast");
+    assert_eq!(e["arena"], "small-25cm", "inherited");
+    assert_eq!(e["trials"], 2, "overridden");
+    assert_eq!(e["goals"].as_array().unwrap().len(), 2, "G5 and G8 inherited");
+    // A file that extends itself is refused.
+    std::fs::write(d.join("loop.toml"), "extends = \"loop.toml\"\nid = \"x\"\n").unwrap();
+    let o = goalrl()
+        .arg("run")
+        .arg(d.join("loop.toml"))
+        .arg("--out")
+        .arg(d.join("o2"))
+        .output()
+        .unwrap();
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        o.status.code() == Some(2) && e.contains("extends") && e.contains("deep"),
+        "{e}"
+    );
+}

@@ -28,6 +28,9 @@
 //! row = "G1"
 //! ```
 //!
+//! `extends = "table2-approach"` (a built-in id or a file) starts from another experiment and
+//! overrides only what the file sets; `experiments/sensitivity/` holds examples.
+//!
 //! Without `[[row]]` tables every goal of the catalog is a row (`only = [...]` picks some); a
 //! `[[row]]` may instead name its own `arena`, `rules` file (a compound reward) or `goal`.
 //!
@@ -307,10 +310,13 @@ fn load_arena(base: Option<&Path>, name: &str, origin: &str, field: &str, body: 
 impl Experiment {
     /// Parses and validates an experiment; relative paths are resolved against `base`.
     pub fn from_toml(text: &str, origin: &str, base: Option<&Path>) -> Result<Self> {
-        let spec: ExperimentSpec = toml::from_str(text).map_err(|e| Error::Parse {
-            file: origin.to_string(),
-            message: e.to_string(),
-        })?;
+        let table = with_parents(text, origin, base, 0)?;
+        let spec: ExperimentSpec = toml::Value::Table(table)
+            .try_into()
+            .map_err(|e: toml::de::Error| Error::Parse {
+                file: origin.to_string(),
+                message: e.to_string(),
+            })?;
         Self::compile(spec, origin, base)
     }
 
@@ -751,6 +757,57 @@ impl Experiment {
             trajectory: rec.trajectory.then_some(trajectory),
             reward_cells: rec.rewards.then(|| cells.into_iter().map(|(c, n)| [c, n]).collect()),
         })
+    }
+}
+
+/// Parses an experiment's TOML and, when it says `extends = "<id or file>"`, lays it over its
+/// parent: tables merge key by key, everything else (arrays included) replaces the parent's.
+/// A sensitivity run is then a few lines: `extends = "table2-approach"`, a new `id`, and the
+/// changed fields. Relative paths resolve against the extending file.
+fn with_parents(text: &str, origin: &str, base: Option<&Path>, depth: u32) -> Result<toml::Table> {
+    let parse = |e: toml::de::Error| Error::Parse {
+        file: origin.to_string(),
+        message: e.to_string(),
+    };
+    let mut table: toml::Table = toml::from_str(text).map_err(parse)?;
+    let Some(parent) = table.remove("extends") else {
+        return Ok(table);
+    };
+    let fix = "name a built-in experiment id (e.g. `table2-approach`) or an experiment file";
+    let name = parent
+        .as_str()
+        .ok_or_else(|| Error::invalid(origin, "extends", "is not a string", fix))?
+        .to_string();
+    if depth >= 8 {
+        return Err(Error::invalid(
+            origin,
+            "extends",
+            "goes more than 8 files deep (a cycle?)",
+            "extend an experiment that does not extend this one",
+        ));
+    }
+    let (ptext, porigin) = match BUILTIN.iter().find(|(n, _)| *n == name) {
+        Some((id, t)) => (t.to_string(), format!("experiments/{id}.toml")),
+        None => {
+            let path = resolve(base, &name, false);
+            let t = std::fs::read_to_string(&path)
+                .map_err(|e| Error::invalid(origin, "extends", format!("cannot read `{path}`: {e}"), fix))?;
+            (t, path)
+        }
+    };
+    let mut merged = with_parents(&ptext, &porigin, base, depth + 1)?;
+    merge(&mut merged, table);
+    Ok(merged)
+}
+
+fn merge(into: &mut toml::Table, over: toml::Table) {
+    for (k, v) in over {
+        match (into.get_mut(&k), v) {
+            (Some(toml::Value::Table(a)), toml::Value::Table(b)) => merge(a, b),
+            (_, v) => {
+                into.insert(k, v);
+            }
+        }
     }
 }
 

@@ -40,6 +40,14 @@ pub fn execute(exps: &[Experiment], opts: &Options) -> Result<()> {
     let out = &opts.out;
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
     let journal = Journal::open(&out.join("journal.jsonl"))?;
+    // Ctrl-C: every finished trial is already in the journal (one line each, a partial last line
+    // is dropped on resume) and result files are only ever renamed into place, so stopping at
+    // once leaves a consistent directory. Say how to resume.
+    let dir = out.display().to_string();
+    let _ = ctrlc::set_handler(move || {
+        eprintln!("\ninterrupted: finished trials are in {dir}/journal.jsonl; run the same command again to resume");
+        std::process::exit(130);
+    });
     if journal.unreadable() > 0 {
         eprintln!(
             "warning: {} journal lines could not be read (another version?); their trials run again",

@@ -270,3 +270,36 @@ fn an_experiment_can_extend_another_and_override_a_few_fields() {
         "{e}"
     );
 }
+
+#[test]
+fn a_killed_run_leaves_a_consistent_directory_and_resumes() {
+    // Killed (SIGKILL: no handler runs) at some point of a run; wherever that is, the directory
+    // holds only whole files and the journal, and a second run completes to the same results.
+    let (full, cut) = (dir("kill-full"), dir("kill-cut"));
+    let run = |out: &Path| {
+        goalrl()
+            .args(["run", "small-arena", "--trials", "4", "--out"])
+            .arg(out)
+            .output()
+            .unwrap()
+    };
+    assert!(run(&full).status.success());
+    let mut child = goalrl()
+        .args(["run", "small-arena", "--trials", "4", "--out"])
+        .arg(&cut)
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(120));
+    let _ = child.kill();
+    let _ = child.wait();
+    if cut.exists() {
+        for e in std::fs::read_dir(&cut).unwrap() {
+            let name = e.unwrap().file_name().to_string_lossy().into_owned();
+            assert!(!name.contains(".tmp"), "no temporary file is left: {name}");
+        }
+    }
+    let o = run(&cut);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(std::fs::read(full.join("results.json")).unwrap() == std::fs::read(cut.join("results.json")).unwrap());
+}

@@ -6,7 +6,7 @@
 //!   "experiments": [
 //!     { "id": "table1-maintenance", "title": …, "paper": "Table 1", "arena": "open-5m",
 //!       "reward": "maintenance", "trials": 10, "steps": 25000, "metrics_shown": ["M1", …],
-//!       "spread": "sd",
+//!       "spread": "sd", "paper_note": "…", "discussion": "…",
 //!       "goals": [
 //!         { "goal": "G1", "label": "Move forward at high speed", "arena": "open-5m",
 //!           "reward": "maintenance", "values": [2.5, …],
@@ -20,7 +20,9 @@
 //! `sensitivity-wheel-order` (Table 4 with the wheels read the other way). Every metric M1–M7
 //! is given for every row; `metrics_shown` lists the paper's columns. `paper`
 //! holds only what the paper prints (`spread` is absent where the paper prints none; `kind` says
-//! whether it is a standard deviation or a 95% confidence half-width). The file holds no times or
+//! whether it is a standard deviation or a 95% confidence half-width). `paper_note`,
+//! `discussion` and `explain` are the experiment file's words, absent when empty; `values` is
+//! absent for compound rows. The file holds no times or
 //! paths, so the same configuration gives the same bytes. The `version` changes when a field
 //! changes meaning or disappears; new fields may be added within a version.
 

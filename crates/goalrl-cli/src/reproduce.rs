@@ -39,6 +39,7 @@ pub fn execute(exps: &[Experiment], opts: &Options) -> Result<()> {
     let t0 = Instant::now();
     let out = &opts.out;
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    remove_stale_temporaries(out);
     let journal = Journal::open(&out.join("journal.jsonl"))?;
     // Ctrl-C: every finished trial is already in the journal (one line each, a partial last line
     // is dropped on resume) and result files are only ever renamed into place, so stopping at
@@ -120,6 +121,20 @@ pub fn execute(exps: &[Experiment], opts: &Options) -> Result<()> {
 
     summary(&results, out, total, resumed.load(Ordering::Relaxed), threads, wall);
     Ok(())
+}
+
+/// Removes the temporary files of an atomic write that a killed run left behind
+/// (`.NAME.tmpPID`, never read by anything).
+fn remove_stale_temporaries(out: &Path) {
+    for d in [out.to_path_buf(), out.join("tables"), out.join("figures")] {
+        let Ok(entries) = std::fs::read_dir(&d) else { continue };
+        for e in entries.flatten() {
+            let name = e.file_name().to_string_lossy().into_owned();
+            if name.starts_with('.') && name.contains(".tmp") {
+                let _ = std::fs::remove_file(e.path());
+            }
+        }
+    }
 }
 
 fn summary(r: &goalrl::results::Results, out: &Path, total: u64, resumed: u64, threads: usize, wall: f64) {

@@ -273,8 +273,8 @@ fn an_experiment_can_extend_another_and_override_a_few_fields() {
 
 #[test]
 fn a_killed_run_leaves_a_consistent_directory_and_resumes() {
-    // Killed (SIGKILL: no handler runs) at some point of a run; wherever that is, the directory
-    // holds only whole files and the journal, and a second run completes to the same results.
+    // Killed (SIGKILL: no handler runs) at some point of a run; wherever that is, a second run
+    // completes to the same results and leaves no temporary file.
     let (full, cut) = (dir("kill-full"), dir("kill-cut"));
     let run = |out: &Path| {
         goalrl()
@@ -293,13 +293,11 @@ fn a_killed_run_leaves_a_consistent_directory_and_resumes() {
     std::thread::sleep(std::time::Duration::from_millis(120));
     let _ = child.kill();
     let _ = child.wait();
-    if cut.exists() {
-        for e in std::fs::read_dir(&cut).unwrap() {
-            let name = e.unwrap().file_name().to_string_lossy().into_owned();
-            assert!(!name.contains(".tmp"), "no temporary file is left: {name}");
-        }
-    }
     let o = run(&cut);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for e in std::fs::read_dir(&cut).unwrap() {
+        let name = e.unwrap().file_name().to_string_lossy().into_owned();
+        assert!(!name.contains(".tmp"), "a temporary file is left: {name}");
+    }
     assert!(std::fs::read(full.join("results.json")).unwrap() == std::fs::read(cut.join("results.json")).unwrap());
 }

@@ -316,9 +316,23 @@ impl DynaQ {
         self.updates = 0;
     }
 
-    /// The compact id of state `s`, interning it on first sight.
-    #[inline]
+    /// The compact id of state `s`, interning it on first sight. The hot path (a seen state in
+    /// a dense table) is one load; interning, and every lookup of a sparse table, is kept out of
+    /// line.
+    #[inline(always)]
     fn id(&mut self, s: u64) -> u32 {
+        if let StateMap::Dense(v) = &self.map {
+            let id = v[s as usize];
+            if id != u32::MAX {
+                return id;
+            }
+        }
+        self.intern(s)
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn intern(&mut self, s: u64) -> u32 {
         let fresh = self.slot.len() as u32;
         let slot = match &mut self.map {
             StateMap::Dense(v) => &mut v[s as usize],

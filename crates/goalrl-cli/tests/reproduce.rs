@@ -1,7 +1,8 @@
 //! The reproduction end to end: golden files, thread-count independence, resume after an
 //! interruption, and bad input refused before any work.
 //!
-//! Regenerate the golden files after an intended change with
+//! The golden files hold the quick run's numbers: `results.json` without its prose, and the
+//! tables. Regenerate them after an intended change of results with
 //! `GOALRL_BLESS=1 cargo test -p goalrl-cli --test reproduce`, and say why in the commit.
 
 use std::path::{Path, PathBuf};
@@ -31,16 +32,46 @@ fn golden() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden/quick")
 }
 
-/// The files compared exactly: everything deterministic (not timing.json, not the PNGs, whose
-/// glyphs come from the machine's fonts).
+/// The files compared exactly between runs: everything deterministic (not timing.json, not the
+/// PNGs, whose glyphs come from the machine's fonts).
 fn deterministic_files(out: &Path) -> Vec<PathBuf> {
     let mut v = vec![PathBuf::from("results.json"), PathBuf::from("report.md")];
-    let mut tables: Vec<PathBuf> = std::fs::read_dir(out.join("tables"))
+    v.extend(tables(out));
+    v
+}
+
+fn tables(out: &Path) -> Vec<PathBuf> {
+    let mut t: Vec<PathBuf> = std::fs::read_dir(out.join("tables"))
         .unwrap()
         .map(|e| PathBuf::from("tables").join(e.unwrap().file_name()))
         .collect();
-    tables.sort();
-    v.extend(tables);
+    t.sort();
+    t
+}
+
+/// The golden form of a file: `results.json` without the experiment files' prose (`discussion`,
+/// `paper_note`, `explain`), which is edited as the analysis is, so that the golden files hold
+/// numbers only; the tables as they are.
+fn golden_form(out: &Path, f: &Path) -> String {
+    let text = std::fs::read_to_string(out.join(f)).unwrap();
+    if f != Path::new("results.json") {
+        return text;
+    }
+    let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    for e in v["experiments"].as_array_mut().unwrap() {
+        let e = e.as_object_mut().unwrap();
+        e.remove("discussion");
+        e.remove("paper_note");
+        for g in e["goals"].as_array_mut().unwrap() {
+            g.as_object_mut().unwrap().remove("explain");
+        }
+    }
+    serde_json::to_string_pretty(&v).unwrap() + "\n"
+}
+
+fn golden_files(out: &Path) -> Vec<PathBuf> {
+    let mut v = vec![PathBuf::from("results.json")];
+    v.extend(tables(out));
     v
 }
 
@@ -83,17 +114,18 @@ fn the_quick_reproduction_matches_the_golden_files_and_does_not_depend_on_thread
 
     let g = golden();
     if std::env::var_os("GOALRL_BLESS").is_some() {
-        for f in deterministic_files(&b) {
+        let _ = std::fs::remove_file(g.join("report.md"));
+        for f in golden_files(&b) {
             let to = g.join(&f);
             std::fs::create_dir_all(to.parent().unwrap()).unwrap();
-            std::fs::copy(b.join(&f), to).unwrap();
+            std::fs::write(to, golden_form(&b, &f)).unwrap();
         }
         return;
     }
-    for f in deterministic_files(&b) {
+    for f in golden_files(&b) {
         let want = std::fs::read_to_string(g.join(&f))
             .unwrap_or_else(|_| panic!("golden file {} is missing; bless with GOALRL_BLESS=1", f.display()));
-        let got = std::fs::read_to_string(b.join(&f)).unwrap();
+        let got = golden_form(&b, &f);
         assert!(
             want == got,
             "{} differs from the golden file (runs are deterministic: a change of results must be deliberate; \

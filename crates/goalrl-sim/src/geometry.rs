@@ -119,13 +119,22 @@ impl Segment {
             return None; // parallel: a grazing ray does not see a wall edge-on
         }
         let ao = self.a - o;
-        let t = ao.cross(self.d) / denom;
-        let s = ao.cross(dir) / denom;
-        if (0.0..=max).contains(&t) && (0.0..=1.0).contains(&s) {
-            Some(t)
+        let (nt, ns) = (ao.cross(self.d), ao.cross(dir));
+        // Reject before dividing: 0 ≤ ns/denom ≤ 1 and nt/denom ≥ 0, tested on the numerators
+        // with denom's sign folded in (division rounds monotonically, so the tests agree with
+        // the divided ones but for quotients within half an ulp of a bound; the reproduction's
+        // results are byte-identical). Most rays miss most segments: measured with criterion,
+        // `sim_step` 3–7% faster in every preset.
+        let (nt, ns, den) = if denom > 0.0 {
+            (nt, ns, denom)
         } else {
-            None
+            (-nt, -ns, -denom)
+        };
+        if ns < 0.0 || ns > den || nt < 0.0 {
+            return None;
         }
+        let t = nt / den;
+        (t <= max).then_some(t)
     }
 }
 

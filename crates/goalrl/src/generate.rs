@@ -12,7 +12,7 @@
 //!    nearest valid value (0/1 for states, −1/0/1 for events) and continuous ones rounded to
 //!    0.1, as the paper prints them — the paper's suggested fix for hybrid centroids
 //!    (Section 4.4: "shift the cluster centroids to the nearest valid attribute value").
-//! 4. **Screening** ([`screen`]), going beyond the paper: a goal is flagged invalid, with the
+//! 4. **Screening** ([`Screen`]), going beyond the paper: a goal is flagged invalid, with the
 //!    reason, when its cluster is below a minimum size; when an event is larger than one action
 //!    can cause in one step ([`EventBounds`], measured from the action set and the motor model by
 //!    driving the simulated wheels through every pattern of held actions); or when a state's

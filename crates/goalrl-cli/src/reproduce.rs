@@ -8,10 +8,11 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
-use goalrl::experiment::{count_trials, run_all, Budget, Experiment, FigureKind, RowRun, LONG_RUN};
+use goalrl::experiment::{Budget, Experiment, FigureKind, LONG_RUN};
 use goalrl::journal::Journal;
 use goalrl::opportunity::{geometric_map, Grid};
 use goalrl::results::assemble;
+use goalrl::runner::{count_trials, run_all, RowRun};
 
 use crate::draw;
 use crate::report::{self, FigureRef};

@@ -34,7 +34,7 @@
 //! Without `[[row]]` tables every goal of the catalog is a row (`only = [...]` picks some); a
 //! `[[row]]` may instead name its own `arena`, `rules` file (a compound reward) or `goal`.
 //!
-//! ## Runner design
+//! ## Runner design (see [`crate::runner`])
 //!
 //! A *row* (one goal or one rule set) runs `trials` trials one after another, because the robot's
 //! pose at the end of a trial is the start of the next (Section 4.1); the Q-table and the model are
@@ -55,7 +55,7 @@ use crate::dynaq::{DynaQ, DynaQParams};
 use crate::env::{ActionSet, Environment, EpuckEnv};
 use crate::error::{Error, Result};
 use crate::goal::{Catalog, GoalKind};
-use crate::metrics::{Metrics, Summary, NAMES};
+use crate::metrics::{Metrics, NAMES};
 use crate::opportunity::Grid;
 use crate::reward::{AvoidanceMode, GoalType, Outcome, Primitive, RewardFunction, RewardParams};
 use crate::rng::{derive_seed, hash_str, rng};
@@ -462,7 +462,23 @@ impl Experiment {
 
         let body = spec.robot.body_radius;
         let mut arenas: BTreeMap<String, Arena> = BTreeMap::new();
-        let spec_json = serde_json::to_string(&spec).expect("specs serialise");
+        // What determines results (and what a trial records): the spec without its words and
+        // the paper's numbers, so that editing an explanation keeps the journal valid.
+        let spec_json = {
+            let mut s = spec.clone();
+            s.title.clear();
+            s.paper.clear();
+            s.paper_note.clear();
+            s.discussion.clear();
+            s.explain.clear();
+            s.paper_values.clear();
+            s.metrics.clear();
+            s.spread = Spread::default();
+            for f in &mut s.figures {
+                f.caption.clear();
+            }
+            serde_json::to_string(&s).expect("specs serialise")
+        };
         let mut rows = Vec::new();
         for (i, r) in row_specs.iter().enumerate() {
             let field = |f: &str| format!("row[{i}].{f}");
@@ -598,12 +614,15 @@ impl Experiment {
             });
         }
 
+        // A key must name a row, or a goal of the catalog that `only` left out (so that a subset
+        // of a paper experiment keeps the paper's values for the goals it runs).
+        let in_catalog = |k: &str| catalog.as_ref().is_some_and(|c| c.get(k).is_some());
         for key in spec.paper_values.keys().chain(spec.explain.keys()) {
-            if !rows.iter().any(|r| &r.name == key) {
+            if !rows.iter().any(|r| &r.name == key) && !in_catalog(key) {
                 return Err(Error::invalid(
                     origin,
                     format!("paper_values / explain `{key}`"),
-                    format!("`{key}` is not a row of this experiment"),
+                    format!("`{key}` is neither a row of this experiment nor a goal of its catalog"),
                     "key the paper's values by row name (the goal id)",
                 ));
             }
@@ -851,176 +870,73 @@ pub struct TrialRecord {
 /// The trial number of a long figure run.
 pub const LONG_RUN: u32 = u32::MAX;
 
-/// The finished trials of one row, in order.
-#[derive(Debug, Clone, PartialEq)]
-pub struct RowRun {
-    pub trials: Vec<TrialRecord>,
-    pub long: Vec<TrialRecord>,
-}
+#[cfg(test)]
+mod tests {
+    use super::*;
 
-impl RowRun {
-    /// Mean and spread of a metric over the trials.
-    pub fn summary(&self, metric: &str) -> Summary {
-        let v: Vec<f64> = self
-            .trials
-            .iter()
-            .map(|t| t.metrics.get(metric).unwrap_or(f64::NAN))
-            .collect();
-        Summary::of(&v)
+    const MINI: &str = "id = \"mini\"\narena = \"small-25cm\"\ngoals = \"paper-table1\"\nonly = [\"G1\", \"G2\"]\nreward = \"maintenance\"\ntrials = 3\nsteps = 200\n";
+
+    #[test]
+    fn seeds_differ_by_row_and_trial_and_do_not_depend_on_order() {
+        let e = Experiment::from_toml(MINI, "mini.toml", None).unwrap();
+        let s = [e.trial_seed(0, 0), e.trial_seed(0, 1), e.trial_seed(1, 0)];
+        assert!(s[0] != s[1] && s[0] != s[2] && s[1] != s[2]);
+        // The same row under another position in the file keeps its seed (seeds hash names).
+        let swapped = MINI.replace("[\"G1\", \"G2\"]", "[\"G2\", \"G1\"]");
+        let f = Experiment::from_toml(&swapped, "mini.toml", None).unwrap();
+        assert_eq!(f.trial_seed(1, 0), e.trial_seed(0, 0));
     }
 
-    /// Mean learning curve over the trials.
-    pub fn mean_curve(&self) -> Vec<f64> {
-        let n = self.trials.iter().map(|t| t.curve.len()).max().unwrap_or(0);
-        (0..n)
-            .map(|i| {
-                let v: Vec<f64> = self.trials.iter().filter_map(|t| t.curve.get(i).copied()).collect();
-                v.iter().sum::<f64>() / v.len().max(1) as f64
-            })
-            .collect()
+    #[test]
+    fn a_trial_is_a_pure_function_of_its_coordinates_and_start() {
+        let e = Experiment::from_toml(MINI, "mini.toml", None).unwrap();
+        let a = e.run_trial(1, 2, 300, None, Recording::default()).unwrap();
+        let b = e.run_trial(1, 2, 300, None, Recording::default()).unwrap();
+        assert_eq!(a, b);
+        let c = e.run_trial(1, 2, 300, Some(&a.end), Recording::default()).unwrap();
+        assert_ne!(a.end, c.end, "another start pose, another trial");
     }
 
-    /// Reward counts per cell summed over the trials.
-    pub fn reward_map(&self, cells: usize) -> Vec<u32> {
-        let mut m = vec![0u32; cells];
-        for t in &self.trials {
-            for [c, n] in t.reward_cells.iter().flatten() {
-                if let Some(x) = m.get_mut(*c as usize) {
-                    *x += n;
-                }
-            }
-        }
-        m
+    #[test]
+    fn extends_merges_tables_and_replaces_the_rest() {
+        let child = "extends = \"table2-approach\"\nid = \"t2-short\"\nsteps = 100\nonly = [\"G3\"]\n[reward_params]\nrho = 0.5\n";
+        let e = Experiment::from_toml(child, "child.toml", None).unwrap();
+        assert_eq!(e.spec.id, "t2-short");
+        assert_eq!(e.spec.steps, 100);
+        assert_eq!(e.spec.trials, 10, "inherited");
+        assert_eq!(e.rows.len(), 1);
+        assert_eq!(e.spec.reward_params.rho, 0.5);
+        assert_eq!(e.spec.reward_params.sigma, 1.0, "the rest of the table is inherited");
+        assert_eq!(e.spec.reward, Some(GoalType::Approach));
+        let err = Experiment::from_toml("extends = 3\nid = \"x\"\n", "c.toml", None)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("extends") && err.contains("built-in experiment id"),
+            "{err}"
+        );
     }
-}
 
-/// A unit of work: a row's chain of trials, or one long run.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Task {
-    Chain { exp: usize, row: usize },
-    Long { exp: usize, row: usize, steps: u64 },
-}
-
-/// Where finished trials are kept and looked up (the journal; in memory for tests).
-pub trait TrialStore: Sync {
-    /// A finished trial with this fingerprint, if stored.
-    fn get(&self, experiment: &str, row: &str, trial: u32, fingerprint: u64) -> Option<TrialRecord>;
-    /// Stores a finished trial. Called from worker threads.
-    fn put(&self, record: &TrialRecord) -> Result<()>;
-}
-
-/// A store that keeps nothing.
-pub struct NoStore;
-
-impl TrialStore for NoStore {
-    fn get(&self, _: &str, _: &str, _: u32, _: u64) -> Option<TrialRecord> {
-        None
+    #[test]
+    fn words_do_not_change_the_fingerprint_but_settings_do() {
+        let e = Experiment::from_toml(MINI, "mini.toml", None).unwrap();
+        let worded = format!("{MINI}title = \"Mine\"\ndiscussion = \"Agrees.\"\n");
+        let w = Experiment::from_toml(&worded, "mini.toml", None).unwrap();
+        assert_eq!(e.rows[0].fingerprint, w.rows[0].fingerprint);
+        let other = MINI.replace("steps = 200", "steps = 201");
+        let o = Experiment::from_toml(&other, "mini.toml", None).unwrap();
+        assert_ne!(e.rows[0].fingerprint, o.rows[0].fingerprint);
     }
-    fn put(&self, _: &TrialRecord) -> Result<()> {
-        Ok(())
-    }
-}
 
-/// Number of trials (long runs included) a run of these experiments does.
-pub fn count_trials(exps: &[Experiment], budget: &Budget) -> u64 {
-    exps.iter()
-        .map(|e| e.rows.len() as u64 * e.trials(budget) as u64 + e.long_runs(budget).len() as u64)
-        .sum()
-}
-
-/// Runs every row of every experiment (in the current rayon pool), skipping trials the store
-/// already has. `on_trial(record, resumed, seconds)` is called after each trial (`seconds`: the
-/// time it took, 0 when resumed). Returns, per
-/// experiment, per row, the finished trials.
-pub fn run_all<F>(exps: &[Experiment], budget: &Budget, store: &dyn TrialStore, on_trial: F) -> Result<Vec<Vec<RowRun>>>
-where
-    F: Fn(&TrialRecord, bool, f64) + Sync,
-{
-    use rayon::prelude::*;
-    let mut tasks = Vec::new();
-    for (ei, e) in exps.iter().enumerate() {
-        for (row, steps, _) in e.long_runs(budget) {
-            tasks.push(Task::Long { exp: ei, row, steps });
-        }
-        for row in 0..e.rows.len() {
-            tasks.push(Task::Chain { exp: ei, row });
-        }
+    #[test]
+    fn the_budget_overrides_the_files() {
+        let e = Experiment::from_toml(MINI, "mini.toml", None).unwrap();
+        let b = Budget {
+            trials: Some(1),
+            steps: Some(50),
+            long_steps: None,
+        };
+        assert_eq!((e.trials(&b), e.steps(&b)), (1, 50));
+        assert_eq!((e.trials(&Budget::default()), e.steps(&Budget::default())), (3, 200));
     }
-    tasks.dedup();
-    let done: Vec<(Task, Vec<TrialRecord>)> = tasks
-        .par_iter()
-        .map(|&task| -> Result<(Task, Vec<TrialRecord>)> {
-            let mut out = Vec::new();
-            match task {
-                Task::Chain { exp, row } => {
-                    let e = &exps[exp];
-                    let r = &e.rows[row];
-                    let steps = e.steps(budget);
-                    let mut start: Option<RobotState> = None;
-                    for trial in 0..e.trials(budget) {
-                        let rec = match store.get(&e.spec.id, &r.name, trial, r.fingerprint) {
-                            Some(t) if t.steps == steps => {
-                                on_trial(&t, true, 0.0);
-                                t
-                            }
-                            _ => {
-                                let t0 = std::time::Instant::now();
-                                let t = e.run_trial(row, trial, steps, start.as_ref(), e.recording(row, trial))?;
-                                let secs = t0.elapsed().as_secs_f64();
-                                store.put(&t)?;
-                                on_trial(&t, false, secs);
-                                t
-                            }
-                        };
-                        start = Some(rec.end);
-                        out.push(rec);
-                    }
-                }
-                Task::Long { exp, row, steps } => {
-                    let e = &exps[exp];
-                    let r = &e.rows[row];
-                    let rec = match store.get(&e.spec.id, &r.name, LONG_RUN, r.fingerprint) {
-                        Some(t) if t.steps == steps => {
-                            on_trial(&t, true, 0.0);
-                            t
-                        }
-                        _ => {
-                            let rec = Recording {
-                                trajectory: true,
-                                rewards: false,
-                            };
-                            let t0 = std::time::Instant::now();
-                            let t = e.run_trial(row, LONG_RUN, steps, None, rec)?;
-                            let secs = t0.elapsed().as_secs_f64();
-                            store.put(&t)?;
-                            on_trial(&t, false, secs);
-                            t
-                        }
-                    };
-                    out.push(rec);
-                }
-            }
-            Ok((task, out))
-        })
-        .collect::<Result<Vec<_>>>()?;
-
-    let mut runs: Vec<Vec<RowRun>> = exps
-        .iter()
-        .map(|e| {
-            e.rows
-                .iter()
-                .map(|_| RowRun {
-                    trials: vec![],
-                    long: vec![],
-                })
-                .collect()
-        })
-        .collect();
-    for (task, recs) in done {
-        match task {
-            Task::Chain { exp, row } => runs[exp][row].trials = recs,
-            Task::Long { exp, row, .. } => runs[exp][row].long.extend(recs),
-        }
-    }
-    Ok(runs)
 }

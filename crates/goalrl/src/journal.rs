@@ -4,7 +4,8 @@
 //! that is killed leaves at most a partial last line; [`Journal::open`] drops it (truncating the
 //! file to its last complete line) before appending again. Lookups match the experiment, the
 //! row, the trial number *and* the row's fingerprint, a hash of everything that determines the
-//! row's results, so entries from a run with other settings are never reused.
+//! row's results (not the words or the paper's numbers in the file), so entries from a run with
+//! other settings are never reused, and editing an explanation does not redo any work.
 
 use std::collections::HashMap;
 use std::fs::{File, OpenOptions};
@@ -13,7 +14,8 @@ use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
 use crate::error::{Error, Result};
-use crate::experiment::{TrialRecord, TrialStore};
+use crate::experiment::TrialRecord;
+use crate::runner::TrialStore;
 
 type Key = (String, String, u32);
 

@@ -40,6 +40,7 @@ pub mod opportunity;
 pub mod results;
 pub mod reward;
 pub mod rng;
+pub mod runner;
 pub mod sart;
 pub mod space;
 pub mod testing;

@@ -29,8 +29,9 @@
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
-use crate::experiment::{Budget, Experiment, RowRun, Spread};
+use crate::experiment::{Budget, Experiment, Spread};
 use crate::metrics::{Summary, NAMES};
+use crate::runner::RowRun;
 
 /// Schema version of `results.json`.
 pub const VERSION: u32 = 1;

@@ -1,0 +1,247 @@
+//! The runner: every row of every experiment on rayon's pool, resuming from a [`TrialStore`].
+//!
+//! A row's trials form a chain (each starts where the previous one left the robot), so the unit
+//! of parallel work is a row, or one long figure run; within a chain, each trial is first looked
+//! up in the store (the journal) by experiment, row, trial number and the row's fingerprint,
+//! and run only if missing. A trial's result depends only on its seed and its start pose (see
+//! [`crate::experiment`]), so the results do not depend on the number of threads, and a
+//! resumed run gives the same bytes as an uninterrupted one.
+
+use crate::error::Result;
+use crate::experiment::{Budget, Experiment, Recording, TrialRecord, LONG_RUN};
+use crate::metrics::Summary;
+use goalrl_sim::RobotState;
+
+/// The finished trials of one row, in order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RowRun {
+    pub trials: Vec<TrialRecord>,
+    pub long: Vec<TrialRecord>,
+}
+
+impl RowRun {
+    /// Mean and spread of a metric over the trials.
+    pub fn summary(&self, metric: &str) -> Summary {
+        let v: Vec<f64> = self
+            .trials
+            .iter()
+            .map(|t| t.metrics.get(metric).unwrap_or(f64::NAN))
+            .collect();
+        Summary::of(&v)
+    }
+
+    /// Mean learning curve over the trials.
+    pub fn mean_curve(&self) -> Vec<f64> {
+        let n = self.trials.iter().map(|t| t.curve.len()).max().unwrap_or(0);
+        (0..n)
+            .map(|i| {
+                let v: Vec<f64> = self.trials.iter().filter_map(|t| t.curve.get(i).copied()).collect();
+                v.iter().sum::<f64>() / v.len().max(1) as f64
+            })
+            .collect()
+    }
+
+    /// Reward counts per cell summed over the trials.
+    pub fn reward_map(&self, cells: usize) -> Vec<u32> {
+        let mut m = vec![0u32; cells];
+        for t in &self.trials {
+            for [c, n] in t.reward_cells.iter().flatten() {
+                if let Some(x) = m.get_mut(*c as usize) {
+                    *x += n;
+                }
+            }
+        }
+        m
+    }
+}
+
+/// A unit of work: a row's chain of trials, or one long run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Task {
+    Chain { exp: usize, row: usize },
+    Long { exp: usize, row: usize, steps: u64 },
+}
+
+/// Where finished trials are kept and looked up (the journal; in memory for tests).
+pub trait TrialStore: Sync {
+    /// A finished trial with this fingerprint, if stored.
+    fn get(&self, experiment: &str, row: &str, trial: u32, fingerprint: u64) -> Option<TrialRecord>;
+    /// Stores a finished trial. Called from worker threads.
+    fn put(&self, record: &TrialRecord) -> Result<()>;
+}
+
+/// A store that keeps nothing.
+pub struct NoStore;
+
+impl TrialStore for NoStore {
+    fn get(&self, _: &str, _: &str, _: u32, _: u64) -> Option<TrialRecord> {
+        None
+    }
+    fn put(&self, _: &TrialRecord) -> Result<()> {
+        Ok(())
+    }
+}
+
+/// Number of trials (long runs included) a run of these experiments does.
+pub fn count_trials(exps: &[Experiment], budget: &Budget) -> u64 {
+    exps.iter()
+        .map(|e| e.rows.len() as u64 * e.trials(budget) as u64 + e.long_runs(budget).len() as u64)
+        .sum()
+}
+
+/// Runs every row of every experiment (in the current rayon pool), skipping trials the store
+/// already has. `on_trial(record, resumed, seconds)` is called after each trial (`seconds`: the
+/// time it took, 0 when resumed). Returns, per
+/// experiment, per row, the finished trials.
+pub fn run_all<F>(exps: &[Experiment], budget: &Budget, store: &dyn TrialStore, on_trial: F) -> Result<Vec<Vec<RowRun>>>
+where
+    F: Fn(&TrialRecord, bool, f64) + Sync,
+{
+    use rayon::prelude::*;
+    let mut tasks = Vec::new();
+    for (ei, e) in exps.iter().enumerate() {
+        for (row, steps, _) in e.long_runs(budget) {
+            tasks.push(Task::Long { exp: ei, row, steps });
+        }
+        for row in 0..e.rows.len() {
+            tasks.push(Task::Chain { exp: ei, row });
+        }
+    }
+    tasks.dedup();
+    let done: Vec<(Task, Vec<TrialRecord>)> = tasks
+        .par_iter()
+        .map(|&task| -> Result<(Task, Vec<TrialRecord>)> {
+            let mut out = Vec::new();
+            match task {
+                Task::Chain { exp, row } => {
+                    let e = &exps[exp];
+                    let r = &e.rows[row];
+                    let steps = e.steps(budget);
+                    let mut start: Option<RobotState> = None;
+                    for trial in 0..e.trials(budget) {
+                        let rec = match store.get(&e.spec.id, &r.name, trial, r.fingerprint) {
+                            Some(t) if t.steps == steps => {
+                                on_trial(&t, true, 0.0);
+                                t
+                            }
+                            _ => {
+                                let t0 = std::time::Instant::now();
+                                let t = e.run_trial(row, trial, steps, start.as_ref(), e.recording(row, trial))?;
+                                let secs = t0.elapsed().as_secs_f64();
+                                store.put(&t)?;
+                                on_trial(&t, false, secs);
+                                t
+                            }
+                        };
+                        start = Some(rec.end);
+                        out.push(rec);
+                    }
+                }
+                Task::Long { exp, row, steps } => {
+                    let e = &exps[exp];
+                    let r = &e.rows[row];
+                    let rec = match store.get(&e.spec.id, &r.name, LONG_RUN, r.fingerprint) {
+                        Some(t) if t.steps == steps => {
+                            on_trial(&t, true, 0.0);
+                            t
+                        }
+                        _ => {
+                            let rec = Recording {
+                                trajectory: true,
+                                rewards: false,
+                            };
+                            let t0 = std::time::Instant::now();
+                            let t = e.run_trial(row, LONG_RUN, steps, None, rec)?;
+                            let secs = t0.elapsed().as_secs_f64();
+                            store.put(&t)?;
+                            on_trial(&t, false, secs);
+                            t
+                        }
+                    };
+                    out.push(rec);
+                }
+            }
+            Ok((task, out))
+        })
+        .collect::<Result<Vec<_>>>()?;
+
+    let mut runs: Vec<Vec<RowRun>> = exps
+        .iter()
+        .map(|e| {
+            e.rows
+                .iter()
+                .map(|_| RowRun {
+                    trials: vec![],
+                    long: vec![],
+                })
+                .collect()
+        })
+        .collect();
+    for (task, recs) in done {
+        match task {
+            Task::Chain { exp, row } => runs[exp][row].trials = recs,
+            Task::Long { exp, row, .. } => runs[exp][row].long.extend(recs),
+        }
+    }
+    Ok(runs)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::sync::Mutex;
+
+    /// A store in memory.
+    #[derive(Default)]
+    struct Memory(Mutex<Vec<TrialRecord>>);
+
+    impl TrialStore for Memory {
+        fn get(&self, experiment: &str, row: &str, trial: u32, fingerprint: u64) -> Option<TrialRecord> {
+            self.0
+                .lock()
+                .unwrap()
+                .iter()
+                .find(|r| {
+                    r.experiment == experiment && r.row == row && r.trial == trial && r.fingerprint == fingerprint
+                })
+                .cloned()
+        }
+        fn put(&self, record: &TrialRecord) -> Result<()> {
+            self.0.lock().unwrap().push(record.clone());
+            Ok(())
+        }
+    }
+
+    #[test]
+    fn the_pose_carries_over_and_stored_trials_are_not_run_again() {
+        let text = "id = \"mini\"\narena = \"small-25cm\"\ngoals = \"paper-table1\"\nonly = [\"G1\"]\nreward = \"approach\"\ntrials = 3\nsteps = 150\n";
+        let exps = vec![Experiment::from_toml(text, "mini.toml", None).unwrap()];
+        let store = Memory::default();
+        let ran = std::sync::atomic::AtomicU32::new(0);
+        let runs = run_all(&exps, &Budget::default(), &store, |_, resumed, _| {
+            if !resumed {
+                ran.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            }
+        })
+        .unwrap();
+        let t = &runs[0][0].trials;
+        assert_eq!(t.len(), 3);
+        // Trial k + 1 is trial k's continuation: rerunning it from trial k's end reproduces it.
+        let again = exps[0]
+            .run_trial(0, 1, 150, Some(&t[0].end), Recording::default())
+            .unwrap();
+        assert_eq!(again, t[1]);
+        assert_eq!(ran.load(std::sync::atomic::Ordering::Relaxed), 3);
+        // A second run finds all three in the store.
+        ran.store(0, std::sync::atomic::Ordering::Relaxed);
+        let again = run_all(&exps, &Budget::default(), &store, |_, resumed, _| {
+            if !resumed {
+                ran.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            }
+        })
+        .unwrap();
+        assert_eq!(ran.load(std::sync::atomic::Ordering::Relaxed), 0);
+        assert_eq!(again, runs);
+        assert_eq!(count_trials(&exps, &Budget::default()), 3);
+    }
+}

@@ -139,6 +139,9 @@ enum GoalsCmd {
         /// SART vigilance, a similarity threshold in [0, 1]: higher gives more clusters.
         #[arg(long, default_value_t = 0.85)]
         vigilance: f64,
+        /// Vigilance for the events (default: --vigilance).
+        #[arg(long)]
+        event_vigilance: Option<f64>,
         #[arg(long, default_value_t = 1)]
         seed: u64,
         /// State space (section4, section5).
@@ -210,6 +213,7 @@ fn run(cli: Cli) -> Result<()> {
                     arena,
                     steps,
                     vigilance,
+                    event_vigilance,
                     seed,
                     space,
                     actions,
@@ -231,6 +235,7 @@ fn run(cli: Cli) -> Result<()> {
                     vigilance,
                     ..Default::default()
                 },
+                event_vigilance,
                 min_cluster: min_cluster.unwrap_or(0),
                 ..Default::default()
             };

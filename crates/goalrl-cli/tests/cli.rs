@@ -104,7 +104,8 @@ fn bench_prints_one_json_object() {
 
 #[test]
 fn generated_goals_include_the_kinds_the_paper_found() {
-    // open-5m, default motor model, 300,000 random steps, vigilance 0.93 (docs/REPRODUCTION.md).
+    // open-5m, default motor model, 300,000 random steps, vigilance 0.93 for states and 0.85 for
+    // events (docs/REPRODUCTION.md).
     let out = tmp("gen");
     let o = goalrl()
         .args([
@@ -151,7 +152,8 @@ fn generated_goals_include_the_kinds_the_paper_found() {
         "{events}"
     );
     let text = std::fs::read_to_string(out.join("maintenance.toml")).unwrap();
-    assert!(text.contains("vigilance = 0.93") && text.contains("steps = 300000") && text.contains("cluster_size"));
+    assert!(text.contains("vigilance = 0.93") && text.contains("event_vigilance = 0.85"));
+    assert!(text.contains("steps = 300000") && text.contains("cluster_size"));
     // A generated catalog is a catalog: an experiment can use it.
     assert!(goalrl()
         .args(["goals", "show", "paper-table1"])

@@ -41,6 +41,10 @@ pub struct GenerateParams {
     pub steps: u64,
     pub seed: u64,
     pub sart: SartParams,
+    /// The vigilance for events, when it should differ from the states' (default: the same).
+    /// Sensor events are rare, so a vigilance fine enough for states splits them into clusters
+    /// too small to pass the minimum size.
+    pub event_vigilance: Option<f64>,
     /// Clusters with fewer experiences than this are flagged (default 0.02% of the steps, at
     /// least 2 — 20 in 100,000 — the paper's suggested threshold (Section 4.4), whose value it
     /// does not give; 0 here means that default).
@@ -55,6 +59,7 @@ impl Default for GenerateParams {
             steps: 100_000,
             seed: 1,
             sart: SartParams::default(),
+            event_vigilance: None,
             min_cluster: 0,
             geometry_samples: 8,
         }
@@ -277,15 +282,15 @@ fn strip_theta_values(space: &StateSpace, v: &[f64]) -> Vec<f64> {
 }
 
 const PLACES: [(&str, &str); 9] = [
-    ("sL", "left"),
-    ("sR", "right"),
-    ("sFL", "front left"),
-    ("sFR", "front right"),
-    ("sRL", "behind left"),
-    ("sRR", "behind right"),
-    ("gL", "left ground sensor"),
-    ("gC", "centre ground sensor"),
-    ("gR", "right ground sensor"),
+    ("sL", "on the left"),
+    ("sR", "on the right"),
+    ("sFL", "in front on the left"),
+    ("sFR", "in front on the right"),
+    ("sRL", "behind on the left"),
+    ("sRR", "behind on the right"),
+    ("gL", "under the left ground sensor"),
+    ("gC", "under the centre ground sensor"),
+    ("gR", "under the right ground sensor"),
 ];
 
 fn value_of<'a>(space: &StateSpace, v: &'a [f64], name: &str) -> Option<&'a f64> {
@@ -294,11 +299,22 @@ fn value_of<'a>(space: &StateSpace, v: &'a [f64], name: &str) -> Option<&'a f64>
 
 /// "the left and front left" for the sensors at `want` (1 or −1).
 fn places(space: &StateSpace, v: &[f64], want: f64) -> Vec<&'static str> {
-    PLACES
+    let mut p: Vec<&'static str> = PLACES
         .iter()
         .filter(|(n, _)| value_of(space, v, n).is_some_and(|x| (*x - want).abs() < 0.5))
         .map(|(_, p)| *p)
-        .collect()
+        .collect();
+    // Both front (or both rear) sensors read as one place.
+    for (a, b, both) in [
+        ("in front on the left", "in front on the right", "in front"),
+        ("behind on the left", "behind on the right", "behind"),
+    ] {
+        if let (Some(i), Some(j)) = (p.iter().position(|x| *x == a), p.iter().position(|x| *x == b)) {
+            p[i] = both;
+            p.remove(j);
+        }
+    }
+    p
 }
 
 fn list(items: &[&str]) -> String {
@@ -401,6 +417,11 @@ pub fn generate(
     p: &GenerateParams,
 ) -> Result<(Catalog, Catalog)> {
     p.sart.validate("goals generate")?;
+    let event_sart = SartParams {
+        vigilance: p.event_vigilance.unwrap_or(p.sart.vigilance),
+        ..p.sart.clone()
+    };
+    event_sart.validate("goals generate (events)")?;
     let mut env = EpuckEnv::new(sim.clone(), space.clone(), actions, p.seed)?;
     let exp = gather(&mut env, p.steps, p.seed);
     let bounds = EventBounds::measure(sim, space, actions)?;
@@ -411,6 +432,7 @@ pub fn generate(
     generation.insert("steps".to_string(), toml::Value::from(p.steps as i64));
     generation.insert("seed".to_string(), toml::Value::from(p.seed as i64));
     generation.insert("vigilance".to_string(), toml::Value::from(p.sart.vigilance));
+    generation.insert("event_vigilance".to_string(), toml::Value::from(event_sart.vigilance));
     generation.insert(
         "similarity".to_string(),
         toml::Value::from(format!("{:?}", p.sart.similarity)),
@@ -424,11 +446,18 @@ pub fn generate(
         toml::Value::from(format!("{:?}", sim.params().motor.model)),
     );
     let mut out = Vec::new();
-    for (kind, data, rng, prefix, name) in [
-        (GoalKind::State, &exp.states, &state_ranges, "G", "maintenance"),
-        (GoalKind::Event, &exp.events, &event_ranges, "aG", "achievement"),
+    for (kind, data, rng, prefix, name, params) in [
+        (GoalKind::State, &exp.states, &state_ranges, "G", "maintenance", &p.sart),
+        (
+            GoalKind::Event,
+            &exp.events,
+            &event_ranges,
+            "aG",
+            "achievement",
+            &event_sart,
+        ),
     ] {
-        let mut sart = Sart::new(p.sart.clone(), rng)?;
+        let mut sart = Sart::new(params.clone(), rng)?;
         sart.fit(data);
         let mut clusters: Vec<(Vec<f64>, u64)> =
             sart.centres().into_iter().zip(sart.counts().iter().copied()).collect();
@@ -551,14 +580,18 @@ mod tests {
         );
         assert_eq!(
             d(&[0.0, 0.0, -2.8, 0., 1., 0., 0., 0., 0.]),
-            "stopped with an obstacle right"
+            "stopped with an obstacle on the right"
+        );
+        assert_eq!(
+            d(&[0.0, 0.0, 3.0, 1., 0., 1., 1., 0., 0.]),
+            "stopped with an obstacle on the left and in front"
         );
         let e = |v: &[f64]| describe(&s, GoalKind::Event, v);
         assert_eq!(e(&[0.9, 0.6, 0., 0., 0., 0., 0., 0., 0.]), "speed up both wheels");
         assert_eq!(e(&[0.; 9]), "no change");
         assert_eq!(
             e(&[0.0, 0.5, 0.2, 0., 0., 1., 0., 0., 0.]),
-            "turn right, detect an obstacle front left"
+            "turn right, detect an obstacle in front on the left"
         );
     }
 

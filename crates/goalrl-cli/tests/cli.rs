@@ -117,6 +117,8 @@ fn generated_goals_include_the_kinds_the_paper_found() {
             "300000",
             "--vigilance",
             "0.93",
+            "--event-vigilance",
+            "0.85",
             "--seed",
             "1",
             "--out",
@@ -147,10 +149,16 @@ fn generated_goals_include_the_kinds_the_paper_found() {
     // Screening flags something, with a reason, and the catalogs carry their provenance.
     assert!(states.contains("no: cluster of"), "{states}");
     let events = show("achievement.toml");
-    assert!(
-        events.contains("no change") && events.contains("detect an obstacle"),
-        "{events}"
-    );
+    let valid_events: Vec<&str> = events.lines().filter(|l| l.contains(" yes ")).collect();
+    for kind in [
+        "no change",
+        "detect an obstacle",
+        "lose the obstacle",
+        "turn left",
+        "turn right",
+    ] {
+        assert!(valid_events.iter().any(|l| l.contains(kind)), "{kind}:\n{events}");
+    }
     let text = std::fs::read_to_string(out.join("maintenance.toml")).unwrap();
     assert!(text.contains("vigilance = 0.93") && text.contains("event_vigilance = 0.85"));
     assert!(text.contains("steps = 300000") && text.contains("cluster_size"));

@@ -96,7 +96,9 @@ pub fn notable(e: &ExperimentResult, g: &GoalResult, m: &str) -> Option<String> 
     }
 }
 
-const RULE: &str = "A difference is listed when it exceeds twice the combined spread (the paper's ± and ours, \
+const RULE: &str = "\"valid: paper / screening\" sets the catalog's validity column (the paper's) beside \
+goalrl's screening of the goal in the row's arena: one-step event bounds from the action set and motor model, and \
+whether the arena's geometry lets the robot read the sensor pattern. A difference is listed when it exceeds twice the combined spread (the paper's ± and ours, \
 of the same kind), 10% of the larger value, and 2 units. \"Learned\" follows the paper's own reading: \
 maintenance M1 ≥ 5 periods; achievement M2 ≥ 1% of the steps; approach and avoidance M5 ≥ 10%; \
 compound M2 ≥ 25% of the steps.";
@@ -141,6 +143,13 @@ fn section(e: &ExperimentResult) -> Section {
         header.push(format!("{m} paper"));
         header.push(format!("{m} ours ({spread})"));
     }
+    let show_valid = e
+        .goals
+        .iter()
+        .any(|g| g.catalog_valid.is_some() || g.screening.is_some());
+    if show_valid {
+        header.push("valid: paper / screening".into());
+    }
     header.push("learned: paper / ours".into());
     let (mut agree, mut compared) = (0, 0);
     let mut rows = Vec::new();
@@ -171,9 +180,22 @@ fn section(e: &ExperimentResult) -> Section {
             }
             _ => "",
         };
+        if show_valid {
+            let sv = g.screening.as_ref().map(|v| v.valid);
+            let differ = matches!((g.catalog_valid, sv), (Some(a), Some(b)) if a != b);
+            r.push(format!(
+                "{} / {}{}",
+                yn(g.catalog_valid),
+                yn(sv),
+                if differ { " ≠" } else { "" }
+            ));
+        }
         r.push(format!("{} / {}{mark}", yn(lp), yn(lo)));
         rows.push(r);
-        let diffs: Vec<String> = e.metrics_shown.iter().filter_map(|m| notable(e, g, m)).collect();
+        let mut diffs: Vec<String> = e.metrics_shown.iter().filter_map(|m| notable(e, g, m)).collect();
+        if let Some(v) = g.screening.as_ref().filter(|v| !v.valid) {
+            diffs.push(format!("screening: {}", v.reason));
+        }
         if !diffs.is_empty() || g.explain.is_some() {
             let mut text = diffs.join("; ");
             if let Some(x) = &g.explain {

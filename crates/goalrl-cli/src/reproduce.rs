@@ -86,7 +86,8 @@ pub fn execute(exps: &[Experiment], opts: &Options) -> Result<()> {
     bar.finish_and_clear();
     let t_run = t0.elapsed().as_secs_f64();
 
-    let results = assemble(exps, &runs, &opts.budget, opts.quick);
+    let t_assemble = Instant::now();
+    let results = pool.install(|| assemble(exps, &runs, &opts.budget, opts.quick));
     let json = serde_json::to_string_pretty(&results)? + "\n";
     write_atomic(&out.join("results.json"), json.as_bytes())?;
     for e in &results.experiments {
@@ -96,6 +97,7 @@ pub fn execute(exps: &[Experiment], opts: &Options) -> Result<()> {
         )?;
     }
 
+    let t_results = t_assemble.elapsed().as_secs_f64();
     let t1 = Instant::now();
     let figures = pool.install(|| figures(exps, &runs, &opts.budget))?;
     pool.install(|| {
@@ -112,7 +114,7 @@ pub fn execute(exps: &[Experiment], opts: &Options) -> Result<()> {
     let wall = t0.elapsed().as_secs_f64();
     let timing = serde_json::json!({
         "threads": threads, "trials": total, "resumed_trials": resumed.load(Ordering::Relaxed),
-        "run_seconds": t_run, "figure_seconds": t_fig, "wall_seconds": wall,
+        "run_seconds": t_run, "results_seconds": t_results, "figure_seconds": t_fig, "wall_seconds": wall,
         "trial_seconds_per_experiment": per_exp.into_inner().expect("lock"),
     });
     write_atomic(

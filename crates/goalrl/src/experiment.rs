@@ -262,6 +262,9 @@ pub struct Row {
     /// `maintenance`, …, or `compound:<rules>`.
     pub reward_name: String,
     pub goal: Option<Vec<f64>>,
+    /// For goal rows: the goal's kind and its catalog's validity column (the paper's, for the
+    /// paper's catalogs).
+    pub goal_meta: Option<(GoalKind, Option<bool>)>,
     pub sim: Simulator,
     pub reward: RowReward,
     /// Hash of everything that determines this row's results (journal key).
@@ -499,7 +502,7 @@ impl Experiment {
                 arenas.insert(arena_name.clone(), load_arena(base, &arena_name, origin, &f, body)?);
             }
             let sim = Simulator::new(arenas[&arena_name].clone(), spec.robot.clone())?;
-            let (name, label, reward_name, goal, reward) = if let Some(rules) = &r.rules {
+            let (name, label, reward_name, goal, reward, goal_meta) = if let Some(rules) = &r.rules {
                 let builtin = crate::compound::BUILTIN_RULES.iter().any(|(n, _)| n == rules);
                 let c = Compound::load(&resolve(base, rules, builtin), &spec.reward_params).map_err(|e| {
                     Error::invalid(
@@ -517,6 +520,7 @@ impl Experiment {
                     format!("compound:{}", c.name),
                     None,
                     RowReward::Compound(c),
+                    None,
                 )
             } else {
                 let Some(goal_id) = &r.goal else {
@@ -587,6 +591,7 @@ impl Experiment {
                     ty.as_str().to_string(),
                     Some(g.values.clone()),
                     RowReward::Primitive(p),
+                    Some((c.kind, g.valid)),
                 )
             };
             if rows.iter().any(|x: &Row| x.name == name) {
@@ -608,6 +613,7 @@ impl Experiment {
                 arena: arena_name,
                 reward_name,
                 goal,
+                goal_meta,
                 sim,
                 reward,
                 fingerprint,

@@ -12,7 +12,8 @@
 //!           "reward": "maintenance", "values": [2.5, …],
 //!           "metrics": { "M1": { "mean", "sd", "ci95", "values": [one per trial] }, … "M7": … },
 //!           "paper": { "M1": { "mean": 37, "spread": 8, "kind": "sd" }, … },
-//!           "curve": [mean reward per curve_window steps], "explain": "…" } ] } ] }
+//!           "curve": [mean reward per curve_window steps], "explain": "…",
+//!           "catalog_valid": true, "screening": { "valid": false, "reason": "…" } } ] } ] }
 //! ```
 //!
 //! The built-in experiments' ids: `table1-maintenance`, `table2-approach`, `table3-avoidance`,
@@ -85,6 +86,83 @@ pub struct GoalResult {
     pub curve: Vec<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub explain: Option<String>,
+    /// The goal catalog's validity column (the paper's "Is Goal Valid?" for its catalogs).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub catalog_valid: Option<bool>,
+    /// Our screening of the goal in the row's arena ([`crate::generate::Screen`], without the
+    /// cluster-size test): absent for compound rows.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub screening: Option<Verdict>,
+}
+
+/// A screening verdict.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Verdict {
+    pub valid: bool,
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub reason: String,
+}
+
+/// Orientations per cell for the screening's geometry check: fine enough not to miss a pattern
+/// that holds over a few tens of degrees.
+const SCREEN_SAMPLES: u32 = 16;
+
+/// Screens every goal row of every experiment, each distinct (arena, goal) once, in parallel.
+fn screen_rows(exps: &[Experiment]) -> Vec<Vec<Option<Verdict>>> {
+    use crate::generate::{EventBounds, Screen};
+    use rayon::prelude::*;
+    type Key = (String, String, Vec<u64>);
+    let key = |e: &Experiment, r: &crate::experiment::Row| -> Option<Key> {
+        r.goal.as_ref().map(|g| {
+            (
+                r.arena.clone(),
+                e.space.name.clone(),
+                g.iter().map(|v| v.to_bits()).collect(),
+            )
+        })
+    };
+    let mut jobs: Vec<(Key, usize, usize)> = Vec::new();
+    for (ei, e) in exps.iter().enumerate() {
+        for (ri, r) in e.rows.iter().enumerate() {
+            if let Some(k) = key(e, r) {
+                if !jobs.iter().any(|(j, _, _)| *j == k) {
+                    jobs.push((k, ei, ri));
+                }
+            }
+        }
+    }
+    let verdicts: Vec<(Key, Verdict)> = jobs
+        .par_iter()
+        .map(|(k, ei, ri)| {
+            let e = &exps[*ei];
+            let r = &e.rows[*ri];
+            let (kind, _) = r.goal_meta.expect("goal rows have their kind");
+            let bounds = EventBounds::measure(&r.sim, &e.space, e.actions).expect("presets compile");
+            let sc = Screen {
+                sim: &r.sim,
+                space: &e.space,
+                bounds: &bounds,
+                min_cluster: 0,
+                samples: SCREEN_SAMPLES,
+            };
+            let why = sc.check(kind, r.goal.as_deref().expect("a goal row"), u64::MAX);
+            (
+                k.clone(),
+                Verdict {
+                    valid: why.is_none(),
+                    reason: why.unwrap_or_default(),
+                },
+            )
+        })
+        .collect();
+    exps.iter()
+        .map(|e| {
+            e.rows
+                .iter()
+                .map(|r| key(e, r).and_then(|k| verdicts.iter().find(|(j, _)| *j == k).map(|(_, v)| v.clone())))
+                .collect()
+        })
+        .collect()
 }
 
 /// A value printed in the paper.
@@ -108,10 +186,12 @@ fn joined(items: impl Iterator<Item = String>) -> String {
 
 /// Assembles the results of finished runs.
 pub fn assemble(exps: &[Experiment], runs: &[Vec<RowRun>], budget: &Budget, quick: bool) -> Results {
+    let screening = screen_rows(exps);
     let experiments = exps
         .iter()
         .zip(runs)
-        .map(|(e, rows)| ExperimentResult {
+        .zip(&screening)
+        .map(|((e, rows), verdicts)| ExperimentResult {
             id: e.spec.id.clone(),
             title: e.spec.title.clone(),
             paper: e.spec.paper.clone(),
@@ -131,7 +211,8 @@ pub fn assemble(exps: &[Experiment], runs: &[Vec<RowRun>], budget: &Budget, quic
                 .rows
                 .iter()
                 .zip(rows)
-                .map(|(r, run)| GoalResult {
+                .zip(verdicts)
+                .map(|((r, run), verdict)| GoalResult {
                     goal: r.name.clone(),
                     label: r.label.clone(),
                     arena: r.arena.clone(),
@@ -159,6 +240,8 @@ pub fn assemble(exps: &[Experiment], runs: &[Vec<RowRun>], budget: &Budget, quic
                         .unwrap_or_default(),
                     curve: run.mean_curve(),
                     explain: e.spec.explain.get(&r.name).map(|s| s.trim().to_string()),
+                    catalog_valid: r.goal_meta.and_then(|m| m.1),
+                    screening: verdict.clone(),
                 })
                 .collect(),
         })

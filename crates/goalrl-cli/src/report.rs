@@ -49,8 +49,22 @@ fn paper(g: &GoalResult, m: &str) -> String {
     }
 }
 
+/// Whether a goal counts as learned, by the paper's reading and by ours: `(paper, ours)`.
+pub fn learned_both(e: &ExperimentResult, g: &GoalResult) -> (Option<bool>, Option<bool>) {
+    let reward = g.reward.split(':').next().unwrap_or("");
+    (learned(reward, e.steps, g, true), learned(reward, e.steps, g, false))
+}
+
+/// For how many goals the learned-or-not verdicts agree, of how many both exist.
+pub fn pattern(e: &ExperimentResult) -> (usize, usize) {
+    e.goals.iter().fold((0, 0), |(agree, n), g| match learned_both(e, g) {
+        (Some(a), Some(b)) => (agree + (a == b) as usize, n + 1),
+        _ => (agree, n),
+    })
+}
+
 /// Whether a goal counts as learned, by the paper's own reading of each table.
-pub fn learned(reward: &str, steps: u64, g: &GoalResult, paper: bool) -> Option<bool> {
+fn learned(reward: &str, steps: u64, g: &GoalResult, paper: bool) -> Option<bool> {
     let get = |m: &str| -> Option<f64> {
         if paper {
             g.paper.get(m).map(|p| p.mean)
@@ -151,7 +165,7 @@ fn section(e: &ExperimentResult) -> Section {
         header.push("valid: paper / screening".into());
     }
     header.push("learned: paper / ours".into());
-    let (mut agree, mut compared) = (0, 0);
+    let (agree, compared) = pattern(e);
     let mut rows = Vec::new();
     let mut differences = Vec::new();
     for g in &e.goals {
@@ -160,24 +174,14 @@ fn section(e: &ExperimentResult) -> Section {
             r.push(paper(g, m));
             r.push(ours(e, g, m));
         }
-        let reward = g.reward.split(':').next().unwrap_or("");
-        let lp = learned(reward, e.steps, g, true);
-        let lo = learned(reward, e.steps, g, false);
+        let (lp, lo) = learned_both(e, g);
         let yn = |b: Option<bool>| match b {
             Some(true) => "yes",
             Some(false) => "no",
             None => "—",
         };
         let mark = match (lp, lo) {
-            (Some(a), Some(b)) => {
-                compared += 1;
-                if a == b {
-                    agree += 1;
-                    ""
-                } else {
-                    " ✗"
-                }
-            }
+            (Some(a), Some(b)) if a != b => " ✗",
             _ => "",
         };
         if show_valid {

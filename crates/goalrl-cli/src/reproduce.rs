@@ -146,17 +146,7 @@ fn summary(r: &goalrl::results::Results, out: &Path, total: u64, resumed: u64, t
         total, resumed, threads, wall
     );
     for e in &r.experiments {
-        let (mut agree, mut n) = (0, 0);
-        for g in &e.goals {
-            let reward = g.reward.split(':').next().unwrap_or("");
-            if let (Some(a), Some(b)) = (
-                report::learned(reward, e.steps, g, true),
-                report::learned(reward, e.steps, g, false),
-            ) {
-                n += 1;
-                agree += (a == b) as u32;
-            }
-        }
+        let (agree, n) = report::pattern(e);
         let pattern = if n > 0 {
             format!("pattern agrees for {agree}/{n} goals")
         } else {

@@ -28,6 +28,17 @@ fn quick(out: &Path, threads: &str) -> Output {
     o
 }
 
+fn read_json(path: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+/// `goalrl run FILE --out OUT`, which must succeed; returns its `results.json`.
+fn run_file(file: &Path, out: &Path) -> serde_json::Value {
+    let o = goalrl().arg("run").arg(file).arg("--out").arg(out).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    read_json(&out.join("results.json"))
+}
+
 fn golden() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden/quick")
 }
@@ -148,8 +159,7 @@ fn an_interrupted_run_resumes_to_the_same_results() {
     text.push_str(&lines[keep][..lines[keep].len() / 2]);
     std::fs::write(cut.join("journal.jsonl"), text).unwrap();
     quick(&cut, "2");
-    let timing: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(cut.join("timing.json")).unwrap()).unwrap();
+    let timing = read_json(&cut.join("timing.json"));
     assert_eq!(timing["resumed_trials"].as_u64().unwrap(), keep as u64);
     for f in deterministic_files(&full) {
         assert!(
@@ -160,8 +170,7 @@ fn an_interrupted_run_resumes_to_the_same_results() {
     }
     // Running again with everything journaled redoes nothing.
     quick(&cut, "1");
-    let timing: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(cut.join("timing.json")).unwrap()).unwrap();
+    let timing = read_json(&cut.join("timing.json"));
     assert_eq!(timing["resumed_trials"], timing["trials"]);
 }
 
@@ -249,16 +258,7 @@ fn a_users_experiment_runs_with_relative_paths() {
     let exp = "id = \"mine\"\narena = \"small-25cm\"\ngoals = \"cat.toml\"\nreward = \"approach\"\ntrials = 2\nsteps = 500\nmetrics = [\"M5\"]\n";
     std::fs::write(d.join("exp.toml"), exp).unwrap();
     let out = d.join("out");
-    let o = goalrl()
-        .arg("run")
-        .arg(d.join("exp.toml"))
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let r: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("results.json")).unwrap()).unwrap();
+    let r = run_file(&d.join("exp.toml"), &out);
     let g = &r["experiments"][0]["goals"][0];
     assert_eq!(g["goal"], "fast");
     assert_eq!(g["metrics"]["M5"]["values"].as_array().unwrap().len(), 2);
@@ -272,16 +272,7 @@ fn an_experiment_can_extend_another_and_override_a_few_fields() {
     let exp = "extends = \"small-arena\"\nid = \"small-fast\"\ntrials = 2\nsteps = 400\nfigure = []\n[robot.motor]\nmodel = { kind = \"instantaneous\" }\n";
     std::fs::write(d.join("exp.toml"), exp).unwrap();
     let out = d.join("out");
-    let o = goalrl()
-        .arg("run")
-        .arg(d.join("exp.toml"))
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let r: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("results.json")).unwrap()).unwrap();
+    let r = run_file(&d.join("exp.toml"), &out);
     let e = &r["experiments"][0];
     assert_eq!(e["id"], "small-fast");
     assert_eq!(e["arena"], "small-25cm", "inherited");

@@ -23,7 +23,7 @@ use serde::{Deserialize, Serialize};
 use std::path::Path;
 
 use crate::error::{Error, Result};
-use crate::goal::{Catalog, GoalKind};
+use crate::goal::Catalog;
 use crate::reward::{GoalType, Outcome, Primitive, RewardFunction, RewardParams};
 use crate::space::StateSpace;
 
@@ -215,10 +215,7 @@ impl Compound {
         params.validate(origin, space.len())?;
         let mut catalogs = Vec::new();
         for (i, g) in spec.goals.iter().enumerate() {
-            let path = match base {
-                Some(b) if !Catalog::BUILTIN.contains(&g.as_str()) => b.join(g).display().to_string(),
-                _ => g.clone(),
-            };
+            let path = crate::resolve_path(base, g, Catalog::BUILTIN.contains(&g.as_str()));
             let c = Catalog::load(&path).map_err(|e| {
                 Error::invalid(
                     origin,
@@ -271,11 +268,7 @@ impl Compound {
                         "name a goal id from the catalogs listed in `goals`",
                     )
                 })?;
-            let want = if r.ty == GoalType::Achievement {
-                GoalKind::Event
-            } else {
-                GoalKind::State
-            };
+            let want = r.ty.goal_kind();
             if cat.kind != want {
                 return Err(Error::invalid(
                     origin,

@@ -291,16 +291,9 @@ pub struct Budget {
     pub long_steps: Option<u64>,
 }
 
-fn resolve(base: Option<&Path>, name: &str, builtin: bool) -> String {
-    match base {
-        Some(b) if !builtin && Path::new(name).is_relative() => b.join(name).display().to_string(),
-        _ => name.to_string(),
-    }
-}
-
 fn load_arena(base: Option<&Path>, name: &str, origin: &str, field: &str, body: f64) -> Result<Arena> {
     let builtin = goalrl_sim::PRESETS.iter().any(|(n, _)| *n == name);
-    Arena::load(&resolve(base, name, builtin), body).map_err(|e| {
+    Arena::load(&crate::resolve_path(base, name, builtin), body).map_err(|e| {
         Error::invalid(
             origin,
             field,
@@ -406,7 +399,7 @@ impl Experiment {
         let catalog = match &spec.goals {
             Some(g) => {
                 let builtin = Catalog::BUILTIN.contains(&g.as_str());
-                let c = Catalog::load(&resolve(base, g, builtin)).map_err(|e| {
+                let c = Catalog::load(&crate::resolve_path(base, g, builtin)).map_err(|e| {
                     Error::invalid(
                         origin,
                         "goals",
@@ -504,7 +497,7 @@ impl Experiment {
             let sim = Simulator::new(arenas[&arena_name].clone(), spec.robot.clone())?;
             let (name, label, reward_name, goal, reward, goal_meta) = if let Some(rules) = &r.rules {
                 let builtin = crate::compound::BUILTIN_RULES.iter().any(|(n, _)| n == rules);
-                let c = Compound::load(&resolve(base, rules, builtin), &spec.reward_params).map_err(|e| {
+                let c = Compound::load(&crate::resolve_path(base, rules, builtin), &spec.reward_params).map_err(|e| {
                     Error::invalid(
                         origin,
                         field("rules"),
@@ -562,11 +555,7 @@ impl Experiment {
                         "set `reward = \"maintenance\"` (or approach, avoidance, achievement)",
                     )
                 })?;
-                let want = if ty == GoalType::Achievement {
-                    GoalKind::Event
-                } else {
-                    GoalKind::State
-                };
+                let want = ty.goal_kind();
                 if c.kind != want {
                     return Err(Error::invalid(
                         origin,
@@ -670,6 +659,25 @@ impl Experiment {
                     "omit it or give a positive count",
                 ));
             }
+            // A row has one long run (the journal keys it by row): its figures must agree on its length.
+            if let Some(steps) = f.steps {
+                if let Some(g) = spec.figures[..i]
+                    .iter()
+                    .find(|g| g.row == f.row && g.steps.is_some_and(|s| s != steps))
+                {
+                    return Err(Error::invalid(
+                        origin,
+                        format!("figure[{i}].steps"),
+                        format!(
+                            "is {steps} but figure `{}` asks row `{}` for a long run of {} steps",
+                            g.id,
+                            f.row,
+                            g.steps.unwrap_or(0)
+                        ),
+                        "give the long trajectories of one row the same `steps`",
+                    ));
+                }
+            }
         }
         Ok(Experiment {
             origin: origin.to_string(),
@@ -690,18 +698,17 @@ impl Experiment {
         b.steps.unwrap_or(self.spec.steps)
     }
 
-    /// The long runs the figures ask for: `(row index, steps, figure id)`.
+    /// The long runs the figures ask for, one per row (validated): `(row index, steps, figure id)`.
     pub fn long_runs(&self, b: &Budget) -> Vec<(usize, u64, String)> {
-        self.spec
-            .figures
-            .iter()
-            .filter(|f| f.kind == FigureKind::Trajectory)
-            .filter_map(|f| {
-                let steps = b.long_steps.or(f.steps.map(|s| s.max(1)))?;
-                f.steps?;
-                Some((self.row_index(&f.row)?, steps, f.id.clone()))
-            })
-            .collect()
+        let mut runs: Vec<(usize, u64, String)> = Vec::new();
+        for f in self.spec.figures.iter().filter(|f| f.kind == FigureKind::Trajectory) {
+            if let (Some(steps), Some(row)) = (f.steps, self.row_index(&f.row)) {
+                if !runs.iter().any(|r| r.0 == row) {
+                    runs.push((row, b.long_steps.unwrap_or(steps), f.id.clone()));
+                }
+            }
+        }
+        runs
     }
 
     pub fn row_index(&self, name: &str) -> Option<usize> {
@@ -814,7 +821,7 @@ fn with_parents(text: &str, origin: &str, base: Option<&Path>, depth: u32) -> Re
     let (ptext, porigin) = match BUILTIN.iter().find(|(n, _)| *n == name) {
         Some((id, t)) => (t.to_string(), format!("experiments/{id}.toml")),
         None => {
-            let path = resolve(base, &name, false);
+            let path = crate::resolve_path(base, &name, false);
             let t = std::fs::read_to_string(&path)
                 .map_err(|e| Error::invalid(origin, "extends", format!("cannot read `{path}`: {e}"), fix))?;
             (t, path)
@@ -932,6 +939,19 @@ mod tests {
         let other = MINI.replace("steps = 200", "steps = 201");
         let o = Experiment::from_toml(&other, "mini.toml", None).unwrap();
         assert_ne!(e.rows[0].fingerprint, o.rows[0].fingerprint);
+    }
+
+    #[test]
+    fn a_row_has_one_long_run() {
+        let two = format!(
+            "{MINI}[[figure]]\nid = \"a\"\nkind = \"trajectory\"\nrow = \"G1\"\nsteps = 1000\n\
+             [[figure]]\nid = \"b\"\nkind = \"trajectory\"\nrow = \"G1\"\nsteps = 2000\n"
+        );
+        let err = Experiment::from_toml(&two, "mini.toml", None).unwrap_err().to_string();
+        assert!(err.contains("figure[1].steps") && err.contains("same `steps`"), "{err}");
+        let same = two.replace("steps = 2000", "steps = 1000");
+        let e = Experiment::from_toml(&same, "mini.toml", None).unwrap();
+        assert_eq!(e.long_runs(&Budget::default()), vec![(0, 1000, "a".to_string())]);
     }
 
     #[test]

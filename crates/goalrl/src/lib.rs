@@ -47,3 +47,12 @@ pub mod testing;
 pub mod trial;
 
 pub use error::{Error, Result};
+
+/// A file named in a file at `base`: relative paths are relative to that file's folder;
+/// built-in names and absolute paths are left as they are.
+pub(crate) fn resolve_path(base: Option<&std::path::Path>, name: &str, builtin: bool) -> String {
+    match base {
+        Some(b) if !builtin && std::path::Path::new(name).is_relative() => b.join(name).display().to_string(),
+        _ => name.to_string(),
+    }
+}

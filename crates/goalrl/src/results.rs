@@ -107,61 +107,62 @@ pub struct Verdict {
 /// that holds over a few tens of degrees.
 const SCREEN_SAMPLES: u32 = 16;
 
-/// Screens every goal row of every experiment, each distinct (arena, goal) once, in parallel.
+/// Screens every goal row of every experiment, each distinct check once, in parallel.
 fn screen_rows(exps: &[Experiment]) -> Vec<Vec<Option<Verdict>>> {
     use crate::generate::{EventBounds, Screen};
     use rayon::prelude::*;
-    type Key = (String, String, Vec<u64>);
-    let key = |e: &Experiment, r: &crate::experiment::Row| -> Option<Key> {
-        r.goal.as_ref().map(|g| {
-            (
-                r.arena.clone(),
-                e.space.name.clone(),
-                g.iter().map(|v| v.to_bits()).collect(),
-            )
-        })
+    use std::collections::BTreeSet;
+    // A verdict depends on the arena, the robot, the space, the action set and the goal: rows
+    // that agree on all of them (Tables 1-3 share their goals) are screened once.
+    let key = |e: &Experiment, r: &crate::experiment::Row| -> Option<String> {
+        let g = r.goal.as_ref()?;
+        Some(format!(
+            "{}|{:?}|{:?}|{:?}|{:?}|{g:?}",
+            r.arena, e.spec.robot, e.space, e.actions, r.goal_meta
+        ))
     };
-    let mut jobs: Vec<(Key, usize, usize)> = Vec::new();
-    for (ei, e) in exps.iter().enumerate() {
-        for (ri, r) in e.rows.iter().enumerate() {
-            if let Some(k) = key(e, r) {
-                if !jobs.iter().any(|(j, _, _)| *j == k) {
-                    jobs.push((k, ei, ri));
-                }
-            }
-        }
-    }
-    let verdicts: Vec<(Key, Verdict)> = jobs
+    let mut seen = BTreeSet::new();
+    let jobs: Vec<(String, usize, usize)> = exps
+        .iter()
+        .enumerate()
+        .flat_map(|(ei, e)| {
+            e.rows
+                .iter()
+                .enumerate()
+                .filter_map(move |(ri, r)| Some((key(e, r)?, ei, ri)))
+        })
+        .filter(|(k, _, _)| seen.insert(k.clone()))
+        .collect();
+    // The one-step bounds depend on the robot and the action set only: once per experiment.
+    let bounds: Vec<Option<EventBounds>> = exps
+        .par_iter()
+        .map(|e| {
+            let r = e.rows.iter().find(|r| r.goal.is_some())?;
+            Some(EventBounds::measure(&r.sim, &e.space, e.actions).expect("presets compile"))
+        })
+        .collect();
+    let verdicts: BTreeMap<String, Verdict> = jobs
         .par_iter()
         .map(|(k, ei, ri)| {
-            let e = &exps[*ei];
-            let r = &e.rows[*ri];
+            let (e, r) = (&exps[*ei], &exps[*ei].rows[*ri]);
             let (kind, _) = r.goal_meta.expect("goal rows have their kind");
-            let bounds = EventBounds::measure(&r.sim, &e.space, e.actions).expect("presets compile");
             let sc = Screen {
                 sim: &r.sim,
                 space: &e.space,
-                bounds: &bounds,
+                bounds: bounds[*ei].as_ref().expect("measured for experiments with goal rows"),
                 min_cluster: 0,
                 samples: SCREEN_SAMPLES,
             };
             let why = sc.check(kind, r.goal.as_deref().expect("a goal row"), u64::MAX);
-            (
-                k.clone(),
-                Verdict {
-                    valid: why.is_none(),
-                    reason: why.unwrap_or_default(),
-                },
-            )
+            let v = Verdict {
+                valid: why.is_none(),
+                reason: why.unwrap_or_default(),
+            };
+            (k.clone(), v)
         })
         .collect();
     exps.iter()
-        .map(|e| {
-            e.rows
-                .iter()
-                .map(|r| key(e, r).and_then(|k| verdicts.iter().find(|(j, _)| *j == k).map(|(_, v)| v.clone())))
-                .collect()
-        })
+        .map(|e| e.rows.iter().map(|r| key(e, r).map(|k| verdicts[&k].clone())).collect())
         .collect()
 }
 

@@ -204,6 +204,14 @@ impl GoalType {
             _ => None,
         }
     }
+    /// The kind of goal this type takes: events for achievement, states for the others.
+    pub fn goal_kind(&self) -> crate::goal::GoalKind {
+        match self {
+            Self::Achievement => crate::goal::GoalKind::Event,
+            _ => crate::goal::GoalKind::State,
+        }
+    }
+
     pub fn as_str(&self) -> &'static str {
         match self {
             Self::Maintenance => "maintenance",

@@ -107,58 +107,48 @@ where
             tasks.push(Task::Chain { exp: ei, row });
         }
     }
-    tasks.dedup();
+    // One trial: from the store if it holds it with these settings, else run and stored.
+    let fetch = |e: &Experiment,
+                 row: usize,
+                 trial: u32,
+                 steps: u64,
+                 start: Option<&RobotState>,
+                 rec: Recording|
+     -> Result<TrialRecord> {
+        let r = &e.rows[row];
+        if let Some(t) = store
+            .get(&e.spec.id, &r.name, trial, r.fingerprint)
+            .filter(|t| t.steps == steps)
+        {
+            on_trial(&t, true, 0.0);
+            return Ok(t);
+        }
+        let t0 = std::time::Instant::now();
+        let t = e.run_trial(row, trial, steps, start, rec)?;
+        let secs = t0.elapsed().as_secs_f64();
+        store.put(&t)?;
+        on_trial(&t, false, secs);
+        Ok(t)
+    };
     let done: Vec<(Task, Vec<TrialRecord>)> = tasks
         .par_iter()
         .map(|&task| -> Result<(Task, Vec<TrialRecord>)> {
-            let mut out = Vec::new();
+            let mut out: Vec<TrialRecord> = Vec::new();
             match task {
                 Task::Chain { exp, row } => {
                     let e = &exps[exp];
-                    let r = &e.rows[row];
                     let steps = e.steps(budget);
-                    let mut start: Option<RobotState> = None;
                     for trial in 0..e.trials(budget) {
-                        let rec = match store.get(&e.spec.id, &r.name, trial, r.fingerprint) {
-                            Some(t) if t.steps == steps => {
-                                on_trial(&t, true, 0.0);
-                                t
-                            }
-                            _ => {
-                                let t0 = std::time::Instant::now();
-                                let t = e.run_trial(row, trial, steps, start.as_ref(), e.recording(row, trial))?;
-                                let secs = t0.elapsed().as_secs_f64();
-                                store.put(&t)?;
-                                on_trial(&t, false, secs);
-                                t
-                            }
-                        };
-                        start = Some(rec.end);
-                        out.push(rec);
+                        let start = out.last().map(|t| t.end);
+                        out.push(fetch(e, row, trial, steps, start.as_ref(), e.recording(row, trial))?);
                     }
                 }
                 Task::Long { exp, row, steps } => {
-                    let e = &exps[exp];
-                    let r = &e.rows[row];
-                    let rec = match store.get(&e.spec.id, &r.name, LONG_RUN, r.fingerprint) {
-                        Some(t) if t.steps == steps => {
-                            on_trial(&t, true, 0.0);
-                            t
-                        }
-                        _ => {
-                            let rec = Recording {
-                                trajectory: true,
-                                rewards: false,
-                            };
-                            let t0 = std::time::Instant::now();
-                            let t = e.run_trial(row, LONG_RUN, steps, None, rec)?;
-                            let secs = t0.elapsed().as_secs_f64();
-                            store.put(&t)?;
-                            on_trial(&t, false, secs);
-                            t
-                        }
+                    let rec = Recording {
+                        trajectory: true,
+                        rewards: false,
                     };
-                    out.push(rec);
+                    out.push(fetch(&exps[exp], row, LONG_RUN, steps, None, rec)?);
                 }
             }
             Ok((task, out))

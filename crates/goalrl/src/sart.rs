@@ -311,20 +311,25 @@ mod tests {
         v
     }
 
-    const C: [[f64; 3]; 4] = [[0.1, 0.1, 0.1], [0.9, 0.1, 0.5], [0.5, 0.9, 0.9], [0.1, 0.8, 0.2]];
-
-    #[test]
-    fn known_clusters_are_recovered() {
-        let data = blobs(&C, 500, 0.05, 1);
+    /// SART with `vigilance` (other settings default) fitted to 3-attribute `data` in `[0, 1]`.
+    fn fitted(data: &[f64], vigilance: f64) -> Sart {
         let mut s = Sart::new(
             SartParams {
-                vigilance: 0.8,
+                vigilance,
                 ..Default::default()
             },
             &[(0.0, 1.0); 3],
         )
         .unwrap();
-        s.fit(&data);
+        s.fit(data);
+        s
+    }
+
+    const C: [[f64; 3]; 4] = [[0.1, 0.1, 0.1], [0.9, 0.1, 0.5], [0.5, 0.9, 0.9], [0.1, 0.8, 0.2]];
+
+    #[test]
+    fn known_clusters_are_recovered() {
+        let s = fitted(&blobs(&C, 500, 0.05, 1), 0.8);
         assert_eq!(s.len(), 4, "{:?}", s.centres());
         for c in &C {
             let near = s
@@ -343,15 +348,7 @@ mod tests {
         let mut last = 0;
         for k in 0..=20 {
             let v = k as f64 / 20.0;
-            let mut s = Sart::new(
-                SartParams {
-                    vigilance: v,
-                    ..Default::default()
-                },
-                &[(0.0, 1.0); 3],
-            )
-            .unwrap();
-            s.fit(&data);
+            let s = fitted(&data, v);
             assert!(s.len() >= last, "vigilance {v}: {} < {last}", s.len());
             last = s.len();
         }
@@ -368,15 +365,7 @@ mod tests {
         }
         let shuffled: Vec<f64> = rows.concat();
         let run = |d: &[f64]| {
-            let mut s = Sart::new(
-                SartParams {
-                    vigilance: 0.8,
-                    ..Default::default()
-                },
-                &[(0.0, 1.0); 3],
-            )
-            .unwrap();
-            s.fit(d);
+            let s = fitted(d, 0.8);
             let mut c = s.centres();
             c.sort_by(|a, b| a.partial_cmp(b).unwrap());
             c

@@ -50,15 +50,21 @@ fn same_seed_same_bytes_and_different_seed_different_path() {
     assert_ne!(a.x.to_bits(), c.x.to_bits());
 }
 
+/// The simulator of `arena` and a robot after 500 steps at constant wheel commands.
+fn walked(arena: &str, seed: u64, (left, right): (f64, f64)) -> (Simulator, RobotState, SimRng) {
+    let sim = Simulator::new(Arena::preset(arena).unwrap(), EpuckParams::default()).unwrap();
+    let mut rng = SimRng::seed_from_u64(seed);
+    let mut s = sim.initial_state();
+    for _ in 0..500 {
+        sim.step(&mut s, left, right, &mut rng);
+    }
+    (sim, s, rng)
+}
+
 #[test]
 fn a_restored_snapshot_steps_to_the_same_bytes() {
     // State is plain data: serialise mid-run, restore, continue — same result as not stopping.
-    let sim = Simulator::new(Arena::preset("maze").unwrap(), EpuckParams::default()).unwrap();
-    let mut rng = SimRng::seed_from_u64(9);
-    let mut s = sim.initial_state();
-    for _ in 0..500 {
-        sim.step(&mut s, 2.0, 3.0, &mut rng);
-    }
+    let (sim, mut s, mut rng) = walked("maze", 9, (2.0, 3.0));
     let snap = toml::to_string(&s).unwrap();
     let mut restored: RobotState = toml::from_str(&snap).unwrap();
     let mut rng2 = rng.clone();
@@ -100,12 +106,7 @@ proptest! {
 #[test]
 fn a_state_survives_a_json_round_trip_exactly() {
     // The reproduction journals end poses as JSON; infinite ray distances must come back.
-    let sim = Simulator::new(Arena::preset("open-5m").unwrap(), EpuckParams::default()).unwrap();
-    let mut rng = SimRng::seed_from_u64(3);
-    let mut s = sim.initial_state();
-    for _ in 0..500 {
-        sim.step(&mut s, 2.0, 1.0, &mut rng);
-    }
+    let (_, s, _) = walked("open-5m", 3, (2.0, 1.0));
     assert!(s.readings.ir_distance.iter().any(|d| d.is_infinite()));
     let back: goalrl_sim::RobotState = serde_json::from_str(&serde_json::to_string(&s).unwrap()).unwrap();
     assert_eq!(back, s);

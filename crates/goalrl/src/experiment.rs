@@ -63,7 +63,7 @@ use crate::space::StateSpace;
 use crate::trial::run_trial;
 
 /// The paper's experiments, shipped with the library (also in `experiments/`).
-pub const BUILTIN: [(&str, &str); 7] = [
+pub const BUILTIN: [(&str, &str); 6] = [
     (
         "table1-maintenance",
         include_str!("../../../experiments/table1-maintenance.toml"),
@@ -84,10 +84,6 @@ pub const BUILTIN: [(&str, &str); 7] = [
     (
         "table5-compound",
         include_str!("../../../experiments/table5-compound.toml"),
-    ),
-    (
-        "sensitivity-wheel-order",
-        include_str!("../../../experiments/sensitivity-wheel-order.toml"),
     ),
 ];
 

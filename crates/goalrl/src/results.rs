@@ -17,8 +17,8 @@
 //! ```
 //!
 //! The built-in experiments' ids: `table1-maintenance`, `table2-approach`, `table3-avoidance`,
-//! `table4-achievement`, `small-arena`, `table5-compound`, and the extra
-//! `sensitivity-wheel-order` (Table 4 with the wheels read the other way). Every metric M1–M7
+//! `table4-achievement`, `small-arena`, `table5-compound` (the sensitivity runs in
+//! `experiments/sensitivity/` keep their own ids). Every metric M1–M7
 //! is given for every row; `metrics_shown` lists the paper's columns. `paper`
 //! holds only what the paper prints (`spread` is absent where the paper prints none; `kind` says
 //! whether it is a standard deviation or a 95% confidence half-width). `paper_note`,

@@ -60,7 +60,7 @@ fn header(s: &mut String, w: f64, h: f64) {
     let _ = writeln!(s, r##"<rect x="0" y="0" width="100%" height="100%" fill="#fbfaf5"/>"##);
 }
 
-/// XML-escapes text. Characters XML cannot hold are refused at load (`goalrl::validate`); any
+/// XML-escapes text. Characters XML cannot hold are refused at load (`goalrl_repro::validate`); any
 /// that reach here anyway (from a caller that did not validate) are dropped, so the SVG parses.
 pub fn esc(t: &str) -> String {
     let t: std::borrow::Cow<str> = if t.chars().all(goalrl_sim::input::is_xml_char) {

@@ -138,7 +138,7 @@ impl RunArgs {
         let mut budget = if self.quick {
             reproduce::QUICK
         } else {
-            goalrl::experiment::Budget::default()
+            goalrl_repro::experiment::Budget::default()
         };
         if self.trials.is_some() {
             budget.trials = self.trials;
@@ -296,7 +296,7 @@ fn run(cli: Cli) -> Result<()> {
             steps_flag(
                 "--steps",
                 steps,
-                goalrl::validate::limits::MAX_GENERATE_STEPS,
+                goalrl::input::MAX_GENERATE_STEPS,
                 "the experience is held in memory, 16 bytes per attribute and step",
             )?;
             unit_interval("--vigilance", vigilance)?;
@@ -365,7 +365,7 @@ fn run(cli: Cli) -> Result<()> {
         }
         Cmd::Reproduce { run } => {
             let opts = run.options()?;
-            let exps = goalrl::experiment::Experiment::reproduction()?;
+            let exps = goalrl_repro::experiment::Experiment::reproduction()?;
             check_run(&exps, &opts)?;
             reproduce::execute(&exps, &opts)
         }
@@ -373,13 +373,13 @@ fn run(cli: Cli) -> Result<()> {
             let opts = run.options()?;
             // Validate every file before any work starts; `execute` then refuses experiments that
             // would write the same output file (two with one id), before anything is written.
-            let ids: Vec<&str> = goalrl::experiment::BUILTIN.iter().map(|(id, _)| *id).collect();
+            let ids: Vec<&str> = goalrl_repro::experiment::BUILTIN.iter().map(|(id, _)| *id).collect();
             for e in &experiments {
                 known("experiment", e, &ids, true)?;
             }
             let exps = experiments
                 .iter()
-                .map(|p| goalrl::experiment::Experiment::load(p))
+                .map(|p| goalrl_repro::experiment::Experiment::load(p))
                 .collect::<std::result::Result<Vec<_>, _>>()?;
             check_run(&exps, &opts)?;
             reproduce::execute(&exps, &opts)
@@ -419,7 +419,7 @@ fn run(cli: Cli) -> Result<()> {
             steps_flag(
                 "--steps",
                 steps,
-                goalrl::validate::limits::MAX_SIM_STEPS,
+                goalrl::input::MAX_SIM_STEPS,
                 "the CSV takes about 100 bytes a step",
             )?;
             let sim = Simulator::new(load_arena(&arena)?, EpuckParams::default())?;
@@ -517,13 +517,13 @@ fn run(cli: Cli) -> Result<()> {
             steps_flag(
                 "--steps",
                 steps,
-                goalrl::validate::limits::MAX_STEPS,
+                goalrl_repro::validate::limits::MAX_STEPS,
                 "the longest trial the learner runs",
             )?;
-            if trials == 0 || trials > goalrl::validate::limits::MAX_TRIALS as u64 {
+            if trials == 0 || trials > goalrl_repro::validate::limits::MAX_TRIALS as u64 {
                 bail!(
                     "--trials {trials}: give between 1 and {}; fix: e.g. --trials 10",
-                    goalrl::validate::limits::MAX_TRIALS
+                    goalrl_repro::validate::limits::MAX_TRIALS
                 );
             }
             let sim = Simulator::new(load_arena(&arena)?, EpuckParams::default())?;
@@ -664,10 +664,10 @@ const BENCH_STEPS: u64 = 10_000_000_000;
 
 /// The whole run, checked before any work: the experiments against each other (ids, output
 /// files) and each budget after the flags.
-fn check_run(exps: &[goalrl::experiment::Experiment], opts: &reproduce::Options) -> Result<()> {
-    goalrl::validate::together(exps)?;
+fn check_run(exps: &[goalrl_repro::experiment::Experiment], opts: &reproduce::Options) -> Result<()> {
+    goalrl_repro::validate::together(exps)?;
     for e in exps {
-        goalrl::validate::limits::budget(e, &opts.budget)?;
+        goalrl_repro::validate::limits::budget(e, &opts.budget)?;
     }
     Ok(())
 }

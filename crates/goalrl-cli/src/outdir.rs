@@ -14,7 +14,7 @@
 //!   OUT/x.csv`) may be writing there: a temporary is removed only when its process is gone
 //!   (checked in `/proc` on Linux; elsewhere it is kept).
 //! - **Paths stay under `--out`.** Ids that name files are checked at load
-//!   (`goalrl::validate`); [`OutDir::path`] checks again where a path is built, refusing any
+//!   (`goalrl_repro::validate`); [`OutDir::path`] checks again where a path is built, refusing any
 //!   component that is not a plain name (`..`, a root, a drive).
 
 use anyhow::{bail, Result};
@@ -108,7 +108,7 @@ impl OutDir {
 
     /// Removes the temporaries of atomic writes whose process is gone (`.NAME.tmpPID`).
     fn remove_stale_temporaries(&self) {
-        // Figures live in one folder per experiment (goalrl::outputs).
+        // Figures live in one folder per experiment (goalrl_repro::outputs).
         let mut dirs = vec![self.root.clone(), self.root.join("tables"), self.root.join("figures")];
         if let Ok(entries) = std::fs::read_dir(self.root.join("figures")) {
             dirs.extend(entries.flatten().map(|e| e.path()).filter(|p| p.is_dir()));

@@ -18,16 +18,16 @@
 //! Figures are shown in their experiment's section, each captioned once, below it, with its id,
 //! its experiment, its row, its file and this run's numbers; both reports end with an index of
 //! every figure by experiment: in a run of two experiments that extend one base, both have a
-//! `fig7`, and the caption says whose each is. The names are `goalrl::outputs`'s, as listed in
+//! `fig7`, and the caption says whose each is. The names are `goalrl_repro::outputs`'s, as listed in
 //! `results.json`.
 
 use std::collections::BTreeMap;
 use std::fmt::Write;
 
-use goalrl::agreement::{matches, Agreement, Welch, READING, REL_TOLERANCE, SPREADS};
-use goalrl::experiment::{FigureKind, Spread};
-use goalrl::outputs::FigureFile;
-use goalrl::results::{ExperimentResult, GoalResult, Results};
+use goalrl_repro::agreement::{matches, Agreement, Welch, READING, REL_TOLERANCE, SPREADS};
+use goalrl_repro::experiment::{FigureKind, Spread};
+use goalrl_repro::outputs::FigureFile;
+use goalrl_repro::results::{ExperimentResult, GoalResult, Results};
 
 /// How the run went, for the report only (never in `results.json`, which must not change from
 /// one run of the same configuration to the next).
@@ -360,7 +360,7 @@ fn summary(r: &Results) -> Table {
             rows,
         );
     }
-    let count = |c: &goalrl::agreement::Count| {
+    let count = |c: &goalrl_repro::agreement::Count| {
         if c.of > 0 {
             format!("{}/{}", c.agree, c.of)
         } else {

@@ -1,6 +1,6 @@
 //! `goalrl run` and `goalrl reproduce`: validate everything, run (resuming from the journal),
 //! then write results, tables, figures and reports, each file atomically. The files' names are
-//! `goalrl::outputs`'s (`tables/<experiment>.csv`, `figures/<experiment>/<figure>.svg`), checked
+//! `goalrl_repro::outputs`'s (`tables/<experiment>.csv`, `figures/<experiment>/<figure>.svg`), checked
 //! to be distinct before anything runs.
 
 use anyhow::{Context, Result};
@@ -11,12 +11,12 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
-use goalrl::experiment::{Budget, Experiment, FigureKind, LONG_RUN};
-use goalrl::journal::Journal;
 use goalrl::opportunity::{geometric_map, Grid};
-use goalrl::outputs::FigureFile;
-use goalrl::results::assemble;
-use goalrl::runner::{count_trials, run_all, RowRun};
+use goalrl_repro::experiment::{Budget, Experiment, FigureKind, LONG_RUN};
+use goalrl_repro::journal::Journal;
+use goalrl_repro::outputs::FigureFile;
+use goalrl_repro::results::assemble;
+use goalrl_repro::runner::{count_trials, run_all, RowRun};
 
 use crate::draw;
 use crate::outdir::OutDir;
@@ -53,7 +53,7 @@ pub struct Options {
 pub fn execute(exps: &[Experiment], opts: &Options) -> Result<()> {
     // Two experiments writing one file would fail after all the work: refuse them now, before
     // the output directory is created.
-    goalrl::outputs::check(exps)?;
+    goalrl_repro::outputs::check(exps)?;
     let t0 = Instant::now();
     let out = &opts.out;
     // Locked for this run until it returns; stale temporaries removed. A folder that holds
@@ -291,7 +291,7 @@ fn machine() -> String {
     format!("{cpu}, {cores} cores, {}", std::env::consts::OS)
 }
 
-fn summary(r: &goalrl::results::Results, out: &Path, total: u64, resumed: u64, threads: usize, wall: f64) {
+fn summary(r: &goalrl_repro::results::Results, out: &Path, total: u64, resumed: u64, threads: usize, wall: f64) {
     eprintln!(
         "{} trials ({} from the journal) on {} threads in {:.1} s",
         total, resumed, threads, wall
@@ -360,7 +360,7 @@ fn mean_sd(curves: &[Vec<f64>]) -> (Vec<f64>, Vec<f64>) {
 /// rewarded, and the baseline's mean.
 fn curve_panel(e: &Experiment, ri: usize, run: &RowRun) -> draw::CurvePanel {
     let (w, p) = (e.spec.curve_window, &e.spec.reward_params);
-    let to_shares = |trials: &[goalrl::experiment::TrialRecord]| -> Vec<Vec<f64>> {
+    let to_shares = |trials: &[goalrl_repro::experiment::TrialRecord]| -> Vec<Vec<f64>> {
         trials
             .iter()
             .map(|t| shares(&t.curve, w, t.steps, p.sigma, p.phi))
@@ -390,14 +390,14 @@ pub struct Drawn {
 }
 
 /// Every figure of every experiment with its SVG text: the `[[figure]]`s, then one
-/// learning-curve chart per experiment (`goalrl::outputs::figures`). Titles inside the drawings
+/// learning-curve chart per experiment (`goalrl_repro::outputs::figures`). Titles inside the drawings
 /// are `<experiment> / <figure>`, so that a figure says whose it is wherever it is copied; the
 /// caption is the report's.
 fn figures(exps: &[Experiment], runs: &[Vec<RowRun>], budget: &Budget) -> Result<Vec<Drawn>> {
     let jobs: Vec<(usize, FigureFile)> = exps
         .iter()
         .enumerate()
-        .flat_map(|(ei, e)| goalrl::outputs::figures(e).into_iter().map(move |f| (ei, f)))
+        .flat_map(|(ei, e)| goalrl_repro::outputs::figures(e).into_iter().map(move |f| (ei, f)))
         .collect();
     jobs.into_par_iter()
         .map(|(ei, file)| -> Result<Drawn> {

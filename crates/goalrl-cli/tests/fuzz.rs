@@ -115,8 +115,8 @@ fn exercise(kind: Kind, path: &Path) -> Result<(), String> {
     let p = path.to_str().unwrap();
     match kind {
         Kind::Experiment => {
-            let e = goalrl::experiment::Experiment::load(p).map_err(|e| e.to_string())?;
-            goalrl::validate::together(std::slice::from_ref(&e)).map_err(|e| e.to_string())?;
+            let e = goalrl_repro::experiment::Experiment::load(p).map_err(|e| e.to_string())?;
+            goalrl_repro::validate::together(std::slice::from_ref(&e)).map_err(|e| e.to_string())?;
             for row in 0..e.rows.len().min(3) {
                 let steps = e.spec.steps.min(300);
                 e.run_trial(row, 0, steps, None, e.recording(row, 0))
@@ -343,9 +343,9 @@ fn generated_seeds_are_valid() {
     for k in KINDS {
         exercise(k, &d.join("in").join(k.file())).unwrap_or_else(|e| panic!("{k:?}: {e}"));
     }
-    let e = goalrl::experiment::Experiment::load(d.join("in/exp-rules.toml").to_str().unwrap()).unwrap();
+    let e = goalrl_repro::experiment::Experiment::load(d.join("in/exp-rules.toml").to_str().unwrap()).unwrap();
     assert_eq!(e.rows.len(), 1);
-    goalrl::experiment::Experiment::load(d.join("in/exp-arena.toml").to_str().unwrap()).unwrap();
+    goalrl_repro::experiment::Experiment::load(d.join("in/exp-arena.toml").to_str().unwrap()).unwrap();
     let _ = fuzzgen::strings();
     let _ = std::fs::remove_dir_all(&d);
 }

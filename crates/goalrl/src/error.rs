@@ -26,7 +26,7 @@ pub enum Error {
         /// How to fix it.
         fix: String,
     },
-    /// Two experiments of one run would write the same output file (see [`crate::outputs`]).
+    /// Two experiments of one run would write the same output file (see `goalrl_repro::outputs`).
     #[error("{second} would write `{file}`, as {first} does; fix: {fix}")]
     Clash {
         /// The output file, relative to the output directory.

@@ -30,29 +30,20 @@
 
 #![warn(missing_docs)]
 
-pub mod agent;
-pub mod agreement;
-pub mod compound;
-pub mod dynaq;
-pub mod env;
+pub mod check;
 pub mod error;
-pub mod experiment;
-pub mod generate;
-pub mod goal;
-pub mod journal;
-pub mod metrics;
-pub mod opportunity;
-pub mod outputs;
-pub mod results;
-pub mod reward;
+pub mod goals;
+pub mod input;
+pub mod learn;
 pub mod rng;
-pub mod rulecheck;
-pub mod runner;
-pub mod sart;
-pub mod space;
-pub mod testing;
-pub mod trial;
-pub mod validate;
+
+// Short paths for the modules of the layers (`goalrl::reward` is `goalrl::learn::reward`).
+#[doc(no_inline)]
+pub use goals::{generate, opportunity, sart};
+#[doc(no_inline)]
+pub use learn::reward::{compound, rulecheck};
+#[doc(no_inline)]
+pub use learn::{agent, dynaq, env, goal, metrics, reward, space, trial};
 
 /// The README's Rust examples, compiled and run as doctests (`cargo test`), so that the
 /// "use it as a library" section stays true.
@@ -70,7 +61,7 @@ pub use rng::Rng;
 
 /// A file named in a file at `base`: relative paths are relative to that file's folder;
 /// built-in names and absolute paths are left as they are.
-pub(crate) fn resolve_path(base: Option<&std::path::Path>, name: &str, builtin: bool) -> String {
+pub fn resolve_path(base: Option<&std::path::Path>, name: &str, builtin: bool) -> String {
     match base {
         Some(b) if !builtin && std::path::Path::new(name).is_relative() => b.join(name).display().to_string(),
         _ => name.to_string(),

@@ -1,12 +1,12 @@
 //! Integration tests of the learning core: Dyna-Q on a textbook problem, and every goal type on
 //! the e-puck.
 
+use goalrl::check::{check_env, check_reward, DynaMaze};
 use goalrl::dynaq::{DynaQ, DynaQParams, Epsilon};
 use goalrl::env::{ActionSet, Environment, EpuckEnv};
 use goalrl::goal::Catalog;
 use goalrl::reward::{GoalType, Primitive, RewardParams};
 use goalrl::space::StateSpace;
-use goalrl::testing::{check_env, check_reward, DynaMaze};
 use goalrl::trial::run_trial;
 use goalrl_sim::{Arena, EpuckParams, Simulator};
 
@@ -130,26 +130,4 @@ fn a_trial_is_a_pure_function_of_its_seed() {
     };
     assert_eq!(run(3), run(3));
     assert_ne!(run(3).1, run(4).1);
-}
-
-#[test]
-fn every_shipped_experiment_file_compiles() {
-    // The built-ins, and the sensitivity runs (which extend them), so neither can rot.
-    let exps = goalrl::experiment::Experiment::builtin().unwrap();
-    assert_eq!(exps.len(), goalrl::experiment::BUILTIN.len());
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../experiments/sensitivity");
-    let mut n = 0;
-    for e in std::fs::read_dir(&dir).unwrap() {
-        let p = e.unwrap().path();
-        if p.extension().is_some_and(|x| x == "toml") {
-            let x = goalrl::experiment::Experiment::load(p.to_str().unwrap()).unwrap();
-            assert!(
-                x.spec.id.contains('-') && !x.spec.discussion.is_empty(),
-                "{}",
-                p.display()
-            );
-            n += 1;
-        }
-    }
-    assert!(n >= 4);
 }

@@ -276,7 +276,7 @@ impl Compound {
             }
             catalogs.push(c);
         }
-        crate::validate::rules_file(spec, origin, &catalogs)?;
+        check_rules_file(spec, origin, &catalogs)?;
         if spec.rules.is_empty() {
             return Err(Error::invalid(
                 origin,
@@ -392,6 +392,35 @@ impl RewardFunction for Compound {
             },
         }
     }
+}
+
+/// What a rules file's compiler does not see rule by rule: the set's name names rows (and so
+/// files), its words are drawn, and the goal a rule names is found in exactly one of its
+/// catalogs.
+fn check_rules_file(spec: &RulesSpec, origin: &str, catalogs: &[Catalog]) -> Result<()> {
+    crate::input::name(origin, "name", &spec.name)?;
+    crate::input::text(origin, "description", &spec.description)?;
+    for (i, r) in spec.rules.iter().enumerate() {
+        crate::input::text(origin, format!("rule[{i}].paper"), &r.paper)?;
+        crate::input::text(origin, format!("rule[{i}].when"), &r.when)?;
+    }
+    let mut owner: std::collections::BTreeMap<&str, usize> = std::collections::BTreeMap::new();
+    for (k, c) in catalogs.iter().enumerate() {
+        for g in &c.goals {
+            if let Some(j) = owner.insert(g.id.as_str(), k) {
+                return Err(Error::invalid(
+                    origin,
+                    format!("goals[{k}]"),
+                    format!(
+                        "catalog `{}` holds goal `{}`, which goals[{j}] (`{}`) holds too: a rule naming it would be ambiguous",
+                        c.name, g.id, catalogs[j].name
+                    ),
+                    "list each catalog once, and use catalogs whose goal ids differ",
+                ));
+            }
+        }
+    }
+    Ok(())
 }
 
 #[cfg(test)]

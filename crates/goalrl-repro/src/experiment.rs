@@ -62,17 +62,17 @@ use std::path::Path;
 
 use goalrl_sim::{EpuckParams, RobotState, Simulator, LEFT, RIGHT};
 
-use crate::compound::Compound;
-use crate::dynaq::{DynaQ, DynaQParams};
-use crate::env::{ActionSet, Environment, EpuckEnv};
-use crate::error::{Error, Result};
-use crate::goal::GoalKind;
-use crate::metrics::Metrics;
-use crate::opportunity::Grid;
-use crate::reward::{AvoidanceMode, GoalType, Outcome, Primitive, RewardFunction, RewardOn, RewardParams};
-use crate::rng::{derive_seed, hash_str, rng};
-use crate::space::StateSpace;
-use crate::trial::run_trial;
+use goalrl::compound::Compound;
+use goalrl::dynaq::{DynaQ, DynaQParams};
+use goalrl::env::{ActionSet, Environment, EpuckEnv};
+use goalrl::error::{Error, Result};
+use goalrl::goal::GoalKind;
+use goalrl::metrics::Metrics;
+use goalrl::opportunity::Grid;
+use goalrl::reward::{AvoidanceMode, GoalType, Outcome, Primitive, RewardFunction, RewardOn, RewardParams};
+use goalrl::rng::{derive_seed, hash_str, rng};
+use goalrl::space::StateSpace;
+use goalrl::trial::run_trial;
 
 /// The paper's experiments that `goalrl reproduce` also runs with rewards on the state vector,
 /// beside the default learning state, as sensitivity runs: the two tables where that choice
@@ -87,25 +87,16 @@ pub const REPRODUCTION_VARIANTS: [&str; 2] = ["table2-approach", "table3-avoidan
 pub const BUILTIN: [(&str, &str); 6] = [
     (
         "table1-maintenance",
-        include_str!("../../../experiments/table1-maintenance.toml"),
+        include_str!("../experiments/table1-maintenance.toml"),
     ),
-    (
-        "table2-approach",
-        include_str!("../../../experiments/table2-approach.toml"),
-    ),
-    (
-        "table3-avoidance",
-        include_str!("../../../experiments/table3-avoidance.toml"),
-    ),
+    ("table2-approach", include_str!("../experiments/table2-approach.toml")),
+    ("table3-avoidance", include_str!("../experiments/table3-avoidance.toml")),
     (
         "table4-achievement",
-        include_str!("../../../experiments/table4-achievement.toml"),
+        include_str!("../experiments/table4-achievement.toml"),
     ),
-    ("small-arena", include_str!("../../../experiments/small-arena.toml")),
-    (
-        "table5-compound",
-        include_str!("../../../experiments/table5-compound.toml"),
-    ),
+    ("small-arena", include_str!("../experiments/small-arena.toml")),
+    ("table5-compound", include_str!("../experiments/table5-compound.toml")),
 ];
 
 fn default_space() -> String {
@@ -600,7 +591,7 @@ impl Experiment {
         match policy {
             Policy::Learner => self.spec.learner,
             Policy::Random => DynaQParams {
-                epsilon: crate::dynaq::Epsilon::Constant { value: 1.0 },
+                epsilon: goalrl::dynaq::Epsilon::Constant { value: 1.0 },
                 planning_steps: 0,
                 ..self.spec.learner
             },
@@ -744,7 +735,7 @@ fn with_parents(
     let (ptext, porigin) = match BUILTIN.iter().find(|(n, _)| *n == name) {
         Some((id, t)) => (t.to_string(), format!("experiments/{id}.toml")),
         None => {
-            let path = crate::resolve_path(base, &name, false);
+            let path = goalrl::resolve_path(base, &name, false);
             let t = goalrl_sim::input::read_config(Path::new(&path))
                 .map_err(|e| Error::invalid(origin, "extends", format!("`{path}` {e}"), fix))?;
             (t, path)
@@ -929,12 +920,12 @@ mod tests {
         // table1's ε is `linear` with a `start`; a constant ε must not inherit that `start`.
         let child = "extends = \"table1-maintenance\"\nid = \"t1-const\"\n[learner]\nepsilon = { kind = \"constant\", value = 0.1 }\n";
         let e = Experiment::from_toml(child, "child.toml", None).unwrap();
-        assert_eq!(e.spec.learner.epsilon, crate::dynaq::Epsilon::Constant { value: 0.1 });
+        assert_eq!(e.spec.learner.epsilon, goalrl::dynaq::Epsilon::Constant { value: 0.1 });
         // The same kind still merges field by field.
         let child = "extends = \"table1-maintenance\"\nid = \"t1-end\"\n[learner]\nepsilon = { kind = \"linear\", end = 0.05 }\n";
         let e = Experiment::from_toml(child, "child.toml", None).unwrap();
         match e.spec.learner.epsilon {
-            crate::dynaq::Epsilon::Linear { start, end, .. } => assert_eq!((start, end), (0.15, 0.05)),
+            goalrl::dynaq::Epsilon::Linear { start, end, .. } => assert_eq!((start, end), (0.15, 0.05)),
             other => panic!("{other:?}"),
         }
     }

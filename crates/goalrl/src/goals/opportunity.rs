@@ -13,7 +13,7 @@
 //! orientation bucket and asks the simulator whether the goal's sensor pattern is what the robot
 //! would read. The fraction of matching orientations is the cell's opportunity. Beside it the
 //! reproduction draws the *measured* map: where reward was actually received
-//! ([`crate::runner::RowRun::reward_map`]).
+//! (`goalrl_repro::runner::RowRun::reward_map`).
 //!
 //! Which vector: the geometric map asks about binary sensors, which read the same on the state
 //! vector and on the learning state; its orientation bucket is the learning state's bin of the

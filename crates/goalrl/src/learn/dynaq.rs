@@ -211,7 +211,7 @@ fn max_row(row: &[f32]) -> f32 {
 
 /// The greedy action of a row holding NaN, where [`max_row`]'s comparisons find no maximum in
 /// the row: the first largest of the numbers, or action 0 when none is a number. Validation
-/// keeps Q-values finite (`crate::validate::limits`), so this is never reached by a valid
+/// keeps Q-values finite (`goalrl_repro::validate::limits`, [`crate::input::MAX_REWARD`]), so this is never reached by a valid
 /// experiment; it keeps any other input from a panic. Out of line, so the hot path is unchanged.
 #[cold]
 #[inline(never)]

@@ -18,6 +18,9 @@
 //! `S_t`). All comparisons are strict, as in the paper: `d = ρ` is neither maintained nor
 //! approached, and equal successive distances neither approach nor avoid.
 
+pub mod compound;
+pub mod rulecheck;
+
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};

@@ -19,8 +19,9 @@
 //!   gathers at most [`MAX_GENERATE_STEPS`] steps; `goalrl sim` writes about 100 bytes a step
 //!   and runs at most [`MAX_SIM_STEPS`].
 
-use crate::error::{Error, Result};
 use crate::experiment::{Budget, Experiment};
+use goalrl::error::{Error, Result};
+pub use goalrl::input::{reward_number, MAX_GENERATE_STEPS, MAX_REWARD, MAX_SIM_STEPS};
 
 /// Steps of one trial (or one long figure run).
 pub const MAX_STEPS: u64 = 100_000_000;
@@ -34,12 +35,6 @@ pub const MAX_CURVE_POINTS: u64 = 100_000;
 pub const MAX_EXPERIMENT_CURVE_POINTS: u64 = 20_000_000;
 /// Dyna-Q's planning updates per real step.
 pub const MAX_PLANNING_STEPS: u32 = 1_000;
-/// The largest |σ|, |φ| and |q_init|.
-pub const MAX_REWARD: f64 = 1e24;
-/// Steps of experience `goals generate` gathers.
-pub const MAX_GENERATE_STEPS: u64 = 5_000_000;
-/// Steps of `goalrl sim`.
-pub const MAX_SIM_STEPS: u64 = 100_000_000;
 
 /// Where a budget number came from: the experiment file's field, or a command-line flag.
 fn source(e: &Experiment, flag: Option<&str>, field: &str, problem: String, fix: &str) -> Error {
@@ -134,20 +129,4 @@ pub fn budget(e: &Experiment, b: &Budget) -> Result<()> {
         ));
     }
     Ok(())
-}
-
-/// Checks a number stored in the `f32` Q-table (σ, φ, q_init) against [`MAX_REWARD`].
-pub(crate) fn reward_number(origin: &str, field: &str, v: f64) -> Result<()> {
-    if v.is_finite() && v.abs() <= MAX_REWARD {
-        return Ok(());
-    }
-    Err(Error::invalid(
-        origin,
-        field,
-        format!(
-            "is {v:e}, beyond the ±1e24 the learner can hold (its Q-table is f32, ±3.4e38, and \
-             a trial adds up to 1e11 rewards)"
-        ),
-        "give a finite number within ±1e24 (the paper uses σ = 1, φ = −1)",
-    ))
 }

@@ -20,9 +20,9 @@ use std::io::{Read, Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
-use crate::error::{Error, Result};
 use crate::experiment::{Policy, TrialRecord};
 use crate::runner::TrialStore;
+use goalrl::error::{Error, Result};
 
 type Key = (String, String, u32, Policy);
 

@@ -51,8 +51,8 @@
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
-use crate::error::{Error, Result};
 use crate::experiment::{Experiment, FigureKind};
+use goalrl::error::{Error, Result};
 
 /// The file stem of every experiment's learning-curve chart (all its rows, mean over trials).
 /// No `[[figure]]` may take it.
@@ -68,18 +68,7 @@ pub fn figure_file(experiment: &str, figure: &str, ext: &str) -> String {
     format!("figures/{experiment}/{figure}.{ext}")
 }
 
-/// [`is_file_name`]'s rule, for messages.
-pub const FILE_NAME_RULE: &str = "letters, digits, `-`, `_` and `.`, not starting or ending with `.`";
-
-/// Whether `s` can be used as a file name on every common file system without quoting: letters,
-/// digits, `-`, `_` and `.`, not empty, not starting with `.` (so neither hidden nor `..`) and not
-/// ending with one (Windows drops a trailing dot: `x.` would be `x`).
-pub fn is_file_name(s: &str) -> bool {
-    !s.is_empty()
-        && !s.starts_with('.')
-        && !s.ends_with('.')
-        && s.chars().all(|c| c.is_alphanumeric() || matches!(c, '-' | '_' | '.'))
-}
+pub use goalrl::input::{is_file_name, FILE_NAME_RULE};
 
 /// One figure of an experiment, as `results.json` lists it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -7,9 +7,9 @@
 //! [`crate::experiment`]), so the results do not depend on the number of threads, and a
 //! resumed run gives the same bytes as an uninterrupted one.
 
-use crate::error::Result;
 use crate::experiment::{Budget, Experiment, Policy, Recording, TrialRecord, LONG_RUN};
-use crate::metrics::Summary;
+use goalrl::error::Result;
+use goalrl::metrics::Summary;
 use goalrl_sim::RobotState;
 
 /// The finished trials of one row, in order.

@@ -124,13 +124,13 @@ pub struct Catalog {
 }
 
 /// The paper's catalogs, shipped with the library.
-pub const PAPER_TABLE1: &str = include_str!("../../../catalog/paper-table1.toml");
+pub const PAPER_TABLE1: &str = include_str!("../../catalog/paper-table1.toml");
 /// The paper's Table 4 (achievement goals).
-pub const PAPER_TABLE4: &str = include_str!("../../../catalog/paper-table4.toml");
+pub const PAPER_TABLE4: &str = include_str!("../../catalog/paper-table4.toml");
 /// Section 5's goals of the compound rules.
-pub const SECTION5_GOALS: &str = include_str!("../../../catalog/section5-goals.toml");
+pub const SECTION5_GOALS: &str = include_str!("../../catalog/section5-goals.toml");
 /// Section 5's events of the compound rules.
-pub const SECTION5_EVENTS: &str = include_str!("../../../catalog/section5-events.toml");
+pub const SECTION5_EVENTS: &str = include_str!("../../catalog/section5-events.toml");
 
 impl Catalog {
     /// Parses and validates catalog text; `origin` names the file in errors.
@@ -171,7 +171,7 @@ impl Catalog {
             )
         })?;
         space.validate(origin)?;
-        crate::validate::catalog_file(self, origin)?;
+        check_catalog_file(self, origin)?;
         let mut ids = std::collections::BTreeSet::new();
         for (i, g) in self.goals.iter().enumerate() {
             if g.id.trim().is_empty() {
@@ -256,6 +256,27 @@ impl Catalog {
     pub fn to_toml(&self) -> String {
         toml::to_string(self).expect("catalogs serialise")
     }
+}
+
+/// What a catalog's loader does not see field by field: at least one goal, goal ids that can
+/// name rows (and so files), text that can be drawn.
+fn check_catalog_file(c: &Catalog, origin: &str) -> Result<()> {
+    crate::input::text(origin, "name", &c.name)?;
+    crate::input::text(origin, "source", &c.source)?;
+    if c.goals.is_empty() {
+        return Err(Error::invalid(
+            origin,
+            "goal",
+            "is empty: the catalog has no goals",
+            "add at least one [[goal]] table with an id and values",
+        ));
+    }
+    for (i, g) in c.goals.iter().enumerate() {
+        crate::input::name(origin, format!("goal[{i}].id"), &g.id)?;
+        crate::input::text(origin, format!("goal[{i}] ({}).meaning", g.id), &g.meaning)?;
+        crate::input::text(origin, format!("goal[{i}] ({}).note", g.id), &g.note)?;
+    }
+    Ok(())
 }
 
 #[cfg(test)]

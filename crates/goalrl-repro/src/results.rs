@@ -64,9 +64,9 @@ use std::collections::BTreeMap;
 
 use crate::agreement::{judged_metric, learned_by_reading, welch, Agreement, Welch};
 use crate::experiment::{BehaviourMeasure, Budget, Experiment, Spread, TrialRecord};
-use crate::metrics::{Summary, NAMES};
 use crate::outputs::FigureFile;
 use crate::runner::RowRun;
+use goalrl::metrics::{Summary, NAMES};
 
 /// Schema version of `results.json`.
 pub const VERSION: u32 = 1;
@@ -176,7 +176,7 @@ pub struct GoalResult {
     /// The goal catalog's validity column (the paper's "Is Goal Valid?" for its catalogs).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub catalog_valid: Option<bool>,
-    /// Our screening of the goal in the row's arena ([`crate::generate::Screen`], without the
+    /// Our screening of the goal in the row's arena ([`goalrl::generate::Screen`], without the
     /// cluster-size test): absent for compound rows.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub screening: Option<Verdict>,
@@ -261,7 +261,7 @@ fn behaviour_summaries(trials: &[TrialRecord]) -> BTreeMap<String, Summary> {
     out
 }
 
-fn rule_shares(c: &crate::compound::Compound, run: &RowRun) -> Vec<RuleShare> {
+fn rule_shares(c: &goalrl::compound::Compound, run: &RowRun) -> Vec<RuleShare> {
     let mean = |trials: &[TrialRecord], i: usize, k: usize| {
         let v: Vec<f64> = trials
             .iter()
@@ -299,7 +299,7 @@ const SCREEN_SAMPLES: u32 = 16;
 
 /// Screens every goal row of every experiment, each distinct check once, in parallel.
 fn screen_rows(exps: &[Experiment]) -> Vec<Vec<Option<Verdict>>> {
-    use crate::generate::{EventBounds, Screen};
+    use goalrl::generate::{EventBounds, Screen};
     use rayon::prelude::*;
     use std::collections::BTreeSet;
     // A verdict depends on the arena, the robot, the space, the action set and the goal: rows

@@ -36,19 +36,17 @@ pub mod limits;
 use std::collections::BTreeMap;
 use std::path::Path;
 
-use goalrl_sim::input::{check_id, check_text, ID_FIX, TEXT_FIX};
-
 use goalrl_sim::{Arena, Simulator};
 
-use crate::compound::{Compound, RulesSpec};
-use crate::env::ActionSet;
-use crate::error::{Error, Result};
 use crate::experiment::{Experiment, ExperimentSpec, FigureKind, Row, RowReward, RowSpec, Spread};
-use crate::goal::Catalog;
-use crate::metrics::NAMES;
-use crate::reward::Primitive;
-use crate::rng::hash_str;
-use crate::space::StateSpace;
+use goalrl::compound::Compound;
+use goalrl::env::ActionSet;
+use goalrl::error::{Error, Result};
+use goalrl::goal::Catalog;
+use goalrl::metrics::NAMES;
+use goalrl::reward::Primitive;
+use goalrl::rng::hash_str;
+use goalrl::space::StateSpace;
 
 /// Checks every section of `spec` (read from `origin`; relative paths resolve against `base`)
 /// and compiles it.
@@ -73,24 +71,7 @@ pub(crate) fn compile(spec: ExperimentSpec, origin: &str, base: Option<&Path>) -
     Ok(e)
 }
 
-/// An id that names an output file.
-fn id(origin: &str, field: impl Into<String>, value: &str) -> Result<()> {
-    check_id(value)
-        .and_then(|()| {
-            // The output names' own rule (crate::outputs) also refuses a trailing dot.
-            if crate::outputs::is_file_name(value) {
-                Ok(())
-            } else {
-                Err(format!("`{value}` ends with a dot"))
-            }
-        })
-        .map_err(|p| Error::invalid(origin, field, format!("{p}, so it is not a plain file name"), ID_FIX))
-}
-
-/// Words drawn into SVG or HTML.
-fn text(origin: &str, field: impl Into<String>, value: &str) -> Result<()> {
-    check_text(value).map_err(|p| Error::invalid(origin, field, p, TEXT_FIX))
-}
+use goalrl::input::{name as id, text};
 
 /// The scalar fields: the id and the budget.
 fn header(spec: &ExperimentSpec, origin: &str) -> Result<()> {
@@ -194,7 +175,7 @@ fn catalog(spec: &ExperimentSpec, origin: &str, base: Option<&Path>, space: &Sta
         return Ok(None);
     };
     let builtin = Catalog::BUILTIN.contains(&g.as_str());
-    let c = Catalog::load(&crate::resolve_path(base, g, builtin)).map_err(|e| {
+    let c = Catalog::load(&goalrl::resolve_path(base, g, builtin)).map_err(|e| {
         Error::invalid(
             origin,
             "goals",
@@ -253,7 +234,7 @@ fn row_specs(spec: &ExperimentSpec, origin: &str, catalog: Option<&Catalog>) -> 
 
 fn load_arena(base: Option<&Path>, name: &str, origin: &str, field: &str, body: f64) -> Result<Arena> {
     let builtin = goalrl_sim::PRESETS.iter().any(|(n, _)| *n == name);
-    Arena::load(&crate::resolve_path(base, name, builtin), body).map_err(|e| {
+    Arena::load(&goalrl::resolve_path(base, name, builtin), body).map_err(|e| {
         Error::invalid(
             origin,
             field,
@@ -480,17 +461,17 @@ fn rows(
 fn load_rules(
     base: Option<&Path>,
     name: &str,
-    params: &crate::reward::RewardParams,
+    params: &goalrl::reward::RewardParams,
 ) -> Result<(Compound, Option<StateSpace>)> {
-    let builtin = crate::compound::BUILTIN_RULES.iter().find(|(n, _)| *n == name);
+    let builtin = goalrl::compound::BUILTIN_RULES.iter().find(|(n, _)| *n == name);
     let (text, origin) = match builtin {
         Some((n, t)) => (t.to_string(), format!("rules/{n}.toml")),
         None => {
-            let path = crate::resolve_path(base, name, false);
+            let path = goalrl::resolve_path(base, name, false);
             (Error::read_config(&path)?, path)
         }
     };
-    let spec = crate::compound::parse_rules(&text, &origin)?;
+    let spec = goalrl::compound::parse_rules(&text, &origin)?;
     // As `Compound::load`: a file's catalogs resolve against its folder.
     let dir = builtin.is_none().then(|| Path::new(&origin).parent()).flatten();
     let c = Compound::from_spec(&spec, &origin, dir, params)?;
@@ -629,56 +610,6 @@ pub fn together(exps: &[Experiment]) -> Result<()> {
     crate::outputs::check(exps)
 }
 
-/// What a catalog's loader does not see field by field: at least one goal, goal ids that can
-/// name rows (and so files), text that can be drawn.
-pub(crate) fn catalog_file(c: &Catalog, origin: &str) -> Result<()> {
-    text(origin, "name", &c.name)?;
-    text(origin, "source", &c.source)?;
-    if c.goals.is_empty() {
-        return Err(Error::invalid(
-            origin,
-            "goal",
-            "is empty: the catalog has no goals",
-            "add at least one [[goal]] table with an id and values",
-        ));
-    }
-    for (i, g) in c.goals.iter().enumerate() {
-        id(origin, format!("goal[{i}].id"), &g.id)?;
-        text(origin, format!("goal[{i}] ({}).meaning", g.id), &g.meaning)?;
-        text(origin, format!("goal[{i}] ({}).note", g.id), &g.note)?;
-    }
-    Ok(())
-}
-
-/// What a rules file's compiler does not see rule by rule: the set's name names rows (and so
-/// files), its words are drawn, and the goal a rule names is found in exactly one of its
-/// catalogs.
-pub(crate) fn rules_file(spec: &RulesSpec, origin: &str, catalogs: &[Catalog]) -> Result<()> {
-    id(origin, "name", &spec.name)?;
-    text(origin, "description", &spec.description)?;
-    for (i, r) in spec.rules.iter().enumerate() {
-        text(origin, format!("rule[{i}].paper"), &r.paper)?;
-        text(origin, format!("rule[{i}].when"), &r.when)?;
-    }
-    let mut owner: BTreeMap<&str, usize> = BTreeMap::new();
-    for (k, c) in catalogs.iter().enumerate() {
-        for g in &c.goals {
-            if let Some(j) = owner.insert(g.id.as_str(), k) {
-                return Err(Error::invalid(
-                    origin,
-                    format!("goals[{k}]"),
-                    format!(
-                        "catalog `{}` holds goal `{}`, which goals[{j}] (`{}`) holds too: a rule naming it would be ambiguous",
-                        c.name, g.id, catalogs[j].name
-                    ),
-                    "list each catalog once, and use catalogs whose goal ids differ",
-                ));
-            }
-        }
-    }
-    Ok(())
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -727,7 +658,7 @@ mod tests {
         assert!(e.contains("goal[1].id") && e.contains("twice"), "{e}");
         let rules = "name = \"twice\"\nspace = \"section5\"\ngoals = [\"section5-goals\", \"section5-goals\"]\n\
                      [[rule]]\nwhen = \"true\"\ntype = \"maintenance\"\ngoal = \"forward\"\n";
-        let spec = crate::compound::parse_rules(rules, "r.toml").unwrap();
+        let spec = goalrl::compound::parse_rules(rules, "r.toml").unwrap();
         let e = Compound::from_spec(&spec, "r.toml", None, &Default::default())
             .unwrap_err()
             .to_string();

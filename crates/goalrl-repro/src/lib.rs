@@ -1,0 +1,30 @@
+//! # goalrl-repro
+//!
+//! The reproduction of Dhakan, Merrick, Rano and Siddique, "Intrinsic Rewards for Maintenance,
+//! Approach, Avoidance and Achievement Goal Types", as a library over [`goalrl`]:
+//!
+//! - [`experiment`] — experiments as data (TOML): rows of goals or rule sets, their arenas,
+//!   learners, budgets, the paper's printed values and the figures to draw; the built-in ones
+//!   reproduce Tables 1–5;
+//! - [`validate`] — compiling an experiment file, every field checked before any work starts;
+//! - [`runner`] — every trial of every row (and its random-policy baseline) on rayon, resumed
+//!   from the [`journal`];
+//! - [`results`] — `results.json`: metrics, verdicts against the paper and the baseline
+//!   ([`agreement`]);
+//! - [`outputs`] — the files a run writes, named before it starts so that two experiments
+//!   cannot clash.
+//!
+//! This crate knows nothing of command lines, progress bars or drawing: the `goalrl` CLI (and
+//! the Python package) call it and render what it returns.
+
+#![warn(missing_docs)]
+
+pub mod agreement;
+pub mod experiment;
+pub mod journal;
+pub mod outputs;
+pub mod results;
+pub mod runner;
+pub mod validate;
+
+pub use goalrl::{Error, Result};

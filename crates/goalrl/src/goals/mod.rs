@@ -1,0 +1,18 @@
+//! The goal layer: turning what the robot experienced into goals (Section 3 of the paper).
+//!
+//! - [`sart`] — the Simplified Adaptive Resonance Theory clustering;
+//! - [`generate`] — experience gathering under a random policy, clustering into state and
+//!   event goals, screening against the arena's geometry and bounds, descriptions in words,
+//!   and matching generated goals to a catalog;
+//! - [`opportunity`] — where in an arena a goal's sensor pattern can be read at all (the
+//!   geometric opportunity map), and the paper's counting argument.
+//!
+//! This layer builds on [`crate::learn`] (environments, spaces, goals) and never the reverse.
+
+pub mod generate;
+pub mod opportunity;
+pub mod sart;
+
+pub use generate::{generate, Experience, GenerateParams};
+pub use opportunity::{geometric_map, GeometricMap, Grid};
+pub use sart::{Sart, SartParams};

@@ -486,19 +486,7 @@ fn tick_label(v: f64, step: f64) -> String {
     }
 }
 
-/// One panel of [`curves_svg`]: a row's learning curve, as shares of steps rewarded per window.
-pub struct CurvePanel {
-    /// The row's name (a goal id).
-    pub name: String,
-    /// What the row is (the goal's meaning), shown beside the name.
-    pub label: String,
-    /// Per window, the learner's mean share of steps rewarded over the trials.
-    pub mean: Vec<f64>,
-    /// Per window, the standard deviation of that share over the trials (the band).
-    pub sd: Vec<f64>,
-    /// Per window, the random-policy baseline's mean share (empty when there is none).
-    pub baseline: Vec<f64>,
-}
+pub use goalrl_repro::figures::CurvePanel;
 
 /// Learning curves as small multiples: one panel per row (a grid of up to 4 columns), each with
 /// the learner's mean (line), ± one sd over the trials (band) and the random baseline (dashed),

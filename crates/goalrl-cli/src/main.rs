@@ -136,7 +136,7 @@ impl RunArgs {
             }
         }
         let mut budget = if self.quick {
-            reproduce::QUICK
+            goalrl_repro::experiment::Budget::QUICK
         } else {
             goalrl_repro::experiment::Budget::default()
         };
@@ -366,7 +366,6 @@ fn run(cli: Cli) -> Result<()> {
         Cmd::Reproduce { run } => {
             let opts = run.options()?;
             let exps = goalrl_repro::experiment::Experiment::reproduction()?;
-            check_run(&exps, &opts)?;
             reproduce::execute(&exps, &opts)
         }
         Cmd::Run { experiments, run } => {
@@ -381,7 +380,6 @@ fn run(cli: Cli) -> Result<()> {
                 .iter()
                 .map(|p| goalrl_repro::experiment::Experiment::load(p))
                 .collect::<std::result::Result<Vec<_>, _>>()?;
-            check_run(&exps, &opts)?;
             reproduce::execute(&exps, &opts)
         }
         Cmd::Arena { cmd: ArenaCmd::List } => {
@@ -661,16 +659,6 @@ fn text_table(head: &[&str], rows: &[Vec<String>]) -> String {
 
 /// The steps `goalrl bench sim` runs at most (about 15 minutes at 12 M steps/s).
 const BENCH_STEPS: u64 = 10_000_000_000;
-
-/// The whole run, checked before any work: the experiments against each other (ids, output
-/// files) and each budget after the flags.
-fn check_run(exps: &[goalrl_repro::experiment::Experiment], opts: &reproduce::Options) -> Result<()> {
-    goalrl_repro::validate::together(exps)?;
-    for e in exps {
-        goalrl_repro::validate::limits::budget(e, &opts.budget)?;
-    }
-    Ok(())
-}
 
 /// An output error, prefixed with the flag that named the path and a fix.
 fn flagged(flag: &str, e: anyhow::Error) -> anyhow::Error {

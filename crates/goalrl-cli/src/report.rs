@@ -200,28 +200,6 @@ goalrl's screening of the goal in the row's arena: one-step event bounds from th
 whether the arena's geometry lets the robot read the sensor pattern. A difference is listed when it exceeds twice the combined spread (the paper's ± and ours, \
 of the same kind), 10% of the larger value, and 2 units.";
 
-/// One experiment's table as CSV: paper and ours for every shown metric.
-pub fn csv(e: &ExperimentResult) -> String {
-    let mut s = String::from("goal,label,arena");
-    for m in &e.metrics_shown {
-        let _ = write!(s, ",paper_{m},paper_{m}_spread,{m}_mean,{m}_sd,{m}_ci95");
-    }
-    s.push('\n');
-    for g in &e.goals {
-        let _ = write!(s, "{},\"{}\",{}", g.goal, g.label.replace('"', "'"), g.arena);
-        for m in &e.metrics_shown {
-            let (pm, ps) = match g.paper.get(m) {
-                Some(p) => (p.mean.to_string(), p.spread.map(|x| x.to_string()).unwrap_or_default()),
-                None => (String::new(), String::new()),
-            };
-            let o = &g.metrics[m];
-            let _ = write!(s, ",{pm},{ps},{},{},{}", o.mean, o.sd, o.ci95);
-        }
-        s.push('\n');
-    }
-    s
-}
-
 /// How the verdicts are reached, for the reports.
 fn verdict_rules() -> String {
     format!(

@@ -8,30 +8,19 @@ use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
-use goalrl::opportunity::{geometric_map, Grid};
-use goalrl_repro::experiment::{Budget, Experiment, FigureKind, LONG_RUN};
+use goalrl_repro::experiment::{Budget, Experiment};
+use goalrl_repro::figures::{Figure, FigureData};
 use goalrl_repro::journal::Journal;
 use goalrl_repro::outputs::FigureFile;
-use goalrl_repro::results::assemble;
-use goalrl_repro::runner::{count_trials, run_all, RowRun};
+use goalrl_repro::pipeline::{RunOutput, RunParams};
+use goalrl_repro::runner::count_trials;
 
 use crate::draw;
 use crate::outdir::OutDir;
 use crate::report;
 use crate::write_atomic;
-
-/// `--quick`: 2 trials × 2,000 steps, long runs of 4,000.
-pub const QUICK: Budget = Budget {
-    trials: Some(2),
-    steps: Some(2_000),
-    long_steps: Some(4_000),
-};
-
-/// Orientation samples per cell of the geometric opportunity maps.
-const MAP_SAMPLES: u32 = 8;
 
 /// How `run` and `reproduce` were asked to run.
 pub struct Options {
@@ -49,11 +38,18 @@ pub struct Options {
     pub command: String,
 }
 
-/// Runs experiments into `opts.out`. Every input was validated when `exps` were compiled.
+/// Runs experiments into `opts.out`: the library's pipeline ([`goalrl_repro::pipeline::run`]),
+/// with the journal in the output folder, a progress bar, and every output file written
+/// atomically. Every input was validated when `exps` were compiled.
 pub fn execute(exps: &[Experiment], opts: &Options) -> Result<()> {
-    // Two experiments writing one file would fail after all the work: refuse them now, before
-    // the output directory is created.
-    goalrl_repro::outputs::check(exps)?;
+    let params = RunParams {
+        budget: opts.budget,
+        quick: opts.quick,
+        threads: opts.threads,
+    };
+    // Two experiments writing one file, or a budget that cannot finish, would fail after all
+    // the work: refuse them now, before the output directory is created.
+    goalrl_repro::pipeline::check(exps, &params)?;
     let t0 = Instant::now();
     let out = &opts.out;
     // Locked for this run until it returns; stale temporaries removed. A folder that holds
@@ -81,13 +77,7 @@ pub fn execute(exps: &[Experiment], opts: &Options) -> Result<()> {
             journal.corrupt()
         );
     }
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(opts.threads.unwrap_or(0))
-        .build()
-        .context("starting the thread pool")?;
-    let threads = pool.current_num_threads();
-    let total = count_trials(exps, &opts.budget);
-    let bar = ProgressBar::new(total);
+    let bar = ProgressBar::new(count_trials(exps, &opts.budget));
     bar.set_style(
         ProgressStyle::with_template(
             "{spinner} {msg:<10} [{bar:40}] {pos}/{len} trials  {elapsed_precise} (eta {eta})",
@@ -96,51 +86,39 @@ pub fn execute(exps: &[Experiment], opts: &Options) -> Result<()> {
         .progress_chars("=> "),
     );
     bar.set_message("running");
-    let resumed = AtomicU64::new(0);
-    // Trial seconds per experiment (CPU time of the worker that ran them).
-    let per_exp = std::sync::Mutex::new(std::collections::BTreeMap::<String, f64>::new());
-    let runs = pool.install(|| {
-        run_all(exps, &opts.budget, &journal, |rec, was_resumed, secs| {
-            if was_resumed {
-                resumed.fetch_add(1, Ordering::Relaxed);
-            }
-            *per_exp.lock().expect("lock").entry(rec.experiment.clone()).or_default() += secs;
-            bar.inc(1);
-        })
-    })?;
+    let output = goalrl_repro::pipeline::run(exps, &params, &journal, |_, _| bar.inc(1))?;
     bar.finish_and_clear();
-    let t_run = t0.elapsed().as_secs_f64();
-
-    let t_assemble = Instant::now();
-    let results = pool.install(|| assemble(exps, &runs, &opts.budget, opts.quick));
+    let RunOutput {
+        results,
+        figures,
+        stats,
+        ..
+    } = output;
     let json = serde_json::to_string_pretty(&results)? + "\n";
     write_atomic(&dir.path("results.json")?, json.as_bytes())?;
     for e in &results.experiments {
-        write_atomic(&dir.path(&e.table)?, report::csv(e).as_bytes())?;
+        write_atomic(&dir.path(&e.table)?, e.to_csv().as_bytes())?;
     }
 
-    let t_results = t_assemble.elapsed().as_secs_f64();
     let t1 = Instant::now();
-    let figures = pool.install(|| figures(exps, &runs, &opts.budget))?;
-    pool.install(|| {
-        figures.par_iter().try_for_each(|d| -> Result<()> {
-            write_atomic(&dir.path(&d.file.svg)?, d.svg.as_bytes())?;
-            let png = draw::png(&d.svg).with_context(|| format!("rasterising {}", d.file.svg))?;
-            write_atomic(&dir.path(&d.file.png)?, &png)
-        })
+    let drawn: Vec<Drawn> = figures.par_iter().map(|f| draw_figure(exps, f)).collect();
+    drawn.par_iter().try_for_each(|d| -> Result<()> {
+        write_atomic(&dir.path(&d.file.svg)?, d.svg.as_bytes())?;
+        let png = draw::png(&d.svg).with_context(|| format!("rasterising {}", d.file.svg))?;
+        write_atomic(&dir.path(&d.file.png)?, &png)
     })?;
-    let t_fig = t1.elapsed().as_secs_f64();
-    let facts: BTreeMap<String, String> = figures.iter().map(|d| (d.file.svg.clone(), d.facts.clone())).collect();
-    let svgs: BTreeMap<String, String> = figures.into_iter().map(|d| (d.file.svg, d.svg)).collect();
+    let t_fig = stats.figure_seconds + t1.elapsed().as_secs_f64();
+    let facts: BTreeMap<String, String> = drawn.iter().map(|d| (d.file.svg.clone(), d.facts.clone())).collect();
+    let svgs: BTreeMap<String, String> = drawn.into_iter().map(|d| (d.file.svg, d.svg)).collect();
     let wall = t0.elapsed().as_secs_f64();
     let details = report::RunDetails {
         command: opts.command.clone(),
         date: utc_now(),
         wall_seconds: wall,
-        threads,
+        threads: stats.threads,
         machine: machine(),
-        trials: total,
-        resumed: resumed.load(Ordering::Relaxed),
+        trials: stats.trials,
+        resumed: stats.resumed,
         seeds: exps.iter().map(|e| (e.spec.id.clone(), e.spec.seed)).collect(),
     };
     let extra = report::Extra {
@@ -153,16 +131,16 @@ pub fn execute(exps: &[Experiment], opts: &Options) -> Result<()> {
         report::html(&results, &svgs, &extra).as_bytes(),
     )?;
     let timing = serde_json::json!({
-        "threads": threads, "trials": total, "resumed_trials": resumed.load(Ordering::Relaxed),
-        "run_seconds": t_run, "results_seconds": t_results, "figure_seconds": t_fig, "wall_seconds": wall,
-        "trial_seconds_per_experiment": per_exp.into_inner().expect("lock"),
+        "threads": stats.threads, "trials": stats.trials, "resumed_trials": stats.resumed,
+        "run_seconds": stats.run_seconds, "results_seconds": stats.results_seconds, "figure_seconds": t_fig, "wall_seconds": wall,
+        "trial_seconds_per_experiment": stats.trial_seconds,
     });
     write_atomic(
         &dir.path("timing.json")?,
         (serde_json::to_string_pretty(&timing)? + "\n").as_bytes(),
     )?;
 
-    summary(&results, out, total, resumed.load(Ordering::Relaxed), threads, wall);
+    summary(&results, out, stats.trials, stats.resumed, stats.threads, wall);
     Ok(())
 }
 
@@ -320,64 +298,6 @@ fn summary(r: &goalrl_repro::results::Results, out: &Path, total: u64, resumed: 
     );
 }
 
-/// A learning curve of reward sums per window as shares of steps rewarded: with σ > φ a window
-/// of `n` steps summing to `r` rewarded `(r − nφ) / (n(σ − φ))` of its steps (compound rows give
-/// φ when no rule holds, so the same holds for them). The last window may be shorter.
-fn shares(curve: &[f64], window: u64, steps: u64, sigma: f64, phi: f64) -> Vec<f64> {
-    let w = window.max(1);
-    curve
-        .iter()
-        .enumerate()
-        .map(|(i, &r)| {
-            let n = (steps.saturating_sub(i as u64 * w)).clamp(1, w) as f64;
-            if sigma > phi {
-                ((r - n * phi) / (n * (sigma - phi))).clamp(0.0, 1.0)
-            } else {
-                r / n
-            }
-        })
-        .collect()
-}
-
-/// Per window, the mean and the sd (n − 1) of the trials' shares.
-fn mean_sd(curves: &[Vec<f64>]) -> (Vec<f64>, Vec<f64>) {
-    let len = curves.iter().map(Vec::len).min().unwrap_or(0);
-    let n = curves.len() as f64;
-    (0..len)
-        .map(|i| {
-            let m = curves.iter().map(|c| c[i]).sum::<f64>() / n;
-            let var = if curves.len() > 1 {
-                curves.iter().map(|c| (c[i] - m).powi(2)).sum::<f64>() / (n - 1.0)
-            } else {
-                0.0
-            };
-            (m, var.sqrt())
-        })
-        .unzip()
-}
-
-/// A row's learning-curve panel: the learner's trials as mean ± sd of the share of steps
-/// rewarded, and the baseline's mean.
-fn curve_panel(e: &Experiment, ri: usize, run: &RowRun) -> draw::CurvePanel {
-    let (w, p) = (e.spec.curve_window, &e.spec.reward_params);
-    let to_shares = |trials: &[goalrl_repro::experiment::TrialRecord]| -> Vec<Vec<f64>> {
-        trials
-            .iter()
-            .map(|t| shares(&t.curve, w, t.steps, p.sigma, p.phi))
-            .collect()
-    };
-    let (mean, sd) = mean_sd(&to_shares(&run.trials));
-    let (baseline, _) = mean_sd(&to_shares(&run.baseline));
-    let row = &e.rows[ri];
-    draw::CurvePanel {
-        name: row.name.clone(),
-        label: row.label.clone(),
-        mean,
-        sd,
-        baseline,
-    }
-}
-
 /// A drawn figure: its file names, its SVG text, and what the report says below it besides the
 /// experiment file's caption (the run's own numbers: steps drawn, map totals).
 pub struct Drawn {
@@ -389,135 +309,109 @@ pub struct Drawn {
     pub facts: String,
 }
 
-/// Every figure of every experiment with its SVG text: the `[[figure]]`s, then one
-/// learning-curve chart per experiment (`goalrl_repro::outputs::figures`). Titles inside the drawings
-/// are `<experiment> / <figure>`, so that a figure says whose it is wherever it is copied; the
+/// A figure's SVG and the facts of this run for its caption. Titles inside the drawings are
+/// `<experiment> / <figure>`, so that a figure says whose it is wherever it is copied; the
 /// caption is the report's.
-fn figures(exps: &[Experiment], runs: &[Vec<RowRun>], budget: &Budget) -> Result<Vec<Drawn>> {
-    let jobs: Vec<(usize, FigureFile)> = exps
-        .iter()
-        .enumerate()
-        .flat_map(|(ei, e)| goalrl_repro::outputs::figures(e).into_iter().map(move |f| (ei, f)))
-        .collect();
-    jobs.into_par_iter()
-        .map(|(ei, file)| -> Result<Drawn> {
-            let e = &exps[ei];
-            let rows = &runs[ei];
-            let name = format!("{} / {}", e.spec.id, file.id);
-            let trials = e.trials(budget);
-            let steps = e.steps(budget);
-            let Some(f) = e.spec.figures.iter().find(|f| f.id == file.id) else {
-                let panels: Vec<draw::CurvePanel> = rows
-                    .iter()
-                    .enumerate()
-                    .map(|(ri, run)| curve_panel(e, ri, run))
-                    .collect();
-                let svg = draw::curves_svg(
-                    &titled(&name, &e.spec.title),
-                    e.spec.curve_window,
-                    steps,
-                    trials,
-                    &panels,
-                );
-                let facts = format!(
-                    "One panel per row: the share of steps on which the row's reward was σ, in windows of {} steps; \
-                     line and band: mean ± sd over {trials} trials of {} steps; dashed: the random policy. \
-                     Each panel has its own y scale.",
-                    crate::thousands(e.spec.curve_window),
-                    crate::thousands(steps)
-                );
-                return Ok(Drawn { file, svg, facts });
-            };
-            let ri = e.row_index(&f.row).expect("validated");
+fn draw_figure(exps: &[Experiment], f: &Figure) -> Drawn {
+    let e = &exps[f.experiment];
+    let name = format!("{} / {}", e.spec.id, f.file.id);
+    let (trials, steps) = (f.trials, f.steps);
+    let window = e.spec.curve_window;
+    let (svg, facts) = match (&f.data, f.row) {
+        (FigureData::Curves { panels }, None) => {
+            let svg = draw::curves_svg(&titled(&name, &e.spec.title), window, steps, trials, panels);
+            let facts = format!(
+                "One panel per row: the share of steps on which the row's reward was σ, in windows of {} steps; \
+                 line and band: mean ± sd over {trials} trials of {} steps; dashed: the random policy. \
+                 Each panel has its own y scale.",
+                crate::thousands(window),
+                crate::thousands(steps)
+            );
+            (svg, facts)
+        }
+        (FigureData::Curves { panels }, Some(_)) => {
+            let svg = draw::curves_svg(&titled(&name, &f.caption), window, steps, trials, panels);
+            let facts = format!(
+                "Share of steps on which the reward was σ, in windows of {} steps; mean ± sd over {trials} \
+                 trials; dashed: the random policy.",
+                crate::thousands(window)
+            );
+            (svg, facts)
+        }
+        (
+            FigureData::Trajectory {
+                points,
+                ends,
+                steps,
+                long,
+            },
+            Some(ri),
+        ) => {
             let row = &e.rows[ri];
-            let run = &rows[ri];
-            let (svg, facts) = match f.kind {
-                FigureKind::Trajectory => {
-                    // Both the first trial and the long run start at the arena's start pose.
-                    let rec = if f.steps.is_some() {
-                        run.long.iter().find(|t| t.trial == LONG_RUN)
-                    } else {
-                        run.trials.first()
-                    };
-                    let start = Some(row.sim.initial_state());
-                    let pts = rec.and_then(|t| t.trajectory.as_deref()).unwrap_or(&[]);
-                    let steps = rec.map(|t| t.steps).unwrap_or(0);
-                    let ends = match (rec, start.as_ref()) {
-                        (Some(t), Some(s)) => Some((s, &t.end)),
-                        _ => None,
-                    };
-                    let svg = draw::trajectory_svg(&row.sim, pts, ends, &format!("{name}: row {}", row.name));
-                    let which = if f.steps.is_some() { "one long run" } else { "trial 1" };
-                    let facts = format!(
-                        "Drawn: {which} of row {}, {} steps ({:.0} s of robot time) in `{}`.",
-                        row.name,
-                        crate::thousands(steps),
-                        steps as f64 * row.sim.params().dt,
-                        row.arena
-                    );
-                    (svg, facts)
-                }
-                FigureKind::Opportunity => {
-                    let goal = row.goal.as_deref().expect("validated: a goal row");
-                    let geo = geometric_map(&row.sim, &e.space, goal, MAP_SAMPLES);
-                    let grid = Grid::of(row.sim.arena());
-                    let measured: Vec<f64> = run.reward_map(grid.len()).into_iter().map(|c| c as f64).collect();
-                    let received: f64 = measured.iter().sum();
-                    let cm = grid.cell * 100.0;
-                    let unit_geo = "share of sampled poses reading the pattern".to_string();
-                    let unit_rew = format!("steps rewarded per {cm:.0} cm cell, {trials} trials");
-                    let title_rew = format!("where reward σ was received (row {})", row.name);
-                    let svg = draw::heatmaps_svg(
-                        &row.sim,
-                        &grid,
-                        &format!("{name}: row {}", row.name),
-                        [
-                            draw::MapPanel {
-                                title: "where the goal's sensor pattern can be read",
-                                unit: &unit_geo,
-                                values: &geo.value,
-                                empty: "no pose reads this pattern",
-                                decimals: 2,
-                            },
-                            draw::MapPanel {
-                                title: &title_rew,
-                                unit: &unit_rew,
-                                values: &measured,
-                                empty: "no reward received in any trial",
-                                decimals: 0,
-                            },
-                        ],
-                    );
-                    let facts = format!(
-                        "Left, geometry alone: per {cm:.0} cm cell, the share of sampled poses (positions in the cell, \
-                         headings in the goal's orientation bucket) at which the robot reads the goal's IR pattern; \
-                         over the arena {:.3}% of placements do, and the chance of the whole goal state is {:.4}% \
-                         (the paper's 9 × 9 orientation × speed buckets). Right, what the learner received: {} \
-                         rewarded steps in {trials} trials of {} steps. The maps differ where the pattern can be read \
-                         but the learner never earned σ there (it did not go there, or not with the goal's wheel \
-                         speeds and heading), and where σ was earned although the exact pattern cannot be read \
-                         (the reward's threshold ρ accepts states near the goal, Equation 4).",
-                        100.0 * geo.coverage,
-                        100.0 * geo.state_probability,
-                        crate::thousands(received as u64),
-                        crate::thousands(steps)
-                    );
-                    (svg, facts)
-                }
-                FigureKind::Curve => {
-                    let panels = vec![curve_panel(e, ri, run)];
-                    let svg = draw::curves_svg(&titled(&name, &f.caption), e.spec.curve_window, steps, trials, &panels);
-                    let facts = format!(
-                        "Share of steps on which the reward was σ, in windows of {} steps; mean ± sd over {trials} \
-                         trials; dashed: the random policy.",
-                        crate::thousands(e.spec.curve_window)
-                    );
-                    (svg, facts)
-                }
-            };
-            Ok(Drawn { file, svg, facts })
-        })
-        .collect()
+            let ends = ends.as_ref().map(|(a, b)| (a, b));
+            let svg = draw::trajectory_svg(&row.sim, points, ends, &format!("{name}: row {}", row.name));
+            let which = if *long { "one long run" } else { "trial 1" };
+            let facts = format!(
+                "Drawn: {which} of row {}, {} steps ({:.0} s of robot time) in `{}`.",
+                row.name,
+                crate::thousands(*steps),
+                *steps as f64 * row.sim.params().dt,
+                row.arena
+            );
+            (svg, facts)
+        }
+        (FigureData::Opportunity { geometric, rewarded }, Some(ri)) => {
+            let row = &e.rows[ri];
+            let grid = &geometric.grid;
+            let received: f64 = rewarded.iter().sum();
+            let cm = grid.cell * 100.0;
+            let unit_geo = "share of sampled poses reading the pattern".to_string();
+            let unit_rew = format!("steps rewarded per {cm:.0} cm cell, {trials} trials");
+            let title_rew = format!("where reward σ was received (row {})", row.name);
+            let svg = draw::heatmaps_svg(
+                &row.sim,
+                grid,
+                &format!("{name}: row {}", row.name),
+                [
+                    draw::MapPanel {
+                        title: "where the goal's sensor pattern can be read",
+                        unit: &unit_geo,
+                        values: &geometric.value,
+                        empty: "no pose reads this pattern",
+                        decimals: 2,
+                    },
+                    draw::MapPanel {
+                        title: &title_rew,
+                        unit: &unit_rew,
+                        values: rewarded,
+                        empty: "no reward received in any trial",
+                        decimals: 0,
+                    },
+                ],
+            );
+            let facts = format!(
+                "Left, geometry alone: per {cm:.0} cm cell, the share of sampled poses (positions in the cell, \
+                 headings in the goal's orientation bucket) at which the robot reads the goal's IR pattern; \
+                 over the arena {:.3}% of placements do, and the chance of the whole goal state is {:.4}% \
+                 (the paper's 9 × 9 orientation × speed buckets). Right, what the learner received: {} \
+                 rewarded steps in {trials} trials of {} steps. The maps differ where the pattern can be read \
+                 but the learner never earned σ there (it did not go there, or not with the goal's wheel \
+                 speeds and heading), and where σ was earned although the exact pattern cannot be read \
+                 (the reward's threshold ρ accepts states near the goal, Equation 4).",
+                100.0 * geometric.coverage,
+                100.0 * geometric.state_probability,
+                crate::thousands(received as u64),
+                crate::thousands(steps)
+            );
+            (svg, facts)
+        }
+        (_, None) => unreachable!("only the learning-curve chart draws no single row"),
+    };
+    Drawn {
+        file: f.file.clone(),
+        svg,
+        facts,
+    }
 }
 
 /// `name: text`, or `name` alone when there is no text.

@@ -447,6 +447,15 @@ pub struct Budget {
     pub long_steps: Option<u64>,
 }
 
+impl Budget {
+    /// `--quick`: 2 trials × 2,000 steps, long runs of 4,000 — a small budget for testing.
+    pub const QUICK: Budget = Budget {
+        trials: Some(2),
+        steps: Some(2_000),
+        long_steps: Some(4_000),
+    };
+}
+
 impl Experiment {
     /// Parses and validates an experiment; relative paths are resolved against `base`.
     pub fn from_toml(text: &str, origin: &str, base: Option<&Path>) -> Result<Self> {

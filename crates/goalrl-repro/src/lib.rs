@@ -11,6 +11,8 @@
 //!   from the [`journal`];
 //! - [`results`] — `results.json`: metrics, verdicts against the paper and the baseline
 //!   ([`agreement`]);
+//! - [`figures`] — what each figure draws, computed from the trials;
+//! - [`pipeline`] — all of it as one call: [`reproduce`] the paper, or [`run`] any experiments;
 //! - [`outputs`] — the files a run writes, named before it starts so that two experiments
 //!   cannot clash.
 //!
@@ -21,10 +23,13 @@
 
 pub mod agreement;
 pub mod experiment;
+pub mod figures;
 pub mod journal;
 pub mod outputs;
+pub mod pipeline;
 pub mod results;
 pub mod runner;
 pub mod validate;
 
 pub use goalrl::{Error, Result};
+pub use pipeline::{reproduce, run, RunOutput, RunParams};

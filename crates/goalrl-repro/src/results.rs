@@ -61,6 +61,7 @@
 
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
+use std::fmt::Write as _;
 
 use crate::agreement::{judged_metric, learned_by_reading, welch, Agreement, Welch};
 use crate::experiment::{BehaviourMeasure, Budget, Experiment, Spread, TrialRecord};
@@ -528,5 +529,31 @@ fn goal_result(
         screening,
         behaviour,
         rules,
+    }
+}
+
+impl ExperimentResult {
+    /// The experiment's table as CSV (`tables/<experiment>.csv`): paper and ours for every
+    /// shown metric, one line per row.
+    pub fn to_csv(&self) -> String {
+        let e = self;
+        let mut s = String::from("goal,label,arena");
+        for m in &e.metrics_shown {
+            let _ = write!(s, ",paper_{m},paper_{m}_spread,{m}_mean,{m}_sd,{m}_ci95");
+        }
+        s.push('\n');
+        for g in &e.goals {
+            let _ = write!(s, "{},\"{}\",{}", g.goal, g.label.replace('"', "'"), g.arena);
+            for m in &e.metrics_shown {
+                let (pm, ps) = match g.paper.get(m) {
+                    Some(p) => (p.mean.to_string(), p.spread.map(|x| x.to_string()).unwrap_or_default()),
+                    None => (String::new(), String::new()),
+                };
+                let o = &g.metrics[m];
+                let _ = write!(s, ",{pm},{ps},{},{},{}", o.mean, o.sd, o.ci95);
+            }
+            s.push('\n');
+        }
+        s
     }
 }

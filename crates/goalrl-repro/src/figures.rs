@@ -1,0 +1,245 @@
+//! Figure data: what each figure of a run draws, computed from the trials, so that any renderer
+//! (the CLI's SVG and PNG, a notebook's plotting library) draws the same numbers.
+//!
+//! The files are [`outputs::figures`]'s: every `[[figure]]` of an experiment, then one
+//! learning-curve chart over all its rows. This module computes, per figure:
+//!
+//! - **curves** — per window, the share of steps on which the reward was σ, as mean ± sd over
+//!   the learner's trials, with the random policy's mean beside it;
+//! - **trajectories** — the recorded path of trial 1 (or of the long run when the figure asks
+//!   for more steps), with the robot at the start and at the end;
+//! - **opportunity maps** — the geometric map of where the goal's sensor pattern can be read
+//!   ([`goalrl::opportunity::geometric_map`]), beside where the learner received σ.
+//!
+//! Design decision: shares rather than reward sums, so that rows with different σ and φ share
+//! one axis meaning; with σ > φ a window of `n` steps summing to `r` rewarded
+//! `(r − nφ) / (n(σ − φ))` of its steps (compound rows give φ when no rule holds, so the same
+//! holds for them).
+
+use goalrl::opportunity::{geometric_map, GeometricMap, Grid};
+use goalrl_sim::RobotState;
+use rayon::prelude::*;
+
+use crate::experiment::{Budget, Experiment, FigureKind, TrialRecord};
+use crate::outputs::FigureFile;
+use crate::runner::RowRun;
+
+/// Orientation samples per cell of the geometric opportunity maps.
+pub const MAP_SAMPLES: u32 = 8;
+
+/// One panel of a learning-curve chart: a row's learning curve, as shares of steps rewarded per
+/// window.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CurvePanel {
+    /// The row's name (a goal id).
+    pub name: String,
+    /// What the row is (the goal's meaning), shown beside the name.
+    pub label: String,
+    /// Per window, the learner's mean share of steps rewarded over the trials.
+    pub mean: Vec<f64>,
+    /// Per window, the standard deviation of that share over the trials (the band).
+    pub sd: Vec<f64>,
+    /// Per window, the random-policy baseline's mean share (empty when there is none).
+    pub baseline: Vec<f64>,
+}
+
+/// What a figure draws.
+#[derive(Debug, Clone)]
+pub enum FigureData {
+    /// Learning curves, one panel per row drawn.
+    Curves {
+        /// The panels, in row order.
+        panels: Vec<CurvePanel>,
+    },
+    /// A recorded path in the row's arena.
+    Trajectory {
+        /// The path (about [`crate::experiment::TRAJECTORY_POINTS`] points).
+        points: Vec<[f32; 2]>,
+        /// The robot at the start and at the end, when a trial was recorded.
+        ends: Option<(RobotState, RobotState)>,
+        /// Steps of the trial drawn.
+        steps: u64,
+        /// Whether it is the long figure run (otherwise trial 1).
+        long: bool,
+    },
+    /// Where a goal can be met, beside where the learner was rewarded.
+    Opportunity {
+        /// The geometric map of the goal's sensor pattern.
+        geometric: GeometricMap,
+        /// Steps rewarded per cell of `geometric.grid`, over all the learner's trials.
+        rewarded: Vec<f64>,
+    },
+}
+
+/// One figure of a run: its files, whose it is, and what it draws.
+#[derive(Debug, Clone)]
+pub struct Figure {
+    /// The figure's files (`figures/<experiment>/<id>.svg` and `.png`).
+    pub file: FigureFile,
+    /// The experiment's index in the run.
+    pub experiment: usize,
+    /// The row it draws (`None`: the learning-curve chart over every row).
+    pub row: Option<usize>,
+    /// The caption of the experiment file's `[[figure]]` (empty for the learning-curve chart).
+    pub caption: String,
+    /// Trials per row of the run.
+    pub trials: u32,
+    /// Steps per trial of the run.
+    pub steps: u64,
+    /// What it draws.
+    pub data: FigureData,
+}
+
+/// A learning curve of reward sums per window as shares of steps rewarded (see the module
+/// docs). The last window may be shorter.
+pub fn shares(curve: &[f64], window: u64, steps: u64, sigma: f64, phi: f64) -> Vec<f64> {
+    let w = window.max(1);
+    curve
+        .iter()
+        .enumerate()
+        .map(|(i, &r)| {
+            let n = (steps.saturating_sub(i as u64 * w)).clamp(1, w) as f64;
+            if sigma > phi {
+                ((r - n * phi) / (n * (sigma - phi))).clamp(0.0, 1.0)
+            } else {
+                r / n
+            }
+        })
+        .collect()
+}
+
+/// Per window, the mean and the sd (n − 1) of the trials' shares.
+fn mean_sd(curves: &[Vec<f64>]) -> (Vec<f64>, Vec<f64>) {
+    let len = curves.iter().map(Vec::len).min().unwrap_or(0);
+    let n = curves.len() as f64;
+    (0..len)
+        .map(|i| {
+            let m = curves.iter().map(|c| c[i]).sum::<f64>() / n;
+            let var = if curves.len() > 1 {
+                curves.iter().map(|c| (c[i] - m).powi(2)).sum::<f64>() / (n - 1.0)
+            } else {
+                0.0
+            };
+            (m, var.sqrt())
+        })
+        .unzip()
+}
+
+/// A row's learning-curve panel: the learner's trials as mean ± sd of the share of steps
+/// rewarded, and the baseline's mean.
+pub fn curve_panel(e: &Experiment, ri: usize, run: &RowRun) -> CurvePanel {
+    let (w, p) = (e.spec.curve_window, &e.spec.reward_params);
+    let to_shares = |trials: &[TrialRecord]| -> Vec<Vec<f64>> {
+        trials
+            .iter()
+            .map(|t| shares(&t.curve, w, t.steps, p.sigma, p.phi))
+            .collect()
+    };
+    let (mean, sd) = mean_sd(&to_shares(&run.trials));
+    let (baseline, _) = mean_sd(&to_shares(&run.baseline));
+    let row = &e.rows[ri];
+    CurvePanel {
+        name: row.name.clone(),
+        label: row.label.clone(),
+        mean,
+        sd,
+        baseline,
+    }
+}
+
+/// Every figure of every experiment, with its data, in [`outputs::figures`]'s order; computed
+/// in parallel on the current rayon pool (the geometric maps cast rays from every cell).
+///
+/// [`outputs::figures`]: crate::outputs::figures
+pub fn figures(exps: &[Experiment], runs: &[Vec<RowRun>], budget: &Budget) -> Vec<Figure> {
+    let jobs: Vec<(usize, FigureFile)> = exps
+        .iter()
+        .enumerate()
+        .flat_map(|(ei, e)| crate::outputs::figures(e).into_iter().map(move |f| (ei, f)))
+        .collect();
+    jobs.into_par_iter()
+        .map(|(ei, file)| figure(exps, runs, budget, ei, file))
+        .collect()
+}
+
+/// One figure's data.
+fn figure(exps: &[Experiment], runs: &[Vec<RowRun>], budget: &Budget, ei: usize, file: FigureFile) -> Figure {
+    let e = &exps[ei];
+    let rows = &runs[ei];
+    let (trials, steps) = (e.trials(budget), e.steps(budget));
+    let Some(f) = e.spec.figures.iter().find(|f| f.id == file.id) else {
+        let panels = rows
+            .iter()
+            .enumerate()
+            .map(|(ri, run)| curve_panel(e, ri, run))
+            .collect();
+        return Figure {
+            file,
+            experiment: ei,
+            row: None,
+            caption: String::new(),
+            trials,
+            steps,
+            data: FigureData::Curves { panels },
+        };
+    };
+    let ri = e.row_index(&f.row).expect("validated: a figure names a row");
+    let (row, run) = (&e.rows[ri], &rows[ri]);
+    let data = match f.kind {
+        FigureKind::Trajectory => {
+            // Both the first trial and the long run start at the arena's start pose.
+            let long = f.steps.is_some();
+            let rec = if long { run.long.first() } else { run.trials.first() };
+            FigureData::Trajectory {
+                points: rec.and_then(|t| t.trajectory.clone()).unwrap_or_default(),
+                ends: rec.map(|t| (row.sim.initial_state(), t.end)),
+                steps: rec.map_or(0, |t| t.steps),
+                long,
+            }
+        }
+        FigureKind::Opportunity => {
+            let goal = row
+                .goal
+                .as_deref()
+                .expect("validated: an opportunity figure draws a goal row");
+            let geometric = geometric_map(&row.sim, &e.space, goal, MAP_SAMPLES);
+            let grid = Grid::of(row.sim.arena());
+            let rewarded = run.reward_map(grid.len()).into_iter().map(f64::from).collect();
+            FigureData::Opportunity { geometric, rewarded }
+        }
+        FigureKind::Curve => FigureData::Curves {
+            panels: vec![curve_panel(e, ri, run)],
+        },
+    };
+    Figure {
+        file,
+        experiment: ei,
+        row: Some(ri),
+        caption: f.caption.clone(),
+        trials,
+        steps,
+        data,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shares_invert_the_reward_sum_and_clamp() {
+        // σ = 1, φ = −1: a window of 10 steps with 3 rewarded sums to 3 − 7 = −4.
+        let s = shares(&[-4.0, 10.0, -10.0], 10, 30, 1.0, -1.0);
+        assert_eq!(s, vec![0.3, 1.0, 0.0]);
+        // The last window is shorter: 5 steps, all rewarded.
+        let s = shares(&[10.0, 5.0], 10, 15, 1.0, -1.0);
+        assert_eq!(s, vec![1.0, 1.0]);
+    }
+
+    #[test]
+    fn mean_sd_uses_n_minus_one() {
+        let (m, sd) = mean_sd(&[vec![0.0, 1.0], vec![1.0, 1.0]]);
+        assert_eq!(m, vec![0.5, 1.0]);
+        assert!((sd[0] - 0.5f64.sqrt()).abs() < 1e-12 && sd[1] == 0.0);
+    }
+}

@@ -1,0 +1,186 @@
+//! The pipeline as one call: compiled experiments in, results with their verdicts and figure
+//! data out. [`reproduce`] is the paper's reproduction (what `goalrl reproduce` runs);
+//! [`run`] runs any experiments.
+//!
+//! The steps, in order:
+//!
+//! 1. refuse experiments that would write the same output file ([`crate::outputs::check`]) and
+//!    budgets that cannot finish ([`crate::validate::limits::budget`]) — before any work;
+//! 2. run every trial of every row, its random-policy baseline and the long figure runs on a
+//!    rayon pool of `threads` threads ([`crate::runner::run_all`]), taking finished trials from
+//!    the store (the [`Journal`]) and adding new ones to it;
+//! 3. assemble `results.json`: metrics, the paper's values, the verdicts (learned, pattern,
+//!    matched numbers, the baseline test) and the agreement score ([`crate::results::assemble`]);
+//! 4. compute every figure's data ([`crate::figures::figures`]).
+//!
+//! Design decision: the pipeline writes no files but the journal. Rendering (SVG, PNG, reports)
+//! and the output folder's rules (locking, atomic writes, refusing another configuration's
+//! folder) are the caller's, so that the CLI and the Python package share every number and
+//! differ only in how they show them. Results do not depend on `threads`: every trial's seed
+//! derives from its coordinates, and results are gathered in a fixed order.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::Mutex;
+use std::time::Instant;
+
+use goalrl::error::{Error, Result};
+
+use crate::experiment::{Budget, Experiment, TrialRecord};
+use crate::figures::Figure;
+use crate::journal::Journal;
+use crate::results::Results;
+use crate::runner::{count_trials, run_all, RowRun, TrialStore};
+
+/// How a run is asked to run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct RunParams {
+    /// Trials and steps overriding the experiment files'.
+    pub budget: Budget,
+    /// Whether `budget` is [`Budget::QUICK`] (recorded in `results.json`).
+    pub quick: bool,
+    /// Worker threads (`None`: one per core). Results do not depend on it.
+    pub threads: Option<usize>,
+}
+
+/// How long each step took and how much was reused: for the report's run details and
+/// `timing.json`. Wall-clock seconds; they depend on the machine, the results do not.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct RunStats {
+    /// Worker threads used.
+    pub threads: usize,
+    /// Trials of the run (baselines and long runs included).
+    pub trials: u64,
+    /// Of those, taken from the journal.
+    pub resumed: u64,
+    /// Seconds running trials.
+    pub run_seconds: f64,
+    /// Seconds assembling the results.
+    pub results_seconds: f64,
+    /// Seconds computing figure data.
+    pub figure_seconds: f64,
+    /// Per experiment, the seconds its trials took (the CPU time of the workers that ran them).
+    pub trial_seconds: BTreeMap<String, f64>,
+}
+
+/// What a run returns: everything a report or a plot needs.
+#[derive(Debug)]
+pub struct RunOutput {
+    /// `results.json`'s content.
+    pub results: Results,
+    /// Per experiment and row, the finished trials.
+    pub runs: Vec<Vec<RowRun>>,
+    /// Every figure's data, in the order of [`crate::outputs::figures`].
+    pub figures: Vec<Figure>,
+    /// Timings and reuse.
+    pub stats: RunStats,
+}
+
+/// Runs `exps` (see the module docs), keeping finished trials in `store`; `on_trial` is called
+/// from worker threads after each trial, with whether it came from the store.
+pub fn run(
+    exps: &[Experiment],
+    params: &RunParams,
+    store: &dyn TrialStore,
+    on_trial: impl Fn(&TrialRecord, bool) + Sync,
+) -> Result<RunOutput> {
+    check(exps, params)?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(params.threads.unwrap_or(0))
+        .build()
+        .map_err(|e| {
+            Error::flag(
+                "--threads",
+                format!("cannot start the thread pool: {e}"),
+                "give fewer threads",
+            )
+        })?;
+    let budget = &params.budget;
+    let resumed = AtomicU64::new(0);
+    let per_exp = Mutex::new(BTreeMap::<String, f64>::new());
+    let t0 = Instant::now();
+    let runs = pool.install(|| {
+        run_all(exps, budget, store, |rec, was_resumed, secs| {
+            if was_resumed {
+                resumed.fetch_add(1, Ordering::Relaxed);
+            }
+            *per_exp.lock().expect("lock").entry(rec.experiment.clone()).or_default() += secs;
+            on_trial(rec, was_resumed);
+        })
+    })?;
+    let run_seconds = t0.elapsed().as_secs_f64();
+    let t1 = Instant::now();
+    let results = pool.install(|| crate::results::assemble(exps, &runs, budget, params.quick));
+    let results_seconds = t1.elapsed().as_secs_f64();
+    let t2 = Instant::now();
+    let figures = pool.install(|| crate::figures::figures(exps, &runs, budget));
+    let stats = RunStats {
+        threads: pool.current_num_threads(),
+        trials: count_trials(exps, budget),
+        resumed: resumed.load(Ordering::Relaxed),
+        run_seconds,
+        results_seconds,
+        figure_seconds: t2.elapsed().as_secs_f64(),
+        trial_seconds: per_exp.into_inner().expect("lock"),
+    };
+    Ok(RunOutput {
+        results,
+        runs,
+        figures,
+        stats,
+    })
+}
+
+/// Step 1: what can be refused before any work.
+pub fn check(exps: &[Experiment], params: &RunParams) -> Result<()> {
+    crate::outputs::check(exps)?;
+    for e in exps {
+        crate::validate::limits::budget(e, &params.budget)?;
+    }
+    Ok(())
+}
+
+/// Reproduces the paper: every built-in experiment (Tables 1–5, Section 4.1's small arena) with
+/// its random-policy baseline, and Tables 2 and 3 again with rewards on the state vector
+/// ([`Experiment::reproduction`]). With `journal_dir`, finished trials are kept in its
+/// `journal.jsonl` (created with the folder when missing) and an interrupted reproduction
+/// resumes from them.
+pub fn reproduce(params: &RunParams, journal_dir: Option<&Path>) -> Result<RunOutput> {
+    let exps = Experiment::reproduction()?;
+    check(&exps, params)?;
+    match journal_dir {
+        Some(dir) => {
+            std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+            let journal = Journal::open(&dir.join("journal.jsonl"))?;
+            run(&exps, params, &journal, |_, _| {})
+        }
+        None => run(&exps, params, &crate::runner::NoStore, |_, _| {}),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_run_is_the_same_on_one_thread_and_on_two() {
+        let exps = vec![Experiment::load("table2-approach").unwrap()];
+        let params = |threads| RunParams {
+            budget: Budget {
+                trials: Some(2),
+                steps: Some(600),
+                long_steps: Some(600),
+            },
+            quick: false,
+            threads: Some(threads),
+        };
+        let one = run(&exps, &params(1), &crate::runner::NoStore, |_, _| {}).unwrap();
+        let two = run(&exps, &params(2), &crate::runner::NoStore, |_, _| {}).unwrap();
+        let json = |o: &RunOutput| serde_json::to_string(&o.results).unwrap();
+        assert_eq!(json(&one), json(&two));
+        assert_eq!(one.stats.trials, two.stats.trials);
+        assert_eq!(one.figures.len(), two.figures.len());
+        assert!(one.stats.trials > 0 && one.stats.resumed == 0);
+    }
+}

@@ -56,7 +56,7 @@ pub enum FigureData {
         /// The path (about [`crate::experiment::TRAJECTORY_POINTS`] points).
         points: Vec<[f32; 2]>,
         /// The robot at the start and at the end, when a trial was recorded.
-        ends: Option<(RobotState, RobotState)>,
+        ends: Option<Box<(RobotState, RobotState)>>,
         /// Steps of the trial drawn.
         steps: u64,
         /// Whether it is the long figure run (otherwise trial 1).
@@ -192,7 +192,7 @@ fn figure(exps: &[Experiment], runs: &[Vec<RowRun>], budget: &Budget, ei: usize,
             let rec = if long { run.long.first() } else { run.trials.first() };
             FigureData::Trajectory {
                 points: rec.and_then(|t| t.trajectory.clone()).unwrap_or_default(),
-                ends: rec.map(|t| (row.sim.initial_state(), t.end)),
+                ends: rec.map(|t| Box::new((row.sim.initial_state(), t.end))),
                 steps: rec.map_or(0, |t| t.steps),
                 long,
             }

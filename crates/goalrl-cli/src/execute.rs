@@ -348,7 +348,7 @@ fn draw_figure(exps: &[Experiment], f: &Figure) -> Drawn {
             Some(ri),
         ) => {
             let row = &e.rows[ri];
-            let ends = ends.as_ref().map(|(a, b)| (a, b));
+            let ends = ends.as_deref().map(|(a, b)| (a, b));
             let svg = draw::trajectory_svg(&row.sim, points, ends, &format!("{name}: row {}", row.name));
             let which = if *long { "one long run" } else { "trial 1" };
             let facts = format!(

@@ -1,0 +1,123 @@
+//! `goalrl bench`: speed, printed as one JSON object (see docs/PERFORMANCE.md).
+
+use anyhow::{bail, Context, Result};
+use clap::Subcommand;
+use rand::{RngExt, SeedableRng};
+use std::time::Instant;
+
+use goalrl::dynaq::{DynaQ, DynaQParams};
+use goalrl::env::{ActionSet, EpuckEnv};
+use goalrl::goal::Catalog;
+use goalrl::reward::{GoalType, Primitive, RewardParams};
+use goalrl::space::StateSpace;
+use goalrl::trial::run_trial;
+use goalrl_sim::{EpuckParams, SimRng, Simulator};
+
+use crate::util::{load_arena, steps_flag};
+
+#[derive(Subcommand)]
+pub enum BenchCmd {
+    /// Simulator steps per second: new random wheel speeds every step, all sensors read.
+    Sim {
+        /// Preset name (`goalrl arena list`) or arena TOML file.
+        #[arg(long, default_value = "open-5m")]
+        arena: String,
+        /// Steps to time.
+        #[arg(long, default_value_t = 5_000_000)]
+        steps: u64,
+    },
+    /// Dyna-Q (n = 25) on Section 4's space driving the e-puck with a maintenance goal (G1), in
+    /// trials of the paper's length with a fresh agent each.
+    Learn {
+        /// Preset name (`goalrl arena list`) or arena TOML file.
+        #[arg(long, default_value = "open-5m")]
+        arena: String,
+        /// Steps per trial (the paper: 25,000).
+        #[arg(long, default_value_t = 25_000)]
+        steps: u64,
+        /// Trials to time, each with a fresh agent.
+        #[arg(long, default_value_t = 10)]
+        trials: u64,
+    },
+}
+
+/// The steps `goalrl bench sim` runs at most (about 15 minutes at 12 M steps/s).
+const BENCH_STEPS: u64 = 10_000_000_000;
+
+/// Runs `goalrl bench …`.
+pub fn run(cmd: BenchCmd) -> Result<()> {
+    match cmd {
+        BenchCmd::Sim { arena, steps } => sim(&arena, steps),
+        BenchCmd::Learn { arena, steps, trials } => learn(&arena, steps, trials),
+    }
+}
+
+/// `bench sim`: simulator steps per second on one thread.
+fn sim(arena: &str, steps: u64) -> Result<()> {
+    steps_flag("--steps", steps, BENCH_STEPS, "a benchmark that ends")?;
+    let sim = Simulator::new(load_arena(arena)?, EpuckParams::default())?;
+    let mut rng = SimRng::seed_from_u64(1);
+    let mut s = sim.initial_state();
+    let max = std::f64::consts::PI;
+    let t0 = Instant::now();
+    for _ in 0..steps {
+        let l = rng.random_range(-max..max);
+        let r = rng.random_range(-max..max);
+        sim.step(&mut s, l, r, &mut rng);
+    }
+    let secs = t0.elapsed().as_secs_f64();
+    std::hint::black_box(&s);
+    println!(
+        "{}",
+        serde_json::json!({"arena": arena, "steps": steps, "seconds": secs, "steps_per_s": steps as f64 / secs, "threads": 1})
+    );
+    Ok(())
+}
+
+/// `bench learn`: real steps and Q-updates per second of the paper's learner on one thread.
+fn learn(arena: &str, steps: u64, trials: u64) -> Result<()> {
+    steps_flag(
+        "--steps",
+        steps,
+        goalrl_repro::validate::limits::MAX_STEPS,
+        "the longest trial the learner runs",
+    )?;
+    if trials == 0 || trials > goalrl_repro::validate::limits::MAX_TRIALS as u64 {
+        bail!(
+            "--trials {trials}: give between 1 and {}; fix: e.g. --trials 10",
+            goalrl_repro::validate::limits::MAX_TRIALS
+        );
+    }
+    let sim = Simulator::new(load_arena(arena)?, EpuckParams::default())?;
+    let space = StateSpace::section4();
+    let g = Catalog::load("paper-table1")?
+        .get("G1")
+        .context("G1 in the catalog")?
+        .values
+        .clone();
+    let reward = Primitive::new(GoalType::Maintenance, g, RewardParams::default(), &space)?;
+    let dp = DynaQParams::default();
+    let mut agent = DynaQ::new(dp, space.num_states(), 5)?;
+    let mut env = EpuckEnv::new(sim, space, ActionSet::section4(), 1)?;
+    let mut rng = goalrl::rng::rng(1);
+    let t0 = Instant::now();
+    let (mut updates, mut states) = (0u64, 0usize);
+    for _ in 0..trials {
+        agent.reset();
+        let res = run_trial(&mut env, &reward, &mut agent, steps, 1000, &mut rng, |_, _, _| {});
+        std::hint::black_box(res);
+        updates += agent.updates();
+        states += agent.states_seen();
+    }
+    let secs = t0.elapsed().as_secs_f64();
+    let total = steps * trials;
+    println!(
+        "{}",
+        serde_json::json!({
+            "arena": arena, "steps_per_trial": steps, "trials": trials, "planning_steps": dp.planning_steps,
+            "seconds": secs, "real_steps_per_s": total as f64 / secs, "q_updates_per_s": updates as f64 / secs,
+            "mean_states_seen": states as f64 / trials as f64, "threads": 1
+        })
+    );
+    Ok(())
+}

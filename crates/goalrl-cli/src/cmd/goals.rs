@@ -1,0 +1,308 @@
+//! `goalrl goals`: list, show and compare catalogs; generate goals from experience (SART,
+//! Section 3 of the paper).
+
+use anyhow::{bail, Result};
+use clap::Subcommand;
+use std::path::PathBuf;
+use std::time::Instant;
+
+use goalrl::env::ActionSet;
+use goalrl::goal::Catalog;
+use goalrl::space::StateSpace;
+use goalrl_sim::{EpuckParams, Simulator};
+
+use crate::util::{flagged, known, load_arena, load_catalog, steps_flag, text_table, write_atomic};
+
+#[derive(Subcommand)]
+pub enum GoalsCmd {
+    /// List the built-in catalogs (the paper's goal tables).
+    List,
+    /// Random-policy experience, clustered into maintenance.toml (states) and achievement.toml
+    /// (events), screened and described.
+    Generate {
+        /// Preset name (`goalrl arena list`) or arena TOML file.
+        #[arg(long, default_value = "open-5m")]
+        arena: String,
+        /// Steps of random experience to cluster.
+        #[arg(long, default_value_t = 100_000)]
+        steps: u64,
+        /// SART vigilance, a similarity threshold in [0, 1]: higher gives more clusters.
+        #[arg(long, default_value_t = 0.85)]
+        vigilance: f64,
+        /// Vigilance for the events (default: --vigilance).
+        #[arg(long)]
+        event_vigilance: Option<f64>,
+        /// Seed of the random experience.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// State space (section4, section5).
+        #[arg(long, default_value = "section4")]
+        space: String,
+        /// Action set (section4, section5).
+        #[arg(long, default_value = "section4")]
+        actions: String,
+        /// Flag clusters smaller than this (default 0.02% of the steps).
+        #[arg(long)]
+        min_cluster: Option<u64>,
+        /// Output folder for maintenance.toml and achievement.toml.
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// Print a catalog as a table: id, attributes, cluster size, valid or why not, description.
+    Show {
+        /// A built-in catalog (`goalrl goals list`) or a catalog TOML file.
+        catalog: String,
+    },
+    /// For each goal of REFERENCE (e.g. paper-table1), the nearest valid goal of CATALOG.
+    Match {
+        /// The catalog to search (e.g. one written by `goalrl goals generate`).
+        catalog: String,
+        /// The goals to look for: a built-in catalog (`goalrl goals list`) or a file.
+        reference: String,
+    },
+}
+
+/// Runs `goalrl goals …`.
+pub fn run(cmd: GoalsCmd) -> Result<()> {
+    match cmd {
+        GoalsCmd::List => {
+            print!("{}", list_catalogs()?);
+            Ok(())
+        }
+        GoalsCmd::Show { catalog } => {
+            print!("{}", show_catalog(&load_catalog(&catalog)?));
+            Ok(())
+        }
+        GoalsCmd::Match { catalog, reference } => {
+            let (c, r) = (load_catalog(&catalog)?, load_catalog(&reference)?);
+            print!("{}", match_table(&r, &c)?);
+            Ok(())
+        }
+        GoalsCmd::Generate {
+            arena,
+            steps,
+            vigilance,
+            event_vigilance,
+            seed,
+            space,
+            actions,
+            min_cluster,
+            out,
+        } => generate(Generate {
+            arena,
+            steps,
+            vigilance,
+            event_vigilance,
+            seed,
+            space,
+            actions,
+            min_cluster,
+            out,
+        }),
+    }
+}
+
+/// `goals generate`'s flags.
+struct Generate {
+    arena: String,
+    steps: u64,
+    vigilance: f64,
+    event_vigilance: Option<f64>,
+    seed: u64,
+    space: String,
+    actions: String,
+    min_cluster: Option<u64>,
+    out: PathBuf,
+}
+
+/// `goals generate`: every flag checked, then experience gathered, clustered, screened and
+/// written as two catalogs.
+fn generate(a: Generate) -> Result<()> {
+    let Generate {
+        arena,
+        steps,
+        vigilance,
+        event_vigilance,
+        seed,
+        space,
+        actions,
+        min_cluster,
+        out,
+    } = a;
+    if steps == 0 {
+        bail!("--steps 0: gather at least one step of experience");
+    }
+    steps_flag(
+        "--steps",
+        steps,
+        goalrl::input::MAX_GENERATE_STEPS,
+        "the experience is held in memory, 16 bytes per attribute and step",
+    )?;
+    unit_interval("--vigilance", vigilance)?;
+    if let Some(v) = event_vigilance {
+        unit_interval("--event-vigilance", v)?;
+    }
+    let sim = Simulator::new(load_arena(&arena)?, EpuckParams::default())?;
+    known("state space", &space, &["section4", "section4-lr", "section5"], false)?;
+    known("action set", &actions, &["section4", "section5"], false)?;
+    let space = StateSpace::preset(&space).map_err(|_| {
+        anyhow::anyhow!("--space {space}: not a state space; fix: use section4, section4-lr or section5")
+    })?;
+    let actions = ActionSet::preset(&actions)
+        .map_err(|_| anyhow::anyhow!("--actions {actions}: not an action set; fix: use section4 or section5"))?;
+    if out.exists() && !out.is_dir() {
+        bail!(
+            "--out {}: is a file, not a folder; fix: give a folder (it is created)",
+            out.display()
+        );
+    }
+    let p = goalrl::generate::GenerateParams {
+        steps,
+        seed,
+        sart: goalrl::sart::SartParams {
+            vigilance,
+            ..Default::default()
+        },
+        event_vigilance,
+        min_cluster: min_cluster.unwrap_or(0),
+        ..Default::default()
+    };
+    p.sart.validate("--vigilance")?;
+    let t0 = Instant::now();
+    let (states, events) = goalrl::generate::generate(&sim, &space, actions, &p)?;
+    for (c, f) in [(&states, "maintenance.toml"), (&events, "achievement.toml")] {
+        write_atomic(&out.join(f), c.to_toml().as_bytes()).map_err(|e| flagged("--out", e))?;
+        let valid = c.goals.iter().filter(|g| g.valid == Some(true)).count();
+        eprintln!(
+            "wrote {} ({} goals, {} valid)",
+            out.join(f).display(),
+            c.goals.len(),
+            valid
+        );
+    }
+    eprintln!("{:.2} s", t0.elapsed().as_secs_f64());
+    Ok(())
+}
+
+/// Checks a similarity threshold given as a flag.
+fn unit_interval(flag: &str, v: f64) -> Result<()> {
+    if !(v.is_finite() && (0.0..=1.0).contains(&v)) {
+        bail!("{flag} {v}: a vigilance is a similarity threshold in [0, 1]; fix: give e.g. {flag} 0.85 (higher: more clusters)");
+    }
+    Ok(())
+}
+
+/// `(0, 1.5, 1)`, with `*` for the attributes the goal leaves free (`free` in its catalog).
+fn attributes(g: &goalrl::goal::Goal, space: &StateSpace) -> String {
+    let v: Vec<String> = g
+        .values
+        .iter()
+        .enumerate()
+        .map(|(i, x)| {
+            if g.constrains(space, i) {
+                format!("{x}")
+            } else {
+                "*".to_string()
+            }
+        })
+        .collect();
+    format!("({})", v.join(", "))
+}
+
+/// `yes`, `no: why`, `no` or `?`.
+fn validity(g: &goalrl::goal::Goal) -> String {
+    match g.valid {
+        Some(true) => "yes".to_string(),
+        Some(false) if !g.note.is_empty() => format!("no: {}", g.note),
+        Some(false) => "no".to_string(),
+        None => "?".to_string(),
+    }
+}
+
+/// The built-in catalogs, one line each.
+fn list_catalogs() -> Result<String> {
+    let rows = Catalog::BUILTIN
+        .iter()
+        .map(|name| -> Result<Vec<String>> {
+            let c = Catalog::load(name)?;
+            Ok(vec![
+                name.to_string(),
+                format!("{:?}", c.kind).to_lowercase(),
+                c.goals.len().to_string(),
+                c.state_space().name.clone(),
+                c.source.clone(),
+            ])
+        })
+        .collect::<Result<Vec<_>>>()?;
+    Ok(text_table(&["name", "kind", "goals", "space", "source"], &rows))
+}
+
+/// For each goal of `r`, the nearest valid goal of `c`: the same columns as `goals show`, the
+/// reference's goal and its match side by side.
+fn match_table(r: &Catalog, c: &Catalog) -> Result<String> {
+    let m = goalrl::generate::match_goals(r, c)?;
+    let rows: Vec<Vec<String>> = m
+        .into_iter()
+        .map(|(rid, best)| {
+            let rg = r.get(&rid).expect("from the catalog");
+            let mut row = vec![rid.clone(), attributes(rg, &r.state_space()), rg.meaning.clone()];
+            match best.and_then(|(cid, d)| c.get(&cid).map(|g| (g, d))) {
+                Some((cg, d)) => row.extend([
+                    cg.id.clone(),
+                    attributes(cg, &c.state_space()),
+                    cg.cluster_size.map(|n| n.to_string()).unwrap_or_else(|| "-".into()),
+                    format!("{d:.2}"),
+                    cg.meaning.clone(),
+                ]),
+                None => row.extend(["-", "", "", "", "no valid goal"].map(String::from)),
+            }
+            row
+        })
+        .collect();
+    let head = format!("{} goal", r.name);
+    let nearest = format!("nearest in {}", c.name);
+    Ok(format!(
+        "{} -> {}\n{}",
+        r.name,
+        c.name,
+        text_table(
+            &[
+                &head,
+                "attributes",
+                "meaning",
+                &nearest,
+                "attributes",
+                "cluster",
+                "distance",
+                "description"
+            ],
+            &rows
+        )
+    ))
+}
+
+/// A catalog as a text table: id, attributes, cluster size, validity (or why not), description.
+fn show_catalog(c: &Catalog) -> String {
+    let space = c.state_space();
+    let rows: Vec<Vec<String>> = c
+        .goals
+        .iter()
+        .map(|g| {
+            vec![
+                g.id.clone(),
+                attributes(g, &space),
+                g.cluster_size.map(|n| n.to_string()).unwrap_or_else(|| "-".into()),
+                validity(g),
+                g.meaning.clone(),
+            ]
+        })
+        .collect();
+    format!(
+        "{} ({:?} goals in space {}: {})\n{}",
+        c.name,
+        c.kind,
+        space.name,
+        space.names().join(", "),
+        text_table(&["id", "attributes", "cluster", "valid", "description"], &rows)
+    )
+}

@@ -1,0 +1,7 @@
+//! One module per subcommand: its flags (clap) and the function that runs it.
+
+pub mod arena;
+pub mod bench;
+pub mod goals;
+pub mod run;
+pub mod sim;

@@ -1,0 +1,102 @@
+//! `goalrl reproduce` and `goalrl run`: the flags they share, checked before any work; the run
+//! itself is [`crate::execute::execute`].
+
+use anyhow::{bail, Result};
+use std::path::PathBuf;
+
+use crate::execute;
+use crate::util::known;
+
+#[derive(clap::Args)]
+pub struct RunArgs {
+    /// Output directory (created; an interrupted run in it is resumed).
+    #[arg(long, default_value = "out")]
+    out: PathBuf,
+    /// A small budget for testing: 2 trials x 2,000 steps, long runs of 4,000 steps.
+    #[arg(long)]
+    quick: bool,
+    /// Trials per row (overrides the files and --quick).
+    #[arg(long)]
+    trials: Option<u32>,
+    /// Steps per trial (overrides the files and --quick).
+    #[arg(long)]
+    steps: Option<u64>,
+    /// Worker threads (default: one per core). Results do not depend on it.
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Replace the results in --out even when they are of another budget or other experiments
+    /// (without it such a run is refused, so that results are never mixed).
+    #[arg(long)]
+    force: bool,
+}
+
+impl RunArgs {
+    pub fn options(&self) -> Result<execute::Options> {
+        if self.trials == Some(0) {
+            bail!("--trials 0: run at least one trial");
+        }
+        if self.steps == Some(0) {
+            bail!("--steps 0: run at least one step");
+        }
+        if self.threads == Some(0) {
+            bail!("--threads 0: use at least one thread, or omit it for one per core");
+        }
+        if let Some(n) = self.threads {
+            let cores = std::thread::available_parallelism().map_or(1, |c| c.get());
+            let max = THREADS_PER_CORE * cores;
+            if n > max {
+                bail!(
+                    "--threads {n}: at most {max} on this machine ({THREADS_PER_CORE} per core, {cores} cores); \
+                     results do not depend on the thread count, more threads only cost memory; \
+                     fix: omit --threads for one per core, or give at most {max}"
+                );
+            }
+        }
+        let mut budget = if self.quick {
+            goalrl_repro::experiment::Budget::QUICK
+        } else {
+            goalrl_repro::experiment::Budget::default()
+        };
+        if self.trials.is_some() {
+            budget.trials = self.trials;
+        }
+        if self.steps.is_some() {
+            budget.steps = self.steps;
+        }
+        Ok(execute::Options {
+            out: self.out.clone(),
+            budget,
+            quick: self.quick,
+            threads: self.threads,
+            force: self.force,
+            command: std::env::args().collect::<Vec<_>>().join(" "),
+        })
+    }
+}
+
+/// `--threads` is refused above this many threads per core: the work is CPU-bound (one row a
+/// thread), so more threads than cores only cost memory, and creating 100,000 of them hangs.
+const THREADS_PER_CORE: usize = 8;
+
+/// `goalrl reproduce`: the paper's experiments (and the state-vector sensitivity runs).
+pub fn reproduce(run: RunArgs) -> Result<()> {
+    let opts = run.options()?;
+    let exps = goalrl_repro::experiment::Experiment::reproduction()?;
+    execute::execute(&exps, &opts)
+}
+
+/// `goalrl run`: experiment files or built-in ids.
+pub fn run(experiments: Vec<String>, run: RunArgs) -> Result<()> {
+    let opts = run.options()?;
+    // Validate every file before any work starts; `execute` then refuses experiments that
+    // would write the same output file (two with one id), before anything is written.
+    let ids: Vec<&str> = goalrl_repro::experiment::BUILTIN.iter().map(|(id, _)| *id).collect();
+    for e in &experiments {
+        known("experiment", e, &ids, true)?;
+    }
+    let exps = experiments
+        .iter()
+        .map(|p| goalrl_repro::experiment::Experiment::load(p))
+        .collect::<std::result::Result<Vec<_>, _>>()?;
+    execute::execute(&exps, &opts)
+}

@@ -1,0 +1,154 @@
+//! What the subcommands share: numbers and tables as text, names checked against the built-ins
+//! with a "did you mean", and files written atomically.
+
+use anyhow::{bail, Context, Result};
+use std::io::Write;
+use std::path::Path;
+
+use goalrl::goal::Catalog;
+use goalrl_sim::{Arena, EpuckParams, PRESETS};
+
+use crate::draw;
+
+/// `12,345`.
+pub fn thousands(n: u64) -> String {
+    let d = n.to_string();
+    let mut s = String::new();
+    for (i, c) in d.chars().enumerate() {
+        if i > 0 && (d.len() - i) % 3 == 0 {
+            s.push(',');
+        }
+        s.push(c);
+    }
+    s
+}
+
+/// The closest of `candidates` to `name`, when it is close enough to be a misspelling.
+pub fn closest<'a>(name: &str, candidates: &[&'a str]) -> Option<&'a str> {
+    let limit = (name.chars().count() / 3).max(2);
+    candidates
+        .iter()
+        .map(|c| (strsim::levenshtein(&name.to_lowercase(), &c.to_lowercase()), *c))
+        .filter(|(d, _)| *d <= limit)
+        .min()
+        .map(|(_, c)| c)
+}
+
+/// Refuses a `kind` name that is neither one of `candidates` nor (when `files`) an existing file,
+/// suggesting the closest candidate. Anything else is left to the loader, whose message names
+/// the file and the fix.
+pub fn known(kind: &str, name: &str, candidates: &[&str], files: bool) -> Result<()> {
+    if candidates.contains(&name) || (files && Path::new(name).exists()) {
+        return Ok(());
+    }
+    if let Some(c) = closest(name, candidates) {
+        bail!(
+            "unknown {kind} `{name}`: did you mean `{c}`? (built-in: {})",
+            candidates.join(", ")
+        );
+    }
+    Ok(())
+}
+
+/// An arena preset or file, with a "did you mean" for a misspelt preset.
+pub fn load_arena(name: &str) -> Result<Arena> {
+    let presets: Vec<&str> = PRESETS.iter().map(|(n, _)| *n).collect();
+    known("arena", name, &presets, true)?;
+    Ok(Arena::load(name, EpuckParams::default().body_radius)?)
+}
+
+/// A built-in catalog or a catalog file, with a "did you mean" for a misspelt name.
+pub fn load_catalog(name: &str) -> Result<Catalog> {
+    known("catalog", name, &Catalog::BUILTIN, true)?;
+    Ok(Catalog::load(name)?)
+}
+
+/// Writes a figure: PNG when `path` ends in `.png`, the SVG text otherwise.
+pub fn write_figure(path: &Path, svg: &str) -> Result<()> {
+    let png = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("png"));
+    if png {
+        let bytes = draw::png(svg).with_context(|| format!("rasterising {}", path.display()))?;
+        write_atomic(path, &bytes)
+    } else {
+        write_atomic(path, svg.as_bytes())
+    }
+}
+
+/// Left-aligned text columns, two spaces apart, the last column unpadded.
+pub fn text_table(head: &[&str], rows: &[Vec<String>]) -> String {
+    use std::fmt::Write as _;
+    let n = head.len();
+    let w: Vec<usize> = (0..n)
+        .map(|i| {
+            rows.iter()
+                .map(|r| r[i].chars().count())
+                .max()
+                .unwrap_or(0)
+                .max(head[i].chars().count())
+        })
+        .collect();
+    let mut s = String::new();
+    let head: Vec<String> = head.iter().map(|h| h.to_string()).collect();
+    for r in std::iter::once(&head).chain(rows) {
+        let mut line = String::new();
+        for (i, cell) in r.iter().enumerate() {
+            if i + 1 == n {
+                line.push_str(cell);
+            } else {
+                let _ = write!(line, "{cell:<width$}  ", width = w[i]);
+            }
+        }
+        let _ = writeln!(s, "{}", line.trim_end());
+    }
+    s
+}
+
+/// Refuses a step count above `max`, naming the flag and why.
+pub fn steps_flag(flag: &str, steps: u64, max: u64, why: &str) -> Result<()> {
+    if steps > max {
+        bail!("{flag} {steps}: more than the {max} steps allowed ({why}); fix: give at most {flag} {max}");
+    }
+    Ok(())
+}
+
+/// An output error, prefixed with the flag that named the path and a fix.
+pub fn flagged(flag: &str, e: anyhow::Error) -> anyhow::Error {
+    let fix = match e.downcast_ref::<std::io::Error>().map(|e| e.kind()) {
+        Some(std::io::ErrorKind::PermissionDenied) => "choose a place you may write to, or fix its permissions",
+        _ => "give a path in a folder you can write to (a folder where a file is expected, or a file where a folder is, does not do)",
+    };
+    anyhow::anyhow!("{flag}: {e:#}; fix: {fix}")
+}
+
+/// Writes a file atomically: a temporary file beside it, then a rename, so that an interrupted
+/// run never leaves a half-written result.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+    write_atomic_with(path, |w| w.write_all(bytes))
+}
+
+/// [`write_atomic`] with the bytes written by `fill`, streamed through a buffer.
+pub fn write_atomic_with(path: &Path, fill: impl FnOnce(&mut dyn Write) -> std::io::Result<()>) -> Result<()> {
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    }
+    let name = path.file_name().map(|n| n.to_string_lossy().into_owned());
+    let Some(name) = name else {
+        bail!("{}: not a file path", path.display())
+    };
+    if path.is_dir() {
+        bail!("{}: is a folder, not a file", path.display());
+    }
+    let tmp = path.with_file_name(format!(".{name}.tmp{}", std::process::id()));
+    let f = std::fs::File::create(&tmp).with_context(|| format!("creating {}", tmp.display()))?;
+    let mut w = std::io::BufWriter::new(f);
+    let written = fill(&mut w).and_then(|_| w.flush());
+    if let Err(e) = written {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(anyhow::Error::new(e).context(format!("writing {}", tmp.display())));
+    }
+    let f = w.into_inner().map_err(|e| e.into_error())?;
+    f.sync_all().ok();
+    drop(f);
+    std::fs::rename(&tmp, path).with_context(|| format!("renaming {} to {}", tmp.display(), path.display()))?;
+    Ok(())
+}

@@ -20,6 +20,7 @@ mod common;
 
 use common::fuzzgen::{self, build, byte_edit, edit, escape_dir, mutate, ByteEdit, Edit, Kind, KINDS};
 use common::{bounded, files_under, goalrl};
+use goalrl_repro::experiment::{Policy, TrialId};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
 use std::path::{Path, PathBuf};
@@ -119,8 +120,15 @@ fn exercise(kind: Kind, path: &Path) -> Result<(), String> {
             goalrl_repro::validate::together(std::slice::from_ref(&e)).map_err(|e| e.to_string())?;
             for row in 0..e.rows.len().min(3) {
                 let steps = e.spec.steps.min(300);
-                e.run_trial(row, 0, steps, None, e.recording(row, 0))
-                    .map_err(|e| e.to_string())?;
+                e.run_row_trial(
+                    row,
+                    TrialId::Chain(0),
+                    steps,
+                    None,
+                    e.recording(row, TrialId::Chain(0)),
+                    Policy::Learner,
+                )
+                .map_err(|e| e.to_string())?;
             }
         }
         Kind::Arena => {

@@ -19,6 +19,9 @@
 //!    spread (sd, or the 95 % CI half-width of Table 4). The share of printed values matched and
 //!    the median ratio ours/paper per metric are the *paper-agreement score*.
 
+use crate::experiment::RewardKind;
+use goalrl::metrics::Metric;
+use goalrl::reward::GoalType;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
@@ -31,25 +34,25 @@ pub const SPREADS: f64 = 2.0;
 
 /// The metric a goal type is judged on: maintenance M1 (periods held), achievement M2
 /// (achievements), approach and avoidance M5 (% of steps rewarded), compound M2.
-pub fn judged_metric(reward: &str) -> &'static str {
-    match reward {
-        "maintenance" => "M1",
-        "approach" | "avoidance" => "M5",
-        _ => "M2",
+pub fn judged_metric(kind: RewardKind) -> Metric {
+    match kind {
+        RewardKind::Goal(GoalType::Maintenance) => Metric::M1,
+        RewardKind::Goal(GoalType::Approach | GoalType::Avoidance) => Metric::M5,
+        RewardKind::Goal(GoalType::Achievement) | RewardKind::Compound => Metric::M2,
     }
 }
 
 /// Whether a goal counts as learned by the paper's own reading of each table, from a metric's
 /// mean (`get`), for a trial of `steps` steps.
-pub fn learned_by_reading(reward: &str, steps: u64, get: impl Fn(&str) -> Option<f64>) -> Option<bool> {
-    match reward {
+pub fn learned_by_reading(kind: RewardKind, steps: u64, get: impl Fn(Metric) -> Option<f64>) -> Option<bool> {
+    match kind {
         // Section 4.1: M1 "high" for the learned goals (≥ 37), "very low" (≤ 1) otherwise.
-        "maintenance" => get("M1").map(|m1| m1 >= 5.0),
+        RewardKind::Goal(GoalType::Maintenance) => get(Metric::M1).map(|m1| m1 >= 5.0),
         // Section 4.4: aG1 and aG5 "easily achieved"; the others a few times or never.
-        "achievement" => get("M2").map(|m2| m2 >= 0.01 * steps as f64),
+        RewardKind::Goal(GoalType::Achievement) => get(Metric::M2).map(|m2| m2 >= 0.01 * steps as f64),
         // Sections 4.2, 4.3: every goal attained (M5 around a third of the steps).
-        "approach" | "avoidance" => get("M5").map(|m5| m5 >= 10.0),
-        _ => get("M2").map(|m2| m2 >= 0.25 * steps as f64),
+        RewardKind::Goal(GoalType::Approach | GoalType::Avoidance) => get(Metric::M5).map(|m5| m5 >= 10.0),
+        RewardKind::Compound => get(Metric::M2).map(|m2| m2 >= 0.25 * steps as f64),
     }
 }
 
@@ -277,13 +280,31 @@ mod tests {
 
     #[test]
     fn the_reading_follows_the_papers_words() {
-        let m = |v: f64| move |_: &str| Some(v);
-        assert_eq!(learned_by_reading("maintenance", 25_000, m(37.0)), Some(true));
-        assert_eq!(learned_by_reading("maintenance", 25_000, m(1.0)), Some(false));
-        assert_eq!(learned_by_reading("achievement", 25_000, m(250.0)), Some(true));
-        assert_eq!(learned_by_reading("achievement", 25_000, m(249.0)), Some(false));
-        assert_eq!(learned_by_reading("approach", 25_000, m(33.0)), Some(true));
-        assert_eq!(learned_by_reading("approach", 25_000, |_| None), None);
-        assert_eq!(judged_metric("avoidance"), "M5");
+        let m = |v: f64| move |_: Metric| Some(v);
+        assert_eq!(
+            learned_by_reading(RewardKind::Goal(GoalType::Maintenance), 25_000, m(37.0)),
+            Some(true)
+        );
+        assert_eq!(
+            learned_by_reading(RewardKind::Goal(GoalType::Maintenance), 25_000, m(1.0)),
+            Some(false)
+        );
+        assert_eq!(
+            learned_by_reading(RewardKind::Goal(GoalType::Achievement), 25_000, m(250.0)),
+            Some(true)
+        );
+        assert_eq!(
+            learned_by_reading(RewardKind::Goal(GoalType::Achievement), 25_000, m(249.0)),
+            Some(false)
+        );
+        assert_eq!(
+            learned_by_reading(RewardKind::Goal(GoalType::Approach), 25_000, m(33.0)),
+            Some(true)
+        );
+        assert_eq!(
+            learned_by_reading(RewardKind::Goal(GoalType::Approach), 25_000, |_| None),
+            None
+        );
+        assert_eq!(judged_metric(RewardKind::Goal(GoalType::Avoidance)), Metric::M5);
     }
 }

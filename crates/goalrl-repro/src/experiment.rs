@@ -374,6 +374,43 @@ pub enum RowReward {
     Compound(Compound),
 }
 
+/// What kind of reward a row learns from: a goal type, or compound rules.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RewardKind {
+    /// One goal with its goal type.
+    Goal(GoalType),
+    /// If-then rules over goal-type rewards.
+    Compound,
+}
+
+impl RewardKind {
+    /// `maintenance`, `approach`, `avoidance`, `achievement` or `compound`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            RewardKind::Goal(t) => t.as_str(),
+            RewardKind::Compound => "compound",
+        }
+    }
+}
+
+impl RowReward {
+    /// The reward's kind.
+    pub fn kind(&self) -> RewardKind {
+        match self {
+            RowReward::Primitive(p) => RewardKind::Goal(p.ty),
+            RowReward::Compound(_) => RewardKind::Compound,
+        }
+    }
+
+    /// The reward as `results.json` names it: the goal type, or `compound:<rule set>`.
+    pub fn label(&self) -> String {
+        match self {
+            RowReward::Primitive(p) => p.ty.as_str().to_string(),
+            RowReward::Compound(c) => format!("compound:{}", c.name),
+        }
+    }
+}
+
 impl RewardFunction for RowReward {
     #[inline]
     fn evaluate(&self, prev: &[f64], cur: &[f64]) -> Outcome {
@@ -393,8 +430,6 @@ pub struct Row {
     pub label: String,
     /// The arena's name.
     pub arena: String,
-    /// `maintenance`, …, or `compound:<rules>`.
-    pub reward_name: String,
     /// The goal's values, for goal rows.
     pub goal: Option<Vec<f64>>,
     /// For goal rows: the goal's kind and its catalog's validity column (the paper's, for the
@@ -565,30 +600,31 @@ impl Experiment {
     }
 
     /// Whether trial `trial` of row `row` records its trajectory or where reward was received.
-    pub fn recording(&self, row: usize, trial: u32) -> Recording {
+    pub fn recording(&self, row: usize, trial: TrialId) -> Recording {
         let name = &self.rows[row].name;
         let figs = || self.spec.figures.iter().filter(|f| &f.row == name);
         Recording {
-            trajectory: trial == 0 && figs().any(|f| f.kind == FigureKind::Trajectory && f.steps.is_none()),
+            trajectory: trial == TrialId::Chain(0)
+                && figs().any(|f| f.kind == FigureKind::Trajectory && f.steps.is_none()),
             rewards: figs().any(|f| f.kind == FigureKind::Opportunity),
         }
     }
 
-    /// The seed of trial `trial` of row `row` (`u32::MAX` names the long run).
-    pub fn trial_seed(&self, row: usize, trial: u32) -> u64 {
+    /// The seed of trial `trial` of row `row`.
+    pub fn trial_seed(&self, row: usize, trial: TrialId) -> u64 {
         derive_seed(
             self.spec.seed,
             &[
                 hash_str(self.spec.seeds_from.as_deref().unwrap_or(&self.spec.id)),
                 hash_str(&self.rows[row].name),
-                trial as u64,
+                trial.seed_index(),
             ],
         )
     }
 
     /// The seed of a trial of `policy`: the learner's is [`Experiment::trial_seed`], the
     /// baseline's is derived from it, so the baseline never shares a random stream with it.
-    pub fn policy_seed(&self, row: usize, trial: u32, policy: Policy) -> u64 {
+    pub fn policy_seed(&self, row: usize, trial: TrialId, policy: Policy) -> u64 {
         match policy {
             Policy::Learner => self.trial_seed(row, trial),
             Policy::Random => derive_seed(self.trial_seed(row, trial), &[hash_str("random-policy")]),
@@ -607,23 +643,13 @@ impl Experiment {
         }
     }
 
-    /// Runs one trial of row `row` from `start` (the arena's start pose when `None`).
-    pub fn run_trial(
+    /// Runs trial `trial` of row `row` with `policy` acting, from `start` (the arena's start
+    /// pose when `None`). (One trial of a compiled row; [`goalrl::trial::run_trial`] is the
+    /// loop it drives.)
+    pub fn run_row_trial(
         &self,
         row: usize,
-        trial: u32,
-        steps: u64,
-        start: Option<&RobotState>,
-        rec: Recording,
-    ) -> Result<TrialRecord> {
-        self.run_policy_trial(row, trial, steps, start, rec, Policy::Learner)
-    }
-
-    /// Runs one trial of row `row` with `policy` acting, from `start`.
-    pub fn run_policy_trial(
-        &self,
-        row: usize,
-        trial: u32,
+        trial: TrialId,
         steps: u64,
         start: Option<&RobotState>,
         rec: Recording,
@@ -845,8 +871,8 @@ pub struct TrialRecord {
     pub experiment: String,
     /// The row's name.
     pub row: String,
-    /// Trial number; [`LONG_RUN`] for a long figure run.
-    pub trial: u32,
+    /// Which trial of the row.
+    pub trial: TrialId,
     /// Who acted (absent in the journal: the learner).
     #[serde(default, skip_serializing_if = "Policy::is_learner")]
     pub policy: Policy,
@@ -874,8 +900,27 @@ pub struct TrialRecord {
     pub reward_cells: Option<Vec<[u32; 2]>>,
 }
 
-/// The trial number of a long figure run.
-pub const LONG_RUN: u32 = u32::MAX;
+/// Which trial of a row: the n-th (0-based) of its chain, or the long figure run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum TrialId {
+    /// Trial `n` of the row's chain (each starts where the previous one ended).
+    Chain(u32),
+    /// The long run a trajectory figure asks for (from the start pose).
+    Long,
+}
+
+impl TrialId {
+    /// The number the trial's seed derives from: `n` for trial `n`, and 2³² − 1 for the long
+    /// run (the value earlier versions used to mark it, kept so that seeds and results stay
+    /// the same).
+    pub fn seed_index(self) -> u64 {
+        match self {
+            TrialId::Chain(n) => u64::from(n),
+            TrialId::Long => u64::from(u32::MAX),
+        }
+    }
+}
 
 #[cfg(test)]
 mod tests {
@@ -886,21 +931,38 @@ mod tests {
     #[test]
     fn seeds_differ_by_row_and_trial_and_do_not_depend_on_order() {
         let e = Experiment::from_toml(MINI, "mini.toml", None).unwrap();
-        let s = [e.trial_seed(0, 0), e.trial_seed(0, 1), e.trial_seed(1, 0)];
+        let s = [
+            e.trial_seed(0, TrialId::Chain(0)),
+            e.trial_seed(0, TrialId::Chain(1)),
+            e.trial_seed(1, TrialId::Chain(0)),
+        ];
         assert!(s[0] != s[1] && s[0] != s[2] && s[1] != s[2]);
         // The same row under another position in the file keeps its seed (seeds hash names).
         let swapped = MINI.replace("[\"G1\", \"G2\"]", "[\"G2\", \"G1\"]");
         let f = Experiment::from_toml(&swapped, "mini.toml", None).unwrap();
-        assert_eq!(f.trial_seed(1, 0), e.trial_seed(0, 0));
+        assert_eq!(f.trial_seed(1, TrialId::Chain(0)), e.trial_seed(0, TrialId::Chain(0)));
     }
 
     #[test]
     fn a_trial_is_a_pure_function_of_its_coordinates_and_start() {
         let e = Experiment::from_toml(MINI, "mini.toml", None).unwrap();
-        let a = e.run_trial(1, 2, 300, None, Recording::default()).unwrap();
-        let b = e.run_trial(1, 2, 300, None, Recording::default()).unwrap();
+        let a = e
+            .run_row_trial(1, TrialId::Chain(2), 300, None, Recording::default(), Policy::Learner)
+            .unwrap();
+        let b = e
+            .run_row_trial(1, TrialId::Chain(2), 300, None, Recording::default(), Policy::Learner)
+            .unwrap();
         assert_eq!(a, b);
-        let c = e.run_trial(1, 2, 300, Some(&a.end), Recording::default()).unwrap();
+        let c = e
+            .run_row_trial(
+                1,
+                TrialId::Chain(2),
+                300,
+                Some(&a.end),
+                Recording::default(),
+                Policy::Learner,
+            )
+            .unwrap();
         assert_ne!(a.end, c.end, "another start pose, another trial");
     }
 
@@ -1025,7 +1087,11 @@ mod tests {
         );
         assert_eq!(v.spec.seed, e.spec.seed);
         assert_ne!(v.rows[0].fingerprint, e.rows[0].fingerprint);
-        assert_eq!(v.trial_seed(3, 2), e.trial_seed(3, 2), "the same random numbers");
+        assert_eq!(
+            v.trial_seed(3, TrialId::Chain(2)),
+            e.trial_seed(3, TrialId::Chain(2)),
+            "the same random numbers"
+        );
         let all = Experiment::reproduction().unwrap();
         let ids: Vec<&str> = all.iter().map(|e| e.spec.id.as_str()).collect();
         assert_eq!(all.len(), BUILTIN.len() + 2, "{ids:?}");
@@ -1043,9 +1109,25 @@ mod tests {
         let row = e.row_index("obstacle-avoidance").unwrap();
         let steps = 3000;
         let rnd = e
-            .run_policy_trial(row, 0, steps, None, Recording::default(), Policy::Random)
+            .run_row_trial(
+                row,
+                TrialId::Chain(0),
+                steps,
+                None,
+                Recording::default(),
+                Policy::Random,
+            )
             .unwrap();
-        let learn = e.run_trial(row, 0, steps, None, Recording::default()).unwrap();
+        let learn = e
+            .run_row_trial(
+                row,
+                TrialId::Chain(0),
+                steps,
+                None,
+                Recording::default(),
+                Policy::Learner,
+            )
+            .unwrap();
         assert_eq!((rnd.policy, learn.policy), (Policy::Random, Policy::Learner));
         assert_ne!(rnd.metrics, learn.metrics);
         let b = rnd.behaviour;
@@ -1061,13 +1143,20 @@ mod tests {
         assert_eq!(rnd.rule_steps.len(), 5);
         // Deterministic.
         let again = e
-            .run_policy_trial(row, 0, steps, None, Recording::default(), Policy::Random)
+            .run_row_trial(
+                row,
+                TrialId::Chain(0),
+                steps,
+                None,
+                Recording::default(),
+                Policy::Random,
+            )
             .unwrap();
         assert_eq!(again, rnd);
         // A trial without a wall beside the robot has no forward-along-wall steps: the open arena.
         let t1 = Experiment::load("table1-maintenance").unwrap();
         let open = t1
-            .run_policy_trial(0, 0, 500, None, Recording::default(), Policy::Random)
+            .run_row_trial(0, TrialId::Chain(0), 500, None, Recording::default(), Policy::Random)
             .unwrap();
         assert_eq!(open.behaviour.forward_along_wall, 0);
         assert_eq!(

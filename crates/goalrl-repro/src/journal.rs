@@ -20,11 +20,11 @@ use std::io::{Read, Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
-use crate::experiment::{Policy, TrialRecord};
+use crate::experiment::{Policy, TrialId, TrialRecord};
 use crate::runner::TrialStore;
 use goalrl::error::{Error, Result};
 
-type Key = (String, String, u32, Policy);
+type Key = (String, String, TrialId, Policy);
 
 /// A journal file.
 pub struct Journal {
@@ -147,7 +147,14 @@ impl Journal {
 }
 
 impl TrialStore for Journal {
-    fn get(&self, experiment: &str, row: &str, trial: u32, policy: Policy, fingerprint: u64) -> Option<TrialRecord> {
+    fn get(
+        &self,
+        experiment: &str,
+        row: &str,
+        trial: TrialId,
+        policy: Policy,
+        fingerprint: u64,
+    ) -> Option<TrialRecord> {
         self.entries
             .get(&(experiment.to_string(), row.to_string(), trial, policy))
             .filter(|r| r.fingerprint == fingerprint)
@@ -171,7 +178,9 @@ mod tests {
     #[test]
     fn trials_come_back_exactly_and_a_partial_last_line_is_dropped() {
         let e = Experiment::load("small-arena").unwrap();
-        let t = e.run_trial(0, 0, 300, None, Recording::default()).unwrap();
+        let t = e
+            .run_row_trial(0, TrialId::Chain(0), 300, None, Recording::default(), Policy::Learner)
+            .unwrap();
         let path = std::env::temp_dir().join(format!("goalrl-journal-{}.jsonl", std::process::id()));
         let _ = std::fs::remove_file(&path);
         {
@@ -185,16 +194,22 @@ mod tests {
         let j = Journal::open(&path).unwrap();
         assert_eq!((j.len(), j.unreadable()), (1, 0));
         assert_eq!(
-            j.get("small-arena", &t.row, 0, Policy::Learner, t.fingerprint),
+            j.get("small-arena", &t.row, TrialId::Chain(0), Policy::Learner, t.fingerprint),
             Some(t.clone())
         );
         assert_eq!(
-            j.get("small-arena", &t.row, 0, Policy::Random, t.fingerprint),
+            j.get("small-arena", &t.row, TrialId::Chain(0), Policy::Random, t.fingerprint),
             None,
             "the baseline's trial 0 is another trial"
         );
         assert_eq!(
-            j.get("small-arena", &t.row, 0, Policy::Learner, t.fingerprint ^ 1),
+            j.get(
+                "small-arena",
+                &t.row,
+                TrialId::Chain(0),
+                Policy::Learner,
+                t.fingerprint ^ 1
+            ),
             None,
             "other settings"
         );
@@ -212,8 +227,19 @@ mod tests {
     #[test]
     fn a_hand_edited_line_is_dropped_and_counted() {
         let e = Experiment::load("small-arena").unwrap();
-        let t = e.run_trial(0, 0, 200, None, Recording::default()).unwrap();
-        let u = e.run_trial(0, 1, 200, Some(&t.end), Recording::default()).unwrap();
+        let t = e
+            .run_row_trial(0, TrialId::Chain(0), 200, None, Recording::default(), Policy::Learner)
+            .unwrap();
+        let u = e
+            .run_row_trial(
+                0,
+                TrialId::Chain(1),
+                200,
+                Some(&t.end),
+                Recording::default(),
+                Policy::Learner,
+            )
+            .unwrap();
         let path = std::env::temp_dir().join(format!("goalrl-journal-edit-{}.jsonl", std::process::id()));
         let _ = std::fs::remove_file(&path);
         {
@@ -230,12 +256,12 @@ mod tests {
         let j = Journal::open(&path).unwrap();
         assert_eq!((j.len(), j.corrupt(), j.unreadable()), (1, 1, 0));
         assert_eq!(
-            j.get("small-arena", &t.row, 0, Policy::Learner, t.fingerprint),
+            j.get("small-arena", &t.row, TrialId::Chain(0), Policy::Learner, t.fingerprint),
             None,
             "not reused"
         );
         assert_eq!(
-            j.get("small-arena", &u.row, 1, Policy::Learner, u.fingerprint),
+            j.get("small-arena", &u.row, TrialId::Chain(1), Policy::Learner, u.fingerprint),
             Some(u.clone())
         );
         // A line of the format before checksums is unreadable, not trusted.

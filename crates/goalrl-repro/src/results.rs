@@ -406,11 +406,7 @@ pub fn assemble(exps: &[Experiment], runs: &[Vec<RowRun>], budget: &Budget, quic
                 title: e.spec.title.clone(),
                 paper: e.spec.paper.clone(),
                 arena: joined(e.rows.iter().map(|r| r.arena.clone())),
-                reward: joined(
-                    e.rows
-                        .iter()
-                        .map(|r| r.reward_name.split(':').next().unwrap_or("").to_string()),
-                ),
+                reward: joined(e.rows.iter().map(|r| r.reward.kind().as_str().to_string())),
                 trials: e.trials(budget),
                 steps,
                 metrics_shown: e.spec.metrics.clone(),
@@ -485,8 +481,8 @@ fn goal_result(
                 .collect()
         })
         .unwrap_or_default();
-    let kind = r.reward_name.split(':').next().unwrap_or("");
-    let judged = judged_metric(kind);
+    let kind = r.reward.kind();
+    let judged = judged_metric(kind).as_str();
     let vs_baseline = welch(judged, &metrics[judged].values, &baseline[judged].values, true);
     let behaviour = r.behaviour.map(|m| BehaviourResult {
         judged_by: m.key().to_string(),
@@ -511,11 +507,11 @@ fn goal_result(
         goal: r.name.clone(),
         label: r.label.clone(),
         arena: r.arena.clone(),
-        reward: r.reward_name.clone(),
+        reward: r.reward.label(),
         values: r.goal.clone(),
         learned: Learned {
-            paper: learned_by_reading(kind, steps, |m| paper.get(m).map(|p| p.mean)),
-            reading: learned_by_reading(kind, steps, |m| metrics.get(m).map(|s| s.mean)),
+            paper: learned_by_reading(kind, steps, |m| paper.get(m.as_str()).map(|p| p.mean)),
+            reading: learned_by_reading(kind, steps, |m| metrics.get(m.as_str()).map(|s| s.mean)),
             vs_baseline,
             learned,
         },

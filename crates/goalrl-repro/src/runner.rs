@@ -7,7 +7,7 @@
 //! [`crate::experiment`]), so the results do not depend on the number of threads, and a
 //! resumed run gives the same bytes as an uninterrupted one.
 
-use crate::experiment::{Budget, Experiment, Policy, Recording, TrialRecord, LONG_RUN};
+use crate::experiment::{Budget, Experiment, Policy, Recording, TrialId, TrialRecord};
 use goalrl::error::Result;
 use goalrl::metrics::Summary;
 use goalrl_sim::RobotState;
@@ -87,7 +87,8 @@ enum Task {
 /// Where finished trials are kept and looked up (the journal; in memory for tests).
 pub trait TrialStore: Sync {
     /// A finished trial with this fingerprint, if stored.
-    fn get(&self, experiment: &str, row: &str, trial: u32, policy: Policy, fingerprint: u64) -> Option<TrialRecord>;
+    fn get(&self, experiment: &str, row: &str, trial: TrialId, policy: Policy, fingerprint: u64)
+        -> Option<TrialRecord>;
     /// Stores a finished trial. Called from worker threads.
     fn put(&self, record: &TrialRecord) -> Result<()>;
 }
@@ -96,7 +97,7 @@ pub trait TrialStore: Sync {
 pub struct NoStore;
 
 impl TrialStore for NoStore {
-    fn get(&self, _: &str, _: &str, _: u32, _: Policy, _: u64) -> Option<TrialRecord> {
+    fn get(&self, _: &str, _: &str, _: TrialId, _: Policy, _: u64) -> Option<TrialRecord> {
         None
     }
     fn put(&self, _: &TrialRecord) -> Result<()> {
@@ -146,7 +147,7 @@ where
     // One trial: from the store if it holds it with these settings, else run and stored.
     let fetch = |e: &Experiment,
                  row: usize,
-                 trial: u32,
+                 trial: TrialId,
                  steps: u64,
                  start: Option<&RobotState>,
                  rec: Recording,
@@ -161,7 +162,7 @@ where
             return Ok(t);
         }
         let t0 = std::time::Instant::now();
-        let t = e.run_policy_trial(row, trial, steps, start, rec, policy)?;
+        let t = e.run_row_trial(row, trial, steps, start, rec, policy)?;
         let secs = t0.elapsed().as_secs_f64();
         store.put(&t)?;
         on_trial(&t, false, secs);
@@ -175,7 +176,8 @@ where
                 Task::Chain { exp, row, policy } => {
                     let e = &exps[exp];
                     let steps = e.steps(budget);
-                    for trial in 0..e.trials(budget) {
+                    for n in 0..e.trials(budget) {
+                        let trial = TrialId::Chain(n);
                         let start = out.last().map(|t| t.end);
                         // The baseline records its curve only (no trajectory, no reward map).
                         let rec = match policy {
@@ -190,7 +192,15 @@ where
                         trajectory: true,
                         rewards: false,
                     };
-                    out.push(fetch(&exps[exp], row, LONG_RUN, steps, None, rec, Policy::Learner)?);
+                    out.push(fetch(
+                        &exps[exp],
+                        row,
+                        TrialId::Long,
+                        steps,
+                        None,
+                        rec,
+                        Policy::Learner,
+                    )?);
                 }
             }
             Ok((task, out))
@@ -242,7 +252,7 @@ mod tests {
             &self,
             experiment: &str,
             row: &str,
-            trial: u32,
+            trial: TrialId,
             policy: Policy,
             fingerprint: u64,
         ) -> Option<TrialRecord> {
@@ -281,7 +291,14 @@ mod tests {
         assert_eq!(t.len(), 3);
         // Trial k + 1 is trial k's continuation: rerunning it from trial k's end reproduces it.
         let again = exps[0]
-            .run_trial(0, 1, 150, Some(&t[0].end), Recording::default())
+            .run_row_trial(
+                0,
+                TrialId::Chain(1),
+                150,
+                Some(&t[0].end),
+                Recording::default(),
+                Policy::Learner,
+            )
             .unwrap();
         assert_eq!(again, t[1]);
         assert_eq!(

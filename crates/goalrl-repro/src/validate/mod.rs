@@ -295,7 +295,7 @@ fn rows(
             arenas.insert(arena_name.clone(), load_arena(base, &arena_name, origin, &f, body)?);
         }
         let sim = Simulator::new(arenas[&arena_name].clone(), spec.robot.clone())?;
-        let (name, label, reward_name, goal, reward, goal_meta) = if let Some(rules) = &r.rules {
+        let (name, label, goal, reward, goal_meta) = if let Some(rules) = &r.rules {
             let (c, rules_space) = load_rules(base, rules, &spec.reward_params).map_err(|e| match e {
                 // A rules file that was read but is wrong names its own file, field and fix.
                 Error::Invalid { .. } | Error::Parse { .. } => e,
@@ -322,14 +322,7 @@ fn rows(
             }
             let name = r.name.clone().unwrap_or_else(|| c.name.clone());
             let label = r.label.clone().unwrap_or_else(|| c.name.clone());
-            (
-                name,
-                label,
-                format!("compound:{}", c.name),
-                None,
-                RowReward::Compound(c),
-                None,
-            )
+            (name, label, None, RowReward::Compound(c), None)
         } else {
             let Some(goal_id) = &r.goal else {
                 return Err(Error::invalid(
@@ -393,7 +386,6 @@ fn rows(
             (
                 name,
                 label,
-                ty.as_str().to_string(),
                 Some(g.values.clone()),
                 RowReward::Primitive(p),
                 Some((c.kind, g.valid)),
@@ -436,16 +428,17 @@ fn rows(
                 "give every row a unique name",
             ));
         }
-        let fingerprint = hash_str(&format!(
-            "{}|{spec_json}|{name}|{reward_name}|{goal:?}|{:?}|{arena_name}",
-            env!("CARGO_PKG_VERSION"),
-            reward_fingerprint(&reward),
-        ));
+        let fingerprint = fingerprint(&RowKey {
+            version: env!("CARGO_PKG_VERSION"),
+            experiment: &spec_json,
+            row: &name,
+            arena: &arena_name,
+            reward: RewardKey::of(&reward),
+        });
         rows.push(Row {
             name,
             label,
             arena: arena_name,
-            reward_name,
             goal,
             goal_meta,
             sim,
@@ -478,11 +471,73 @@ fn load_rules(
     Ok((c, StateSpace::preset(&spec.space).ok()))
 }
 
-fn reward_fingerprint(r: &RowReward) -> String {
-    match r {
-        RowReward::Primitive(p) => format!("{:?}", p),
-        RowReward::Compound(c) => format!("{:?}", c),
+/// What determines a row's results, serialised (JSON) and hashed into the fingerprint the
+/// journal keys its trials by. Built from the compiled row's own fields, never from `Debug`
+/// output, so that renaming a type or a field of the code does not silently invalidate (or
+/// worse, collide) journals; a new field here deliberately does.
+#[derive(serde::Serialize)]
+struct RowKey<'a> {
+    /// The program's version: a new version may compute differently.
+    version: &'a str,
+    /// The experiment's settings, words and paper values left out ([`results_json`]).
+    experiment: &'a str,
+    row: &'a str,
+    arena: &'a str,
+    reward: RewardKey<'a>,
+}
+
+/// A reward's settings: every field of a compiled [`Primitive`] that its value depends on.
+#[derive(serde::Serialize)]
+struct PrimitiveKey<'a> {
+    goal_type: goalrl::reward::GoalType,
+    avoidance: goalrl::reward::AvoidanceMode,
+    goal: &'a [f64],
+    /// The attributes the goal constrains (the others are free).
+    active: &'a [usize],
+    params: &'a goalrl::reward::RewardParams,
+}
+
+impl<'a> PrimitiveKey<'a> {
+    fn of(p: &'a Primitive) -> Self {
+        PrimitiveKey {
+            goal_type: p.ty,
+            avoidance: p.avoidance,
+            goal: &p.goal,
+            active: p.active(),
+            params: &p.params,
+        }
     }
+}
+
+#[derive(serde::Serialize)]
+enum RewardKey<'a> {
+    Goal(PrimitiveKey<'a>),
+    /// Per rule, in order: its condition as written, its goal's id and its reward.
+    Compound {
+        name: &'a str,
+        rules: Vec<(&'a str, &'a str, PrimitiveKey<'a>)>,
+    },
+}
+
+impl<'a> RewardKey<'a> {
+    fn of(r: &'a RowReward) -> Self {
+        match r {
+            RowReward::Primitive(p) => RewardKey::Goal(PrimitiveKey::of(p)),
+            RowReward::Compound(c) => RewardKey::Compound {
+                name: &c.name,
+                rules: c
+                    .rules
+                    .iter()
+                    .map(|r| (r.condition.text(), r.goal_id.as_str(), PrimitiveKey::of(&r.reward)))
+                    .collect(),
+            },
+        }
+    }
+}
+
+/// The hash of a row's key.
+fn fingerprint(key: &RowKey) -> u64 {
+    hash_str(&serde_json::to_string(key).expect("keys serialise"))
 }
 
 /// `[paper_values]` and `[explain]`: a key must name a row, or a goal of the catalog that `only`

@@ -246,12 +246,9 @@ impl Sart {
             Similarity::Euclidean | Similarity::Gaussian { .. } => self.nearest(x, |a, b| (a - b) * (a - b)),
             Similarity::Manhattan => self.nearest(x, |a, b| (a - b).abs()),
         };
-        let best = match best {
-            Some(j) => (self.similarity(x, j), j),
-            None => (f64::NEG_INFINITY, usize::MAX),
-        };
-        if best.1 != usize::MAX && best.0 >= self.params.vigilance {
-            let j = best.1;
+        // The nearest prototype resonates when it is similar enough; otherwise a new one starts.
+        let resonant = best.filter(|&j| self.similarity(x, j) >= self.params.vigilance);
+        if let Some(j) = resonant {
             self.counts[j] += 1;
             let eta = match self.params.update {
                 Update::RunningMean => 1.0 / self.counts[j] as f64,

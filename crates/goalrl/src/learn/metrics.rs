@@ -21,6 +21,55 @@ use serde::{Deserialize, Serialize};
 /// The metric names, in order.
 pub const NAMES: [&str; 7] = ["M1", "M2", "M3", "M4", "M5", "M6", "M7"];
 
+/// One of the paper's seven metrics (Section 3), named as the paper does; defined in the
+/// module docs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+pub enum Metric {
+    /// Periods lasting two or more steps.
+    M1,
+    /// Success steps.
+    M2,
+    /// Mean period length, `M2 / J`.
+    M3,
+    /// Longest period.
+    M4,
+    /// `100 · M2 / T`.
+    M5,
+    /// `100 · M1 / T`.
+    M6,
+    /// Steps within ρ of the goal.
+    M7,
+}
+
+impl Metric {
+    /// All seven, in order.
+    pub const ALL: [Metric; 7] = [
+        Metric::M1,
+        Metric::M2,
+        Metric::M3,
+        Metric::M4,
+        Metric::M5,
+        Metric::M6,
+        Metric::M7,
+    ];
+
+    /// The metric's name, `M1`…`M7`.
+    pub fn as_str(self) -> &'static str {
+        NAMES[self as usize]
+    }
+
+    /// The metric named `name` (`M1`…`M7`).
+    pub fn parse(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|m| m.as_str() == name)
+    }
+}
+
+impl std::fmt::Display for Metric {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
 /// One trial's metrics.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
 pub struct Metrics {
@@ -45,18 +94,22 @@ pub struct Metrics {
 }
 
 impl Metrics {
-    /// Metric by name (`M1`…`M7`).
+    /// A metric's value.
+    pub fn value(&self, m: Metric) -> f64 {
+        match m {
+            Metric::M1 => self.m1,
+            Metric::M2 => self.m2,
+            Metric::M3 => self.m3,
+            Metric::M4 => self.m4,
+            Metric::M5 => self.m5,
+            Metric::M6 => self.m6,
+            Metric::M7 => self.m7,
+        }
+    }
+
+    /// A metric's value by name (`M1`…`M7`).
     pub fn get(&self, name: &str) -> Option<f64> {
-        Some(match name {
-            "M1" => self.m1,
-            "M2" => self.m2,
-            "M3" => self.m3,
-            "M4" => self.m4,
-            "M5" => self.m5,
-            "M6" => self.m6,
-            "M7" => self.m7,
-            _ => return None,
-        })
+        Metric::parse(name).map(|m| self.value(m))
     }
 }
 

@@ -46,8 +46,11 @@ enum Cmd {
     },
     /// Run experiment files (or built-in experiment ids) and write the same outputs.
     Run {
-        /// Experiment TOML files, or built-in ids (table1-maintenance, …; see experiments/).
-        #[arg(required = true, value_name = "EXPERIMENT")]
+        #[arg(
+            required = true,
+            value_name = "EXPERIMENT",
+            help = format!("Experiment TOML files, or built-in ids: {}", goalrl_repro::builtin::experiment_ids().join(", "))
+        )]
         experiments: Vec<String>,
         #[command(flatten)]
         run: cmd::run::RunArgs,

@@ -6,7 +6,8 @@ use std::io::Write;
 use std::path::Path;
 
 use goalrl::goal::Catalog;
-use goalrl_sim::{Arena, EpuckParams, PRESETS};
+use goalrl_repro::builtin::{names, Kind};
+use goalrl_sim::{Arena, EpuckParams};
 
 use crate::draw;
 
@@ -34,10 +35,15 @@ pub fn closest<'a>(name: &str, candidates: &[&'a str]) -> Option<&'a str> {
         .map(|(_, c)| c)
 }
 
-/// Refuses a `kind` name that is neither one of `candidates` nor (when `files`) an existing file,
-/// suggesting the closest candidate. Anything else is left to the loader, whose message names
-/// the file and the fix.
-pub fn known(kind: &str, name: &str, candidates: &[&str], files: bool) -> Result<()> {
+/// Refuses a name of `kind` that is neither a built-in ([`goalrl_repro::builtin`]) nor (when
+/// `files`) an existing file, suggesting the closest built-in. Anything else is left to the
+/// loader, whose message names the file and the fix.
+pub fn known(kind: Kind, name: &str, files: bool) -> Result<()> {
+    known_among(kind.noun(), name, &names(kind), files)
+}
+
+/// [`known`] over any list of names.
+pub fn known_among(kind: &str, name: &str, candidates: &[&str], files: bool) -> Result<()> {
     if candidates.contains(&name) || (files && Path::new(name).exists()) {
         return Ok(());
     }
@@ -52,14 +58,13 @@ pub fn known(kind: &str, name: &str, candidates: &[&str], files: bool) -> Result
 
 /// An arena preset or file, with a "did you mean" for a misspelt preset.
 pub fn load_arena(name: &str) -> Result<Arena> {
-    let presets: Vec<&str> = PRESETS.iter().map(|(n, _)| *n).collect();
-    known("arena", name, &presets, true)?;
+    known(Kind::Arena, name, true)?;
     Ok(Arena::load(name, EpuckParams::default().body_radius)?)
 }
 
 /// A built-in catalog or a catalog file, with a "did you mean" for a misspelt name.
 pub fn load_catalog(name: &str) -> Result<Catalog> {
-    known("catalog", name, &Catalog::BUILTIN, true)?;
+    known(Kind::Catalog, name, true)?;
     Ok(Catalog::load(name)?)
 }
 

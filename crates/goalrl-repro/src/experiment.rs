@@ -83,22 +83,6 @@ use goalrl::trial::run_trial;
 /// within about 10 s on two cores.
 pub const REPRODUCTION_VARIANTS: [&str; 2] = ["table2-approach", "table3-avoidance"];
 
-/// The paper's experiments, shipped with the library (also in `experiments/`).
-pub const BUILTIN: [(&str, &str); 6] = [
-    (
-        "table1-maintenance",
-        include_str!("../experiments/table1-maintenance.toml"),
-    ),
-    ("table2-approach", include_str!("../experiments/table2-approach.toml")),
-    ("table3-avoidance", include_str!("../experiments/table3-avoidance.toml")),
-    (
-        "table4-achievement",
-        include_str!("../experiments/table4-achievement.toml"),
-    ),
-    ("small-arena", include_str!("../experiments/small-arena.toml")),
-    ("table5-compound", include_str!("../experiments/table5-compound.toml")),
-];
-
 fn default_space() -> String {
     "section4".into()
 }
@@ -507,14 +491,14 @@ impl Experiment {
 
     /// A built-in experiment by id, or an experiment file.
     pub fn load(name_or_path: &str) -> Result<Self> {
-        if let Some((id, text)) = BUILTIN.iter().find(|(n, _)| *n == name_or_path) {
-            return Self::from_toml(text, &format!("experiments/{id}.toml"), None);
+        if let Some((text, origin)) = crate::builtin::experiment(name_or_path) {
+            return Self::from_toml(text, &origin, None);
         }
         let text = goalrl_sim::input::read_config(Path::new(name_or_path)).map_err(|e| Error::Io {
             file: goalrl_sim::input::excerpt(name_or_path),
             message: format!(
                 "{e}; give an experiment TOML file or a built-in id ({})",
-                BUILTIN.iter().map(|(id, _)| *id).collect::<Vec<_>>().join(", ")
+                crate::builtin::experiment_ids().join(", ")
             ),
         })?;
         Self::from_toml(&text, name_or_path, Path::new(name_or_path).parent())
@@ -522,7 +506,7 @@ impl Experiment {
 
     /// All the paper's experiments.
     pub fn builtin() -> Result<Vec<Self>> {
-        BUILTIN.iter().map(|(id, _)| Self::load(id)).collect()
+        crate::builtin::experiment_ids().into_iter().map(Self::load).collect()
     }
 
     /// The paper's experiments, then Tables 2 and 3 again with rewards computed on the other
@@ -563,7 +547,7 @@ impl Experiment {
         spec.sensitivity = true;
         spec.seeds_from = Some(self.spec.seeds_from.clone().unwrap_or_else(|| self.spec.id.clone()));
         let base = Path::new(&self.origin).parent().filter(|p| !p.as_os_str().is_empty());
-        let base = if BUILTIN.iter().any(|(id, _)| *id == self.spec.id) {
+        let base = if crate::builtin::experiment(&self.spec.id).is_some() {
             None
         } else {
             base
@@ -767,8 +751,8 @@ fn with_parents(
             "extend an experiment that does not extend this one",
         ));
     }
-    let (ptext, porigin) = match BUILTIN.iter().find(|(n, _)| *n == name) {
-        Some((id, t)) => (t.to_string(), format!("experiments/{id}.toml")),
+    let (ptext, porigin) = match crate::builtin::experiment(&name) {
+        Some((t, origin)) => (t.to_string(), origin),
         None => {
             let path = goalrl::resolve_path(base, &name, false);
             let t = goalrl_sim::input::read_config(Path::new(&path))
@@ -1094,10 +1078,10 @@ mod tests {
         );
         let all = Experiment::reproduction().unwrap();
         let ids: Vec<&str> = all.iter().map(|e| e.spec.id.as_str()).collect();
-        assert_eq!(all.len(), BUILTIN.len() + 2, "{ids:?}");
+        assert_eq!(all.len(), crate::builtin::EXPERIMENTS.len() + 2, "{ids:?}");
         assert!(ids.contains(&"table3-avoidance-on-state-vector"));
         assert_eq!(
-            all[BUILTIN.len()].spec.trials,
+            all[crate::builtin::EXPERIMENTS.len()].spec.trials,
             10,
             "the paper's budget, as the default's"
         );

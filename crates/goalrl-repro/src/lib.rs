@@ -3,6 +3,8 @@
 //! The reproduction of Dhakan, Merrick, Rano and Siddique, "Intrinsic Rewards for Maintenance,
 //! Approach, Avoidance and Achievement Goal Types", as a library over [`goalrl`]:
 //!
+//! - [`builtin`] — the registry of built-in names (arenas, spaces, action sets, catalogs,
+//!   rule sets, experiments) that every loader and message reads;
 //! - [`experiment`] — experiments as data (TOML): rows of goals or rule sets, their arenas,
 //!   learners, budgets, the paper's printed values and the figures to draw; the built-in ones
 //!   reproduce Tables 1–5;
@@ -22,6 +24,7 @@
 #![warn(missing_docs)]
 
 pub mod agreement;
+pub mod builtin;
 pub mod experiment;
 pub mod figures;
 pub mod journal;

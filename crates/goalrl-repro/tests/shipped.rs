@@ -4,7 +4,7 @@
 fn every_shipped_experiment_file_compiles() {
     // The built-ins, and the sensitivity runs (which extend them), so neither can rot.
     let exps = goalrl_repro::experiment::Experiment::builtin().unwrap();
-    assert_eq!(exps.len(), goalrl_repro::experiment::BUILTIN.len());
+    assert_eq!(exps.len(), goalrl_repro::builtin::EXPERIMENTS.len());
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../experiments/sensitivity");
     let mut n = 0;
     for e in std::fs::read_dir(&dir).unwrap() {

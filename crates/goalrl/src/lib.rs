@@ -30,6 +30,7 @@
 
 #![warn(missing_docs)]
 
+pub mod builtin;
 pub mod check;
 pub mod error;
 pub mod goals;

@@ -9,6 +9,7 @@ use std::time::Instant;
 use goalrl::env::ActionSet;
 use goalrl::goal::Catalog;
 use goalrl::space::StateSpace;
+use goalrl_repro::builtin::{names, one_of, Kind};
 use goalrl_sim::{EpuckParams, Simulator};
 
 use crate::util::{flagged, known, load_arena, load_catalog, steps_flag, text_table, write_atomic};
@@ -35,11 +36,9 @@ pub enum GoalsCmd {
         /// Seed of the random experience.
         #[arg(long, default_value_t = 1)]
         seed: u64,
-        /// State space (section4, section5).
-        #[arg(long, default_value = "section4")]
+        #[arg(long, default_value = "section4", help = format!("State space: {}", names(Kind::Space).join(", ")))]
         space: String,
-        /// Action set (section4, section5).
-        #[arg(long, default_value = "section4")]
+        #[arg(long, default_value = "section4", help = format!("Action set: {}", names(Kind::ActionSet).join(", ")))]
         actions: String,
         /// Flag clusters smaller than this (default 0.02% of the steps).
         #[arg(long)]
@@ -143,13 +142,16 @@ fn generate(a: Generate) -> Result<()> {
         unit_interval("--event-vigilance", v)?;
     }
     let sim = Simulator::new(load_arena(&arena)?, EpuckParams::default())?;
-    known("state space", &space, &["section4", "section4-lr", "section5"], false)?;
-    known("action set", &actions, &["section4", "section5"], false)?;
-    let space = StateSpace::preset(&space).map_err(|_| {
-        anyhow::anyhow!("--space {space}: not a state space; fix: use section4, section4-lr or section5")
+    known(Kind::Space, &space, false)?;
+    known(Kind::ActionSet, &actions, false)?;
+    let space = StateSpace::preset(&space)
+        .map_err(|_| anyhow::anyhow!("--space {space}: not a state space; fix: use {}", one_of(Kind::Space)))?;
+    let actions = ActionSet::preset(&actions).map_err(|_| {
+        anyhow::anyhow!(
+            "--actions {actions}: not an action set; fix: use {}",
+            one_of(Kind::ActionSet)
+        )
     })?;
-    let actions = ActionSet::preset(&actions)
-        .map_err(|_| anyhow::anyhow!("--actions {actions}: not an action set; fix: use section4 or section5"))?;
     if out.exists() && !out.is_dir() {
         bail!(
             "--out {}: is a file, not a folder; fix: give a folder (it is created)",
@@ -221,8 +223,8 @@ fn validity(g: &goalrl::goal::Goal) -> String {
 
 /// The built-in catalogs, one line each.
 fn list_catalogs() -> Result<String> {
-    let rows = Catalog::BUILTIN
-        .iter()
+    let rows = names(Kind::Catalog)
+        .into_iter()
         .map(|name| -> Result<Vec<String>> {
             let c = Catalog::load(name)?;
             Ok(vec![

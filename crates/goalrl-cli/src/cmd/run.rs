@@ -5,7 +5,7 @@ use anyhow::{bail, Result};
 use std::path::PathBuf;
 
 use crate::execute;
-use crate::util::known;
+use crate::util::known_among;
 
 #[derive(clap::Args)]
 pub struct RunArgs {
@@ -90,9 +90,9 @@ pub fn run(experiments: Vec<String>, run: RunArgs) -> Result<()> {
     let opts = run.options()?;
     // Validate every file before any work starts; `execute` then refuses experiments that
     // would write the same output file (two with one id), before anything is written.
-    let ids: Vec<&str> = goalrl_repro::experiment::BUILTIN.iter().map(|(id, _)| *id).collect();
+    let ids = goalrl_repro::builtin::experiment_ids();
     for e in &experiments {
-        known("experiment", e, &ids, true)?;
+        known_among("experiment", e, &ids, true)?;
     }
     let exps = experiments
         .iter()

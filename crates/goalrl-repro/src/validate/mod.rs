@@ -38,6 +38,7 @@ use std::path::Path;
 
 use goalrl_sim::{Arena, Simulator};
 
+use crate::builtin::{is, one_of, Kind};
 use crate::experiment::{Experiment, ExperimentSpec, FigureKind, Row, RowReward, RowSpec, Spread};
 use goalrl::compound::Compound;
 use goalrl::env::ActionSet;
@@ -126,7 +127,7 @@ fn spaces(spec: &ExperimentSpec, origin: &str) -> Result<(StateSpace, ActionSet)
             origin,
             "space",
             format!("`{}` is not a known state space", spec.space),
-            "use `section4`, `section4-lr` or `section5`",
+            format!("use {}", one_of(Kind::Space)),
         )
     })?;
     let actions = ActionSet::preset(&spec.actions).map_err(|_| {
@@ -134,7 +135,7 @@ fn spaces(spec: &ExperimentSpec, origin: &str) -> Result<(StateSpace, ActionSet)
             origin,
             "actions",
             format!("`{}` is not a known action set", spec.actions),
-            "use `section4` or `section5`",
+            format!("use {}", one_of(Kind::ActionSet)),
         )
     })?;
     Ok((space, actions))
@@ -174,7 +175,7 @@ fn catalog(spec: &ExperimentSpec, origin: &str, base: Option<&Path>, space: &Sta
     let Some(g) = &spec.goals else {
         return Ok(None);
     };
-    let builtin = Catalog::BUILTIN.contains(&g.as_str());
+    let builtin = is(Kind::Catalog, g);
     let c = Catalog::load(&goalrl::resolve_path(base, g, builtin)).map_err(|e| {
         Error::invalid(
             origin,
@@ -233,7 +234,7 @@ fn row_specs(spec: &ExperimentSpec, origin: &str, catalog: Option<&Catalog>) -> 
 }
 
 fn load_arena(base: Option<&Path>, name: &str, origin: &str, field: &str, body: f64) -> Result<Arena> {
-    let builtin = goalrl_sim::PRESETS.iter().any(|(n, _)| *n == name);
+    let builtin = is(Kind::Arena, name);
     Arena::load(&goalrl::resolve_path(base, name, builtin), body).map_err(|e| {
         Error::invalid(
             origin,
@@ -303,7 +304,7 @@ fn rows(
                     origin,
                     field("rules"),
                     format!("cannot load `{rules}`: {e}"),
-                    "name a built-in rule set (wall-following, obstacle-avoidance, track-following) or a rules file",
+                    format!("name a built-in rule set ({}) or a rules file", one_of(Kind::Rules)),
                 ),
             })?;
             // The rules read the experiment's state vector: they must be written in its space.
@@ -456,9 +457,10 @@ fn load_rules(
     name: &str,
     params: &goalrl::reward::RewardParams,
 ) -> Result<(Compound, Option<StateSpace>)> {
-    let builtin = goalrl::compound::BUILTIN_RULES.iter().find(|(n, _)| *n == name);
+    let builtin = crate::builtin::text(Kind::Rules, name);
+    let is_builtin = builtin.is_some();
     let (text, origin) = match builtin {
-        Some((n, t)) => (t.to_string(), format!("rules/{n}.toml")),
+        Some((t, origin)) => (t.to_string(), origin),
         None => {
             let path = goalrl::resolve_path(base, name, false);
             (Error::read_config(&path)?, path)
@@ -466,7 +468,7 @@ fn load_rules(
     };
     let spec = goalrl::compound::parse_rules(&text, &origin)?;
     // As `Compound::load`: a file's catalogs resolve against its folder.
-    let dir = builtin.is_none().then(|| Path::new(&origin).parent()).flatten();
+    let dir = (!is_builtin).then(|| Path::new(&origin).parent()).flatten();
     let c = Compound::from_spec(&spec, &origin, dir, params)?;
     Ok((c, StateSpace::preset(&spec.space).ok()))
 }

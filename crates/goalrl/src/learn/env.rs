@@ -146,16 +146,16 @@ impl ActionSet {
         }
     }
 
-    /// A set by name: `section4` or `section5`.
+    /// A set by name ([`crate::builtin::ACTION_SETS`]: `section4`, `section5`).
     pub fn preset(name: &str) -> Result<Self> {
-        match name {
-            "section4" => Ok(Self::section4()),
-            "section5" => Ok(Self::section5()),
-            _ => Err(Error::invalid(
+        use crate::builtin::{one_of, Kind, ACTION_SETS};
+        match ACTION_SETS.iter().find(|(n, _)| *n == name) {
+            Some((_, make)) => Ok(make()),
+            None => Err(Error::invalid(
                 "action set",
                 "actions",
                 format!("`{name}` is not a known action set"),
-                "use `section4` or `section5`",
+                format!("use {}", one_of(Kind::ActionSet)),
             )),
         }
     }

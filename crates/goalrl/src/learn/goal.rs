@@ -27,6 +27,7 @@
 //! that its compound rules name (Section 5), where the rule's condition already fixes the
 //! sensors.
 
+use crate::builtin::{self, Kind};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -123,15 +124,6 @@ pub struct Catalog {
     pub goals: Vec<Goal>,
 }
 
-/// The paper's catalogs, shipped with the library.
-pub const PAPER_TABLE1: &str = include_str!("../../catalog/paper-table1.toml");
-/// The paper's Table 4 (achievement goals).
-pub const PAPER_TABLE4: &str = include_str!("../../catalog/paper-table4.toml");
-/// Section 5's goals of the compound rules.
-pub const SECTION5_GOALS: &str = include_str!("../../catalog/section5-goals.toml");
-/// Section 5's events of the compound rules.
-pub const SECTION5_EVENTS: &str = include_str!("../../catalog/section5-events.toml");
-
 impl Catalog {
     /// Parses and validates catalog text; `origin` names the file in errors.
     pub fn from_toml(text: &str, origin: &str) -> Result<Self> {
@@ -143,18 +135,11 @@ impl Catalog {
         Ok(c)
     }
 
-    /// The built-in catalogs' names, which [`Catalog::load`] resolves before any path.
-    pub const BUILTIN: [&'static str; 4] = ["paper-table1", "paper-table4", "section5-goals", "section5-events"];
-
-    /// Reads a catalog file, or one of the built-in names `paper-table1`, `paper-table4`,
-    /// `section5-goals`, `section5-events`.
+    /// Reads a catalog file, or a built-in catalog by name ([`crate::builtin::CATALOGS`]:
+    /// `paper-table1`, `paper-table4`, `section5-goals`, `section5-events`).
     pub fn load(name_or_path: &str) -> Result<Self> {
-        match name_or_path {
-            "paper-table1" => return Self::from_toml(PAPER_TABLE1, "catalog/paper-table1.toml"),
-            "paper-table4" => return Self::from_toml(PAPER_TABLE4, "catalog/paper-table4.toml"),
-            "section5-goals" => return Self::from_toml(SECTION5_GOALS, "catalog/section5-goals.toml"),
-            "section5-events" => return Self::from_toml(SECTION5_EVENTS, "catalog/section5-events.toml"),
-            _ => {}
+        if let Some((text, origin)) = builtin::text(Kind::Catalog, name_or_path) {
+            return Self::from_toml(text, &origin);
         }
         let text = Error::read_config(Path::new(name_or_path))?;
         Self::from_toml(&text, name_or_path)
@@ -167,7 +152,7 @@ impl Catalog {
                 origin,
                 "space",
                 format!("{:?} is not a known state space", self.space),
-                "use `section4`, `section5` or an inline [space] table",
+                format!("use {} or an inline [space] table", builtin::one_of(Kind::Space)),
             )
         })?;
         space.validate(origin)?;

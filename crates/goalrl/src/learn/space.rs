@@ -157,17 +157,16 @@ impl StateSpace {
         }
     }
 
-    /// A preset by name (`section4`, `section4-lr`, `section5`).
+    /// A preset by name ([`crate::builtin::SPACES`]: `section4`, `section4-lr`, `section5`).
     pub fn preset(name: &str) -> Result<Self> {
-        match name {
-            "section4" => Ok(Self::section4()),
-            "section4-lr" => Ok(Self::section4_lr()),
-            "section5" => Ok(Self::section5()),
-            _ => Err(Error::invalid(
+        use crate::builtin::{one_of, Kind, SPACES};
+        match SPACES.iter().find(|(n, _)| *n == name) {
+            Some((_, make)) => Ok(make()),
+            None => Err(Error::invalid(
                 "state space",
                 "space",
                 format!("`{name}` is not a known state space"),
-                "use `section4`, `section4-lr` or `section5`, or define the attributes inline",
+                format!("use {}, or define the attributes inline", one_of(Kind::Space)),
             )),
         }
     }

@@ -24,6 +24,7 @@
 //! rewarded in any state its condition admits, or that earlier rules always shadow, is refused
 //! with the rule's index, the attribute that blocks it and the fix.
 
+use crate::builtin::{self, Kind};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -203,16 +204,6 @@ pub struct RulesSpec {
     pub rules: Vec<RuleSpec>,
 }
 
-/// The paper's three rule sets, shipped with the library.
-pub const BUILTIN_RULES: [(&str, &str); 3] = [
-    ("wall-following", include_str!("../../../rules/wall-following.toml")),
-    (
-        "obstacle-avoidance",
-        include_str!("../../../rules/obstacle-avoidance.toml"),
-    ),
-    ("track-following", include_str!("../../../rules/track-following.toml")),
-];
-
 /// A compiled rule.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Rule {
@@ -246,13 +237,13 @@ impl Compound {
                 origin,
                 "space",
                 format!("`{}` is not a known state space", spec.space),
-                "use `section4` or `section5`",
+                format!("use {}", builtin::one_of(Kind::Space)),
             )
         })?;
         params.validate(origin, space.len())?;
         let mut catalogs = Vec::new();
         for (i, g) in spec.goals.iter().enumerate() {
-            let path = crate::resolve_path(base, g, Catalog::BUILTIN.contains(&g.as_str()));
+            let path = crate::resolve_path(base, g, builtin::is(Kind::Catalog, g));
             let c = Catalog::load(&path).map_err(|e| {
                 Error::invalid(
                     origin,
@@ -344,8 +335,7 @@ impl Compound {
 
     /// Loads a built-in rule set by name, or a rules file.
     pub fn load(name_or_path: &str, params: &RewardParams) -> Result<Self> {
-        if let Some((_, text)) = BUILTIN_RULES.iter().find(|(n, _)| *n == name_or_path) {
-            let origin = format!("rules/{name_or_path}.toml");
+        if let Some((text, origin)) = builtin::text(Kind::Rules, name_or_path) {
             let spec = parse_rules(text, &origin)?;
             return Self::from_spec(&spec, &origin, None, params);
         }
@@ -448,7 +438,7 @@ mod tests {
     #[test]
     fn the_papers_rule_sets_compile_and_the_first_matching_rule_wins() {
         let p = RewardParams::default();
-        for (name, _) in BUILTIN_RULES {
+        for name in crate::builtin::names(crate::builtin::Kind::Rules) {
             let c = Compound::load(name, &p).unwrap();
             assert!(!c.rules.is_empty());
             // Every state has a rule: the last one is the catch-all.

@@ -396,7 +396,8 @@ pub fn check(c: &Compound, space: &StateSpace) -> RulesReport {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::compound::{parse_rules, BUILTIN_RULES};
+    use crate::builtin::RULES as BUILTIN_RULES;
+    use crate::compound::parse_rules;
     use crate::reward::RewardParams;
 
     fn compile(text: &str, params: &RewardParams) -> crate::error::Result<Compound> {

@@ -1,13 +1,14 @@
 //! The `goalrl` command line: glue only. Every computation lives in `goalrl-sim` and `goalrl`;
 //! this crate parses flags, shows progress, and writes files (atomically).
 
-mod draw;
 mod outdir;
 mod report;
 mod reproduce;
 
 use anyhow::{bail, Context, Result};
 use clap::{Parser, Subcommand};
+use goalrl_draw as draw;
+pub use goalrl_draw::thousands;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -565,19 +566,6 @@ fn run(cli: Cli) -> Result<()> {
 /// The header of `goalrl sim`'s CSV, units in brackets' place after an underscore.
 const CSV_HEADER: &str =
     "t_s,x_m,y_m,theta_rad,wL_rad_per_s,wR_rad_per_s,ps0,ps1,ps2,ps3,ps4,ps5,ps6,ps7,gs0,gs1,gs2\n";
-
-/// `12,345`.
-pub fn thousands(n: u64) -> String {
-    let d = n.to_string();
-    let mut s = String::new();
-    for (i, c) in d.chars().enumerate() {
-        if i > 0 && (d.len() - i) % 3 == 0 {
-            s.push(',');
-        }
-        s.push(c);
-    }
-    s
-}
 
 /// The closest of `candidates` to `name`, when it is close enough to be a misspelling.
 fn closest<'a>(name: &str, candidates: &[&'a str]) -> Option<&'a str> {

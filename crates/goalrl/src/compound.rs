@@ -29,7 +29,7 @@ use std::path::Path;
 
 use crate::error::{Error, Result};
 use crate::goal::Catalog;
-use crate::reward::{GoalType, Outcome, Primitive, RewardFunction, RewardParams, View};
+use crate::reward::{GoalType, Outcome, Primitive, RewardFunction, RewardOn, RewardParams, View};
 use crate::space::StateSpace;
 
 /// A comparison operator.
@@ -352,6 +352,19 @@ impl Compound {
         let text = Error::read_config(name_or_path)?;
         let spec = parse_rules(&text, name_or_path)?;
         Self::from_spec(&spec, name_or_path, Path::new(name_or_path).parent(), params)
+    }
+
+    /// A rule set of already compiled rules over `space`, without a rules file: what the Python
+    /// package builds for rules of one's own. Unlike [`Compound::from_spec`] it does not run the
+    /// load-time rule check ([`crate::rulecheck`]); `phi` is the reward when no rule holds and
+    /// `on` says how conditions read the state.
+    pub fn from_rules(name: String, rules: Vec<Rule>, phi: f64, on: RewardOn, space: &StateSpace) -> Self {
+        Compound {
+            name,
+            rules,
+            phi,
+            view: View::new(on, space),
+        }
     }
 
     /// The index of the rule that applies to `state`.

@@ -10,6 +10,11 @@
 //! trials as a band and the random-policy baseline dashed. Captions are the report's, written
 //! once below each figure; inside a drawing there is only a short identifying title.
 
+#![warn(missing_docs)]
+
+mod raster;
+pub use raster::{rgb, scene_rgb, Error};
+
 use goalrl::opportunity::Grid;
 use goalrl_sim::{RobotState, Simulator, Track, Vec2};
 use std::fmt::Write;
@@ -58,6 +63,19 @@ fn header(s: &mut String, w: f64, h: f64) {
         r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w:.0}" height="{h:.0}" viewBox="0 0 {w:.0} {h:.0}" font-family="DejaVu Sans, Arial, sans-serif">"#
     );
     let _ = writeln!(s, r##"<rect x="0" y="0" width="100%" height="100%" fill="#fbfaf5"/>"##);
+}
+
+/// `12,345`.
+pub fn thousands(n: u64) -> String {
+    let d = n.to_string();
+    let mut s = String::new();
+    for (i, c) in d.chars().enumerate() {
+        if i > 0 && (d.len() - i) % 3 == 0 {
+            s.push(',');
+        }
+        s.push(c);
+    }
+    s
 }
 
 /// XML-escapes text. Characters XML cannot hold are refused at load (`goalrl::validate`); any
@@ -640,7 +658,7 @@ pub fn curves_svg(title: &str, window: u64, steps: u64, trials: u32, panels: &[C
         r##"<text x="{:.1}" y="{:.1}" font-size="12" text-anchor="middle" fill="#444">step of the trial (each point: a window of {} steps)</text><text transform="translate(16,{:.1}) rotate(-90)" font-size="12" text-anchor="middle" fill="#444">share of steps rewarded</text>"##,
         left + (cols as f64 * (pw + gap_x)) / 2.0,
         height - 6.0,
-        crate::thousands(window),
+        thousands(window),
         top + (rows as f64 * (ph + gap_y)) / 2.0
     );
     s.push_str("</svg>\n");
@@ -649,25 +667,8 @@ pub fn curves_svg(title: &str, window: u64, steps: u64, trials: u32, panels: &[C
 
 /// Rasterises an SVG to PNG. Text uses the system's fonts when there are any (the picture is
 /// the same SVG; only the glyphs depend on the machine).
-pub fn png(svg: &str) -> anyhow::Result<Vec<u8>> {
-    use resvg::{tiny_skia, usvg};
-    use std::sync::{Arc, OnceLock};
-    static FONTS: OnceLock<Arc<usvg::fontdb::Database>> = OnceLock::new();
-    let fonts = FONTS.get_or_init(|| {
-        let mut db = usvg::fontdb::Database::new();
-        db.load_system_fonts();
-        Arc::new(db)
-    });
-    let opt = usvg::Options {
-        fontdb: fonts.clone(),
-        ..usvg::Options::default()
-    };
-    let tree = usvg::Tree::from_str(svg, &opt)?;
-    let size = tree.size().to_int_size();
-    let mut pixmap =
-        tiny_skia::Pixmap::new(size.width(), size.height()).ok_or_else(|| anyhow::anyhow!("empty figure"))?;
-    resvg::render(&tree, tiny_skia::Transform::identity(), &mut pixmap.as_mut());
-    Ok(pixmap.encode_png()?)
+pub fn png(svg: &str) -> Result<Vec<u8>, Error> {
+    raster::render(svg)?.encode_png().map_err(|e| Error::Png(e.to_string()))
 }
 
 #[cfg(test)]

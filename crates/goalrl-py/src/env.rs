@@ -1,0 +1,483 @@
+//! The e-puck environment's Rust side: one environment ([`EpuckCore`]) and many stepped in one
+//! call ([`VecCore`]). The Gymnasium classes (`goalrl/envs.py`, `goalrl/vector.py`) hold these
+//! and add the spaces, seeding and rendering protocol.
+//!
+//! Rewards are computed here from the transition, as in the core library's trial loop (the
+//! environment itself knows no reward: `goalrl::env`). The Rust seed of each episode comes from
+//! the Python side (drawn from the env's `np_random`), so Gymnasium's seeding decides every
+//! episode.
+//!
+//! The vector environment implements Gymnasium 1.x's default autoreset mode, *next step*: the
+//! step after an episode ended resets that sub-environment and returns its first observation
+//! with reward 0 and `terminated = truncated = False`; the action given for it is ignored.
+
+use numpy::{IntoPyArray, PyArray1, PyArray2, PyArray3, PyReadonlyArray1};
+use pyo3::prelude::*;
+
+use goalrl::env::{ActionSet, EpuckEnv};
+use goalrl::Environment;
+use goalrl_sim::{Arena, EpuckParams, MotorModel, Simulator};
+use rayon::prelude::*;
+
+use crate::errors::{config, json, raise, OrPy};
+use crate::rewards::{event_rows, space_from, Kind, Reward};
+
+/// An action set given as a preset name or as the JSON of an `ActionSet`.
+fn actions_from(text: &str) -> PyResult<ActionSet> {
+    let a = if text.trim_start().starts_with('{') {
+        json("actions", text)?
+    } else {
+        ActionSet::preset(text).py()?
+    };
+    a.validate("actions").py()?;
+    Ok(a)
+}
+
+/// The simulator for an arena (preset or file) and a motor model (`None`: the default; else the
+/// JSON of a `MotorModel`).
+fn simulator(arena: &str, motor: Option<&str>) -> PyResult<Simulator> {
+    let mut params = EpuckParams::default();
+    if let Some(m) = motor {
+        let model: MotorModel = json("motor", m)?;
+        params.motor.model = model;
+    }
+    let arena = Arena::load(arena, params.body_radius).py()?;
+    Simulator::new(arena, params).py()
+}
+
+/// Everything one episode needs besides the simulator.
+#[derive(Debug, Clone)]
+struct Episode {
+    env: EpuckEnv,
+    prev: Vec<f64>,
+    steps: u64,
+}
+
+/// What [`EpuckCore`] and [`VecCore`] share: the parts that do not change between episodes.
+#[derive(Debug, Clone)]
+struct Setup {
+    sim: Simulator,
+    space: goalrl::space::StateSpace,
+    actions: ActionSet,
+    reward: Option<Kind>,
+    max_steps: u64,
+}
+
+impl Setup {
+    fn new(
+        arena: &str,
+        space: &str,
+        actions: &str,
+        motor: Option<&str>,
+        reward: Option<&Reward>,
+        max_steps: u64,
+    ) -> PyResult<Self> {
+        let sim = simulator(arena, motor)?;
+        let space = space_from(space)?;
+        let actions = actions_from(actions)?;
+        if let Some(r) = reward {
+            if r.space.names() != space.names() {
+                return Err(config(format!(
+                    "reward: is over ({}) but the environment's space is ({}); fix: make the reward in the environment's space",
+                    r.space.names().join(", "),
+                    space.names().join(", ")
+                )));
+            }
+        }
+        if max_steps == 0 {
+            return Err(config("max_episode_steps: is 0; fix: give at least 1"));
+        }
+        // Checks that every attribute is something the robot observes.
+        EpuckEnv::new(sim.clone(), space.clone(), actions, 0).py()?;
+        Ok(Setup {
+            sim,
+            space,
+            actions,
+            reward: reward.map(|r| r.kind.clone()),
+            max_steps,
+        })
+    }
+
+    fn episode(&self, seed: u64) -> Episode {
+        let env =
+            EpuckEnv::new(self.sim.clone(), self.space.clone(), self.actions, seed).expect("checked in Setup::new");
+        Episode {
+            prev: env.observation().to_vec(),
+            env,
+            steps: 0,
+        }
+    }
+
+    /// One step of `ep`: `(reward, success, within, truncated)`; reward φ-less (0) without a reward.
+    #[inline]
+    fn step(&self, ep: &mut Episode, action: usize) -> (f64, bool, bool, bool) {
+        ep.prev.copy_from_slice(ep.env.observation());
+        ep.env.step(action);
+        ep.steps += 1;
+        let (r, s, w) = match &self.reward {
+            Some(k) => {
+                let o = k.evaluate(&ep.prev, ep.env.observation());
+                (o.reward, o.success, o.within)
+            }
+            None => (0.0, false, false),
+        };
+        (r, s, w, ep.steps >= self.max_steps)
+    }
+}
+
+fn check_action(a: i64, n: usize) -> PyResult<usize> {
+    if a < 0 || a as usize >= n {
+        return Err(config(format!(
+            "action: {a} is not an action; fix: give an integer in 0..{n}"
+        )));
+    }
+    Ok(a as usize)
+}
+
+/// One e-puck environment.
+#[pyclass(module = "goalrl._goalrl")]
+pub struct EpuckCore {
+    setup: Setup,
+    ep: Episode,
+    trail: Option<Vec<(f64, f64)>>,
+}
+
+/// Longest trail kept for rendering (older positions are thinned out).
+const TRAIL: usize = 4_000;
+
+#[pymethods]
+impl EpuckCore {
+    /// An environment: arena (preset or file), state space and action set (preset names or
+    /// JSON), motor model (JSON or `None`), the reward (or `None`: reward 0), the episode length
+    /// and whether to record a trail for rendering.
+    #[new]
+    #[pyo3(signature = (arena, space, actions, motor=None, reward=None, max_steps=1000, trail=false))]
+    fn new(
+        arena: &str,
+        space: &str,
+        actions: &str,
+        motor: Option<&str>,
+        reward: Option<PyRef<'_, Reward>>,
+        max_steps: u64,
+        trail: bool,
+    ) -> PyResult<Self> {
+        let setup = Setup::new(arena, space, actions, motor, reward.as_deref(), max_steps)?;
+        let ep = setup.episode(0);
+        Ok(Self {
+            setup,
+            ep,
+            trail: trail.then(Vec::new),
+        })
+    }
+
+    /// Starts a new episode with the simulator seeded by `seed`; returns the first observation.
+    fn reset<'py>(&mut self, py: Python<'py>, seed: u64) -> Bound<'py, PyArray1<f64>> {
+        self.ep = self.setup.episode(seed);
+        if let Some(t) = &mut self.trail {
+            t.clear();
+            let r = self.ep.env.robot();
+            t.push((r.x, r.y));
+        }
+        self.ep.env.observation().to_vec().into_pyarray(py)
+    }
+
+    /// One step: `(observation, reward, success, within, truncated)`.
+    fn step<'py>(
+        &mut self,
+        py: Python<'py>,
+        action: i64,
+    ) -> PyResult<(Bound<'py, PyArray1<f64>>, f64, bool, bool, bool)> {
+        let a = check_action(action, self.setup.actions.len())?;
+        let (r, s, w, t) = self.setup.step(&mut self.ep, a);
+        if let Some(tr) = &mut self.trail {
+            if tr.len() >= TRAIL {
+                // Keep every other point: the trail stays bounded and spans the episode.
+                let thinned: Vec<_> = tr.iter().copied().step_by(2).collect();
+                *tr = thinned;
+            }
+            let rb = self.ep.env.robot();
+            tr.push((rb.x, rb.y));
+        }
+        Ok((self.ep.env.observation().to_vec().into_pyarray(py), r, s, w, t))
+    }
+
+    /// Replaces the goal of the environment's (primitive) reward.
+    fn set_goal(&mut self, goal: Vec<f64>) -> PyResult<()> {
+        match &mut self.setup.reward {
+            Some(Kind::Primitive(p)) if p.goal.len() == goal.len() => {
+                p.goal = goal;
+                Ok(())
+            }
+            Some(Kind::Primitive(p)) => Err(config(format!(
+                "goal: has {} values for {} attributes",
+                goal.len(),
+                p.goal.len()
+            ))),
+            _ => Err(config(
+                "goal: the environment has no primitive reward whose goal could change",
+            )),
+        }
+    }
+
+    /// The previous observation (`S_{t−1}`; the current one right after a reset).
+    fn previous<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        self.ep.prev.clone().into_pyarray(py)
+    }
+
+    /// The event of the last step as the reward reads it (achievement's achieved goal).
+    fn event<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let Some(Kind::Primitive(p)) = &self.setup.reward else {
+            return Err(config("event: the environment has no primitive reward"));
+        };
+        let mut out = vec![0.0; p.goal.len()];
+        event_rows(p, &self.ep.prev, self.ep.env.observation(), &mut out);
+        Ok(out.into_pyarray(py))
+    }
+
+    /// The discrete learning state's index (the Q-table row).
+    fn state_index(&self) -> u64 {
+        self.ep.env.state_index()
+    }
+
+    /// Number of actions.
+    #[getter]
+    fn num_actions(&self) -> usize {
+        self.setup.actions.len()
+    }
+
+    /// The action names.
+    #[getter]
+    fn action_names(&self) -> Vec<&'static str> {
+        self.setup.actions.names()
+    }
+
+    /// The state space's attribute names.
+    #[getter]
+    fn names(&self) -> Vec<String> {
+        self.setup.space.attributes.iter().map(|a| a.name.clone()).collect()
+    }
+
+    /// Lower and upper bounds of each attribute of the observation.
+    fn bounds(&self) -> (Vec<f64>, Vec<f64>) {
+        bounds(&self.setup)
+    }
+
+    /// `(x, y, theta)` of the robot, metres and radians.
+    fn pose(&self) -> (f64, f64, f64) {
+        let r = self.ep.env.robot();
+        (r.x, r.y, r.theta)
+    }
+
+    /// The arena and the robot (with the episode's trail when recorded), `(H, W, 3)` `uint8`.
+    fn render<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray3<u8>>> {
+        let robot = *self.ep.env.robot();
+        let trail = self.trail.clone().unwrap_or_default();
+        let sim = &self.setup.sim;
+        let (h, w, px) = py
+            .detach(|| goalrl_draw::scene_rgb(sim, &robot, &trail))
+            .map_err(|e| raise("RenderError", e.to_string()))?;
+        numpy::ndarray::Array3::from_shape_vec((h, w, 3), px)
+            .map(|a| a.into_pyarray(py))
+            .map_err(|e| raise("RenderError", e.to_string()))
+    }
+}
+
+/// Observation bounds: binary attributes `[0, 1]`, θ `[-π, π]`, wheel speeds `±max_speed`,
+/// positions the arena's bounds.
+fn bounds(setup: &Setup) -> (Vec<f64>, Vec<f64>) {
+    use goalrl::env::Observable;
+    use std::f64::consts::PI;
+    let (lo_a, hi_a) = setup.sim.arena().bounds;
+    let vmax = setup.sim.params().motor.max_speed;
+    setup
+        .space
+        .attributes
+        .iter()
+        .map(
+            |a| match Observable::from_name(&a.name).expect("checked in Setup::new") {
+                Observable::WheelSpeed(_) => (-vmax, vmax),
+                Observable::Theta => (-PI, PI),
+                Observable::Position(0) => (lo_a.x, hi_a.x),
+                Observable::Position(_) => (lo_a.y, hi_a.y),
+                _ => (0.0, 1.0),
+            },
+        )
+        .unzip()
+}
+
+/// `n` e-puck environments stepped together (Gymnasium's autoreset mode *next step*).
+#[pyclass(module = "goalrl._goalrl")]
+pub struct VecCore {
+    setup: Setup,
+    eps: Vec<Episode>,
+    /// Per environment: the base seed of the current `reset`, and the episodes started since.
+    seeds: Vec<(u64, u64)>,
+    done: Vec<bool>,
+    threads: bool,
+}
+
+fn episode_seed(base: u64, k: u64) -> u64 {
+    if k == 0 {
+        base
+    } else {
+        goalrl::rng::derive_seed(base, &[k])
+    }
+}
+
+#[pymethods]
+impl VecCore {
+    /// `n` environments of one kind (as [`EpuckCore`]); `threads`: step them on rayon's threads
+    /// (results do not depend on it).
+    #[new]
+    #[pyo3(signature = (n, arena, space, actions, motor=None, reward=None, max_steps=1000, threads=false))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        n: usize,
+        arena: &str,
+        space: &str,
+        actions: &str,
+        motor: Option<&str>,
+        reward: Option<PyRef<'_, Reward>>,
+        max_steps: u64,
+        threads: bool,
+    ) -> PyResult<Self> {
+        if n == 0 {
+            return Err(config("num_envs: is 0; fix: give at least 1"));
+        }
+        let setup = Setup::new(arena, space, actions, motor, reward.as_deref(), max_steps)?;
+        let eps = (0..n).map(|_| setup.episode(0)).collect();
+        Ok(Self {
+            setup,
+            eps,
+            seeds: vec![(0, 0); n],
+            done: vec![false; n],
+            threads,
+        })
+    }
+
+    /// Resets every environment, environment `i` with `seeds[i]`; returns the observations
+    /// `(n, d)`.
+    fn reset<'py>(&mut self, py: Python<'py>, seeds: Vec<u64>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        if seeds.len() != self.eps.len() {
+            return Err(config(format!(
+                "seeds: {} for {} environments",
+                seeds.len(),
+                self.eps.len()
+            )));
+        }
+        for (i, s) in seeds.into_iter().enumerate() {
+            self.eps[i] = self.setup.episode(s);
+            self.seeds[i] = (s, 0);
+            self.done[i] = false;
+        }
+        Ok(self.observations(py))
+    }
+
+    /// One step of every environment: `(observations (n, d), rewards, terminated, truncated,
+    /// successes, within, reset)`, `reset[i]` true where environment `i` was reset instead of
+    /// stepped (next-step autoreset).
+    #[allow(clippy::type_complexity)]
+    fn step<'py>(
+        &mut self,
+        py: Python<'py>,
+        actions: PyReadonlyArray1<'py, i64>,
+    ) -> PyResult<(
+        Bound<'py, PyArray2<f64>>,
+        Bound<'py, PyArray1<f64>>,
+        Bound<'py, PyArray1<bool>>,
+        Bound<'py, PyArray1<bool>>,
+        Bound<'py, PyArray1<bool>>,
+        Bound<'py, PyArray1<bool>>,
+        Bound<'py, PyArray1<bool>>,
+    )> {
+        let acts = actions.as_array();
+        let n = self.eps.len();
+        if acts.len() != n {
+            return Err(config(format!("actions: {} for {n} environments", acts.len())));
+        }
+        let na = self.setup.actions.len();
+        let acts: Vec<usize> = acts.iter().map(|&a| check_action(a, na)).collect::<PyResult<_>>()?;
+        let d = self.setup.space.len();
+        let mut obs = vec![0.0; n * d];
+        let mut out = vec![(0.0, false, false, false, false); n];
+        let setup = &self.setup;
+        let work = |(((ep, seed), done), (a, (o, res))): (
+            ((&mut Episode, &mut (u64, u64)), &mut bool),
+            (&usize, (&mut [f64], &mut (f64, bool, bool, bool, bool))),
+        )| {
+            if *done {
+                seed.1 += 1;
+                *ep = setup.episode(episode_seed(seed.0, seed.1));
+                *done = false;
+                *res = (0.0, false, false, false, true);
+            } else {
+                let (r, s, w, t) = setup.step(ep, *a);
+                *done = t;
+                *res = (r, s, w, t, false);
+            }
+            o.copy_from_slice(ep.env.observation());
+        };
+        let threads = self.threads;
+        let (eps, seeds, done) = (&mut self.eps, &mut self.seeds, &mut self.done);
+        py.detach(|| {
+            let it = eps.iter_mut().zip(seeds.iter_mut()).zip(done.iter_mut());
+            if threads {
+                it.collect::<Vec<_>>()
+                    .into_par_iter()
+                    .zip(acts.par_iter().zip(obs.par_chunks_mut(d).zip(out.par_iter_mut())))
+                    .for_each(work);
+            } else {
+                it.zip(acts.iter().zip(obs.chunks_mut(d).zip(out.iter_mut())))
+                    .for_each(work);
+            }
+        });
+        let obs = numpy::ndarray::Array2::from_shape_vec((n, d), obs).expect("n × d");
+        let col =
+            |f: fn(&(f64, bool, bool, bool, bool)) -> bool| out.iter().map(f).collect::<Vec<bool>>().into_pyarray(py);
+        Ok((
+            obs.into_pyarray(py),
+            out.iter().map(|o| o.0).collect::<Vec<f64>>().into_pyarray(py),
+            vec![false; n].into_pyarray(py),
+            col(|o| o.3),
+            col(|o| o.1),
+            col(|o| o.2),
+            col(|o| o.4),
+        ))
+    }
+
+    /// Number of environments.
+    #[getter]
+    fn num_envs(&self) -> usize {
+        self.eps.len()
+    }
+
+    /// Number of actions.
+    #[getter]
+    fn num_actions(&self) -> usize {
+        self.setup.actions.len()
+    }
+
+    /// Lower and upper bounds of each attribute of the observation.
+    fn bounds(&self) -> (Vec<f64>, Vec<f64>) {
+        bounds(&self.setup)
+    }
+
+    /// The state space's attribute names.
+    #[getter]
+    fn names(&self) -> Vec<String> {
+        self.setup.space.attributes.iter().map(|a| a.name.clone()).collect()
+    }
+}
+
+impl VecCore {
+    fn observations<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        let d = self.setup.space.len();
+        let mut obs = Vec::with_capacity(self.eps.len() * d);
+        for ep in &self.eps {
+            obs.extend_from_slice(ep.env.observation());
+        }
+        numpy::ndarray::Array2::from_shape_vec((self.eps.len(), d), obs)
+            .expect("n × d")
+            .into_pyarray(py)
+    }
+}

@@ -1,0 +1,36 @@
+//! The `goalrl` Python package's native module, `goalrl._goalrl`.
+//!
+//! The module is small and typed: each class holds a core-library object (an environment, a
+//! reward, a SART clustering) and exchanges numpy arrays; configuration crosses as JSON of the
+//! core's own serde types, so a Python dict means what the TOML files mean. The Gymnasium
+//! classes, the wrapper and the friendly constructors are Python (`python/goalrl/`), over this
+//! module. Long Rust work (batches, vector steps, SART, experiments, goal generation, rendering)
+//! releases the GIL. Errors become the package's exception classes ([`errors`]).
+//!
+//! Experiment code is used in [`experiments`] only.
+
+use pyo3::prelude::*;
+
+mod env;
+mod errors;
+mod experiments;
+mod goals;
+mod rewards;
+mod sart;
+
+#[pymodule]
+fn _goalrl(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<env::EpuckCore>()?;
+    m.add_class::<env::VecCore>()?;
+    m.add_class::<rewards::Reward>()?;
+    m.add_class::<rewards::MetricsAccumulator_>()?;
+    m.add_class::<sart::SartCore>()?;
+    m.add_function(wrap_pyfunction!(rewards::metrics, m)?)?;
+    m.add_function(wrap_pyfunction!(rewards::summary, m)?)?;
+    m.add_function(wrap_pyfunction!(goals::load_catalog, m)?)?;
+    m.add_function(wrap_pyfunction!(goals::generate_goals, m)?)?;
+    m.add_function(wrap_pyfunction!(experiments::run, m)?)?;
+    m.add_function(wrap_pyfunction!(experiments::builtin_experiments, m)?)?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}

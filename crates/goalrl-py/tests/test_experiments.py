@@ -1,0 +1,72 @@
+"""Experiments from Python give the command line's results, byte for byte."""
+
+import json
+import subprocess
+
+import pytest
+
+import goalrl
+
+TINY = {
+    "id": "tiny",
+    "title": "Two approach goals, briefly",
+    "arena": "small-25cm",
+    "goals": "paper-table1",
+    "reward": "approach",
+    "only": ["G1", "G2"],
+    "trials": 2,
+    "steps": 800,
+    "seed": 7,
+    "metrics": ["M2", "M5"],
+}
+
+TOML = """id = "tiny"
+title = "Two approach goals, briefly"
+arena = "small-25cm"
+goals = "paper-table1"
+reward = "approach"
+only = ["G1", "G2"]
+trials = 2
+steps = 800
+seed = 7
+metrics = ["M2", "M5"]
+"""
+
+
+def test_a_short_dyna_q_run_equals_the_command_lines(tmp_path, cli):
+    f = tmp_path / "tiny.toml"
+    f.write_text(TOML)
+    out = tmp_path / "out"
+    subprocess.run([str(cli), "run", str(f), "--out", str(out), "--threads", "2"], check=True,
+                   capture_output=True)
+    expected = (out / "results.json").read_text()
+    got = goalrl.run(f, threads=1)
+    assert got.to_json() == expected
+    assert got.to_dict() == json.loads(expected)
+    # The same experiment as a dict.
+    assert goalrl.run(TINY).to_dict() == json.loads(expected)
+
+
+def test_results_have_the_schema_and_a_table_form():
+    r = goalrl.run(TINY, steps=400)
+    assert r["version"] == 1 and r["config"]["steps"] == 400
+    (e,) = r["experiments"]
+    assert [g["goal"] for g in e["goals"]] == ["G1", "G2"]
+    rows = r.rows()
+    assert {x["metric"] for x in rows} >= {"M2", "M5"}
+    df = r.to_pandas()
+    assert len(df) == len(rows) and set(df["goal"]) == {"G1", "G2"}
+    m2 = df[(df.goal == "G1") & (df.metric == "M2")]["mean"].item()
+    assert m2 == e["goals"][0]["metrics"]["M2"]["mean"]
+
+
+def test_bad_experiments_are_refused_before_any_trial():
+    with pytest.raises(goalrl.ConfigError, match="reward"):
+        goalrl.run({**TINY, "reward": "approachh"})
+    with pytest.raises(goalrl.ConfigError, match="trials"):
+        goalrl.run({**TINY, "trials": 10**9})
+    with pytest.raises(goalrl.FileError, match="table1-maintenance"):
+        goalrl.run("no-such-experiment")
+    with pytest.raises(goalrl.ConfigError):
+        goalrl.run([])
+    assert "table1-maintenance" in goalrl.builtin_experiments()

@@ -1,0 +1,52 @@
+"""The native vector environment: the same numbers as single environments, next-step autoreset."""
+
+import numpy as np
+
+import goalrl
+from gymnasium.vector import AutoresetMode
+
+
+def test_the_vector_env_steps_like_single_envs_and_autoresets_on_the_next_step():
+    n, limit = 5, 7
+    venv = goalrl.EpuckVectorEnv(n, arena="obstacles", max_episode_steps=limit)
+    assert venv.metadata["autoreset_mode"] == AutoresetMode.NEXT_STEP
+    obs, _ = venv.reset(seed=3)
+    singles = [goalrl.EpuckEnv(arena="obstacles", max_episode_steps=limit) for _ in range(n)]
+    s_obs = np.array([e.reset(seed=0)[0] for e in singles])
+    assert np.array_equal(obs, s_obs), "every episode starts at the start pose"
+    rng = np.random.default_rng(0)
+    for t in range(3 * limit):
+        a = rng.integers(5, size=n)
+        obs, r, term, trunc, info = venv.step(a)
+        if t % (limit + 1) == limit:
+            # The step after truncation: reset, reward 0, not done, action ignored.
+            assert np.array_equal(obs, s_obs) and (r == 0).all() and not trunc.any()
+            assert not info["_success"].any()
+            for e in singles:
+                e.reset(seed=0)
+            continue
+        expect = [e.step(int(ai)) for e, ai in zip(singles, a)]
+        assert np.array_equal(obs, np.array([x[0] for x in expect]))
+        assert np.array_equal(r, np.array([x[1] for x in expect]))
+        assert np.array_equal(trunc, np.array([x[3] for x in expect]))
+        assert (trunc == (t % (limit + 1) == limit - 1)).all()
+        assert not term.any()
+
+
+def test_threads_do_not_change_the_results():
+    runs = []
+    for threads in (False, True):
+        v = goalrl.EpuckVectorEnv(16, arena="maze", threads=threads, max_episode_steps=30)
+        v.reset(seed=9)
+        rng = np.random.default_rng(9)
+        out = [v.step(rng.integers(5, size=16))[:2] for _ in range(100)]
+        runs.append(np.concatenate([np.concatenate([o.ravel(), r]) for o, r in out]))
+    assert np.array_equal(runs[0], runs[1])
+
+
+def test_spaces_are_batched():
+    v = goalrl.EpuckVectorEnv(8)
+    assert v.observation_space.shape == (8, 9)
+    assert v.action_space.shape == (8,)
+    obs, _ = v.reset(seed=0)
+    assert v.observation_space.contains(obs)

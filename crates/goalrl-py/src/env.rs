@@ -181,12 +181,13 @@ impl EpuckCore {
         self.ep.env.observation().to_vec().into_pyarray(py)
     }
 
-    /// One step: `(observation, reward, success, within, truncated)`.
+    /// One step: `(observation, reward, success, within, truncated, state_index)`.
+    #[allow(clippy::type_complexity)]
     fn step<'py>(
         &mut self,
         py: Python<'py>,
         action: i64,
-    ) -> PyResult<(Bound<'py, PyArray1<f64>>, f64, bool, bool, bool)> {
+    ) -> PyResult<(Bound<'py, PyArray1<f64>>, f64, bool, bool, bool, u64)> {
         let a = check_action(action, self.setup.actions.len())?;
         let (r, s, w, t) = self.setup.step(&mut self.ep, a);
         if let Some(tr) = &mut self.trail {
@@ -198,7 +199,14 @@ impl EpuckCore {
             let rb = self.ep.env.robot();
             tr.push((rb.x, rb.y));
         }
-        Ok((self.ep.env.observation().to_vec().into_pyarray(py), r, s, w, t))
+        Ok((
+            self.ep.env.observation().to_vec().into_pyarray(py),
+            r,
+            s,
+            w,
+            t,
+            self.ep.env.state_index(),
+        ))
     }
 
     /// Replaces the goal of the environment's (primitive) reward.

@@ -5,9 +5,9 @@
 //! core's own serde types, so a Python dict means what the TOML files mean. The Gymnasium
 //! classes, the wrapper and the friendly constructors are Python (`python/goalrl/`), over this
 //! module. Long Rust work (batches, vector steps, SART, experiments, goal generation, rendering)
-//! releases the GIL. Errors become the package's exception classes ([`errors`]).
+//! releases the GIL. Errors become the package's exception classes (module `errors`).
 //!
-//! Experiment code is used in [`experiments`] only.
+//! Experiment code is used in the module `experiments` only.
 
 use pyo3::prelude::*;
 

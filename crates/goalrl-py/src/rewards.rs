@@ -438,9 +438,9 @@ pub fn event_rows(p: &Primitive, prev: &[f64], cur: &[f64], out: &mut [f64]) {
         .zip(cur.chunks_exact(d))
         .zip(out.chunks_exact_mut(d))
     {
-        for i in 0..d {
+        for (i, ei) in e.iter_mut().enumerate() {
             let diff = p.view().get(b, i) - p.view().get(a, i);
-            e[i] = if angle_aware && p.is_angle(i) {
+            *ei = if angle_aware && p.is_angle(i) {
                 goalrl_sim::wrap_angle(diff)
             } else {
                 diff

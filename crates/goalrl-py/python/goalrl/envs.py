@@ -136,9 +136,8 @@ class EpuckEnv(gym.Env):
 
     def step(self, action: Any) -> Tuple[np.ndarray, float, bool, bool, Dict[str, Any]]:
         """Applies ``action``; returns ``(observation, reward, terminated, truncated, info)``."""
-        obs, r, success, within, truncated = self._core.step(int(action))
-        return obs, r, False, truncated, {"success": success, "within": within,
-                                           "state_index": self._core.state_index()}
+        obs, r, success, within, truncated, index = self._core.step(int(action))
+        return obs, r, False, truncated, {"success": success, "within": within, "state_index": index}
 
     def render(self) -> Optional[np.ndarray]:  # type: ignore[override]
         """The arena and the robot as an ``(H, W, 3)`` ``uint8`` array (``rgb_array``)."""

@@ -127,3 +127,30 @@ def test_bad_options_raise_config_errors():
         env.step(7)
     with pytest.raises(goalrl.FileError):
         goalrl.goals.load_catalog("no/such/catalog.toml")
+
+
+def test_an_arena_file_is_an_option_and_its_errors_name_the_field(tmp_path):
+    f = tmp_path / "box.toml"
+    f.write_text('name = "box"\n[[rectangle]]\nmin = [0.0, 0.0]\nmax = [0.4, 0.3]\n'
+                 '[start]\nx = 0.2\ny = 0.15\ntheta_deg = 90.0\n')
+    env = goalrl.EpuckEnv(arena=str(f), space={"name": "xy", "attributes": [
+        {"name": "x", "binning": {"kind": "uniform", "min": 0.0, "max": 0.4, "bins": 4}},
+        {"name": "y", "binning": {"kind": "uniform", "min": 0.0, "max": 0.3, "bins": 3}}]},
+        reward=Maintenance([0.2, 0.15], space={"name": "xy", "attributes": [
+            {"name": "x", "binning": {"kind": "uniform", "min": 0.0, "max": 0.4, "bins": 4}},
+            {"name": "y", "binning": {"kind": "uniform", "min": 0.0, "max": 0.3, "bins": 3}}]}))
+    obs, _ = env.reset(seed=0)
+    assert obs.tolist() == [0.2, 0.15]
+    assert env.observation_space.low.tolist() == [0.0, 0.0]
+    assert env.observation_space.high.tolist() == [0.4, 0.3]
+    bad = tmp_path / "bad.toml"
+    bad.write_text('name = "bad"\n[[rectangle]]\nmin = [0.0, 0.0]\nmax = [-1.0, 0.3]\n')
+    with pytest.raises(goalrl.ConfigError, match="bad.toml"):
+        goalrl.EpuckEnv(arena=str(bad))
+
+
+def test_make_vec_uses_the_native_vector_env():
+    v = gym.make_vec("goalrl/Epuck-v0", num_envs=4, vectorization_mode="vector_entry_point")
+    assert isinstance(v, goalrl.EpuckVectorEnv) and v.num_envs == 4
+    obs, _ = v.reset(seed=0)
+    assert obs.shape == (4, 9)

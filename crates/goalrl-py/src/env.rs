@@ -108,7 +108,8 @@ impl Setup {
         }
     }
 
-    /// One step of `ep`: `(reward, success, within, truncated)`; reward φ-less (0) without a reward.
+    /// One step of `ep`: `(reward, success, within, truncated)`; reward 0 when there is no reward
+    /// function.
     #[inline]
     fn step(&self, ep: &mut Episode, action: usize) -> (f64, bool, bool, bool) {
         ep.prev.copy_from_slice(ep.env.observation());

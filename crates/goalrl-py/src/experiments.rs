@@ -79,10 +79,22 @@ pub fn run(
         goalrl::validate::limits::budget(e, &budget).py()?;
     }
     goalrl::outputs::check(&exps).py()?;
-    if threads == Some(0) {
-        return Err(config(
-            "threads: is 0; fix: omit it for one thread per core, or give at least 1",
-        ));
+    // As the command line's --threads: the work is CPU-bound, more threads than cores only cost
+    // memory.
+    let cores = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
+    match threads {
+        Some(0) => {
+            return Err(config(
+                "threads: is 0; fix: omit it for one thread per core, or give at least 1",
+            ));
+        }
+        Some(n) if n > 8 * cores => {
+            return Err(config(format!(
+                "threads: {n} is more than 8 per core ({cores} cores); results do not depend on the thread count; fix: omit it, or give at most {}",
+                8 * cores
+            )));
+        }
+        _ => {}
     }
     let results = py.detach(|| -> goalrl::Result<String> {
         let pool = rayon::ThreadPoolBuilder::new()

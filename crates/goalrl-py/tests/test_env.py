@@ -154,3 +154,14 @@ def test_make_vec_uses_the_native_vector_env():
     assert isinstance(v, goalrl.EpuckVectorEnv) and v.num_envs == 4
     obs, _ = v.reset(seed=0)
     assert obs.shape == (4, 9)
+
+
+def test_a_compound_reward_drives_the_section5_robot():
+    from goalrl.rewards import Compound
+
+    env = goalrl.EpuckEnv(arena="maze", space="section5", actions="section5", reward=Compound("wall-following"))
+    check_env(env, skip_render_check=True)
+    _, rew = walk(env, 2, steps=500)
+    assert set(np.unique(rew)) <= {1.0, -1.0} and (rew == 1.0).any()
+    with pytest.raises(goalrl.ConfigError, match="space"):
+        goalrl.EpuckEnv(space="section4", reward=Compound("wall-following"))

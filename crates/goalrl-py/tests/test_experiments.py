@@ -69,4 +69,6 @@ def test_bad_experiments_are_refused_before_any_trial():
         goalrl.run("no-such-experiment")
     with pytest.raises(goalrl.ConfigError):
         goalrl.run([])
+    with pytest.raises(goalrl.ConfigError, match="threads"):
+        goalrl.run(TINY, threads=10**6)
     assert "table1-maintenance" in goalrl.builtin_experiments()

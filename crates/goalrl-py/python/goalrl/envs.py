@@ -166,7 +166,8 @@ class EpuckGoalEnv(EpuckEnv):
     ``HerReplayBuffer``, which passes the stored infos) gives the right reward.
 
     ``goal``: a goal id or values fixes the desired goal; ``None`` (the default) draws one at
-    each reset, uniformly from the catalog's goals not marked invalid, with ``np_random``;
+    each reset, uniformly from the catalog's goals not marked invalid (and constraining every
+    attribute: goals with free attributes are not drawn), with ``np_random``;
     ``reset(options={"goal": values})`` sets it for one episode. Other parameters as
     :class:`EpuckEnv`.
     """

@@ -72,3 +72,36 @@ def test_bad_experiments_are_refused_before_any_trial():
     with pytest.raises(goalrl.ConfigError, match="threads"):
         goalrl.run(TINY, threads=10**6)
     assert "table1-maintenance" in goalrl.builtin_experiments()
+
+
+def test_the_trials_run_without_the_gil():
+    import threading
+    import time
+
+    def spin(seconds):
+        n, end = 0, time.perf_counter() + seconds
+        while time.perf_counter() < end:
+            n += 1
+        return n
+
+    solo = spin(0.1) / 0.1  # Python loop iterations per second with the GIL to itself
+    done = threading.Event()
+    took = []
+
+    def work():
+        t0 = time.perf_counter()
+        goalrl.run({**TINY, "steps": 6000}, threads=1)
+        took.append(time.perf_counter() - t0)
+        done.set()
+
+    t = threading.Thread(target=work)
+    t.start()
+    ticks = 0
+    while not done.is_set():
+        ticks += 1
+        if ticks % 1000 == 0:
+            time.perf_counter()
+    t.join()
+    # Measured: a native call holding the GIL (sorted() of 2 M floats) lets this loop reach about
+    # 0.03 of its solo rate, goalrl.run about 0.45, even on a loaded machine.
+    assert ticks > 0.1 * solo * took[0], (ticks, solo, took)

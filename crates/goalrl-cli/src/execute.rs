@@ -46,6 +46,7 @@ pub fn execute(exps: &[Experiment], opts: &Options) -> Result<()> {
         budget: opts.budget,
         quick: opts.quick,
         threads: opts.threads,
+        figures: true,
     };
     // Two experiments writing one file, or a budget that cannot finish, would fail after all
     // the work: refuse them now, before the output directory is created.

@@ -3,15 +3,16 @@
 //! progress, renders reports and figures, and writes files (atomically).
 
 mod cmd;
-mod draw;
 mod execute;
 mod outdir;
 mod report;
 mod util;
 
 use clap::{Parser, Subcommand};
+use goalrl_draw as draw;
 
-pub use util::{thousands, write_atomic};
+pub use goalrl_draw::thousands;
+pub use util::write_atomic;
 
 #[derive(Parser)]
 #[command(

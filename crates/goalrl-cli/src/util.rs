@@ -10,19 +10,7 @@ use goalrl_repro::builtin::{names, Kind};
 use goalrl_sim::{Arena, EpuckParams};
 
 use crate::draw;
-
-/// `12,345`.
-pub fn thousands(n: u64) -> String {
-    let d = n.to_string();
-    let mut s = String::new();
-    for (i, c) in d.chars().enumerate() {
-        if i > 0 && (d.len() - i) % 3 == 0 {
-            s.push(',');
-        }
-        s.push(c);
-    }
-    s
-}
+pub use goalrl_draw::thousands;
 
 /// The closest of `candidates` to `name`, when it is close enough to be a misspelling.
 pub fn closest<'a>(name: &str, candidates: &[&'a str]) -> Option<&'a str> {

@@ -42,6 +42,9 @@ pub struct RunParams {
     pub quick: bool,
     /// Worker threads (`None`: one per core). Results do not depend on it.
     pub threads: Option<usize>,
+    /// Whether to compute figure data (the geometric maps cast rays from every cell of the
+    /// arena); without it [`RunOutput::figures`] is empty. [`reproduce`] always computes them.
+    pub figures: bool,
 }
 
 /// How long each step took and how much was reused: for the report's run details and
@@ -114,7 +117,11 @@ pub fn run(
     let results = pool.install(|| crate::results::assemble(exps, &runs, budget, params.quick));
     let results_seconds = t1.elapsed().as_secs_f64();
     let t2 = Instant::now();
-    let figures = pool.install(|| crate::figures::figures(exps, &runs, budget));
+    let figures = if params.figures {
+        pool.install(|| crate::figures::figures(exps, &runs, budget))
+    } else {
+        Vec::new()
+    };
     let stats = RunStats {
         threads: pool.current_num_threads(),
         trials: count_trials(exps, budget),
@@ -148,6 +155,10 @@ pub fn check(exps: &[Experiment], params: &RunParams) -> Result<()> {
 /// resumes from them.
 pub fn reproduce(params: &RunParams, journal_dir: Option<&Path>) -> Result<RunOutput> {
     let exps = Experiment::reproduction()?;
+    let params = &RunParams {
+        figures: true,
+        ..*params
+    };
     check(&exps, params)?;
     match journal_dir {
         Some(dir) => {
@@ -174,6 +185,7 @@ mod tests {
             },
             quick: false,
             threads: Some(threads),
+            figures: true,
         };
         let one = run(&exps, &params(1), &crate::runner::NoStore, |_, _| {}).unwrap();
         let two = run(&exps, &params(2), &crate::runner::NoStore, |_, _| {}).unwrap();

@@ -1,0 +1,107 @@
+//! Experiments from Python: the bindings of `goalrl-repro` (experiments and the pipeline) are
+//! all in this file.
+//!
+//! `run` does what `goalrl run` does up to `results.json` — load and validate every experiment,
+//! then the library's pipeline ([`goalrl_repro::pipeline::run`]: budgets and output clashes
+//! checked, every trial run in a rayon pool of the given size without the GIL, results
+//! assembled) — and returns that file's JSON text. The
+//! same configuration and seed give the same text as the command line, whatever the thread
+//! count. Nothing is written: no journal, tables, figures or report.
+
+use pyo3::prelude::*;
+use std::path::Path;
+
+use goalrl_repro::experiment::{Budget, Experiment};
+use goalrl_repro::pipeline::{self, RunParams};
+use goalrl_repro::runner::NoStore;
+
+use crate::errors::{config, OrPy};
+
+/// Runs experiments and returns `results.json`'s text. Each source is `("path", path)` (a file
+/// or a built-in id), `("toml", text)` or `("json", text)` (a dict from Python: the fields of an
+/// experiment file), relative paths in the latter two starting from `base`.
+#[pyfunction]
+#[pyo3(signature = (sources, trials=None, steps=None, quick=false, threads=None, base=None))]
+pub fn run(
+    py: Python<'_>,
+    sources: Vec<(String, String)>,
+    trials: Option<u32>,
+    steps: Option<u64>,
+    quick: bool,
+    threads: Option<usize>,
+    base: Option<String>,
+) -> PyResult<String> {
+    if sources.is_empty() {
+        return Err(config(
+            "config: no experiment given; fix: give a file, a built-in id or a dict",
+        ));
+    }
+    let mut exps = Vec::new();
+    for (i, (kind, value)) in sources.iter().enumerate() {
+        exps.push(match kind.as_str() {
+            "path" => Experiment::load(value).py()?,
+            "json" => {
+                let origin = if sources.len() == 1 {
+                    "<dict>".to_string()
+                } else {
+                    format!("<dict {i}>")
+                };
+                let v: toml::Value = serde_json::from_str(value)
+                    .map_err(|e| config(format!("{origin}: cannot be written as an experiment file: {e}")))?;
+                let text = toml::to_string(&v)
+                    .map_err(|e| config(format!("{origin}: cannot be written as an experiment file (TOML has no null; leave such keys out): {e}")))?;
+                Experiment::from_toml(&text, &origin, base.as_deref().map(Path::new)).py()?
+            }
+            _ => {
+                let origin = if sources.len() == 1 {
+                    "<dict>".to_string()
+                } else {
+                    format!("<dict {i}>")
+                };
+                Experiment::from_toml(value, &origin, base.as_deref().map(Path::new)).py()?
+            }
+        });
+    }
+    let mut budget = if quick { Budget::QUICK } else { Budget::default() };
+    if trials.is_some() {
+        budget.trials = trials;
+    }
+    if steps.is_some() {
+        budget.steps = steps;
+    }
+    let params = RunParams {
+        budget,
+        quick,
+        threads,
+        figures: false,
+    };
+    pipeline::check(&exps, &params).py()?;
+    // As the command line's --threads: the work is CPU-bound, more threads than cores only cost
+    // memory.
+    let cores = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
+    match threads {
+        Some(0) => {
+            return Err(config(
+                "threads: is 0; fix: omit it for one thread per core, or give at least 1",
+            ));
+        }
+        Some(n) if n > 8 * cores => {
+            return Err(config(format!(
+                "threads: {n} is more than 8 per core ({cores} cores); results do not depend on the thread count; fix: omit it, or give at most {}",
+                8 * cores
+            )));
+        }
+        _ => {}
+    }
+    let results = py.detach(|| -> goalrl::Result<String> {
+        let out = pipeline::run(&exps, &params, &NoStore, |_, _| {})?;
+        Ok(serde_json::to_string_pretty(&out.results).expect("results serialise") + "\n")
+    });
+    results.py()
+}
+
+/// The built-in experiment ids.
+#[pyfunction]
+pub fn builtin_experiments() -> PyResult<Vec<String>> {
+    Ok(Experiment::builtin().py()?.into_iter().map(|e| e.spec.id).collect())
+}

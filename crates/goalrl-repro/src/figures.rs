@@ -1,7 +1,7 @@
 //! Figure data: what each figure of a run draws, computed from the trials, so that any renderer
 //! (the CLI's SVG and PNG, a notebook's plotting library) draws the same numbers.
 //!
-//! The files are [`outputs::figures`]'s: every `[[figure]]` of an experiment, then one
+//! The files are [`crate::outputs::figures`]'s: every `[[figure]]` of an experiment, then one
 //! learning-curve chart over all its rows. This module computes, per figure:
 //!
 //! - **curves** — per window, the share of steps on which the reward was σ, as mean ± sd over

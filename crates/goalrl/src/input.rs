@@ -1,7 +1,7 @@
 //! Checks of user input shared by every loader (catalogs, rule sets, experiments): names that
 //! become file names, words that are drawn into SVG and HTML, and numbers the learner can hold.
 //!
-//! Each check returns the library's [`Error::Invalid`](crate::Error::Invalid) naming the
+//! Each check returns the library's [`Error::Invalid`] naming the
 //! origin, the field and the fix; the limits are listed with their reasons in `docs/LIMITS.md`.
 
 use goalrl_sim::input::{check_id, check_text, ID_FIX, TEXT_FIX};

@@ -1,7 +1,7 @@
 //! The goal layer: turning what the robot experienced into goals (Section 3 of the paper).
 //!
 //! - [`sart`] — the Simplified Adaptive Resonance Theory clustering;
-//! - [`generate`] — experience gathering under a random policy, clustering into state and
+//! - [`generate`](mod@generate) — experience gathering under a random policy, clustering into state and
 //!   event goals, screening against the arena's geometry and bounds, descriptions in words,
 //!   and matching generated goals to a catalog;
 //! - [`opportunity`] — where in an arena a goal's sensor pattern can be read at all (the

@@ -4,7 +4,7 @@
 //! paper's experiments are organised (the `goalrl-repro` crate):
 //!
 //! - [`space`] — the state vector's attributes and the learning state's bins (Section 4);
-//! - [`env`] — the [`Environment`] trait and the e-puck environment over the simulator;
+//! - [`env`](mod@env) — the [`Environment`] trait and the e-puck environment over the simulator;
 //! - [`goal`] — goals and catalogs: the target a reward is computed against (Tables 1 and 4);
 //! - [`reward`] — distances, the four goal-type rewards (Equations 4–7) and compound if-then
 //!   rules ([`reward::compound`], checked by [`reward::rulecheck`]);

@@ -34,8 +34,10 @@ pub use geometry::{wrap_angle, Circle, Segment, Vec2};
 pub use params::{EpuckParams, IrMount, IrParams, MotorModel, MotorParams};
 pub use sim::{arc, Readings, RobotState, Simulator, Wheel, LEFT, RIGHT};
 
-/// The generator the simulator (and the whole project) is tested with: xoshiro256++ from
-/// `rand_xoshiro`, pinned by version so that seeded runs stay bit-identical.
+/// The project's one random generator: xoshiro256++ from `rand_xoshiro`, pinned by version so
+/// that seeded runs stay bit-identical. The simulator is the lowest layer, so the type is
+/// defined here; the learning crate's `goalrl::rng::Rng` is this same type under another name
+/// (an alias, not a second generator), and its seeding helpers and golden-value test cover it.
 pub type SimRng = rand_xoshiro::Xoshiro256PlusPlus;
 
 /// The `rand` crate of [`Simulator::step`]'s generator bound (`rand::Rng`) and of

@@ -385,7 +385,7 @@ impl Simulator {
     }
 
     fn sense_noiseless(&self, state: &mut RobotState) {
-        self.read_sensors(state, None::<&mut rand_xoshiro::Xoshiro256PlusPlus>);
+        self.read_sensors(state, None::<&mut crate::SimRng>);
     }
 
     /// Reads all sensors at the current pose (noise drawn from `rng` when enabled).
@@ -498,7 +498,7 @@ mod tests {
     use crate::arena::ArenaSpec;
     use crate::params::MotorParams;
     use rand::SeedableRng;
-    use rand_xoshiro::Xoshiro256PlusPlus;
+    use crate::SimRng;
     use std::f64::consts::PI;
 
     fn instant() -> EpuckParams {
@@ -633,7 +633,7 @@ mod tests {
     #[test]
     fn pushing_into_a_wall_keeps_the_robot_in_place_with_wheels_turning() {
         let sim = sim_in(BOX, instant());
-        let mut rng = Xoshiro256PlusPlus::seed_from_u64(1);
+        let mut rng = SimRng::seed_from_u64(1);
         let mut s = sim.initial_state();
         s.theta = 0.0;
         for _ in 0..2000 {
@@ -653,7 +653,7 @@ mod tests {
     #[test]
     fn the_robot_slides_along_a_wall() {
         let sim = sim_in(BOX, instant());
-        let mut rng = Xoshiro256PlusPlus::seed_from_u64(1);
+        let mut rng = SimRng::seed_from_u64(1);
         let mut s = sim.initial_state();
         s.x = 1.0 - 0.037;
         s.theta = 0.3; // into the wall at an angle

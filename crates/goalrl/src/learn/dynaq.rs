@@ -25,7 +25,7 @@ use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
 
 use crate::error::{Error, Result};
-use crate::rng::{below, Rng};
+use crate::rng::{below, lemire, Rng};
 
 /// Largest state count mapped through a dense index table (else a hash map).
 pub const DENSE_LIMIT: u64 = 1 << 24;
@@ -223,17 +223,6 @@ fn greedy_nan(row: &[f32]) -> usize {
         }
     }
     best.map_or(0, |(i, _)| i)
-}
-
-/// Lemire's multiply-shift of one 32-bit draw `x` into `0..n`; `None` when `x` falls in the
-/// rejection zone (probability below `n / 2³²`), so the result is exactly uniform.
-#[inline(always)]
-fn lemire(x: u32, n: u32) -> Option<u32> {
-    let m = x as u64 * n as u64;
-    if (m as u32) < n && (m as u32) < n.wrapping_neg() % n {
-        return None;
-    }
-    Some((m >> 32) as u32)
 }
 
 /// The `k`-th set bit of `mask`.

@@ -497,8 +497,8 @@ mod tests {
     use super::*;
     use crate::arena::ArenaSpec;
     use crate::params::MotorParams;
-    use rand::SeedableRng;
     use crate::SimRng;
+    use rand::SeedableRng;
     use std::f64::consts::PI;
 
     fn instant() -> EpuckParams {

@@ -274,14 +274,42 @@ fn the_chunked_planner_makes_the_same_updates_as_one_sample_at_a_time_on_the_epu
     // Whole trials through `run_trial`: both agents act too, so the same actions, rewards,
     // metrics and learning curves are required as well as the same final Q-table.
     let cases = [
-        ("open-5m", StateSpace::section4(), ActionSet::section4(), "paper-table1", "G1", GoalType::Maintenance, 25_000),
-        ("obstacles", StateSpace::section4(), ActionSet::section4(), "paper-table4", "aG1", GoalType::Achievement, 25_000),
-        ("maze", StateSpace::section5(), ActionSet::section5(), "section5-goals", "", GoalType::Avoidance, 15_000),
+        (
+            "open-5m",
+            StateSpace::section4(),
+            ActionSet::section4(),
+            "paper-table1",
+            "G1",
+            GoalType::Maintenance,
+            25_000,
+        ),
+        (
+            "obstacles",
+            StateSpace::section4(),
+            ActionSet::section4(),
+            "paper-table4",
+            "aG1",
+            GoalType::Achievement,
+            25_000,
+        ),
+        (
+            "maze",
+            StateSpace::section5(),
+            ActionSet::section5(),
+            "section5-goals",
+            "",
+            GoalType::Avoidance,
+            15_000,
+        ),
     ];
     for (arena, space, actions, catalog, goal, ty, steps) in cases {
         let sim = Simulator::new(Arena::preset(arena).unwrap(), EpuckParams::default()).unwrap();
         let cat = Catalog::load(catalog).unwrap();
-        let g = if goal.is_empty() { &cat.goals[0] } else { cat.get(goal).unwrap() };
+        let g = if goal.is_empty() {
+            &cat.goals[0]
+        } else {
+            cat.get(goal).unwrap()
+        };
         let reward = Primitive::new(ty, g.values.clone(), RewardParams::default(), &space).unwrap();
         let p = DynaQParams::default();
         let na = actions.len();
@@ -293,14 +321,21 @@ fn the_chunked_planner_makes_the_same_updates_as_one_sample_at_a_time_on_the_epu
         let rc = run_trial(&mut env_c, &reward, &mut chunked, steps, 1000, &mut rng_c, |_, _, _| {});
         let rp = run_trial(&mut env_p, &reward, &mut plain, steps, 1000, &mut rng_p, |_, _, _| {});
         assert_eq!(rc, rp, "{arena}: the trials differ");
-        assert!(rc.metrics.m2 > 0.0 || ty == GoalType::Achievement, "{arena}: a trial that rewards something");
+        assert!(
+            rc.metrics.m2 > 0.0 || ty == GoalType::Achievement,
+            "{arena}: a trial that rewards something"
+        );
         assert_eq!(env_c.robot(), env_p.robot(), "{arena}");
         if let Some(d) = first_difference(&chunked, &plain, space.num_states(), na) {
             panic!("{arena}: Q{d:?} (state, action, chunked, one at a time) differ");
         }
         assert_eq!(chunked.updates(), plain.updates);
         assert_eq!(chunked.updates(), steps * (1 + p.planning_steps as u64));
-        assert!(plain.observed.len() > 50, "{arena}: the trial visited {} states", plain.observed.len());
+        assert!(
+            plain.observed.len() > 50,
+            "{arena}: the trial visited {} states",
+            plain.observed.len()
+        );
         assert_eq!(rng_c.next_u64(), rng_p.next_u64(), "{arena}");
     }
 }

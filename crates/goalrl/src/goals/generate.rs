@@ -8,7 +8,8 @@
 //!    binary sensors); events over `[-b, b]` with `b` the largest change one step can cause
 //!    ([`EventBounds`]: ~1.57 rad/s for a wheel, ~0.16 rad for θ, 1 for a sensor), so that
 //!    the vigilance means the same fraction of what one action can do. Angle changes are
-//!    wrapped (turning across ±π is a small event).
+//!    wrapped (turning across ±π is a small event; [`StateSpace::event`] — rewards wrap them
+//!    only with the angle-aware distance, as [`crate::space`] explains).
 //! 3. **Centres**: a centre is the mean of its cluster; binary attributes are then shifted to the
 //!    nearest valid value (0/1 for states, −1/0/1 for events) and continuous ones rounded to
 //!    0.1, as the paper prints them — the paper's suggested fix for hybrid centroids
@@ -32,7 +33,7 @@ use std::collections::BTreeMap;
 
 use goalrl_sim::Simulator;
 
-use crate::env::{ActionSet, Environment, EpuckEnv, Observable};
+use crate::env::{ActionSet, Environment, EpuckEnv};
 use crate::error::{Error, Result};
 use crate::goal::{Catalog, Goal, GoalKind, SpaceRef};
 use crate::opportunity::geometric_map;
@@ -108,21 +109,12 @@ pub fn gather(env: &mut EpuckEnv, steps: u64, seed: u64) -> Experience {
     let mut events = Vec::with_capacity(steps as usize * dim);
     let mut prev = env.observation().to_vec();
     let n = env.num_actions() as u32;
-    let angles: Vec<bool> = (0..dim).map(|i| env.space().is_angle(i)).collect();
     for _ in 0..steps {
         env.step(below(&mut r, n) as usize);
         let cur = env.observation();
         states.extend_from_slice(cur);
         // An angle's change is wrapped: turning across ±π is a small event, not a 2π one.
-        events.extend(cur.iter().zip(&prev).zip(&angles).map(
-            |((c, p), &a)| {
-                if a {
-                    goalrl_sim::wrap_angle(c - p)
-                } else {
-                    c - p
-                }
-            },
-        ));
+        events.extend(env.space().event(&prev, cur));
         prev.copy_from_slice(cur);
     }
     Experience { dim, states, events }
@@ -145,10 +137,10 @@ fn ranges(space: &StateSpace) -> Vec<(f64, f64)> {
 fn snap(space: &StateSpace, kind: GoalKind, c: &[f64]) -> Vec<f64> {
     c.iter()
         .zip(&space.attributes)
-        .map(|(&v, a)| match (a.binning, kind) {
-            (Binning::Binary, GoalKind::State) => v.round().clamp(0.0, 1.0),
-            (Binning::Binary, GoalKind::Event) => v.round().clamp(-1.0, 1.0),
-            _ => {
+        .map(|(&v, a)| match (a.is_binary(), kind) {
+            (true, GoalKind::State) => v.round().clamp(0.0, 1.0),
+            (true, GoalKind::Event) => v.round().clamp(-1.0, 1.0),
+            (false, _) => {
                 let r = (v * 10.0).round() / 10.0;
                 if r == 0.0 {
                     0.0
@@ -187,12 +179,8 @@ impl EventBounds {
                         for _ in 0..k {
                             env.step(act);
                             let cur = env.observation();
-                            for i in 0..dim {
-                                let mut d = cur[i] - prev[i];
-                                if space.is_angle(i) {
-                                    d = goalrl_sim::geometry::wrap_angle(d);
-                                }
-                                max[i] = max[i].max(d.abs());
+                            for (m, d) in max.iter_mut().zip(space.event(&prev, cur)) {
+                                *m = m.max(d.abs());
                             }
                             prev.copy_from_slice(cur);
                         }
@@ -205,10 +193,14 @@ impl EventBounds {
         let max_change = max
             .iter()
             .zip(&space.attributes)
-            .map(|(&m, a)| match a.binning {
-                Binning::Binary => 1.0,
-                _ if matches!(Observable::from_name(&a.name), Some(Observable::WheelSpeed(_))) => m + count,
-                _ => m * 1.05,
+            .map(|(&m, a)| {
+                if a.is_binary() {
+                    1.0
+                } else if a.is_wheel_speed() {
+                    m + count
+                } else {
+                    m * 1.05
+                }
             })
             .collect();
         Ok(EventBounds { max_change })
@@ -279,14 +271,9 @@ fn screen(sc: &Screen, kind: GoalKind, values: &[f64], free: &[bool], cluster: u
         GoalKind::State => {
             // The attributes the geometry is asked about: the constrained ones, without θ (the
             // geometric map samples every orientation).
-            let theta = |i: usize| Observable::from_name(&space.attributes[i].name) == Some(Observable::Theta);
+            let theta = |i: usize| space.attributes[i].is_heading();
             let (space, values) = &restrict(space, values, |i| is_free(i) || theta(i));
-            let any_sensor = space.attributes.iter().any(|a| {
-                matches!(
-                    Observable::from_name(&a.name),
-                    Some(Observable::Ir(_) | Observable::Ground(_))
-                )
-            });
+            let any_sensor = space.attributes.iter().any(|a| a.is_sensor());
             if !any_sensor {
                 return None;
             }

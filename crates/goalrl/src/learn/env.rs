@@ -37,60 +37,9 @@ pub trait Environment {
     }
 }
 
-/// What one state attribute reads from the robot, by name.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Observable {
-    /// Measured right (`wR`) or left (`wL`) wheel speed, rad/s.
-    WheelSpeed(usize),
-    /// Wheel direction, 1 = forward (measured speed ≥ 0): `wR_dir`, `wL_dir`.
-    WheelDir(usize),
-    /// Orientation θ in `[-π, π]`: `theta`.
-    Theta,
-    /// Binary IR sensor ps`i`: `sL` (ps5), `sR` (ps2), `sFL` (ps7), `sFR` (ps0), `sRL` (ps4),
-    /// `sRR` (ps3), or `ps0`..`ps7`.
-    Ir(usize),
-    /// Ground sensor: `gL` (gs0), `gC` (gs1), `gR` (gs2); 1 = dark.
-    Ground(usize),
-    /// Position x or y, metres (`x`, `y`), for spaces of one's own.
-    Position(usize),
-}
+pub use crate::space::Observable;
 
 impl Observable {
-    /// The observable an attribute name stands for.
-    pub fn from_name(name: &str) -> Option<Self> {
-        use Observable::*;
-        Some(match name {
-            "wR" => WheelSpeed(RIGHT),
-            "wL" => WheelSpeed(LEFT),
-            "wR_dir" => WheelDir(RIGHT),
-            "wL_dir" => WheelDir(LEFT),
-            "theta" => Theta,
-            "sL" => Ir(5),
-            "sR" => Ir(2),
-            "sFL" => Ir(7),
-            "sFR" => Ir(0),
-            "sRL" => Ir(4),
-            "sRR" => Ir(3),
-            "gL" => Ground(0),
-            "gC" => Ground(1),
-            "gR" => Ground(2),
-            "x" => Position(0),
-            "y" => Position(1),
-            _ => {
-                let n = name.strip_prefix("ps")?.parse::<usize>().ok()?;
-                if n < 8 {
-                    Ir(n)
-                } else {
-                    return None;
-                }
-            }
-        })
-    }
-
-    /// The names understood by [`Observable::from_name`].
-    pub const NAMES: &'static str =
-        "wR, wL, wR_dir, wL_dir, theta, sL, sR, sFL, sFR, sRL, sRR, ps0..ps7, gL, gC, gR, x, y";
-
     /// Reads this observable from the robot.
     #[inline]
     pub fn read(&self, r: &RobotState) -> f64 {
@@ -255,7 +204,7 @@ impl EpuckEnv {
             .iter()
             .enumerate()
             .map(|(i, a)| {
-                Observable::from_name(&a.name).ok_or_else(|| {
+                a.observable().ok_or_else(|| {
                     Error::invalid(
                         &space.name,
                         format!("attributes[{i}].name"),

@@ -6,11 +6,99 @@
 //! the bin numbers are combined in mixed radix into one integer, the Q-table's index. Rewards,
 //! events and distances can be computed on either (`RewardParams::on`); on the learning state
 //! each attribute is replaced by its bin's representative value ([`Binning::representative`]).
+//!
+//! **What an attribute is** is decided here and nowhere else: whether it is an angle
+//! ([`Attribute::is_angle`], the `angle` flag of the file), binary ([`Attribute::is_binary`], its
+//! binning), and what it reads from the robot ([`Attribute::observable`], from its name:
+//! [`Attribute::is_heading`], [`Attribute::is_wheel_speed`], [`Attribute::is_sensor`]). The
+//! environment, goal generation, screening and the opportunity maps ask these methods instead
+//! of matching names themselves.
+//!
+//! **Events.** The event of a step, `E_t = S_t − S_{t−1}` (the paper's Section 3.4, Equation
+//! 7), is computed attribute by attribute by [`change`], the one definition in the crate. Its
+//! one choice is whether an angle's change is wrapped to `[-π, π]`, and the callers make it
+//! differently on purpose, as the results always have:
+//!
+//! - rewards (`Distance::event`, Equation 7) wrap only with the angle-aware distance; with the
+//!   paper's Euclidean distance the event is the plain difference as printed, so a turn across
+//!   ±π is a change of about ±2π (wrapping it there would change the published results);
+//! - goal generation (experience gathering, [`StateSpace::event`]) and screening's one-step
+//!   bounds always wrap, so that a small turn across ±π clusters with the other small turns
+//!   and is bounded by what one step can turn.
 
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
+use goalrl_sim::{LEFT, RIGHT};
+
 use crate::error::{Error, Result};
+
+/// One attribute's part of the event `E_t = S_t − S_{t−1}` (Section 3.4): `cur − prev`, wrapped
+/// to `[-π, π]` when `wrap` is true (for an angle, when the caller wraps angles; see the module
+/// documentation for who does).
+#[inline(always)]
+pub fn change(prev: f64, cur: f64, wrap: bool) -> f64 {
+    if wrap {
+        goalrl_sim::wrap_angle(cur - prev)
+    } else {
+        cur - prev
+    }
+}
+
+/// What one state attribute reads from the robot, by name.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Observable {
+    /// Measured right (`wR`) or left (`wL`) wheel speed, rad/s.
+    WheelSpeed(usize),
+    /// Wheel direction, 1 = forward (measured speed ≥ 0): `wR_dir`, `wL_dir`.
+    WheelDir(usize),
+    /// Orientation θ in `[-π, π]`: `theta`.
+    Theta,
+    /// Binary IR sensor ps`i`: `sL` (ps5), `sR` (ps2), `sFL` (ps7), `sFR` (ps0), `sRL` (ps4),
+    /// `sRR` (ps3), or `ps0`..`ps7`.
+    Ir(usize),
+    /// Ground sensor: `gL` (gs0), `gC` (gs1), `gR` (gs2); 1 = dark.
+    Ground(usize),
+    /// Position x or y, metres (`x`, `y`), for spaces of one's own.
+    Position(usize),
+}
+
+impl Observable {
+    /// The observable an attribute name stands for.
+    pub fn from_name(name: &str) -> Option<Self> {
+        use Observable::*;
+        Some(match name {
+            "wR" => WheelSpeed(RIGHT),
+            "wL" => WheelSpeed(LEFT),
+            "wR_dir" => WheelDir(RIGHT),
+            "wL_dir" => WheelDir(LEFT),
+            "theta" => Theta,
+            "sL" => Ir(5),
+            "sR" => Ir(2),
+            "sFL" => Ir(7),
+            "sFR" => Ir(0),
+            "sRL" => Ir(4),
+            "sRR" => Ir(3),
+            "gL" => Ground(0),
+            "gC" => Ground(1),
+            "gR" => Ground(2),
+            "x" => Position(0),
+            "y" => Position(1),
+            _ => {
+                let n = name.strip_prefix("ps")?.parse::<usize>().ok()?;
+                if n < 8 {
+                    Ir(n)
+                } else {
+                    return None;
+                }
+            }
+        })
+    }
+
+    /// The names understood by [`Observable::from_name`].
+    pub const NAMES: &'static str =
+        "wR, wL, wR_dir, wL_dir, theta, sL, sR, sFL, sFR, sRL, sRR, ps0..ps7, gL, gC, gR, x, y";
+}
 
 /// How an attribute is discretised.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -82,13 +170,48 @@ impl Binning {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Attribute {
-    /// The name, which also says what is observed (see [`crate::env::Observable`]).
+    /// The name, which also says what is observed ([`Attribute::observable`]).
     pub name: String,
     /// How it is discretised.
     pub binning: Binning,
     /// Whether the value is an angle in `[-π, π]` (for angle-aware distances).
     #[serde(default)]
     pub angle: bool,
+}
+
+impl Attribute {
+    /// Whether the value is an angle in `[-π, π]` (the `angle` flag).
+    #[inline]
+    pub fn is_angle(&self) -> bool {
+        self.angle
+    }
+
+    /// Whether the attribute is binary (0 or 1, [`Binning::Binary`]).
+    #[inline]
+    pub fn is_binary(&self) -> bool {
+        matches!(self.binning, Binning::Binary)
+    }
+
+    /// What the attribute reads from the robot, by its name; `None` for a name the e-puck does
+    /// not observe.
+    pub fn observable(&self) -> Option<Observable> {
+        Observable::from_name(&self.name)
+    }
+
+    /// Whether the attribute is the robot's orientation θ.
+    pub fn is_heading(&self) -> bool {
+        self.observable() == Some(Observable::Theta)
+    }
+
+    /// Whether the attribute is a measured wheel speed (`wR`, `wL`).
+    pub fn is_wheel_speed(&self) -> bool {
+        matches!(self.observable(), Some(Observable::WheelSpeed(_)))
+    }
+
+    /// Whether the attribute is a sensor of the surroundings: an IR proximity or a ground sensor.
+    pub fn is_sensor(&self) -> bool {
+        matches!(self.observable(), Some(Observable::Ir(_) | Observable::Ground(_)))
+    }
 }
 
 /// An ordered list of named attributes.
@@ -221,9 +344,25 @@ impl StateSpace {
             .collect()
     }
 
-    /// Whether attribute `i` is an angle.
+    /// Whether attribute `i` is an angle ([`Attribute::is_angle`]).
     pub fn is_angle(&self, i: usize) -> bool {
-        self.attributes[i].angle
+        self.attributes[i].is_angle()
+    }
+
+    /// Per attribute, whether it is an angle ([`Attribute::is_angle`]).
+    pub fn angles(&self) -> Vec<bool> {
+        self.attributes.iter().map(Attribute::is_angle).collect()
+    }
+
+    /// The event `E_t` of the step from `prev` to `cur`, attribute by attribute, every angle's
+    /// change wrapped to `[-π, π]` ([`change`]): the events goal generation gathers and screening
+    /// bounds. (Rewards wrap only with the angle-aware distance; see the module documentation.)
+    pub fn event<'a>(&'a self, prev: &'a [f64], cur: &'a [f64]) -> impl Iterator<Item = f64> + 'a {
+        debug_assert!(prev.len() == self.len() && cur.len() == self.len());
+        self.attributes
+            .iter()
+            .zip(prev.iter().zip(cur))
+            .map(|(a, (&p, &c))| change(p, c, a.is_angle()))
     }
 
     /// Checks bins and ranges; `origin` names the file in errors.
@@ -308,6 +447,47 @@ mod tests {
         assert!((v[0] - (PI - w / 2.0)).abs() < 1e-12);
         assert!((v[1] - (-2.0 * w)).abs() < 1e-12, "{}", v[1]);
         assert_eq!(&v[2..], &[0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0]);
+    }
+
+    #[test]
+    fn attributes_say_what_they_are() {
+        let s = StateSpace::section4();
+        let a = &s.attributes;
+        assert!(a[0].is_wheel_speed() && a[1].is_wheel_speed() && !a[2].is_wheel_speed());
+        assert!(a[2].is_heading() && a[2].is_angle() && !a[0].is_angle());
+        assert!(a[3..].iter().all(|x| x.is_binary() && x.is_sensor()));
+        assert!(!a[0].is_binary() && !a[2].is_sensor());
+        assert_eq!(
+            s.angles(),
+            [false, false, true, false, false, false, false, false, false]
+        );
+        let s5 = StateSpace::section5();
+        assert!(s5.attributes[..2]
+            .iter()
+            .all(|x| x.is_binary() && !x.is_sensor() && !x.is_wheel_speed()));
+        assert!(s5.attributes[8..].iter().all(|x| x.is_sensor()), "ground sensors");
+        let odd = Attribute {
+            name: "voltage".into(),
+            binning: Binning::Binary,
+            angle: false,
+        };
+        assert_eq!(odd.observable(), None);
+        assert!(!odd.is_sensor() && !odd.is_heading());
+    }
+
+    #[test]
+    fn events_wrap_angles_where_the_caller_asks() {
+        // A turn from 3.1 to −3.1 rad is a change of 2π − 6.2 ≈ 0.083 rad when wrapped.
+        let w = 2.0 * PI - 6.2;
+        assert!((change(3.1, -3.1, true) - w).abs() < 1e-12);
+        assert_eq!(change(3.1, -3.1, false), -6.2);
+        assert_eq!(change(0.5, 2.0, true), 1.5);
+        let s = StateSpace::section4();
+        let prev = [1.0, 2.0, 3.1, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0];
+        let cur = [1.5, 1.0, -3.1, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+        let e: Vec<f64> = s.event(&prev, &cur).collect();
+        assert_eq!((e[0], e[1], e[3], e[4]), (0.5, -1.0, 1.0, -1.0));
+        assert!((e[2] - w).abs() < 1e-12, "θ is wrapped: {}", e[2]);
     }
 
     #[test]

@@ -24,7 +24,7 @@ pub mod rulecheck;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
-use crate::space::{Binning, StateSpace};
+use crate::space::{change, Binning, StateSpace};
 
 /// How far a state (or event) is from a goal.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
@@ -105,6 +105,12 @@ impl Distance {
     }
 
     /// `d(E, g)` over the attributes `idx`, components read through `prev(i)` and `cur(i)`.
+    ///
+    /// The event is [`crate::space::change`], the crate's one definition of `E_t`. Angles are
+    /// wrapped only with [`Distance::AngleAware`]: with the other distances Equation 7's
+    /// `E_t = S_t − S_{t−1}` is taken as printed, a turn across ±π being a change of about ±2π.
+    /// Goal generation wraps always (`crate::space` explains the difference, which is kept on
+    /// purpose: wrapping here would change the published results).
     #[inline]
     pub fn event_with(
         &self,
@@ -114,21 +120,12 @@ impl Distance {
         g: &[f64],
         angles: &[bool],
     ) -> f64 {
+        // Two calls rather than one test per attribute, so that the common case compiles to
+        // plain differences.
         if matches!(self, Distance::AngleAware) {
-            self.eval_with(
-                idx,
-                |i| {
-                    if angles[i] {
-                        wrap(cur(i) - prev(i))
-                    } else {
-                        cur(i) - prev(i)
-                    }
-                },
-                g,
-                angles,
-            )
+            self.eval_with(idx, |i| change(prev(i), cur(i), angles[i]), g, angles)
         } else {
-            self.eval_with(idx, |i| cur(i) - prev(i), g, angles)
+            self.eval_with(idx, |i| change(prev(i), cur(i), false), g, angles)
         }
     }
 
@@ -415,7 +412,7 @@ impl Primitive {
             ty,
             avoidance: AvoidanceMode::Combined,
             goal,
-            angles: (0..space.len()).map(|i| space.is_angle(i)).collect(),
+            angles: space.angles(),
             active: (0..space.len()).collect(),
             view: View::new(params.on, space),
             params,
@@ -686,7 +683,7 @@ mod tests {
     #[test]
     fn angle_aware_distance_wraps_theta() {
         let s = StateSpace::section4();
-        let angles: Vec<bool> = (0..9).map(|i| s.is_angle(i)).collect();
+        let angles = s.angles();
         let mut a = [0.0; 9];
         let mut b = [0.0; 9];
         a[2] = 3.1;

@@ -243,6 +243,250 @@ fn v(p: [f64; 2]) -> Vec2 {
     Vec2::new(p[0], p[1])
 }
 
+/// The field checks every shape shares, with the file's name for the messages.
+struct Check<'a> {
+    origin: &'a str,
+}
+
+impl Check<'_> {
+    fn bad(&self, field: String, problem: String, fix: &str) -> SimError {
+        SimError::Invalid {
+            file: self.origin.to_string(),
+            field,
+            problem,
+            fix: fix.to_string(),
+        }
+    }
+
+    /// Angles in degrees: finite.
+    fn finite_angle(&self, field: String, xs: &[f64]) -> Result<(), SimError> {
+        if xs.iter().all(|x| x.is_finite()) {
+            Ok(())
+        } else {
+            Err(self.bad(
+                field,
+                "is not a finite number".into(),
+                "write a finite number of degrees (no nan or inf)",
+            ))
+        }
+    }
+
+    /// Coordinates: finite and within MAX_EXTENT of the origin, so that sizes, rays and grids
+    /// computed from them stay finite and small (an absurd size is refused as such, not as an
+    /// arena that happens to be open).
+    fn finite(&self, field: String, xs: &[f64]) -> Result<(), SimError> {
+        match xs.iter().find(|x| !(x.is_finite() && x.abs() <= MAX_EXTENT)) {
+            None => Ok(()),
+            Some(x) if x.is_finite() => Err(self.bad(
+                field,
+                format!("is {x:e} m, beyond the ±{MAX_EXTENT} m an arena may span"),
+                "give coordinates in metres within ±1000 (the e-puck is 7 cm across)",
+            )),
+            Some(_) => Err(self.bad(
+                field,
+                "is not a finite number".into(),
+                "write a finite number of metres (no nan or inf)",
+            )),
+        }
+    }
+
+    /// Sizes: finite, positive, at most twice MAX_EXTENT.
+    fn positive(&self, field: String, x: f64) -> Result<(), SimError> {
+        if x.is_finite() && x > 0.0 && x <= 2.0 * MAX_EXTENT {
+            Ok(())
+        } else if x.is_finite() && x > 0.0 {
+            Err(self.bad(
+                field,
+                format!("is {x:e} m, beyond the {} m an arena may span", 2.0 * MAX_EXTENT),
+                "give a size in metres of at most 2000",
+            ))
+        } else {
+            Err(self.bad(field, format!("must be > 0, got {x}"), "give a positive size in metres"))
+        }
+    }
+
+    /// A polyline's points: at least two, every coordinate [`finite`](Self::finite).
+    fn polyline(&self, field: String, points: &[[f64; 2]], fix: &str) -> Result<(), SimError> {
+        if points.len() < 2 {
+            return Err(self.bad(field, format!("has {} point(s)", points.len()), fix));
+        }
+        let flat: Vec<f64> = points.iter().flatten().copied().collect();
+        self.finite(field, &flat)
+    }
+}
+
+/// The segments joining consecutive points, and the last to the first when `closed` (and there
+/// are more than two points).
+fn polyline(points: &[[f64; 2]], closed: bool) -> Vec<Segment> {
+    let mut segs: Vec<Segment> = points.windows(2).map(|p| Segment::new(v(p[0]), v(p[1]))).collect();
+    if closed && points.len() > 2 {
+        segs.push(Segment::new(v(points[points.len() - 1]), v(points[0])));
+    }
+    segs
+}
+
+/// The four sides of the quadrilateral `corners`, in order.
+fn outline(corners: [Vec2; 4]) -> [Segment; 4] {
+    std::array::from_fn(|i| Segment::new(corners[i], corners[(i + 1) % 4]))
+}
+
+/// Bounds of everything solid, and the start position.
+fn bounds<'a>(segments: &[Segment], circles: impl Iterator<Item = &'a Circle>, start: Vec2) -> (Vec2, Vec2) {
+    let mut lo = Vec2::new(f64::INFINITY, f64::INFINITY);
+    let mut hi = Vec2::new(f64::NEG_INFINITY, f64::NEG_INFINITY);
+    let mut grow = |p: Vec2| {
+        lo = Vec2::new(lo.x.min(p.x), lo.y.min(p.y));
+        hi = Vec2::new(hi.x.max(p.x), hi.y.max(p.y));
+    };
+    for s in segments {
+        grow(s.a);
+        grow(s.b);
+    }
+    for c in circles {
+        grow(c.c - Vec2::new(c.r, c.r));
+        grow(c.c + Vec2::new(c.r, c.r));
+    }
+    grow(start);
+    (lo, hi)
+}
+
+impl RectangleSpec {
+    /// `rectangle[i]`: finite corners, `max` above `min` on both axes.
+    fn check(&self, c: &Check, i: usize) -> Result<(), SimError> {
+        let (min, max) = (self.min, self.max);
+        c.finite(format!("rectangle[{i}]"), &[min[0], min[1], max[0], max[1]])?;
+        if !(max[0] > min[0] && max[1] > min[1]) {
+            return Err(c.bad(
+                format!("rectangle[{i}].max"),
+                "must be greater than min on both axes".into(),
+                "swap min and max or fix the corner coordinates",
+            ));
+        }
+        Ok(())
+    }
+
+    /// The outline's four walls, counter-clockwise from `min`.
+    fn segments(&self) -> [Segment; 4] {
+        let (a, b) = (self.min, self.max);
+        outline([[a[0], a[1]], [b[0], a[1]], [b[0], b[1]], [a[0], b[1]]].map(v))
+    }
+}
+
+impl WallSpec {
+    /// `wall[i]`: two or more finite points.
+    fn check(&self, c: &Check, i: usize) -> Result<(), SimError> {
+        c.polyline(
+            format!("wall[{i}].points"),
+            &self.points,
+            "give at least two points, e.g. points = [[0, 0], [1, 0]]",
+        )
+    }
+
+    /// The polyline's segments.
+    fn segments(&self) -> Vec<Segment> {
+        polyline(&self.points, self.closed)
+    }
+}
+
+impl EnclosureSpec {
+    /// `enclosure[i]`: a finite centre, a positive radius.
+    fn check(&self, c: &Check, i: usize) -> Result<(), SimError> {
+        c.finite(format!("enclosure[{i}].center"), &self.center)?;
+        c.positive(format!("enclosure[{i}].radius"), self.radius)
+    }
+
+    fn circle(&self) -> Circle {
+        Circle {
+            c: v(self.center),
+            r: self.radius,
+        }
+    }
+}
+
+impl CylinderSpec {
+    /// `cylinder[i]`: a finite centre, a positive radius.
+    fn check(&self, c: &Check, i: usize) -> Result<(), SimError> {
+        c.finite(format!("cylinder[{i}].center"), &self.center)?;
+        c.positive(format!("cylinder[{i}].radius"), self.radius)
+    }
+
+    fn circle(&self) -> Circle {
+        Circle {
+            c: v(self.center),
+            r: self.radius,
+        }
+    }
+}
+
+impl BoxSpec {
+    /// `box[i]`: a finite centre and angle, positive sizes.
+    fn check(&self, c: &Check, i: usize) -> Result<(), SimError> {
+        c.finite(format!("box[{i}].center"), &self.center)?;
+        c.finite_angle(format!("box[{i}].angle_deg"), &[self.angle_deg])?;
+        c.positive(format!("box[{i}].size[0]"), self.size[0])?;
+        c.positive(format!("box[{i}].size[1]"), self.size[1])
+    }
+
+    /// The box's four sides, rotated about its centre.
+    fn segments(&self) -> [Segment; 4] {
+        let (c, s) = (self.angle_deg.to_radians().cos(), self.angle_deg.to_radians().sin());
+        let (hx, hy) = (self.size[0] / 2.0, self.size[1] / 2.0);
+        outline(
+            [(-hx, -hy), (hx, -hy), (hx, hy), (-hx, hy)].map(|(x, y)| v(self.center) + Vec2::new(x, y).rotate(c, s)),
+        )
+    }
+}
+
+impl TrackSpec {
+    /// `track[i]`: two or more finite points, a positive width.
+    fn check(&self, c: &Check, i: usize) -> Result<(), SimError> {
+        c.polyline(format!("track[{i}].points"), &self.points, "give at least two points")?;
+        c.positive(format!("track[{i}].width"), self.width)
+    }
+
+    fn track(&self) -> Track {
+        Track::Polyline {
+            segments: polyline(&self.points, self.closed),
+            half_width: self.width / 2.0,
+        }
+    }
+}
+
+impl RingSpec {
+    /// `ring[i]`: a finite centre, a positive radius and width.
+    fn check(&self, c: &Check, i: usize) -> Result<(), SimError> {
+        c.finite(format!("ring[{i}].center"), &self.center)?;
+        c.positive(format!("ring[{i}].radius"), self.radius)?;
+        c.positive(format!("ring[{i}].width"), self.width)
+    }
+
+    fn track(&self) -> Track {
+        Track::Ring {
+            center: v(self.center),
+            radius: self.radius,
+            half_width: self.width / 2.0,
+        }
+    }
+}
+
+impl StartSpec {
+    /// `start`: a finite position and heading (whether the robot fits there is checked on the
+    /// compiled geometry, [`ArenaSpec::check_start_pose`]).
+    fn check(&self, c: &Check) -> Result<(), SimError> {
+        c.finite("start".into(), &[self.x, self.y])?;
+        c.finite_angle("start.theta_deg".into(), &[self.theta_deg])
+    }
+
+    fn position(&self) -> Vec2 {
+        Vec2::new(self.x, self.y)
+    }
+
+    /// `(x, y, θ)`, θ in radians.
+    fn pose(&self) -> (f64, f64, f64) {
+        (self.x, self.y, self.theta_deg.to_radians())
+    }
+}
+
 impl ArenaSpec {
     /// Parses TOML text; `origin` names the file in error messages.
     pub fn from_toml(text: &str, origin: &str) -> Result<Self, SimError> {
@@ -254,132 +498,65 @@ impl ArenaSpec {
 
     /// Checks every field: finite numbers, positive sizes, enough points, a start pose that is
     /// free and enclosed. `body_radius` is the robot's, for the start-pose check.
+    ///
+    /// One step per kind of entry, the first error returned: the texts, then each shape kind
+    /// (rectangles, walls, enclosures, cylinders, boxes, tracks, rings: each kind's `check`),
+    /// the start pose's numbers, that there are walls at all, and last the start pose against
+    /// the compiled geometry (the robot fits there, and the walls enclose it).
     pub fn validate(&self, origin: &str, body_radius: f64) -> Result<(), SimError> {
-        let bad = |field: String, problem: String, fix: &str| SimError::Invalid {
-            file: origin.to_string(),
-            field,
-            problem,
-            fix: fix.to_string(),
-        };
-        let finite_angle = |field: String, xs: &[f64]| -> Result<(), SimError> {
-            if xs.iter().all(|x| x.is_finite()) {
-                Ok(())
-            } else {
-                Err(bad(
-                    field,
-                    "is not a finite number".into(),
-                    "write a finite number of degrees (no nan or inf)",
-                ))
-            }
-        };
-        // Coordinates: finite and within MAX_EXTENT of the origin, so that sizes, rays and grids
-        // computed from them stay finite and small (an absurd size is refused as such, not as
-        // an arena that happens to be open).
-        let finite = |field: String, xs: &[f64]| -> Result<(), SimError> {
-            match xs.iter().find(|x| !(x.is_finite() && x.abs() <= MAX_EXTENT)) {
-                None => Ok(()),
-                Some(x) if x.is_finite() => Err(bad(
-                    field,
-                    format!("is {x:e} m, beyond the ±{MAX_EXTENT} m an arena may span"),
-                    "give coordinates in metres within ±1000 (the e-puck is 7 cm across)",
-                )),
-                Some(_) => Err(bad(
-                    field,
-                    "is not a finite number".into(),
-                    "write a finite number of metres (no nan or inf)",
-                )),
-            }
-        };
-        let positive = |field: String, x: f64| -> Result<(), SimError> {
-            if x.is_finite() && x > 0.0 && x <= 2.0 * MAX_EXTENT {
-                Ok(())
-            } else if x.is_finite() && x > 0.0 {
-                Err(bad(
-                    field,
-                    format!("is {x:e} m, beyond the {} m an arena may span", 2.0 * MAX_EXTENT),
-                    "give a size in metres of at most 2000",
-                ))
-            } else {
-                Err(bad(
-                    field,
-                    format!("must be > 0, got {x}"),
-                    "give a positive size in metres",
-                ))
-            }
-        };
-        if self.name.trim().is_empty() {
-            return Err(bad("name".into(), "is empty".into(), "give the arena a name"));
-        }
-        for (field, text) in [("name", &self.name), ("description", &self.description)] {
-            crate::input::check_text(text).map_err(|p| bad(field.into(), p, crate::input::TEXT_FIX))?;
-        }
+        let c = Check { origin };
+        self.check_texts(&c)?;
         for (i, r) in self.rectangle.iter().enumerate() {
-            finite(format!("rectangle[{i}]"), &[r.min[0], r.min[1], r.max[0], r.max[1]])?;
-            if !(r.max[0] > r.min[0] && r.max[1] > r.min[1]) {
-                return Err(bad(
-                    format!("rectangle[{i}].max"),
-                    "must be greater than min on both axes".into(),
-                    "swap min and max or fix the corner coordinates",
-                ));
-            }
+            r.check(&c, i)?;
         }
         for (i, w) in self.wall.iter().enumerate() {
-            if w.points.len() < 2 {
-                return Err(bad(
-                    format!("wall[{i}].points"),
-                    format!("has {} point(s)", w.points.len()),
-                    "give at least two points, e.g. points = [[0, 0], [1, 0]]",
-                ));
-            }
-            let flat: Vec<f64> = w.points.iter().flatten().copied().collect();
-            finite(format!("wall[{i}].points"), &flat)?;
+            w.check(&c, i)?;
         }
         for (i, e) in self.enclosure.iter().enumerate() {
-            finite(format!("enclosure[{i}].center"), &e.center)?;
-            positive(format!("enclosure[{i}].radius"), e.radius)?;
+            e.check(&c, i)?;
         }
-        for (i, c) in self.cylinder.iter().enumerate() {
-            finite(format!("cylinder[{i}].center"), &c.center)?;
-            positive(format!("cylinder[{i}].radius"), c.radius)?;
+        for (i, cy) in self.cylinder.iter().enumerate() {
+            cy.check(&c, i)?;
         }
         for (i, b) in self.boxes.iter().enumerate() {
-            finite(format!("box[{i}].center"), &b.center)?;
-            finite_angle(format!("box[{i}].angle_deg"), &[b.angle_deg])?;
-            positive(format!("box[{i}].size[0]"), b.size[0])?;
-            positive(format!("box[{i}].size[1]"), b.size[1])?;
+            b.check(&c, i)?;
         }
         for (i, t) in self.track.iter().enumerate() {
-            if t.points.len() < 2 {
-                return Err(bad(
-                    format!("track[{i}].points"),
-                    format!("has {} point(s)", t.points.len()),
-                    "give at least two points",
-                ));
-            }
-            let flat: Vec<f64> = t.points.iter().flatten().copied().collect();
-            finite(format!("track[{i}].points"), &flat)?;
-            positive(format!("track[{i}].width"), t.width)?;
+            t.check(&c, i)?;
         }
         for (i, r) in self.ring.iter().enumerate() {
-            finite(format!("ring[{i}].center"), &r.center)?;
-            positive(format!("ring[{i}].radius"), r.radius)?;
-            positive(format!("ring[{i}].width"), r.width)?;
+            r.check(&c, i)?;
         }
-        finite("start".into(), &[self.start.x, self.start.y])?;
-        finite_angle("start.theta_deg".into(), &[self.start.theta_deg])?;
+        self.start.check(&c)?;
         if self.rectangle.is_empty() && self.wall.is_empty() && self.enclosure.is_empty() {
-            return Err(bad(
+            return Err(c.bad(
                 "rectangle".into(),
                 "the arena has no walls".into(),
                 "add a [[rectangle]] outline, an [[enclosure]] or [[wall]] polylines around the start",
             ));
         }
         // The compiled geometry answers the remaining questions.
-        let arena = self.compile_unchecked();
+        self.check_start_pose(&c, &self.compile_unchecked(), body_radius)
+    }
+
+    /// The name is given, and the name and description are printable text.
+    fn check_texts(&self, c: &Check) -> Result<(), SimError> {
+        if self.name.trim().is_empty() {
+            return Err(c.bad("name".into(), "is empty".into(), "give the arena a name"));
+        }
+        for (field, text) in [("name", &self.name), ("description", &self.description)] {
+            crate::input::check_text(text).map_err(|p| c.bad(field.into(), p, crate::input::TEXT_FIX))?;
+        }
+        Ok(())
+    }
+
+    /// The robot fits at the start pose (no wall or obstacle within its radius), and the start
+    /// is enclosed: rays in every direction from it hit something.
+    fn check_start_pose(&self, c: &Check, arena: &Arena, body_radius: f64) -> Result<(), SimError> {
         let p = Vec2::new(self.start.x, self.start.y);
         if let Some(d) = arena.clearance(p) {
             if d < body_radius {
-                return Err(bad(
+                return Err(c.bad(
                     "start".into(),
                     format!(
                         "the robot (radius {body_radius} m) at ({}, {}) overlaps a wall or obstacle (clearance {d:.4} m)",
@@ -389,12 +566,11 @@ impl ArenaSpec {
                 ));
             }
         }
-        // Enclosed: rays in every direction from the start must hit something.
         for k in 0..32 {
             let a = k as f64 * std::f64::consts::TAU / 32.0;
             let dir = Vec2::new(a.cos(), a.sin());
             if arena.ray(p, dir, 1e6).is_none() {
-                return Err(bad(
+                return Err(c.bad(
                     "start".into(),
                     format!(
                         "the arena is open: a ray from the start at {:.0}° escapes",
@@ -407,84 +583,26 @@ impl ArenaSpec {
         Ok(())
     }
 
+    /// The geometry, without the checks: one step per shape kind, in a fixed order (straight
+    /// walls from rectangles, polylines and boxes; cylinders; enclosures; tracks from polylines
+    /// and rings), then the bounds.
     fn compile_unchecked(&self) -> Arena {
         let mut segments = Vec::new();
         for r in &self.rectangle {
-            let (a, b) = (r.min, r.max);
-            let pts = [[a[0], a[1]], [b[0], a[1]], [b[0], b[1]], [a[0], b[1]]];
-            for i in 0..4 {
-                segments.push(Segment::new(v(pts[i]), v(pts[(i + 1) % 4])));
-            }
+            segments.extend(r.segments());
         }
         for w in &self.wall {
-            for p in w.points.windows(2) {
-                segments.push(Segment::new(v(p[0]), v(p[1])));
-            }
-            if w.closed && w.points.len() > 2 {
-                segments.push(Segment::new(v(w.points[w.points.len() - 1]), v(w.points[0])));
-            }
+            segments.extend(w.segments());
         }
         for b in &self.boxes {
-            let (c, s) = (b.angle_deg.to_radians().cos(), b.angle_deg.to_radians().sin());
-            let (hx, hy) = (b.size[0] / 2.0, b.size[1] / 2.0);
-            let corners: Vec<Vec2> = [(-hx, -hy), (hx, -hy), (hx, hy), (-hx, hy)]
-                .iter()
-                .map(|&(x, y)| v(b.center) + Vec2::new(x, y).rotate(c, s))
-                .collect();
-            for i in 0..4 {
-                segments.push(Segment::new(corners[i], corners[(i + 1) % 4]));
-            }
+            segments.extend(b.segments());
         }
-        let cylinders: Vec<Circle> = self
-            .cylinder
-            .iter()
-            .map(|c| Circle {
-                c: v(c.center),
-                r: c.radius,
-            })
+        let cylinders: Vec<Circle> = self.cylinder.iter().map(CylinderSpec::circle).collect();
+        let enclosures: Vec<Circle> = self.enclosure.iter().map(EnclosureSpec::circle).collect();
+        let tracks: Vec<Track> = (self.track.iter().map(TrackSpec::track))
+            .chain(self.ring.iter().map(RingSpec::track))
             .collect();
-        let enclosures: Vec<Circle> = self
-            .enclosure
-            .iter()
-            .map(|c| Circle {
-                c: v(c.center),
-                r: c.radius,
-            })
-            .collect();
-        let mut tracks = Vec::new();
-        for t in &self.track {
-            let mut segs: Vec<Segment> = t.points.windows(2).map(|p| Segment::new(v(p[0]), v(p[1]))).collect();
-            if t.closed && t.points.len() > 2 {
-                segs.push(Segment::new(v(t.points[t.points.len() - 1]), v(t.points[0])));
-            }
-            tracks.push(Track::Polyline {
-                segments: segs,
-                half_width: t.width / 2.0,
-            });
-        }
-        for r in &self.ring {
-            tracks.push(Track::Ring {
-                center: v(r.center),
-                radius: r.radius,
-                half_width: r.width / 2.0,
-            });
-        }
-        // Bounds of everything solid.
-        let mut lo = Vec2::new(f64::INFINITY, f64::INFINITY);
-        let mut hi = Vec2::new(f64::NEG_INFINITY, f64::NEG_INFINITY);
-        let mut grow = |p: Vec2| {
-            lo = Vec2::new(lo.x.min(p.x), lo.y.min(p.y));
-            hi = Vec2::new(hi.x.max(p.x), hi.y.max(p.y));
-        };
-        for s in &segments {
-            grow(s.a);
-            grow(s.b);
-        }
-        for c in cylinders.iter().chain(&enclosures) {
-            grow(c.c - Vec2::new(c.r, c.r));
-            grow(c.c + Vec2::new(c.r, c.r));
-        }
-        grow(Vec2::new(self.start.x, self.start.y));
+        let bounds = bounds(&segments, cylinders.iter().chain(&enclosures), self.start.position());
         Arena {
             name: self.name.clone(),
             description: self.description.clone(),
@@ -492,8 +610,8 @@ impl ArenaSpec {
             cylinders,
             enclosures,
             tracks,
-            start: (self.start.x, self.start.y, self.start.theta_deg.to_radians()),
-            bounds: (lo, hi),
+            start: self.start.pose(),
+            bounds,
             spec: self.clone(),
         }
     }

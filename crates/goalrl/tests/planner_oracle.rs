@@ -25,7 +25,7 @@
 use std::collections::{BTreeSet, HashMap};
 
 use goalrl::dynaq::{DynaQ, DynaQParams, Epsilon, Planning};
-use goalrl::env::{ActionSet, Environment, EpuckEnv};
+use goalrl::env::{ActionSet, EpuckEnv};
 use goalrl::goal::Catalog;
 use goalrl::rand::{Rng as _, RngExt};
 use goalrl::reward::{GoalType, Primitive, RewardParams};

@@ -1,6 +1,8 @@
 //! Checkers and reference environments, shipped as library code so that users can run them on
 //! their own environments and reward functions (as Gymnasium ships `check_env`).
 
+pub mod bench;
+
 use crate::env::Environment;
 use crate::reward::RewardFunction;
 use crate::space::{Attribute, Binning, StateSpace};

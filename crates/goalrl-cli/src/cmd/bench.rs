@@ -1,16 +1,10 @@
 //! `goalrl bench`: speed, printed as one JSON object (see docs/PERFORMANCE.md).
 
-use anyhow::{bail, Context, Result};
+use anyhow::{bail, Result};
 use clap::Subcommand;
 use rand::{RngExt, SeedableRng};
 use std::time::Instant;
 
-use goalrl::dynaq::{DynaQ, DynaQParams};
-use goalrl::env::{ActionSet, EpuckEnv};
-use goalrl::goal::Catalog;
-use goalrl::reward::{GoalType, Primitive, RewardParams};
-use goalrl::space::StateSpace;
-use goalrl::trial::run_trial;
 use goalrl_sim::{EpuckParams, SimRng, Simulator};
 
 use crate::util::{load_arena, steps_flag};
@@ -89,34 +83,17 @@ fn learn(arena: &str, steps: u64, trials: u64) -> Result<()> {
         );
     }
     let sim = Simulator::new(load_arena(arena)?, EpuckParams::default())?;
-    let space = StateSpace::section4();
-    let g = Catalog::load("paper-table1")?
-        .get("G1")
-        .context("G1 in the catalog")?
-        .values
-        .clone();
-    let reward = Primitive::new(GoalType::Maintenance, g, RewardParams::default(), &space)?;
-    let dp = DynaQParams::default();
-    let mut agent = DynaQ::new(dp, space.num_states(), 5)?;
-    let mut env = EpuckEnv::new(sim, space, ActionSet::section4(), 1)?;
-    let mut rng = goalrl::rng::rng(1);
+    // The criterion bench's workload (`cargo bench -p goalrl --bench learn`), timed once.
+    let mut bench = goalrl::check::bench::LearnBench::new(sim, steps)?;
     let t0 = Instant::now();
-    let (mut updates, mut states) = (0u64, 0usize);
-    for _ in 0..trials {
-        agent.reset();
-        let res = run_trial(&mut env, &reward, &mut agent, steps, 1000, &mut rng, |_, _, _| {});
-        std::hint::black_box(res);
-        updates += agent.updates();
-        states += agent.states_seen();
-    }
+    let c = bench.run(trials);
     let secs = t0.elapsed().as_secs_f64();
-    let total = steps * trials;
     println!(
         "{}",
         serde_json::json!({
-            "arena": arena, "steps_per_trial": steps, "trials": trials, "planning_steps": dp.planning_steps,
-            "seconds": secs, "real_steps_per_s": total as f64 / secs, "q_updates_per_s": updates as f64 / secs,
-            "mean_states_seen": states as f64 / trials as f64, "threads": 1
+            "arena": arena, "steps_per_trial": steps, "trials": trials, "planning_steps": c.planning_steps,
+            "seconds": secs, "real_steps_per_s": c.steps as f64 / secs, "q_updates_per_s": c.q_updates as f64 / secs,
+            "mean_states_seen": c.states_seen as f64 / trials as f64, "threads": 1
         })
     );
     Ok(())

@@ -23,8 +23,7 @@
 use goalrl_sim::{Simulator, Vec2};
 use serde::{Deserialize, Serialize};
 
-use crate::env::Observable;
-use crate::space::{Binning, StateSpace};
+use crate::space::{Attribute, Binning, Observable, StateSpace};
 
 /// The cell size of the paper's counting argument: the e-puck's binary sensor range, 0.06 m.
 pub const CELL: f64 = 0.06;
@@ -151,11 +150,7 @@ pub struct GeometricMap {
 /// `samples` orientations per cell.
 pub fn geometric_map(sim: &Simulator, space: &StateSpace, goal: &[f64], samples: u32) -> GeometricMap {
     let grid = Grid::of(sim.arena());
-    let obs: Vec<Option<Observable>> = space
-        .attributes
-        .iter()
-        .map(|a| Observable::from_name(&a.name))
-        .collect();
+    let obs: Vec<Option<Observable>> = space.attributes.iter().map(Attribute::observable).collect();
     let theta = obs.iter().position(|o| *o == Some(Observable::Theta));
     let (lo, hi, theta_fraction) = match theta.map(|i| &space.attributes[i].binning) {
         Some(Binning::Uniform { min, max, bins }) => {

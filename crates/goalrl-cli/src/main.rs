@@ -5,6 +5,7 @@ mod draw;
 mod outdir;
 mod report;
 mod reproduce;
+mod rules_cmd;
 
 use anyhow::{bail, Context, Result};
 use clap::{Parser, Subcommand};
@@ -82,6 +83,11 @@ enum Cmd {
     Goals {
         #[command(subcommand)]
         cmd: GoalsCmd,
+    },
+    /// Generate compound rules from experience (the paper's Section 6.1), or show its regions.
+    Rules {
+        #[command(subcommand)]
+        cmd: rules_cmd::RulesCmd,
     },
     /// Measure speed; prints one JSON object.
     Bench {
@@ -224,6 +230,9 @@ enum GoalsCmd {
         /// The goals to look for: a built-in catalog (`goalrl goals list`) or a file.
         reference: String,
     },
+    /// For every pair of goals (every type each takes), measured on experience: together,
+    /// followed within k steps, excluded; complementary, conflicting or independent.
+    Relate(rules_cmd::RelateArgs),
 }
 
 #[derive(Subcommand)]
@@ -276,6 +285,10 @@ fn main() {
 
 fn run(cli: Cli) -> Result<()> {
     match cli.cmd {
+        Cmd::Rules { cmd } => rules_cmd::run(cmd),
+        Cmd::Goals {
+            cmd: GoalsCmd::Relate(a),
+        } => rules_cmd::relate(a),
         Cmd::Goals {
             cmd:
                 GoalsCmd::Generate {

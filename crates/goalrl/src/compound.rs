@@ -276,7 +276,40 @@ impl Compound {
             }
             catalogs.push(c);
         }
-        crate::validate::rules_file(spec, origin, &catalogs)?;
+        Self::from_catalogs(spec, origin, &catalogs, params)
+    }
+
+    /// Compiles a rules spec whose goal catalogs are already loaded (in the order of
+    /// [`RulesSpec::goals`]), e.g. catalogs generated in memory ([`crate::rulegen`]); the same
+    /// checks as [`Compound::from_spec`], the rule checker included.
+    pub fn from_catalogs(spec: &RulesSpec, origin: &str, catalogs: &[Catalog], params: &RewardParams) -> Result<Self> {
+        let space = StateSpace::preset(&spec.space).map_err(|_| {
+            Error::invalid(
+                origin,
+                "space",
+                format!("`{}` is not a known state space", spec.space),
+                "use `section4` or `section5`",
+            )
+        })?;
+        params.validate(origin, space.len())?;
+        if let Some((i, c)) = catalogs
+            .iter()
+            .enumerate()
+            .find(|(_, c)| c.state_space().names() != space.names())
+        {
+            return Err(Error::invalid(
+                origin,
+                format!("goals[{i}]"),
+                format!(
+                    "catalog `{}` is in space `{}`, the rules in `{}`",
+                    c.name,
+                    c.state_space().name,
+                    space.name
+                ),
+                "use goals written in the rules' state space",
+            ));
+        }
+        crate::validate::rules_file(spec, origin, catalogs)?;
         if spec.rules.is_empty() {
             return Err(Error::invalid(
                 origin,

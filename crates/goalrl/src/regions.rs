@@ -1,0 +1,545 @@
+//! Regions: a coarse clustering of experienced states into parts of the state space, each
+//! written as a condition of the rule language ([`crate::compound::Condition`]) and in words —
+//! the first step of the paper's Section 6.1 ("a coarse level clustering can be done on the
+//! experienced states to form these regions in the state space").
+//!
+//! ## Method
+//!
+//! 1. **Attributes.** Regions are formed over what the robot *senses*: by default the IR and
+//!    ground sensors of the space ([`RegionParams::attributes`] names others). The wheel
+//!    attributes are left out on purpose: a compound rule says *what to do* (its goal) in a
+//!    situation (its condition), and a condition that fixed the wheels would decide the action
+//!    it is meant to reward. The paper's hand-written rules (Functions 1–3) read the same way:
+//!    their conditions name sensors only.
+//! 2. **Clustering.** [`Sart`] over those attributes, normalised over the space's ranges, at a
+//!    *low* vigilance (default 0.6, against goal generation's 0.85): with nine binary sensors
+//!    the similarity of two patterns that differ in one sensor is `1 − √(1/9) ≈ 0.67`, so a
+//!    vigilance of 0.6 merges patterns one sensor apart and keeps patterns two apart (0.53)
+//!    separate. Every state is then assigned to its nearest final prototype (SART is online, so
+//!    the cluster that took a state early may not be its nearest at the end).
+//! 3. **Conditions.** For each cluster, a binary attribute on which at least
+//!    [`RegionParams::purity`] of the cluster's states agree is *fixed* (`sL == 1`); the others
+//!    are left out. A continuous attribute becomes a *range* from its smallest to its largest
+//!    value in the cluster, rounded outward to 0.1 (`wR >= 0.3 and wR <= 1.6`), left out when the
+//!    range covers 90% or more of the attribute's span. A cluster with nothing fixed is the
+//!    condition `true`.
+//! 4. **Merging and order.** Clusters with the same condition are one region. Regions with fewer
+//!    than [`RegionParams::min_share`] of the steps are dropped (their states fall to the other
+//!    regions' rules, or to none). Regions are ordered most specific first (more comparisons),
+//!    then larger first, then by condition text, so that a rule list built in this order tries
+//!    the narrow situations before the broad ones, as the paper's hand-written rules do.
+//!
+//! A region's [`share`](Region::share) counts the steps whose state its condition takes *first*
+//! in that order — what a rule with that condition would see in the same experience.
+
+use serde::{Deserialize, Serialize};
+
+use crate::compound::Condition;
+use crate::env::Observable;
+use crate::error::{Error, Result};
+use crate::sart::{Sart, SartParams};
+use crate::space::{Binning, StateSpace};
+
+/// Region finding's parameters.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct RegionParams {
+    /// SART's parameters (default: vigilance 0.6, a coarse clustering; see the module docs).
+    pub sart: SartParams,
+    /// The share of a cluster's states that must agree on a binary attribute for the region's
+    /// condition to fix it (default 0.9).
+    pub purity: f64,
+    /// Regions with a smaller share of the steps are dropped (default 0.01).
+    pub min_share: f64,
+    /// The attributes regions are formed over, by name; empty (the default) means the space's
+    /// IR and ground sensors.
+    pub attributes: Vec<String>,
+}
+
+impl Default for RegionParams {
+    fn default() -> Self {
+        Self {
+            sart: SartParams {
+                vigilance: 0.6,
+                ..SartParams::default()
+            },
+            purity: 0.9,
+            min_share: 0.01,
+            attributes: Vec::new(),
+        }
+    }
+}
+
+impl RegionParams {
+    /// Checks the parameters; `origin` names the file or flag in the message.
+    pub fn validate(&self, origin: &str, space: &StateSpace) -> Result<()> {
+        self.sart.validate(origin)?;
+        if !(self.purity.is_finite() && self.purity > 0.5 && self.purity <= 1.0) {
+            return Err(Error::invalid(
+                origin,
+                "regions.purity",
+                format!("is {}", self.purity),
+                "use a share in (0.5, 1], e.g. 0.9",
+            ));
+        }
+        if !(self.min_share.is_finite() && (0.0..1.0).contains(&self.min_share)) {
+            return Err(Error::invalid(
+                origin,
+                "regions.min_share",
+                format!("is {}", self.min_share),
+                "use a share in [0, 1), e.g. 0.01",
+            ));
+        }
+        self.attribute_indices(space, origin).map(|_| ())
+    }
+
+    /// The indices of the attributes regions are formed over.
+    pub fn attribute_indices(&self, space: &StateSpace, origin: &str) -> Result<Vec<usize>> {
+        if self.attributes.is_empty() {
+            let v: Vec<usize> = (0..space.len())
+                .filter(|&i| {
+                    matches!(
+                        Observable::from_name(&space.attributes[i].name),
+                        Some(Observable::Ir(_) | Observable::Ground(_))
+                    )
+                })
+                .collect();
+            if v.is_empty() {
+                return Err(Error::invalid(
+                    origin,
+                    "regions.attributes",
+                    format!("space `{}` has no IR or ground sensor to form regions over", space.name),
+                    "name the attributes in `regions.attributes`",
+                ));
+            }
+            return Ok(v);
+        }
+        self.attributes
+            .iter()
+            .enumerate()
+            .map(|(k, n)| {
+                space.position(n).ok_or_else(|| {
+                    Error::invalid(
+                        origin,
+                        format!("regions.attributes[{k}]"),
+                        format!(
+                            "`{n}` is not an attribute of `{}` ({})",
+                            space.name,
+                            space.names().join(", ")
+                        ),
+                        "name attributes of the state space",
+                    )
+                })
+            })
+            .collect()
+    }
+}
+
+/// One region of the state space.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Region {
+    /// `R1`, `R2`, … in the regions' order.
+    pub id: String,
+    /// The region as a condition of the rule language (`sL == 1 and sFL == 0`, or `true`).
+    pub condition: String,
+    /// The region in words ("obstacle on the left; nothing in front").
+    pub words: String,
+    /// Steps of the experience whose state this region's condition takes first (in order).
+    pub steps: u64,
+    /// `steps` over all the steps.
+    pub share: f64,
+    /// The binary attributes the condition fixes: `(attribute, value)`.
+    pub fixed: Vec<(usize, f64)>,
+    /// The continuous attributes the condition bounds: `(attribute, low, high)`.
+    pub ranges: Vec<(usize, f64, f64)>,
+}
+
+impl Region {
+    /// The region's condition, compiled for `space`.
+    pub fn compile(&self, space: &StateSpace) -> Condition {
+        Condition::parse(&self.condition, space).expect("region conditions are written from the space's own names")
+    }
+
+    /// Comparisons in the condition (its specificity).
+    pub fn specificity(&self) -> usize {
+        self.fixed.len() + 2 * self.ranges.len()
+    }
+}
+
+fn span(b: Binning) -> (f64, f64) {
+    match b {
+        Binning::Uniform { min, max, .. } => (min, max),
+        Binning::Binary => (0.0, 1.0),
+    }
+}
+
+/// Finds the regions of the experienced `states` (flat, `space.len()` values a row).
+pub fn find(states: &[f64], space: &StateSpace, p: &RegionParams) -> Result<Vec<Region>> {
+    p.validate("regions", space)?;
+    let dim = space.len();
+    let attrs = p.attribute_indices(space, "regions")?;
+    let ranges: Vec<(f64, f64)> = attrs.iter().map(|&i| span(space.attributes[i].binning)).collect();
+    let mut sart = Sart::new(p.sart.clone(), &ranges)?;
+    let mut x = vec![0.0; attrs.len()];
+    let rows = states.chunks_exact(dim);
+    let total = rows.len() as u64;
+    for s in rows.clone() {
+        for (k, &i) in attrs.iter().enumerate() {
+            x[k] = s[i];
+        }
+        sart.present(&x);
+        if sart.len() > crate::generate::MAX_CLUSTERS {
+            return Err(Error::flag(
+                format!("region vigilance {}", p.sart.vigilance),
+                format!(
+                    "made more than {} regions: not a coarse clustering",
+                    crate::generate::MAX_CLUSTERS
+                ),
+                "lower the region vigilance (default 0.6)",
+            ));
+        }
+    }
+    // Assign every state to its nearest final prototype (normalised Euclidean distance).
+    let centres: Vec<Vec<f64>> = sart
+        .centres()
+        .iter()
+        .map(|c| {
+            c.iter()
+                .zip(&ranges)
+                .map(|(v, (lo, hi))| (v - lo) / (hi - lo))
+                .collect()
+        })
+        .collect();
+    let k = centres.len();
+    let mut ones = vec![vec![0u64; attrs.len()]; k];
+    let mut lo = vec![vec![f64::INFINITY; attrs.len()]; k];
+    let mut hi = vec![vec![f64::NEG_INFINITY; attrs.len()]; k];
+    let mut size = vec![0u64; k];
+    for s in rows.clone() {
+        let mut best = (f64::INFINITY, 0);
+        for (j, c) in centres.iter().enumerate() {
+            let d: f64 = attrs
+                .iter()
+                .zip(c)
+                .zip(&ranges)
+                .map(|((&i, w), (a, b))| {
+                    let v = (s[i] - a) / (b - a) - w;
+                    v * v
+                })
+                .sum();
+            if d < best.0 {
+                best = (d, j);
+            }
+        }
+        let j = best.1;
+        size[j] += 1;
+        for (q, &i) in attrs.iter().enumerate() {
+            ones[j][q] += (s[i] >= 0.5) as u64;
+            lo[j][q] = lo[j][q].min(s[i]);
+            hi[j][q] = hi[j][q].max(s[i]);
+        }
+    }
+    // Conditions, merged by text.
+    let mut out: Vec<Region> = Vec::new();
+    for j in (0..k).filter(|&j| size[j] > 0) {
+        let mut fixed = Vec::new();
+        let mut bounded = Vec::new();
+        for (q, &i) in attrs.iter().enumerate() {
+            match space.attributes[i].binning {
+                Binning::Binary => {
+                    let f = ones[j][q] as f64 / size[j] as f64;
+                    if f >= p.purity {
+                        fixed.push((i, 1.0));
+                    } else if 1.0 - f >= p.purity {
+                        fixed.push((i, 0.0));
+                    }
+                }
+                Binning::Uniform { min, max, .. } => {
+                    let (a, b) = ((lo[j][q] * 10.0).floor() / 10.0, (hi[j][q] * 10.0).ceil() / 10.0);
+                    let (a, b) = (a.max(min), b.min(max));
+                    if b - a < 0.9 * (max - min) {
+                        bounded.push((i, a, b));
+                    }
+                }
+            }
+        }
+        let condition = condition_text(space, &fixed, &bounded);
+        if let Some(r) = out.iter_mut().find(|r| r.condition == condition) {
+            r.steps += size[j];
+        } else {
+            out.push(Region {
+                id: String::new(),
+                words: words(space, &fixed, &bounded),
+                condition,
+                steps: size[j],
+                share: 0.0,
+                fixed,
+                ranges: bounded,
+            });
+        }
+    }
+    // Order: most specific, then largest (by cluster size), then text.
+    let order = |out: &mut Vec<Region>| {
+        out.sort_by(|a, b| {
+            b.specificity()
+                .cmp(&a.specificity())
+                .then(b.steps.cmp(&a.steps))
+                .then(a.condition.cmp(&b.condition))
+        })
+    };
+    order(&mut out);
+    // Drop small regions, counting steps by first match, until every region left is large
+    // enough (dropping one moves its states to later regions).
+    loop {
+        recount(&mut out, states, space);
+        let min = (p.min_share * total as f64).ceil() as u64;
+        match out.iter().rposition(|r| r.steps < min.max(1)) {
+            Some(i) => {
+                out.remove(i);
+            }
+            None => break,
+        }
+    }
+    for (n, r) in out.iter_mut().enumerate() {
+        r.id = format!("R{}", n + 1);
+        r.share = r.steps as f64 / total.max(1) as f64;
+    }
+    Ok(out)
+}
+
+/// Recounts each region's steps as the first region (in order) whose condition holds.
+fn recount(regions: &mut [Region], states: &[f64], space: &StateSpace) {
+    let conds: Vec<Condition> = regions.iter().map(|r| r.compile(space)).collect();
+    let mut n = vec![0u64; regions.len()];
+    for s in states.chunks_exact(space.len()) {
+        if let Some(i) = conds.iter().position(|c| c.holds(s)) {
+            n[i] += 1;
+        }
+    }
+    for (r, n) in regions.iter_mut().zip(n) {
+        r.steps = n;
+    }
+}
+
+/// For each step, the index of the first region whose condition holds (`None`: no region).
+pub fn assign(regions: &[Region], states: &[f64], space: &StateSpace) -> Vec<Option<usize>> {
+    let conds: Vec<Condition> = regions.iter().map(|r| r.compile(space)).collect();
+    states
+        .chunks_exact(space.len())
+        .map(|s| conds.iter().position(|c| c.holds(s)))
+        .collect()
+}
+
+fn num(v: f64) -> String {
+    let r = (v * 10.0).round() / 10.0;
+    if r == 0.0 {
+        "0".into()
+    } else {
+        format!("{r}")
+    }
+}
+
+fn condition_text(space: &StateSpace, fixed: &[(usize, f64)], ranges: &[(usize, f64, f64)]) -> String {
+    let mut parts: Vec<String> = fixed
+        .iter()
+        .map(|&(i, v)| format!("{} == {}", space.attributes[i].name, num(v)))
+        .collect();
+    for &(i, a, b) in ranges {
+        let n = &space.attributes[i].name;
+        parts.push(format!("{n} >= {} and {n} <= {}", num(a), num(b)));
+    }
+    if parts.is_empty() {
+        "true".into()
+    } else {
+        parts.join(" and ")
+    }
+}
+
+/// Where a sensor is, in words.
+fn place(name: &str) -> Option<&'static str> {
+    Some(match name {
+        "sL" => "on the left",
+        "sR" => "on the right",
+        "sFL" => "in front on the left",
+        "sFR" => "in front on the right",
+        "sRL" => "behind on the left",
+        "sRR" => "behind on the right",
+        "gL" => "left",
+        "gC" => "centre",
+        "gR" => "right",
+        _ => return None,
+    })
+}
+
+fn join(items: &[&str]) -> String {
+    match items {
+        [] => String::new(),
+        [a] => a.to_string(),
+        [init @ .., last] => format!("{}, {last}", init.join(", ")),
+    }
+}
+
+/// A region in words, from the sensors its condition fixes.
+fn words(space: &StateSpace, fixed: &[(usize, f64)], ranges: &[(usize, f64, f64)]) -> String {
+    let mut seen = Vec::new();
+    let mut clear = Vec::new();
+    let mut dark = Vec::new();
+    let mut light = Vec::new();
+    let mut other = Vec::new();
+    for &(i, v) in fixed {
+        let name = space.attributes[i].name.as_str();
+        let obs = Observable::from_name(name);
+        let p = place(name).unwrap_or(name);
+        match (obs, v >= 0.5) {
+            (Some(Observable::Ir(_)), true) => seen.push(p),
+            (Some(Observable::Ir(_)), false) => clear.push(p),
+            (Some(Observable::Ground(_)), true) => dark.push(p),
+            (Some(Observable::Ground(_)), false) => light.push(p),
+            _ => other.push(format!("{name} = {}", num(v))),
+        }
+    }
+    let ir = space
+        .attributes
+        .iter()
+        .filter(|a| matches!(Observable::from_name(&a.name), Some(Observable::Ir(_))))
+        .count();
+    let mut parts = Vec::new();
+    if !seen.is_empty() {
+        parts.push(format!("obstacle {}", join(&seen)));
+    }
+    if !clear.is_empty() {
+        if clear.len() == ir && ir > 0 {
+            parts.push("no obstacle nearby".to_string());
+        } else {
+            parts.push(format!("nothing {}", join(&clear)));
+        }
+    }
+    if !dark.is_empty() {
+        parts.push(format!(
+            "dark floor under the {} ground sensor{}",
+            join(&dark),
+            if dark.len() > 1 { "s" } else { "" }
+        ));
+    }
+    if !light.is_empty() {
+        parts.push(format!(
+            "light floor under the {} ground sensor{}",
+            join(&light),
+            if light.len() > 1 { "s" } else { "" }
+        ));
+    }
+    parts.extend(other);
+    for &(i, a, b) in ranges {
+        parts.push(format!("{} in [{}, {}]", space.attributes[i].name, num(a), num(b)));
+    }
+    if parts.is_empty() {
+        "anywhere".into()
+    } else {
+        parts.join("; ")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rng::{below, rng};
+
+    /// Section 5 states drawn from three known sensor patterns (wheels at random), with 3% of
+    /// the states carrying one extra random sensor flip.
+    fn synthetic(n: usize, seed: u64) -> (Vec<f64>, [[f64; 9]; 3]) {
+        let patterns = [
+            [1., 0., 0., 0., 0., 0., 0., 0., 0.], // wall on the left
+            [0., 0., 1., 1., 0., 0., 0., 0., 0.], // wall in front
+            [0., 0., 0., 0., 0., 0., 1., 1., 1.], // on the track, nothing near
+        ];
+        let mut r = rng(seed);
+        let mut s = Vec::new();
+        for _ in 0..n {
+            let p = patterns[below(&mut r, 3) as usize];
+            let mut v = vec![below(&mut r, 2) as f64, below(&mut r, 2) as f64];
+            v.extend(p);
+            if below(&mut r, 100) < 3 {
+                let k = 2 + below(&mut r, 9) as usize;
+                v[k] = 1.0 - v[k];
+            }
+            s.extend(v);
+        }
+        (s, patterns)
+    }
+
+    #[test]
+    fn three_known_patterns_are_recovered_as_three_regions() {
+        let space = StateSpace::section5();
+        let (s, patterns) = synthetic(30_000, 3);
+        let regions = find(&s, &space, &RegionParams::default()).unwrap();
+        assert_eq!(regions.len(), 3, "{regions:#?}");
+        for p in patterns {
+            let mut st = vec![1.0, 1.0];
+            st.extend(p);
+            // Exactly one region takes the pattern, with every sensor fixed as the pattern says.
+            let holding: Vec<&Region> = regions.iter().filter(|r| r.compile(&space).holds(&st)).collect();
+            assert_eq!(holding.len(), 1, "{p:?}: {regions:#?}");
+            let r = holding[0];
+            assert_eq!(r.fixed.len(), 9, "{r:?}");
+            assert!((r.share - 1.0 / 3.0).abs() < 0.03, "{r:?}");
+        }
+        assert!(regions.iter().any(|r| r.words.contains("obstacle on the left")));
+        assert!(regions.iter().any(|r| r
+            .words
+            .contains("dark floor under the left, centre, right ground sensors")));
+        // Wheels are not region attributes, so no condition names them.
+        assert!(regions.iter().all(|r| !r.condition.contains("_dir")));
+    }
+
+    #[test]
+    fn impure_attributes_are_left_out_and_continuous_ones_become_ranges() {
+        // Section 4: wheel speeds and θ continuous, six binary sensors. Region over sL and wR.
+        let space = StateSpace::section4();
+        let mut r = rng(5);
+        let mut s = Vec::new();
+        for _ in 0..4000 {
+            let wall = below(&mut r, 2) == 1;
+            let wr = if wall {
+                -1.0 + below(&mut r, 10) as f64 * 0.05
+            } else {
+                2.0 + below(&mut r, 10) as f64 * 0.05
+            };
+            s.extend([wr, 0.0, 0.0, wall as u8 as f64, below(&mut r, 2) as f64, 0., 0., 0., 0.]);
+        }
+        let p = RegionParams {
+            attributes: vec!["wR".into(), "sL".into(), "sR".into()],
+            sart: SartParams {
+                vigilance: 0.7,
+                ..SartParams::default()
+            },
+            ..RegionParams::default()
+        };
+        let regions = find(&s, &space, &p).unwrap();
+        assert_eq!(regions.len(), 2, "{regions:#?}");
+        let texts: Vec<&str> = regions.iter().map(|r| r.condition.as_str()).collect();
+        assert!(texts.contains(&"sL == 1 and wR >= -1 and wR <= -0.5"), "{texts:?}");
+        assert!(texts.contains(&"sL == 0 and wR >= 2 and wR <= 2.5"), "{texts:?}");
+        // sR is a coin flip in both: never fixed.
+        assert!(texts.iter().all(|t| !t.contains("sR")));
+    }
+
+    #[test]
+    fn bad_parameters_are_refused_with_the_field() {
+        let space = StateSpace::section5();
+        let p = RegionParams {
+            purity: 0.3,
+            ..RegionParams::default()
+        };
+        assert!(p
+            .validate("x", &space)
+            .unwrap_err()
+            .to_string()
+            .contains("regions.purity"));
+        let p = RegionParams {
+            attributes: vec!["sX".into()],
+            ..RegionParams::default()
+        };
+        let e = p.validate("x", &space).unwrap_err().to_string();
+        assert!(e.contains("regions.attributes[0]") && e.contains("sX"), "{e}");
+    }
+}

@@ -508,8 +508,10 @@ mod tests {
         }
         let p = RegionParams {
             attributes: vec!["wR".into(), "sL".into(), "sR".into()],
+            // Coarse enough that a coin-flip sensor (one attribute of three at distance 1:
+            // similarity 0.42) does not split a cluster, fine enough that sL with wR does.
             sart: SartParams {
-                vigilance: 0.7,
+                vigilance: 0.4,
                 ..SartParams::default()
             },
             ..RegionParams::default()

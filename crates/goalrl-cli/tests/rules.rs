@@ -1,0 +1,141 @@
+//! `goalrl rules generate` and `goalrl goals relate` end to end: the committed generated rule
+//! sets of `experiments/extensions/rules/` are what their recorded command lines write.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn goalrl() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_goalrl"))
+}
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// The arguments of the command line recorded in a generated rules file's first line.
+fn recorded_args(text: &str) -> Vec<String> {
+    let line = text.lines().next().unwrap();
+    let cmd = line
+        .split('`')
+        .nth(1)
+        .unwrap_or_else(|| panic!("no command line in `{line}`"));
+    let rest = cmd.strip_prefix("goalrl ").unwrap();
+    // Split on spaces, keeping "quoted values" whole.
+    let mut args = Vec::new();
+    let mut cur = String::new();
+    let mut quoted = false;
+    for c in rest.chars() {
+        match c {
+            '"' => quoted = !quoted,
+            ' ' if !quoted => {
+                if !cur.is_empty() {
+                    args.push(std::mem::take(&mut cur));
+                }
+            }
+            _ => cur.push(c),
+        }
+    }
+    if !cur.is_empty() {
+        args.push(cur);
+    }
+    args
+}
+
+#[test]
+fn the_committed_generated_rules_are_what_their_command_lines_write() {
+    let dir = root().join("experiments/extensions/rules");
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| {
+            let n = p.file_name().unwrap().to_str().unwrap();
+            n.ends_with(".toml") && !n.ends_with("-states.toml") && !n.ends_with("-events.toml")
+        })
+        .collect();
+    files.sort();
+    assert!(files.len() >= 3, "{files:?}");
+    let tmp = std::env::temp_dir().join(format!("goalrl-rules-regen-{}", std::process::id()));
+    for f in &files {
+        let text = std::fs::read_to_string(f).unwrap();
+        let args = recorded_args(&text);
+        let out = args[args.iter().position(|a| a == "--out").unwrap() + 1].clone();
+        assert_eq!(Path::new(&out).file_name(), f.file_name());
+        // Run in a scratch folder, with the recorded (relative) --out, so the header is the same.
+        std::fs::create_dir_all(&tmp).unwrap();
+        let st = goalrl().args(&args).current_dir(&tmp).output().unwrap();
+        assert!(st.status.success(), "{}", String::from_utf8_lossy(&st.stderr));
+        let stem = f.file_stem().unwrap().to_str().unwrap();
+        for name in [
+            format!("{stem}.toml"),
+            format!("{stem}-states.toml"),
+            format!("{stem}-events.toml"),
+        ] {
+            let committed = std::fs::read(dir.join(&name)).unwrap();
+            let again = std::fs::read(tmp.join(Path::new(&out).parent().unwrap()).join(&name)).unwrap();
+            assert!(
+                committed == again,
+                "{name}: regenerating with `goalrl {}` gives other bytes",
+                args.join(" ")
+            );
+        }
+    }
+    std::fs::remove_dir_all(&tmp).ok();
+}
+
+#[test]
+fn relate_prints_every_pair_with_a_verdict() {
+    let out = goalrl()
+        .args([
+            "goals",
+            "relate",
+            "section5-goals",
+            "section5-events",
+            "--experience",
+            "maze",
+            "--steps",
+            "5000",
+        ])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8(out.stdout).unwrap();
+    // 2 state goals x 3 types + 2 event goals = 8 candidates, 28 pairs.
+    assert!(text.starts_with("# 8 candidates, 28 pairs over 5000 steps"), "{text}");
+    let rows: Vec<&str> = text.lines().skip(2).collect();
+    assert_eq!(rows.len(), 28, "{text}");
+    assert!(rows
+        .iter()
+        .all(|r| r.ends_with("complementary") || r.ends_with("conflicting") || r.ends_with("independent")));
+}
+
+#[test]
+fn bad_flags_are_refused_before_any_work() {
+    let out = goalrl()
+        .args([
+            "rules", "generate", "--arena", "maze", "--steps", "1000", "--out", "x.txt",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--out x.txt"));
+    let out = goalrl()
+        .args([
+            "goals",
+            "relate",
+            "section5-goals",
+            "--experience",
+            "maze",
+            "--lift",
+            "0.5",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("relate.lift"));
+    let out = goalrl()
+        .args(["rules", "generate", "--arena", "maz", "--out", "m.toml"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("did you mean `maze`"));
+}

@@ -139,3 +139,35 @@ fn bad_flags_are_refused_before_any_work() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("did you mean `maze`"));
 }
+
+#[test]
+fn the_evaluation_runs_with_one_command_beside_the_hand_written_rules() {
+    let file = root().join("experiments/extensions/generated-rules.toml");
+    let e = goalrl::experiment::Experiment::load(file.to_str().unwrap()).unwrap();
+    for arena in ["maze", "obstacles", "circular-track"] {
+        for row in [
+            "generated",
+            "generated-free",
+            "wall-following",
+            "obstacle-avoidance",
+            "track-following",
+            "forward",
+        ] {
+            let name = format!("{arena}-{row}");
+            let r = &e.rows[e.row_index(&name).unwrap_or_else(|| panic!("no row {name}"))];
+            assert_eq!(r.arena, arena);
+            assert!(r.behaviour.is_some(), "{name}");
+        }
+    }
+    let out = std::env::temp_dir().join(format!("goalrl-extensions-{}", std::process::id()));
+    let st = goalrl()
+        .args(["run", file.to_str().unwrap(), "--quick", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(st.status.success(), "{}", String::from_utf8_lossy(&st.stderr));
+    let table = std::fs::read_to_string(out.join("tables/generated-rules.csv")).unwrap();
+    assert_eq!(table.lines().count(), 1 + 18);
+    assert!(out.join("figures/generated-rules/traj-maze-generated.svg").exists());
+    std::fs::remove_dir_all(&out).ok();
+}

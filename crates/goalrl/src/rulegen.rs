@@ -471,7 +471,7 @@ pub fn generate(
     let t = &ev.cands[target];
     let mut spec = spec_of(rules);
     spec.description = format!(
-        "Generated from {} random-policy steps in `{}`: {} regions, each mapped to the goal that leads soonest to {} ({})",
+        "Generated from {} random-policy steps in `{}`: {} regions, each mapped to a goal that leads to the compound goal {} ({})",
         p.goals.steps,
         sim.arena().name,
         regions.len(),

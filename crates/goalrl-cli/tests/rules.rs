@@ -133,6 +133,14 @@ fn bad_flags_are_refused_before_any_work() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("relate.lift"));
     let out = goalrl()
+        .args(["rules", "generate", "--arena", "maze", "--steps", "10", "--out"])
+        .arg(std::env::temp_dir().join(format!("goalrl-tiny-{}.toml", std::process::id())))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let e = String::from_utf8_lossy(&out.stderr);
+    assert!(e.contains("--steps 10") && e.contains("no rule to write"), "{e}");
+    let out = goalrl()
         .args(["rules", "generate", "--arena", "maz", "--out", "m.toml"])
         .output()
         .unwrap();

@@ -445,6 +445,17 @@ pub fn generate(
             )),
         }
     }
+    if rules.is_empty() {
+        return Err(Error::flag(
+            format!("--steps {}", p.goals.steps),
+            format!(
+                "no region of the experience in `{}` has a goal that leads to the compound goal {}, so there is no rule to write",
+                sim.arena().name,
+                ev.cands[target].label()
+            ),
+            "gather more experience (--steps), or give another compound goal (--target)",
+        ));
+    }
     // Compile and check; drop rules the checker says never fire (a safeguard: see the docs).
     let compound = loop {
         let spec = spec_of(rules.clone());

@@ -167,6 +167,14 @@ fn the_evaluation_runs_with_one_command_beside_the_hand_written_rules() {
             assert!(r.behaviour.is_some(), "{name}");
         }
     }
+    let seeds = goalrl::experiment::Experiment::load(
+        root()
+            .join("experiments/extensions/generated-rules-seeds.toml")
+            .to_str()
+            .unwrap(),
+    )
+    .unwrap();
+    assert_eq!(seeds.rows.len(), 9);
     let out = std::env::temp_dir().join(format!("goalrl-extensions-{}", std::process::id()));
     let st = goalrl()
         .args(["run", file.to_str().unwrap(), "--quick", "--out"])
@@ -178,4 +186,38 @@ fn the_evaluation_runs_with_one_command_beside_the_hand_written_rules() {
     assert_eq!(table.lines().count(), 1 + 18);
     assert!(out.join("figures/generated-rules/traj-maze-generated.svg").exists());
     std::fs::remove_dir_all(&out).ok();
+}
+
+#[test]
+fn relate_reads_recorded_states_and_names_a_missing_column() {
+    let dir = std::env::temp_dir().join(format!("goalrl-relate-csv-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let head = "wR_dir,wL_dir,sL,sR,sFL,sFR,sRL,sRR,gL,gC,gR\n";
+    // Forward for 30 steps, a left turn (wL_dir 1 -> 0), forward again: 60 rows.
+    let mut csv = head.to_string();
+    for t in 0..60 {
+        let wl = if t == 30 { 0 } else { 1 };
+        csv.push_str(&format!("1,{wl},0,0,0,0,0,0,0,0,0\n"));
+    }
+    std::fs::write(dir.join("walk.csv"), &csv).unwrap();
+    let out = goalrl()
+        .args(["goals", "relate", "section5-goals", "section5-events", "--experience"])
+        .arg(dir.join("walk.csv"))
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.starts_with("# 8 candidates, 28 pairs over 60 steps"), "{text}");
+    // One left turn is achieved (the step into t = 30), and no right turn.
+    let row = text.lines().find(|l| l.starts_with("achieve turn-left")).unwrap();
+    assert!(row.split_whitespace().nth(4) == Some("1"), "{row}");
+    std::fs::write(dir.join("bad.csv"), "wR_dir,wL_dir\n1,1\n").unwrap();
+    let out = goalrl()
+        .args(["goals", "relate", "section5-goals", "--experience"])
+        .arg(dir.join("bad.csv"))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("no column `sL`"));
+    std::fs::remove_dir_all(&dir).ok();
 }

@@ -61,6 +61,11 @@ enum Cmd {
         #[command(subcommand)]
         cmd: cmd::goals::GoalsCmd,
     },
+    /// Generate compound rules from experience (the paper's Section 6.1), or show its regions.
+    Rules {
+        #[command(subcommand)]
+        cmd: cmd::rules::RulesCmd,
+    },
     /// Measure speed; prints one JSON object.
     Bench {
         #[command(subcommand)]
@@ -76,6 +81,7 @@ fn main() {
         Cmd::Reproduce { run } => cmd::run::reproduce(run),
         Cmd::Run { experiments, run } => cmd::run::run(experiments, run),
         Cmd::Goals { cmd } => cmd::goals::run(cmd),
+        Cmd::Rules { cmd } => cmd::rules::run(cmd),
         Cmd::Bench { cmd } => cmd::bench::run(cmd),
     };
     if let Err(e) = done {

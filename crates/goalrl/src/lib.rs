@@ -40,7 +40,7 @@ pub mod rng;
 
 // Short paths for the modules of the layers (`goalrl::reward` is `goalrl::learn::reward`).
 #[doc(no_inline)]
-pub use goals::{generate, opportunity, sart};
+pub use goals::{generate, opportunity, regions, relate, rulegen, sart};
 #[doc(no_inline)]
 pub use learn::reward::{compound, rulecheck};
 #[doc(no_inline)]

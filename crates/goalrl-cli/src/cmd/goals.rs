@@ -12,10 +12,13 @@ use goalrl::space::StateSpace;
 use goalrl_repro::builtin::{names, one_of, Kind};
 use goalrl_sim::{EpuckParams, Simulator};
 
-use crate::util::{flagged, known, load_arena, load_catalog, steps_flag, text_table, write_atomic};
+use crate::util::{flagged, known, load_arena, load_catalog, steps_flag, text_table, unit_interval, write_atomic};
 
 #[derive(Subcommand)]
 pub enum GoalsCmd {
+    /// For every pair of goals (every type each takes), measured on experience: together,
+    /// followed within k steps, excluded; complementary, conflicting or independent.
+    Relate(crate::cmd::rules::RelateArgs),
     /// List the built-in catalogs (the paper's goal tables).
     List,
     /// Random-policy experience, clustered into maintenance.toml (states) and achievement.toml
@@ -64,6 +67,7 @@ pub enum GoalsCmd {
 /// Runs `goalrl goals …`.
 pub fn run(cmd: GoalsCmd) -> Result<()> {
     match cmd {
+        GoalsCmd::Relate(a) => crate::cmd::rules::relate(a),
         GoalsCmd::List => {
             print!("{}", list_catalogs()?);
             Ok(())
@@ -183,14 +187,6 @@ fn generate(a: Generate) -> Result<()> {
         );
     }
     eprintln!("{:.2} s", t0.elapsed().as_secs_f64());
-    Ok(())
-}
-
-/// Checks a similarity threshold given as a flag.
-fn unit_interval(flag: &str, v: f64) -> Result<()> {
-    if !(v.is_finite() && (0.0..=1.0).contains(&v)) {
-        bail!("{flag} {v}: a vigilance is a similarity threshold in [0, 1]; fix: give e.g. {flag} 0.85 (higher: more clusters)");
-    }
     Ok(())
 }
 

@@ -3,5 +3,6 @@
 pub mod arena;
 pub mod bench;
 pub mod goals;
+pub mod rules;
 pub mod run;
 pub mod sim;

@@ -11,6 +11,9 @@
 
 pub mod generate;
 pub mod opportunity;
+pub mod regions;
+pub mod relate;
+pub mod rulegen;
 pub mod sart;
 
 pub use generate::{generate, Experience, GenerateParams};

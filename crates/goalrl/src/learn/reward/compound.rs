@@ -232,15 +232,6 @@ pub struct Compound {
 impl Compound {
     /// Compiles a rules spec. Catalog names are built-in names or paths relative to `base`.
     pub fn from_spec(spec: &RulesSpec, origin: &str, base: Option<&Path>, params: &RewardParams) -> Result<Self> {
-        let space = StateSpace::preset(&spec.space).map_err(|_| {
-            Error::invalid(
-                origin,
-                "space",
-                format!("`{}` is not a known state space", spec.space),
-                format!("use {}", builtin::one_of(Kind::Space)),
-            )
-        })?;
-        params.validate(origin, space.len())?;
         let mut catalogs = Vec::new();
         for (i, g) in spec.goals.iter().enumerate() {
             let path = crate::resolve_path(base, g, builtin::is(Kind::Catalog, g));
@@ -252,22 +243,42 @@ impl Compound {
                     "name a built-in catalog or a catalog file",
                 )
             })?;
-            if c.state_space().names() != space.names() {
-                return Err(Error::invalid(
-                    origin,
-                    format!("goals[{i}]"),
-                    format!(
-                        "catalog `{}` is in space `{}`, the rules in `{}`",
-                        c.name,
-                        c.state_space().name,
-                        space.name
-                    ),
-                    "use goals written in the rules' state space",
-                ));
-            }
             catalogs.push(c);
         }
-        check_rules_file(spec, origin, &catalogs)?;
+        Self::from_catalogs(spec, origin, &catalogs, params)
+    }
+
+    /// Compiles a rules spec whose goal catalogs are already loaded (in the order of
+    /// [`RulesSpec::goals`]), e.g. catalogs generated in memory ([`crate::goals::rulegen`]); the same
+    /// checks as [`Compound::from_spec`], the rule checker included.
+    pub fn from_catalogs(spec: &RulesSpec, origin: &str, catalogs: &[Catalog], params: &RewardParams) -> Result<Self> {
+        let space = StateSpace::preset(&spec.space).map_err(|_| {
+            Error::invalid(
+                origin,
+                "space",
+                format!("`{}` is not a known state space", spec.space),
+                format!("use {}", builtin::one_of(Kind::Space)),
+            )
+        })?;
+        params.validate(origin, space.len())?;
+        if let Some((i, c)) = catalogs
+            .iter()
+            .enumerate()
+            .find(|(_, c)| c.state_space().names() != space.names())
+        {
+            return Err(Error::invalid(
+                origin,
+                format!("goals[{i}]"),
+                format!(
+                    "catalog `{}` is in space `{}`, the rules in `{}`",
+                    c.name,
+                    c.state_space().name,
+                    space.name
+                ),
+                "use goals written in the rules' state space",
+            ));
+        }
+        check_rules_file(spec, origin, catalogs)?;
         if spec.rules.is_empty() {
             return Err(Error::invalid(
                 origin,

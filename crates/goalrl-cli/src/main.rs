@@ -1,6 +1,7 @@
 //! The `goalrl` command line: glue only. Every computation lives in `goalrl-sim` and `goalrl`;
 //! this crate parses flags, shows progress, and writes files (atomically).
 
+mod allgoal_cmd;
 mod draw;
 mod outdir;
 mod report;
@@ -83,6 +84,9 @@ enum Cmd {
         #[command(subcommand)]
         cmd: GoalsCmd,
     },
+    /// Beyond the paper (Section 6.2): learn a goal catalog all at once with several ways of
+    /// choosing the goal to pursue, against the paper's protocol; writes a report.
+    Allgoal(allgoal_cmd::AllGoalArgs),
     /// Measure speed; prints one JSON object.
     Bench {
         #[command(subcommand)]
@@ -363,6 +367,7 @@ fn run(cli: Cli) -> Result<()> {
             print!("{}", show_catalog(&c));
             Ok(())
         }
+        Cmd::Allgoal(args) => allgoal_cmd::execute(&args),
         Cmd::Reproduce { run } => {
             let opts = run.options()?;
             let exps = goalrl::experiment::Experiment::reproduction()?;

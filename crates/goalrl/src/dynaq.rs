@@ -193,7 +193,7 @@ enum StateMap {
 
 /// `max` of a row of Q-values (see [`DynaQ::max_q`]).
 #[inline(always)]
-fn max_row(row: &[f32]) -> f32 {
+pub(crate) fn max_row(row: &[f32]) -> f32 {
     #[inline(always)]
     fn mx(x: f32, y: f32) -> f32 {
         if y > x {
@@ -215,7 +215,7 @@ fn max_row(row: &[f32]) -> f32 {
 /// experiment; it keeps any other input from a panic. Out of line, so the hot path is unchanged.
 #[cold]
 #[inline(never)]
-fn greedy_nan(row: &[f32]) -> usize {
+pub(crate) fn greedy_nan(row: &[f32]) -> usize {
     let mut best: Option<(usize, f32)> = None;
     for (i, &q) in row.iter().enumerate() {
         if !q.is_nan() && best.is_none_or(|(_, b)| q > b) {
@@ -228,7 +228,7 @@ fn greedy_nan(row: &[f32]) -> usize {
 /// Lemire's multiply-shift of one 32-bit draw `x` into `0..n`; `None` when `x` falls in the
 /// rejection zone (probability below `n / 2³²`), so the result is exactly uniform.
 #[inline(always)]
-fn lemire(x: u32, n: u32) -> Option<u32> {
+pub(crate) fn lemire(x: u32, n: u32) -> Option<u32> {
     let m = x as u64 * n as u64;
     if (m as u32) < n && (m as u32) < n.wrapping_neg() % n {
         return None;
@@ -237,7 +237,7 @@ fn lemire(x: u32, n: u32) -> Option<u32> {
 }
 
 /// The `k`-th set bit of `mask`.
-fn nth_set_bit(mask: u64, k: u32) -> usize {
+pub(crate) fn nth_set_bit(mask: u64, k: u32) -> usize {
     let mut seen = 0;
     for a in 0..64 {
         if mask >> a & 1 == 1 {
@@ -252,7 +252,7 @@ fn nth_set_bit(mask: u64, k: u32) -> usize {
 
 /// For an 8-bit mask: the positions of its set bits `[0..count]`, and its count at `[8]`.
 /// Replaces a bit loop in the planning sample (measured in `docs/PERFORMANCE.md`).
-const NTH_BIT: [[u8; 9]; 256] = {
+pub(crate) const NTH_BIT: [[u8; 9]; 256] = {
     let mut t = [[0u8; 9]; 256];
     let mut m = 0;
     while m < 256 {

@@ -31,6 +31,7 @@
 #![warn(missing_docs)]
 
 pub mod agent;
+pub mod allgoal;
 pub mod agreement;
 pub mod compound;
 pub mod dynaq;

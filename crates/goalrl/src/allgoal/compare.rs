@@ -1,0 +1,607 @@
+//! The comparison: on the same budget of real steps as the paper's one-goal-per-trial protocol,
+//! which goals each goal-selection strategy masters, and how soon.
+//!
+//! A config file (`experiments/extensions/all-goal.toml`) names the arena, the goals (catalogs
+//! with their goal types), the learner, the competence test, the mastery level and the
+//! strategies. The budget is `steps_per_goal × goals` real steps (the paper: 25,000 steps per
+//! goal and trial, Section 4), the same for every strategy:
+//!
+//! - `paper` — the paper's protocol: goal after goal, a fresh learner for each, which learns
+//!   only its own goal, the robot back at the start pose, ε decaying over the goal's trial;
+//! - every other strategy — one life of the whole budget, one [`AllGoal`] learner updating every
+//!   goal from every step; the [`GoalSelector`](super::select::GoalSelector) picks which goal's
+//!   ε-greedy policy drives each attempt (ε follows the learner's schedule over each attempt).
+//!
+//! Every `competence.every` steps (and at the end) every goal's competence is tested
+//! ([`competence`](super::competence)). A goal is **mastered** when its mean competence over the
+//! repeats reaches [`MasteryParams`]' level against the random policy's; "how soon" is the first
+//! test from which it stays mastered to the end.
+//!
+//! Runs (strategy × repeat) go in parallel; each draws from generators derived from the seed,
+//! the strategy's name and the repeat, and results are gathered in order, so the output is the
+//! same whatever the thread count.
+
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+use super::competence::{greedy_competence, metric_of, random_competence, start_poses, CompetenceParams};
+use super::learner::{AllGoal, AllGoalParams, GoalSet, PlanFor};
+use super::select::{Situation, Strategy};
+use crate::dynaq::DynaQParams;
+use crate::env::{ActionSet, EpuckEnv, Environment};
+use crate::error::{Error, Result};
+use crate::goal::Catalog;
+use crate::reward::{GoalType, Primitive, RewardParams};
+use crate::rng::{derive_seed, hash_str, rng};
+use crate::space::StateSpace;
+use goalrl_sim::{Arena, EpuckParams, Simulator};
+
+/// A catalog and the goal type its goals are learned as.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GoalSource {
+    /// A built-in catalog (`paper-table1`) or a catalog file relative to the config.
+    pub catalog: String,
+    /// The goal type: `maintenance`, `approach`, `avoidance` or `achievement`.
+    pub reward: GoalType,
+}
+
+/// When a goal counts as mastered.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct MasteryParams {
+    /// Competence must be at least this multiple of the random policy's (default 2).
+    pub ratio: f64,
+    /// … and exceed it by at least this much for M1, periods per test run (default 1).
+    pub gap_m1: f64,
+    /// … for M5, percentage points (default 2).
+    pub gap_m5: f64,
+    /// … for M2, steps per test run (default 5).
+    pub gap_m2: f64,
+}
+
+impl Default for MasteryParams {
+    fn default() -> Self {
+        Self {
+            ratio: 2.0,
+            gap_m1: 1.0,
+            gap_m5: 2.0,
+            gap_m2: 5.0,
+        }
+    }
+}
+
+impl MasteryParams {
+    /// Whether `competence` (in `metric`) is mastery against the random policy's `random`.
+    pub fn mastered(&self, metric: &str, competence: f64, random: f64) -> bool {
+        let gap = match metric {
+            "M1" => self.gap_m1,
+            "M5" => self.gap_m5,
+            _ => self.gap_m2,
+        };
+        competence >= self.ratio * random && competence >= random + gap
+    }
+}
+
+/// The comparison's config file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AllGoalConfig {
+    /// The run's id (names nothing on disk; shown in the report).
+    pub id: String,
+    /// A title for the report.
+    #[serde(default)]
+    pub title: String,
+    /// A preset or an arena file relative to the config (default `open-5m`, Section 4).
+    #[serde(default = "default_arena")]
+    pub arena: String,
+    /// The action set (default `section4`).
+    #[serde(default = "default_actions")]
+    pub actions: String,
+    /// The goals, catalog by catalog (in one state space).
+    pub goals: Vec<GoalSource>,
+    /// Real steps per goal of the paper's protocol (default 25,000); the budget is this times
+    /// the number of goals.
+    #[serde(default = "default_steps")]
+    pub steps_per_goal: u64,
+    /// Independent repeats of each strategy (default 3).
+    #[serde(default = "default_repeats")]
+    pub repeats: u32,
+    /// Base seed (default 2019).
+    #[serde(default = "default_seed")]
+    pub seed: u64,
+    /// ρ, σ, φ, the distance (default the paper's, see [`RewardParams`]).
+    #[serde(default)]
+    pub reward_params: RewardParams,
+    /// Dyna-Q's parameters, shared by every goal (default the paper's, see [`DynaQParams`]).
+    #[serde(default)]
+    pub learner: DynaQParams,
+    /// Which goals plan (default the pursued one).
+    #[serde(default)]
+    pub plan_for: PlanFor,
+    /// The competence test.
+    #[serde(default)]
+    pub competence: CompetenceParams,
+    /// The mastery level.
+    #[serde(default)]
+    pub mastery: MasteryParams,
+    /// The strategies compared.
+    pub strategy: Vec<Strategy>,
+}
+
+fn default_arena() -> String {
+    "open-5m".into()
+}
+fn default_actions() -> String {
+    "section4".into()
+}
+fn default_steps() -> u64 {
+    25_000
+}
+fn default_repeats() -> u32 {
+    3
+}
+fn default_seed() -> u64 {
+    2019
+}
+
+/// Limits that keep a run's time and memory bounded.
+const MAX_STEPS_PER_GOAL: u64 = 10_000_000;
+const MAX_REPEATS: u32 = 100;
+
+/// One goal as the results list it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct GoalInfo {
+    /// Id (`G1`, `aG5`).
+    pub id: String,
+    /// Meaning.
+    pub meaning: String,
+    /// The goal type.
+    pub reward: GoalType,
+    /// The competence metric (M1, M5, M2).
+    pub metric: String,
+    /// The catalog's "valid" column.
+    pub valid: Option<bool>,
+}
+
+/// One strategy's results.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StrategyResult {
+    /// Its name.
+    pub name: String,
+    /// Mean competence over the repeats, `[test][goal]`, at [`Comparison::test_steps`].
+    pub competence: Vec<Vec<f64>>,
+    /// Per goal, the first test step from which it stays mastered to the end (`None`: not
+    /// mastered at the end).
+    pub mastered_at: Vec<Option<u64>>,
+    /// Goals mastered at the end (mean curve).
+    pub mastered: usize,
+    /// Goals mastered at the end in each repeat (its own curve).
+    pub mastered_per_repeat: Vec<usize>,
+    /// Per goal, the mean share of the budget spent pursuing it.
+    pub pursued_share: Vec<f64>,
+    /// Share of the budget spent pursuing goals the catalog marks invalid.
+    pub invalid_share: f64,
+}
+
+/// The comparison's results (`results.json`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Comparison {
+    /// The config's id.
+    pub id: String,
+    /// The config's title.
+    pub title: String,
+    /// The config as run.
+    pub config: AllGoalConfig,
+    /// The budget, real steps.
+    pub total_steps: u64,
+    /// Real steps at each competence test (0 first).
+    pub test_steps: Vec<u64>,
+    /// The goals.
+    pub goals: Vec<GoalInfo>,
+    /// The random policy's competence per goal.
+    pub random: Vec<f64>,
+    /// The start poses `(x, y, θ)` of the tests.
+    pub poses: Vec<(f64, f64, f64)>,
+    /// Per strategy.
+    pub strategies: Vec<StrategyResult>,
+}
+
+/// A config checked and loaded: the simulator, the goals and the goal set.
+pub struct Prepared {
+    /// The config.
+    pub config: AllGoalConfig,
+    env: EpuckEnv,
+    space: StateSpace,
+    goals: GoalSet,
+    singles: Vec<GoalSet>,
+    infos: Vec<GoalInfo>,
+}
+
+impl AllGoalConfig {
+    /// Reads and checks a config file.
+    pub fn load(path: &Path) -> Result<Prepared> {
+        let text = Error::read_config(path)?;
+        let origin = path.display().to_string();
+        let cfg: AllGoalConfig = toml::from_str(&text).map_err(|e| Error::Parse {
+            file: origin.clone(),
+            message: e.to_string(),
+        })?;
+        cfg.prepare(&origin, path.parent())
+    }
+
+    /// The same config with a small budget for tests (`--quick`): 2,000 steps per goal, one
+    /// repeat, tests every 17,000 steps of 200 steps from 2 poses, 2 random runs.
+    pub fn quick(mut self) -> Self {
+        self.steps_per_goal = 2_000;
+        self.repeats = 1;
+        self.competence.every = 17_000;
+        self.competence.test_steps = 200;
+        self.competence.poses = 2;
+        self.competence.random_runs = 2;
+        for s in &mut self.strategy {
+            if let Strategy::RoundRobin { period, .. } = s {
+                *period = (*period).min(2_000);
+            }
+        }
+        self
+    }
+
+    /// Checks everything and loads the arena and the goals; `origin` names the file in errors and
+    /// `base` is its folder (for relative paths).
+    pub fn prepare(self, origin: &str, base: Option<&Path>) -> Result<Prepared> {
+        let bad = |field: &str, problem: String, fix: &str| Error::invalid(origin, field, problem, fix);
+        if self.steps_per_goal == 0 || self.steps_per_goal > MAX_STEPS_PER_GOAL {
+            return Err(bad(
+                "steps_per_goal",
+                format!("is {}", self.steps_per_goal),
+                &format!("use between 1 and {MAX_STEPS_PER_GOAL}, e.g. the paper's 25000"),
+            ));
+        }
+        if self.repeats == 0 || self.repeats > MAX_REPEATS {
+            return Err(bad(
+                "repeats",
+                format!("is {}", self.repeats),
+                &format!("use between 1 and {MAX_REPEATS}"),
+            ));
+        }
+        let c = &self.competence;
+        if c.test_steps == 0 || c.test_steps > 100_000 || c.every == 0 || c.poses == 0 || c.poses > 9 {
+            return Err(bad(
+                "competence",
+                format!("{c:?} has a zero or too large field"),
+                "use test_steps in 1..=100000, every >= 1, poses in 1..=9",
+            ));
+        }
+        let m = &self.mastery;
+        if ![m.ratio, m.gap_m1, m.gap_m2, m.gap_m5].iter().all(|v| v.is_finite() && *v >= 0.0) {
+            return Err(bad("mastery", format!("{m:?}"), "use finite numbers >= 0"));
+        }
+        if self.strategy.is_empty() {
+            return Err(bad("strategy", "is empty".into(), "add at least one [[strategy]] table"));
+        }
+        let mut names = std::collections::BTreeSet::new();
+        for (i, s) in self.strategy.iter().enumerate() {
+            s.validate(origin, &format!("strategy[{i}]"))?;
+            if !names.insert(s.name()) {
+                return Err(bad(
+                    &format!("strategy[{i}].name"),
+                    format!("`{}` is used twice", s.name()),
+                    "give each strategy its own name",
+                ));
+            }
+        }
+        self.learner.validate(origin)?;
+        if self.goals.is_empty() {
+            return Err(bad("goals", "is empty".into(), "add [[goals]] with a catalog and a reward"));
+        }
+        let mut space: Option<StateSpace> = None;
+        let mut rewards = Vec::new();
+        let mut infos = Vec::new();
+        for (i, src) in self.goals.iter().enumerate() {
+            let builtin = crate::goal::Catalog::load(&src.catalog).is_ok() && !src.catalog.contains('/');
+            let name = crate::resolve_path(base, &src.catalog, builtin);
+            let cat = Catalog::load(&name)?;
+            if cat.kind != src.reward.goal_kind() {
+                return Err(bad(
+                    &format!("goals[{i}].reward"),
+                    format!("`{}` takes {:?} goals but `{}` holds {:?} goals", src.reward.as_str(), src.reward.goal_kind(), src.catalog, cat.kind),
+                    "use achievement for event catalogs and maintenance, approach or avoidance for state catalogs",
+                ));
+            }
+            let sp = cat.state_space();
+            if let Some(s0) = &space {
+                if *s0 != sp {
+                    return Err(bad(
+                        &format!("goals[{i}].catalog"),
+                        format!("`{}` is in space `{}`, the first catalog in `{}`", src.catalog, sp.name, s0.name),
+                        "use catalogs of one state space",
+                    ));
+                }
+            }
+            for g in &cat.goals {
+                let p = Primitive::new(src.reward, g.values.clone(), self.reward_params.clone(), &sp)?
+                    .with_free(&g.free_mask(&sp));
+                rewards.push(p);
+                infos.push(GoalInfo {
+                    id: g.id.clone(),
+                    meaning: g.meaning.clone(),
+                    reward: src.reward,
+                    metric: metric_of(src.reward).into(),
+                    valid: g.valid,
+                });
+            }
+            space = Some(sp);
+        }
+        let space = space.expect("at least one catalog");
+        if rewards.len() > super::learner::MAX_GOALS {
+            return Err(bad(
+                "goals",
+                format!("holds {} goals", rewards.len()),
+                &format!("use at most {} goals", super::learner::MAX_GOALS),
+            ));
+        }
+        let arena_name = crate::resolve_path(base, &self.arena, goalrl_sim::PRESETS.iter().any(|p| p.0 == self.arena));
+        let params = EpuckParams::default();
+        let arena = Arena::load(&arena_name, params.body_radius)?;
+        let sim = Simulator::new(arena, params)?;
+        let actions = ActionSet::preset(&self.actions)?;
+        let env = EpuckEnv::new(sim, space.clone(), actions, 1)?;
+        let singles = rewards
+            .iter()
+            .map(|r| GoalSet::new(vec![r.clone()], &space))
+            .collect::<Result<Vec<_>>>()?;
+        let goals = GoalSet::new(rewards, &space)?;
+        Ok(Prepared {
+            config: self,
+            env,
+            space,
+            goals,
+            singles,
+            infos,
+        })
+    }
+}
+
+/// What one run (strategy × repeat) gives.
+struct RunOut {
+    /// `[test][goal]`.
+    competence: Vec<Vec<f64>>,
+    pursued: Vec<u64>,
+}
+
+impl Prepared {
+    /// The budget: steps per goal × goals.
+    pub fn total_steps(&self) -> u64 {
+        self.config.steps_per_goal * self.goals.len() as u64
+    }
+
+    /// The real steps at which competence is tested: 0, every `every`, and the end.
+    pub fn test_steps(&self) -> Vec<u64> {
+        let total = self.total_steps();
+        let every = self.config.competence.every;
+        let mut v: Vec<u64> = (0..).map(|k| k * every).take_while(|&t| t < total).collect();
+        v.push(total);
+        v
+    }
+
+    fn params(&self, reach: Option<f64>) -> AllGoalParams {
+        AllGoalParams {
+            dynaq: self.config.learner,
+            plan_for: self.config.plan_for,
+            reach,
+        }
+    }
+
+    /// Runs every strategy `repeats` times (in parallel) and gathers the results.
+    /// `progress(done, total)` is called as runs finish.
+    pub fn run(&self, progress: &(dyn Fn(usize, usize) + Sync)) -> Result<Comparison> {
+        let cfg = &self.config;
+        let poses = start_poses(&self.env, cfg.competence.poses);
+        let mut scratch = self.env.clone();
+        let random = random_competence(
+            &mut scratch,
+            &poses,
+            &self.goals,
+            cfg.competence.test_steps,
+            cfg.competence.random_runs,
+            &mut rng(derive_seed(cfg.seed, &[hash_str("random-baseline")])),
+        );
+        let jobs: Vec<(usize, u32)> = (0..cfg.strategy.len())
+            .flat_map(|s| (0..cfg.repeats).map(move |r| (s, r)))
+            .collect();
+        let done = std::sync::atomic::AtomicUsize::new(0);
+        let outs: Vec<RunOut> = jobs
+            .par_iter()
+            .map(|&(s, r)| {
+                let out = self.run_one(&cfg.strategy[s], r, &poses);
+                let d = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+                progress(d, jobs.len());
+                out
+            })
+            .collect::<Result<Vec<_>>>()?;
+        let test_steps = self.test_steps();
+        let total = self.total_steps();
+        let g = self.goals.len();
+        let mut strategies = Vec::new();
+        for (si, s) in cfg.strategy.iter().enumerate() {
+            let runs: Vec<&RunOut> = jobs
+                .iter()
+                .zip(&outs)
+                .filter(|((j, _), _)| *j == si)
+                .map(|(_, o)| o)
+                .collect();
+            let n = runs.len() as f64;
+            let competence: Vec<Vec<f64>> = (0..test_steps.len())
+                .map(|k| (0..g).map(|gi| runs.iter().map(|o| o.competence[k][gi]).sum::<f64>() / n).collect())
+                .collect();
+            let mastered_at = self.mastered_at(&competence, &random, &test_steps);
+            let mastered_per_repeat = runs
+                .iter()
+                .map(|o| self.mastered_at(&o.competence, &random, &test_steps).iter().flatten().count())
+                .collect();
+            let pursued_share: Vec<f64> = (0..g)
+                .map(|gi| runs.iter().map(|o| o.pursued[gi] as f64).sum::<f64>() / n / total as f64)
+                .collect();
+            let invalid_share = pursued_share
+                .iter()
+                .zip(&self.infos)
+                .filter(|(_, i)| i.valid == Some(false))
+                .map(|(p, _)| p)
+                .sum();
+            strategies.push(StrategyResult {
+                name: s.name(),
+                mastered: mastered_at.iter().flatten().count(),
+                competence,
+                mastered_at,
+                mastered_per_repeat,
+                pursued_share,
+                invalid_share,
+            });
+        }
+        Ok(Comparison {
+            id: cfg.id.clone(),
+            title: cfg.title.clone(),
+            config: cfg.clone(),
+            total_steps: total,
+            test_steps,
+            goals: self.infos.clone(),
+            random,
+            poses: poses.iter().map(|p| (p.x, p.y, p.theta)).collect(),
+            strategies,
+        })
+    }
+
+    /// Per goal, the first test from which `curve` stays mastered to the end.
+    fn mastered_at(&self, curve: &[Vec<f64>], random: &[f64], steps: &[u64]) -> Vec<Option<u64>> {
+        (0..self.goals.len())
+            .map(|g| {
+                let m = &self.infos[g].metric;
+                let ok = |k: usize| self.config.mastery.mastered(m, curve[k][g], random[g]);
+                let last = curve.len() - 1;
+                if !ok(last) {
+                    return None;
+                }
+                let mut first = last;
+                while first > 0 && ok(first - 1) {
+                    first -= 1;
+                }
+                Some(steps[first])
+            })
+            .collect()
+    }
+
+    fn run_one(&self, strategy: &Strategy, repeat: u32, poses: &[goalrl_sim::RobotState]) -> Result<RunOut> {
+        let cfg = &self.config;
+        let base = derive_seed(cfg.seed, &[hash_str(&strategy.name()), repeat as u64]);
+        let mut r = rng(derive_seed(base, &[1]));
+        let mut test_rng = rng(derive_seed(base, &[2]));
+        let mut env = self.env.clone();
+        let mut test_env = self.env.clone();
+        let n = self.space.len();
+        let (mut prev, mut cur) = (vec![0.0; n], vec![0.0; n]);
+        let g_count = self.goals.len();
+        let total = self.total_steps();
+        let tests = self.test_steps();
+        let test_len = cfg.competence.test_steps;
+        let na = env.num_actions();
+        let num_states = self.space.num_states();
+        let mut pursued = vec![0u64; g_count];
+        let mut competence = Vec::with_capacity(tests.len());
+
+        let Some(mut selector) = strategy.selector(g_count) else {
+            // The paper's protocol: one fresh single-goal learner per goal, in turn.
+            let empty = AllGoal::new(self.params(None), &self.goals, num_states, na)?;
+            let initial = greedy_competence(&mut test_env, poses, &self.goals, &empty, test_len, &mut test_rng);
+            let mut final_c = initial.clone();
+            let per = cfg.steps_per_goal;
+            let mut next_test = 0;
+            for g in 0..g_count {
+                let single = &self.singles[g];
+                let mut learner = AllGoal::new(self.params(None), single, num_states, na)?;
+                env.reset();
+                single.read(env.observation(), &mut prev);
+                let mut s = env.state_index();
+                for t in 0..per {
+                    let global = g as u64 * per + t;
+                    while next_test < tests.len() && tests[next_test] == global {
+                        let mut row = final_c.clone();
+                        row[g] = competence_one(&mut test_env, poses, single, &learner, test_len, &mut test_rng);
+                        competence.push(row);
+                        next_test += 1;
+                    }
+                    let eps = cfg.learner.epsilon.at(t, per);
+                    let a = learner.act(0, s, eps, &mut r);
+                    env.step(a);
+                    single.read(env.observation(), &mut cur);
+                    let (succ, _) = single.judge(&prev, &cur);
+                    let s2 = env.state_index();
+                    learner.learn(s, a, succ, s2, 0, &mut r);
+                    std::mem::swap(&mut prev, &mut cur);
+                    s = s2;
+                }
+                pursued[g] = per;
+                final_c[g] = competence_one(&mut test_env, poses, single, &learner, test_len, &mut test_rng);
+            }
+            while competence.len() < tests.len() {
+                competence.push(final_c.clone());
+            }
+            return Ok(RunOut { competence, pursued });
+        };
+
+        let mut learner = AllGoal::new(self.params(strategy.reach()), &self.goals, num_states, na)?;
+        self.goals.read(env.observation(), &mut prev);
+        let mut s = env.state_index();
+        let (mut goal, mut start, mut end, mut successes) = (0usize, 0u64, 0u64, 0u64);
+        let mut next_test = 0;
+        for t in 0..total {
+            while next_test < tests.len() && tests[next_test] == t {
+                competence.push(greedy_competence(&mut test_env, poses, &self.goals, &learner, test_len, &mut test_rng));
+                next_test += 1;
+            }
+            if t == end {
+                if t > 0 {
+                    selector.record(goal, successes, t - start);
+                }
+                goal = selector.choose(
+                    &Situation {
+                        t,
+                        state: s,
+                        learner: &learner,
+                        pursued: &pursued,
+                    },
+                    &mut r,
+                );
+                start = t;
+                end = (t + selector.period()).min(total);
+                successes = 0;
+            }
+            let eps = cfg.learner.epsilon.at(t - start, selector.period());
+            let a = learner.act(goal, s, eps, &mut r);
+            env.step(a);
+            self.goals.read(env.observation(), &mut cur);
+            let (succ, _) = self.goals.judge(&prev, &cur);
+            let s2 = env.state_index();
+            learner.learn(s, a, succ, s2, goal, &mut r);
+            successes += succ >> goal & 1;
+            pursued[goal] += 1;
+            std::mem::swap(&mut prev, &mut cur);
+            s = s2;
+        }
+        competence.push(greedy_competence(&mut test_env, poses, &self.goals, &learner, test_len, &mut test_rng));
+        Ok(RunOut { competence, pursued })
+    }
+}
+
+/// The competence of a single-goal learner's only goal.
+fn competence_one(
+    env: &mut EpuckEnv,
+    poses: &[goalrl_sim::RobotState],
+    single: &GoalSet,
+    learner: &AllGoal,
+    steps: u64,
+    rng: &mut crate::rng::Rng,
+) -> f64 {
+    greedy_competence(env, poses, single, learner, steps, rng)[0]
+}

@@ -1,0 +1,644 @@
+//! One Dyna-Q learner for a whole goal catalog: a Q-table per goal over one shared model.
+//!
+//! **Why it works.** Every goal-type reward (Equations 4–7) is a function of the transition
+//! `(S_{t−1}, S_t)` alone ([`RewardFunction`](crate::reward::RewardFunction)), so every real
+//! transition is a training example for every goal at once: each goal's Q-table takes a
+//! Q-learning update (S&B Eq. 6.8) from it with that goal's own reward, whatever goal the robot
+//! was pursuing (Q-learning is off-policy). The model `(S, A) → S'` (deterministic, last seen, as
+//! in [`DynaQ`](crate::dynaq::DynaQ)) is the same for every goal and is stored once.
+//!
+//! **Rewards in planning.** A planning update of goal `g` replays a stored transition `(S, A, S')`
+//! and needs `g`'s reward for it. The stored transition's rewards are judged once, when the real
+//! step is stored, for all goals, and kept as one bit per goal (success: σ_g, else φ_g) beside
+//! the next state: eight bytes per model entry for up to 64 goals, instead of the transition's
+//! two state vectors. This is the reward each goal's own Dyna-Q would have stored with the
+//! transition (`Model(S,A) ← (R, S')`), so for one goal the learner is exactly [`DynaQ`]
+//! (tested). With the default rewards on the learning state ([`RewardOn`](crate::reward::RewardOn))
+//! the reward is even a function of the two state indices, so the bit is also what judging
+//! `(S, S')` again would give.
+//!
+//! **Who plans** ([`PlanFor`]): the pursued goal only (the default; `n` planning updates per real
+//! step, as one Dyna-Q), every goal (the same `n` samples replayed into every table: `n · G`
+//! updates), or the pursued goal plus a rotating share (`n` for the pursued goal and `k` for one
+//! other goal, a different one each step).
+//!
+//! **Cost model** (Q-updates per real step, `G` goals, `n` planning steps): `G` direct updates,
+//! plus `n` ([`PlanFor::Pursued`]), `n · G` ([`PlanFor::All`]) or `n + k`
+//! ([`PlanFor::Rotating`]); plus `G` updates of the reach tables when they are kept
+//! ([`AllGoalParams::reach`]). Measured in `cargo bench -p goalrl --bench allgoal`.
+//!
+//! **Reach tables** (optional). For the opportunity-aware goal choice
+//! ([`select`](super::select)), each goal can also keep `P_g(S, A)`: the discounted chance of a
+//! success of `g`, learned by the same off-policy updates with reward 1 on a success (which ends
+//! the count) and 0 otherwise, started at 0: `P ← P + α [1 − P]` on a success, else
+//! `P ← P + α [γ_r max_a' P(S', a') − P]`. A goal that was never met stays at exactly 0
+//! everywhere; a goal met a few steps away from `S` reads about `γ_r^steps`.
+//!
+//! **Storage.** As in [`DynaQ`](crate::dynaq::DynaQ): states interned into compact ids on first
+//! sight, dense arrays per compact id; one `f32` row of `A` values per state and goal.
+
+use rand::RngExt;
+use std::collections::HashMap;
+
+use crate::dynaq::{greedy_nan, lemire, max_row, nth_set_bit, DynaQParams, Planning, DENSE_LIMIT, NTH_BIT};
+use crate::error::{Error, Result};
+use crate::reward::{GoalType, Primitive, RewardFunction, RewardOn};
+use crate::rng::{below, Rng};
+use crate::space::StateSpace;
+
+/// The most goals one learner holds (one bit each in a model entry).
+pub const MAX_GOALS: usize = 64;
+
+/// Marks a model entry never filled.
+const UNSEEN: u32 = u32::MAX;
+
+/// Which goals plan after each real step (see the module docs for the cost).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize, Default)]
+#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum PlanFor {
+    /// Only the goal being pursued: `n` updates, as one Dyna-Q (default).
+    #[default]
+    Pursued,
+    /// Every goal: the same `n` samples replayed into each goal's table, `n · G` updates.
+    All,
+    /// The pursued goal (`n` updates) and one other goal in turn (`extra` updates).
+    Rotating {
+        /// Planning updates for the rotating goal each step.
+        extra: u32,
+    },
+}
+
+/// The learner's parameters.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct AllGoalParams {
+    /// α, γ, n and the initial value, as for one Dyna-Q (defaults: the paper's, see
+    /// [`DynaQParams`]); ε is the behaviour's, read by the caller. Planning samples states as
+    /// the book does ([`Planning::Book`]; the other sample is refused).
+    pub dynaq: DynaQParams,
+    /// Which goals plan (default: the pursued one).
+    pub plan_for: PlanFor,
+    /// Keep the reach tables, with this discount `γ_r` (default `None`: not kept; the
+    /// opportunity-aware choice sets 0.9).
+    pub reach: Option<f64>,
+}
+
+impl Default for AllGoalParams {
+    fn default() -> Self {
+        Self {
+            dynaq: DynaQParams::default(),
+            plan_for: PlanFor::Pursued,
+            reach: None,
+        }
+    }
+}
+
+/// A state in which at least one action was taken, with the mask of those actions.
+#[derive(Debug, Clone, Copy)]
+struct Observed {
+    mask: u64,
+    id: u32,
+}
+
+#[derive(Debug, Clone)]
+enum StateMap {
+    Dense(Vec<u32>),
+    Sparse(HashMap<u64, u32>),
+}
+
+/// The goals' rewards, judged together on each transition.
+///
+/// All goals must read states the same way (all on the learning state, or all on the state
+/// vector), so that the states are quantised once per step ([`GoalSet::read`]) rather than once
+/// per goal; each goal is then judged on the state vector of those values, which is the same
+/// judgement (quantising a bin centre gives the bin centre back).
+#[derive(Debug, Clone)]
+pub struct GoalSet {
+    /// The goals as given.
+    goals: Vec<Primitive>,
+    /// The same goals, reading the vectors as given (what [`GoalSet::judge`] calls).
+    on_read: Vec<Primitive>,
+    space: StateSpace,
+    on: RewardOn,
+}
+
+impl GoalSet {
+    /// A set of at most [`MAX_GOALS`] rewards in `space`, all on the same [`RewardOn`].
+    pub fn new(goals: Vec<Primitive>, space: &StateSpace) -> Result<Self> {
+        if goals.is_empty() || goals.len() > MAX_GOALS {
+            return Err(Error::invalid(
+                "all-goal",
+                "goals",
+                format!("has {} goals", goals.len()),
+                format!("give between 1 and {MAX_GOALS} goals"),
+            ));
+        }
+        let on = goals[0].params.on;
+        if goals.iter().any(|g| g.params.on != on) {
+            return Err(Error::invalid(
+                "all-goal",
+                "reward.on",
+                "differs between goals",
+                "compute every goal's reward on the same vector",
+            ));
+        }
+        let on_read = goals
+            .iter()
+            .map(|g| {
+                let mut p = g.clone();
+                if on == RewardOn::LearningState {
+                    let params = crate::reward::RewardParams {
+                        on: RewardOn::StateVector,
+                        ..g.params.clone()
+                    };
+                    let free: Vec<bool> = (0..g.goal.len()).map(|i| !g.active().contains(&i)).collect();
+                    p = Primitive::new(g.ty, g.goal.clone(), params, space)?
+                        .with_free(&free)
+                        .with_avoidance(g.avoidance);
+                }
+                Ok(p)
+            })
+            .collect::<Result<Vec<_>>>()?;
+        Ok(Self {
+            goals,
+            on_read,
+            space: space.clone(),
+            on,
+        })
+    }
+
+    /// Number of goals.
+    pub fn len(&self) -> usize {
+        self.goals.len()
+    }
+
+    /// Whether there are no goals (never: [`GoalSet::new`] refuses it).
+    pub fn is_empty(&self) -> bool {
+        self.goals.is_empty()
+    }
+
+    /// Goal `g`'s reward as given.
+    pub fn goal(&self, g: usize) -> &Primitive {
+        &self.goals[g]
+    }
+
+    /// The vector the rewards read for the observation `obs`, written into `out`: the learning
+    /// state (bin centres) or `obs` itself.
+    #[inline]
+    pub fn read(&self, obs: &[f64], out: &mut [f64]) {
+        match self.on {
+            RewardOn::LearningState => {
+                for ((o, &x), a) in out.iter_mut().zip(obs).zip(&self.space.attributes) {
+                    *o = a.binning.quantise(x);
+                }
+            }
+            RewardOn::StateVector => out.copy_from_slice(obs),
+        }
+    }
+
+    /// The successes of every goal on the transition `prev → cur` (both as [`GoalSet::read`]
+    /// gives them): bit `g` set when goal `g`'s reward is σ; and the bits of `within`
+    /// ([`Outcome::within`](crate::reward::Outcome)).
+    #[inline]
+    pub fn judge(&self, prev: &[f64], cur: &[f64]) -> (u64, u64) {
+        let (mut success, mut within) = (0u64, 0u64);
+        for (g, p) in self.on_read.iter().enumerate() {
+            let o = p.evaluate(prev, cur);
+            success |= (o.success as u64) << g;
+            within |= (o.within as u64) << g;
+        }
+        (success, within)
+    }
+
+    /// Goal `g`'s success and within on the transition `prev → cur` (as [`GoalSet::read`] gives
+    /// them).
+    #[inline]
+    pub fn judge_one(&self, g: usize, prev: &[f64], cur: &[f64]) -> (bool, bool) {
+        let o = self.on_read[g].evaluate(prev, cur);
+        (o.success, o.within)
+    }
+
+    /// Goal `g`'s type.
+    pub fn goal_type(&self, g: usize) -> GoalType {
+        self.goals[g].ty
+    }
+}
+
+/// Dyna-Q for many goals at once (see the module docs).
+#[derive(Debug, Clone)]
+pub struct AllGoal {
+    params: AllGoalParams,
+    num_actions: usize,
+    num_goals: usize,
+    map: StateMap,
+    /// Per goal, Q-values `[id * A + a]`.
+    q: Vec<Vec<f32>>,
+    /// Per goal, the reach tables `[id * A + a]` (empty when not kept).
+    reach: Vec<Vec<f32>>,
+    /// σ_g and φ_g as `f32`.
+    sigma: Vec<f32>,
+    phi: Vec<f32>,
+    /// Model: next state id per entry `[id * A + a]`, UNSEEN when never filled.
+    next: Vec<u32>,
+    /// Model: the goals' success bits of the stored transition, per entry.
+    success: Vec<u64>,
+    /// Per state id: its position in `observed`, or `u32::MAX`.
+    slot: Vec<u32>,
+    observed: Vec<Observed>,
+    /// Sample buffer for planning every goal on the same samples.
+    samples: Vec<u32>,
+    rotate: usize,
+    updates: u64,
+}
+
+impl AllGoal {
+    /// A fresh learner for the goals of `goals` (their σ and φ), `num_states` states and
+    /// `num_actions` actions (at most 64).
+    pub fn new(params: AllGoalParams, goals: &GoalSet, num_states: u64, num_actions: usize) -> Result<Self> {
+        params.dynaq.validate("learner")?;
+        if params.dynaq.planning != Planning::Book {
+            return Err(Error::invalid(
+                "learner",
+                "learner.planning",
+                "is uniform-pairs",
+                "the all-goal learner samples planning as the book does; remove the field",
+            ));
+        }
+        if let Some(g) = params.reach {
+            if !(g.is_finite() && (0.0..1.0).contains(&g)) {
+                return Err(Error::invalid(
+                    "learner",
+                    "reach",
+                    format!("is {g}"),
+                    "use a discount in [0, 1), e.g. 0.9",
+                ));
+            }
+        }
+        if num_actions == 0 || num_actions > 64 {
+            return Err(Error::invalid(
+                "learner",
+                "num_actions",
+                format!("is {num_actions}"),
+                "use between 1 and 64 actions",
+            ));
+        }
+        let map = if num_states <= DENSE_LIMIT {
+            StateMap::Dense(vec![u32::MAX; num_states as usize])
+        } else {
+            StateMap::Sparse(HashMap::new())
+        };
+        let g = goals.len();
+        let reserve = num_states.min(1 << 14) as usize * num_actions;
+        Ok(Self {
+            params,
+            num_actions,
+            num_goals: g,
+            map,
+            q: (0..g).map(|_| Vec::with_capacity(reserve)).collect(),
+            reach: (0..if params.reach.is_some() { g } else { 0 })
+                .map(|_| Vec::with_capacity(reserve))
+                .collect(),
+            sigma: goals.goals.iter().map(|p| p.params.sigma as f32).collect(),
+            phi: goals.goals.iter().map(|p| p.params.phi as f32).collect(),
+            next: Vec::with_capacity(reserve),
+            success: Vec::with_capacity(reserve),
+            slot: Vec::with_capacity(reserve / num_actions),
+            observed: Vec::with_capacity(reserve / num_actions),
+            samples: Vec::with_capacity(params.dynaq.planning_steps as usize),
+            rotate: 0,
+            updates: 0,
+        })
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &AllGoalParams {
+        &self.params
+    }
+
+    /// Number of goals.
+    pub fn num_goals(&self) -> usize {
+        self.num_goals
+    }
+
+    /// Number of actions.
+    pub fn num_actions(&self) -> usize {
+        self.num_actions
+    }
+
+    /// Forgets everything, keeping the memory.
+    pub fn reset(&mut self) {
+        match &mut self.map {
+            StateMap::Dense(v) => v.fill(u32::MAX),
+            StateMap::Sparse(m) => m.clear(),
+        }
+        self.q.iter_mut().for_each(Vec::clear);
+        self.reach.iter_mut().for_each(Vec::clear);
+        self.next.clear();
+        self.success.clear();
+        self.slot.clear();
+        self.observed.clear();
+        self.rotate = 0;
+        self.updates = 0;
+    }
+
+    #[inline(always)]
+    fn id(&mut self, s: u64) -> u32 {
+        if let StateMap::Dense(v) = &self.map {
+            let id = v[s as usize];
+            if id != u32::MAX {
+                return id;
+            }
+        }
+        self.intern(s)
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn intern(&mut self, s: u64) -> u32 {
+        let fresh = self.slot.len() as u32;
+        let slot = match &mut self.map {
+            StateMap::Dense(v) => &mut v[s as usize],
+            StateMap::Sparse(m) => m.entry(s).or_insert(u32::MAX),
+        };
+        if *slot != u32::MAX {
+            return *slot;
+        }
+        *slot = fresh;
+        let na = self.num_actions;
+        let init = self.params.dynaq.q_init as f32;
+        for q in &mut self.q {
+            q.extend(std::iter::repeat_n(init, na));
+        }
+        for r in &mut self.reach {
+            r.extend(std::iter::repeat_n(0.0, na));
+        }
+        self.next.extend(std::iter::repeat_n(UNSEEN, na));
+        self.success.extend(std::iter::repeat_n(0, na));
+        self.slot.push(u32::MAX);
+        fresh
+    }
+
+    fn lookup(&self, s: u64) -> Option<u32> {
+        let id = match &self.map {
+            StateMap::Dense(v) => *v.get(s as usize)?,
+            StateMap::Sparse(m) => *m.get(&s)?,
+        };
+        (id != u32::MAX).then_some(id)
+    }
+
+    /// Goal `g`'s Q-values in state `s`, or `None` for a state never seen.
+    pub fn q_row(&self, g: usize, s: u64) -> Option<&[f32]> {
+        let a = self.num_actions;
+        self.lookup(s).map(|id| &self.q[g][id as usize * a..id as usize * a + a])
+    }
+
+    /// `Q_g(s, a)`, or the initial value for a state never seen.
+    pub fn q(&self, g: usize, s: u64, a: usize) -> f64 {
+        self.q_row(g, s).map_or(self.params.dynaq.q_init, |r| r[a] as f64)
+    }
+
+    /// Goal `g`'s discounted chance of a success from `s`, the best over the actions taken in
+    /// `s` so far (the reach tables, see the module docs); 0 for a state where no action was
+    /// taken, `None` when the reach tables are not kept.
+    pub fn reach(&self, g: usize, s: u64) -> Option<f64> {
+        let table = self.reach.get(g)?;
+        let Some(id) = self.lookup(s) else {
+            return Some(0.0);
+        };
+        let slot = self.slot[id as usize];
+        if slot == u32::MAX {
+            return Some(0.0);
+        }
+        let mask = self.observed[slot as usize].mask;
+        let a = self.num_actions;
+        let row = &table[id as usize * a..id as usize * a + a];
+        Some(
+            (0..a)
+                .filter(|&i| mask >> i & 1 == 1)
+                .map(|i| row[i] as f64)
+                .fold(0.0, f64::max),
+        )
+    }
+
+    #[inline]
+    fn greedy_row(row: &[f32], rng: &mut Rng) -> usize {
+        let best = max_row(row);
+        let ties = row.iter().filter(|&&q| q == best).count();
+        if ties == 0 {
+            return greedy_nan(row);
+        }
+        let mut k = if ties > 1 { rng.random_range(0..ties) } else { 0 };
+        for (i, &q) in row.iter().enumerate() {
+            if q == best {
+                if k == 0 {
+                    return i;
+                }
+                k -= 1;
+            }
+        }
+        unreachable!("ties > 0: the maximum is in the row")
+    }
+
+    /// ε-greedy action for goal `g` in state `s`, ties broken at random: the same draws as
+    /// [`DynaQ::act`](crate::dynaq::DynaQ::act).
+    #[inline]
+    pub fn act(&mut self, g: usize, s: u64, epsilon: f64, rng: &mut Rng) -> usize {
+        let id = self.id(s) as usize;
+        if epsilon > 0.0 && rng.random::<f64>() < epsilon {
+            rng.random_range(0..self.num_actions)
+        } else {
+            let a = self.num_actions;
+            Self::greedy_row(&self.q[g][id * a..id * a + a], rng)
+        }
+    }
+
+    /// Goal `g`'s greedy action in `s` without learning anything (a state never seen: every
+    /// action ties, so one at random).
+    pub fn greedy(&self, g: usize, s: u64, rng: &mut Rng) -> usize {
+        match self.q_row(g, s) {
+            Some(row) => Self::greedy_row(row, rng),
+            None => rng.random_range(0..self.num_actions),
+        }
+    }
+
+    /// Learns from the real step `s --a--> s2` whose goal successes are `success` (bit `g` for
+    /// goal `g`, from [`GoalSet::judge`]), while pursuing goal `pursued`: a direct update of every
+    /// goal, the model update, then planning as [`PlanFor`] says.
+    #[inline]
+    pub fn learn(&mut self, s: u64, a: usize, success: u64, s2: u64, pursued: usize, rng: &mut Rng) {
+        match self.num_actions {
+            5 => self.learn_n::<5>(s, a, success, s2, pursued, rng),
+            3 => self.learn_n::<3>(s, a, success, s2, pursued, rng),
+            _ => self.learn_n::<0>(s, a, success, s2, pursued, rng),
+        }
+    }
+
+    #[inline(always)]
+    fn learn_n<const NA: usize>(&mut self, s: u64, a: usize, success: u64, s2: u64, pursued: usize, rng: &mut Rng) {
+        let na = if NA > 0 { NA } else { self.num_actions };
+        let i = self.id(s);
+        let j = self.id(s2) as usize;
+        let k = i as usize * na + a;
+        let (alpha, gamma) = (self.params.dynaq.alpha as f32, self.params.dynaq.gamma as f32);
+
+        // (1) Direct RL for every goal, each with its own reward: S&B Eq. 6.8.
+        for (g, q) in self.q.iter_mut().enumerate() {
+            let r = if success >> g & 1 == 1 {
+                self.sigma[g]
+            } else {
+                self.phi[g]
+            };
+            let boot = gamma * max_row(&q[j * na..j * na + na]);
+            let v = &mut q[k];
+            *v += alpha * (r + boot - *v);
+        }
+        self.updates += self.num_goals as u64;
+        if let Some(gr) = self.params.reach {
+            let gr = gr as f32;
+            for (g, p) in self.reach.iter_mut().enumerate() {
+                let target = if success >> g & 1 == 1 {
+                    1.0
+                } else {
+                    gr * max_row(&p[j * na..j * na + na])
+                };
+                let v = &mut p[k];
+                *v += alpha * (target - *v);
+            }
+            self.updates += self.num_goals as u64;
+        }
+
+        // (2) Model learning: Model(S, A) ← (S', the goals' successes), last seen.
+        self.next[k] = j as u32;
+        self.success[k] = success;
+        let slot = self.slot[i as usize];
+        if slot == u32::MAX {
+            self.slot[i as usize] = self.observed.len() as u32;
+            self.observed.push(Observed { mask: 1 << a, id: i });
+        } else {
+            self.observed[slot as usize].mask |= 1 << a;
+        }
+
+        // (3) Planning.
+        let n = self.params.dynaq.planning_steps as usize;
+        match self.params.plan_for {
+            PlanFor::Pursued => self.plan::<NA>(pursued, n, rng),
+            PlanFor::Rotating { extra } => {
+                self.plan::<NA>(pursued, n, rng);
+                if self.num_goals > 1 {
+                    self.rotate = (self.rotate + 1) % self.num_goals;
+                    if self.rotate == pursued {
+                        self.rotate = (self.rotate + 1) % self.num_goals;
+                    }
+                    self.plan::<NA>(self.rotate, extra as usize, rng);
+                }
+            }
+            PlanFor::All => self.plan_all::<NA>(n, rng),
+        }
+    }
+
+    /// `n` planning updates of goal `g`, drawn and replayed in chunks as
+    /// [`DynaQ`](crate::dynaq::DynaQ) does (the same draws, so the same updates).
+    #[inline(always)]
+    fn plan<const NA: usize>(&mut self, g: usize, n: usize, rng: &mut Rng) {
+        let (alpha, gamma) = (self.params.dynaq.alpha as f32, self.params.dynaq.gamma as f32);
+        let na = if NA > 0 { NA } else { self.num_actions };
+        let (sigma, phi) = (self.sigma[g], self.phi[g]);
+        let mut buf = [0u32; 32];
+        let mut done = 0;
+        let mut local = rng.clone();
+        while done < n {
+            let m = (n - done).min(buf.len());
+            for b in &mut buf[..m] {
+                *b = self.sample_n::<NA>(&mut local) as u32;
+            }
+            let (q, next, success) = (&mut self.q[g][..], &self.next[..], &self.success[..]);
+            for &k in &buf[..m] {
+                let k = k as usize;
+                let nx = next[k] as usize;
+                let r = if success[k] >> g & 1 == 1 { sigma } else { phi };
+                let boot = gamma * max_row(&q[nx * na..nx * na + na]);
+                let v = &mut q[k];
+                *v += alpha * (r + boot - *v);
+            }
+            done += m;
+        }
+        *rng = local;
+        self.updates += n as u64;
+    }
+
+    /// `n` samples replayed into every goal's table.
+    fn plan_all<const NA: usize>(&mut self, n: usize, rng: &mut Rng) {
+        let (alpha, gamma) = (self.params.dynaq.alpha as f32, self.params.dynaq.gamma as f32);
+        let na = if NA > 0 { NA } else { self.num_actions };
+        let mut samples = std::mem::take(&mut self.samples);
+        samples.clear();
+        let mut local = rng.clone();
+        for _ in 0..n {
+            samples.push(self.sample_n::<NA>(&mut local) as u32);
+        }
+        *rng = local;
+        for (g, q) in self.q.iter_mut().enumerate() {
+            let (sigma, phi) = (self.sigma[g], self.phi[g]);
+            for &k in &samples {
+                let k = k as usize;
+                let nx = self.next[k] as usize;
+                let r = if self.success[k] >> g & 1 == 1 { sigma } else { phi };
+                let boot = gamma * max_row(&q[nx * na..nx * na + na]);
+                let v = &mut q[k];
+                *v += alpha * (r + boot - *v);
+            }
+        }
+        self.updates += (n * self.num_goals) as u64;
+        self.samples = samples;
+    }
+
+    /// A previously observed `(S, A)` entry: a state uniformly, then an action taken in it
+    /// uniformly, from one 64-bit draw as [`DynaQ`](crate::dynaq::DynaQ) draws it.
+    #[inline(always)]
+    fn sample_n<const NA: usize>(&self, rng: &mut Rng) -> usize {
+        let na = if NA > 0 { NA } else { self.num_actions };
+        let x = rand::Rng::next_u64(rng);
+        let len = self.observed.len() as u32;
+        let si = lemire((x >> 32) as u32, len).unwrap_or_else(|| below(rng, len));
+        let Observed { id, mask } = self.observed[si as usize];
+        let chosen = if na <= 8 {
+            let m = mask as u8 as usize;
+            let count = NTH_BIT[m][8] as u32;
+            let pick = if count > 1 {
+                lemire(x as u32, count).unwrap_or_else(|| below(rng, count))
+            } else {
+                0
+            };
+            NTH_BIT[m][pick as usize] as usize
+        } else {
+            let count = mask.count_ones();
+            let pick = if count > 1 { below(rng, count) } else { 0 };
+            nth_set_bit(mask, pick)
+        };
+        id as usize * na + chosen
+    }
+
+    /// Number of distinct states seen.
+    pub fn states_seen(&self) -> usize {
+        self.slot.len()
+    }
+
+    /// Number of value updates so far (direct, reach and planning).
+    pub fn updates(&self) -> u64 {
+        self.updates
+    }
+
+    /// Bytes held by the tables and the model (capacity, not counting the struct itself).
+    pub fn memory_bytes(&self) -> usize {
+        let map = match &self.map {
+            StateMap::Dense(v) => v.capacity() * 4,
+            StateMap::Sparse(m) => m.capacity() * 16,
+        };
+        map + self.q.iter().map(|q| q.capacity() * 4).sum::<usize>()
+            + self.reach.iter().map(|q| q.capacity() * 4).sum::<usize>()
+            + self.next.capacity() * 4
+            + self.success.capacity() * 8
+            + self.slot.capacity() * 4
+            + self.observed.capacity() * std::mem::size_of::<Observed>()
+    }
+}

@@ -1,6 +1,6 @@
 //! `goalrl allgoal CONFIG --out DIR`: the Section 6.2 comparison (all goals learned at once, goal
 //! selection strategies against the paper's protocol) and its report: `results.json`,
-//! `report.md`, `report.html` (the same text with the figures inline), `figures/*.svg`.
+//! `report.md`, `report.html` (the same text with the figures inline), `figures/*.svg` and `.png`.
 //!
 //! The computation is `goalrl::allgoal::compare`; this module draws and writes. The charts are
 //! drawn here, with `draw`'s tick and escaping helpers, because the learning-curve chart of
@@ -61,8 +61,7 @@ pub fn execute(args: &AllGoalArgs) -> Result<()> {
     let start = std::time::Instant::now();
     let result = pool.install(|| prepared.run(&|d, n| eprintln!("  run {d}/{n} done")))?;
     let wall = start.elapsed().as_secs_f64();
-    std::fs::create_dir_all(args.out.join("figures"))
-        .map_err(|e| crate::outdir::out_error(&args.out, "create", &e))?;
+    std::fs::create_dir_all(args.out.join("figures")).map_err(|e| crate::outdir::out_error(&args.out, "create", &e))?;
     let json = serde_json::to_string_pretty(&result)?;
     crate::write_atomic(&args.out.join("results.json"), json.as_bytes())?;
     let figures = [
@@ -71,11 +70,16 @@ pub fn execute(args: &AllGoalArgs) -> Result<()> {
         ("pursuit.svg", pursuit_svg(&result)),
     ];
     for (name, svg) in &figures {
-        crate::write_atomic(&args.out.join("figures").join(name), svg.as_bytes())?;
+        let path = args.out.join("figures").join(name);
+        crate::write_atomic(&path, svg.as_bytes())?;
+        crate::write_atomic(&path.with_extension("png"), &crate::draw::png(svg)?)?;
     }
     let md = report_md(&result);
     crate::write_atomic(&args.out.join("report.md"), md.as_bytes())?;
-    crate::write_atomic(&args.out.join("report.html"), report_html(&result, &md, &figures).as_bytes())?;
+    crate::write_atomic(
+        &args.out.join("report.html"),
+        report_html(&result, &md, &figures).as_bytes(),
+    )?;
     println!("{}", summary_table(&result));
     eprintln!(
         "wrote {} (report.md, report.html, results.json, figures/) in {wall:.1} s",
@@ -95,7 +99,7 @@ fn k(steps: u64) -> String {
 /// The per-strategy summary: goals mastered, when, time on invalid goals.
 fn summary_table(c: &Comparison) -> String {
     let mut s = String::from(
-        "| strategy | goals mastered (mean curve) | per repeat | median step of mastery | last goal mastered at | budget on invalid goals |\n|---|---|---|---|---|---|\n",
+        "| strategy | goals mastered (all repeats) | per repeat | median step of mastery | last goal mastered at | budget on invalid goals |\n|---|---|---|---|---|---|\n",
     );
     for st in &c.strategies {
         let mut at: Vec<u64> = st.mastered_at.iter().flatten().copied().collect();
@@ -127,9 +131,9 @@ fn report_md(c: &Comparison) -> String {
         s,
         "{} goals, a budget of {} real steps per run ({} per goal, the paper's protocol), {} repeat(s) per strategy, seed {}. \
          Competence: each goal's greedy policy, no learning, {} steps from each of {} start poses, tested every {} steps; \
-         M1 for maintenance, M5 for approach and avoidance, M2 for achievement. **Mastered:** competence at least {}× the random \
-         policy's and above it by M1 {}, M5 {}, M2 {}; \"mastered at\" is the first test from which it stays mastered to the end \
-         (on the mean over the repeats). Planning: {:?}, n = {}.\n",
+         metric: maintenance {}, approach {}, avoidance {}, achievement {}. **Mastered:** the test runs beat the random \
+         policy's by a one-sided Welch's t-test (p < 0.05) and their mean exceeds the random policy's by at least M1 {}, M5 {}, M2 {}; \
+         \"mastered at\" is the first test from which it stays mastered to the end (on all the repeats' runs). Planning: {:?}, n = {}.\n",
         c.goals.len(),
         crate::thousands(c.total_steps),
         crate::thousands(cfg.steps_per_goal),
@@ -138,7 +142,10 @@ fn report_md(c: &Comparison) -> String {
         cfg.competence.test_steps,
         c.poses.len(),
         crate::thousands(cfg.competence.every),
-        cfg.mastery.ratio,
+        cfg.competence.metrics.maintenance,
+        cfg.competence.metrics.approach,
+        cfg.competence.metrics.avoidance,
+        cfg.competence.metrics.achievement,
         cfg.mastery.gap_m1,
         cfg.mastery.gap_m5,
         cfg.mastery.gap_m2,
@@ -309,7 +316,11 @@ fn axes(s: &mut String, ox: f64, oy: f64, w: f64, h: f64, xmax: f64, ymax: f64, 
     );
     for &t in &yt {
         let py = f.y(t);
-        let label = if ytop >= 10.0 { format!("{t:.0}") } else { format!("{t:.2}") };
+        let label = if ytop >= 10.0 {
+            format!("{t:.0}")
+        } else {
+            format!("{t:.2}")
+        };
         let _ = writeln!(
             s,
             r##"<line x1="{ox:.1}" y1="{py:.1}" x2="{:.1}" y2="{py:.1}" stroke="#eee"/><text x="{:.1}" y="{:.1}" font-size="{font}" text-anchor="end" fill="#444">{label}</text>"##,
@@ -320,7 +331,11 @@ fn axes(s: &mut String, ox: f64, oy: f64, w: f64, h: f64, xmax: f64, ymax: f64, 
     }
     for &t in xt.iter().filter(|_| xlabels) {
         let px = f.x(t);
-        let label = if t >= 1000.0 { format!("{}k", t / 1000.0) } else { format!("{t:.0}") };
+        let label = if t >= 1000.0 {
+            format!("{}k", t / 1000.0)
+        } else {
+            format!("{t:.0}")
+        };
         let _ = writeln!(
             s,
             r##"<text x="{px:.1}" y="{:.1}" font-size="{font}" text-anchor="middle" fill="#444">{label}</text>"##,
@@ -333,7 +348,13 @@ fn axes(s: &mut String, ox: f64, oy: f64, w: f64, h: f64, xmax: f64, ymax: f64, 
 fn polyline(s: &mut String, f: &Frame, xs: &[u64], ys: &[f64], colour: &str, dash: bool, width: f64) {
     let mut d = String::new();
     for (i, (&x, &y)) in xs.iter().zip(ys).enumerate() {
-        let _ = write!(d, "{}{:.1},{:.1} ", if i == 0 { "M" } else { "L" }, f.x(x as f64), f.y(y));
+        let _ = write!(
+            d,
+            "{}{:.1},{:.1} ",
+            if i == 0 { "M" } else { "L" },
+            f.x(x as f64),
+            f.y(y)
+        );
     }
     let dash = if dash { r#" stroke-dasharray="5 3""# } else { "" };
     let _ = writeln!(
@@ -352,18 +373,32 @@ fn mastered_svg(c: &Comparison) -> String {
         r##"<text x="20" y="22" font-size="14" fill="#222">Goals mastered (competence at that test passes the mastery level) against real steps</text>"##
     );
     legend(&mut s, c, 20.0, 44.0, false);
-    let f = axes(&mut s, 60.0, 70.0, w - 90.0, h - 120.0, c.total_steps as f64, c.goals.len() as f64, 11.0, true);
+    let f = axes(
+        &mut s,
+        60.0,
+        70.0,
+        w - 90.0,
+        h - 120.0,
+        c.total_steps as f64,
+        c.goals.len() as f64,
+        11.0,
+        true,
+    );
     for (i, st) in c.strategies.iter().enumerate() {
         let counts: Vec<f64> = st
-            .competence
+            .mastered_then
             .iter()
-            .map(|row| {
-                (0..c.goals.len())
-                    .filter(|&g| c.config.mastery.mastered(&c.goals[g].metric, row[g], c.random[g]))
-                    .count() as f64
-            })
+            .map(|row| row.iter().filter(|&&m| m).count() as f64)
             .collect();
-        polyline(&mut s, &f, &c.test_steps, &counts, COLOURS[i % COLOURS.len()], false, 2.0);
+        polyline(
+            &mut s,
+            &f,
+            &c.test_steps,
+            &counts,
+            COLOURS[i % COLOURS.len()],
+            false,
+            2.0,
+        );
     }
     let _ = writeln!(
         s,
@@ -407,7 +442,11 @@ fn competence_svg(c: &Comparison) -> String {
             oy - 5.0,
             esc(&info.id),
             info.metric,
-            if info.valid == Some(false) { "invalid" } else { info.reward.as_str() }
+            if info.valid == Some(false) {
+                "invalid"
+            } else {
+                info.reward.as_str()
+            }
         );
         let f = axes(&mut s, ox, oy, pw, ph, c.total_steps as f64, ymax.max(1.0), 9.0, true);
         let base = vec![c.random[g]; c.test_steps.len()];
@@ -441,7 +480,17 @@ fn pursuit_svg(c: &Comparison) -> String {
         .iter()
         .flat_map(|st| st.pursued_share.iter().copied())
         .fold(0.0, f64::max);
-    let f = axes(&mut s, left, top, n as f64 * group, ph, n as f64, ymax.max(0.01), 10.0, false);
+    let f = axes(
+        &mut s,
+        left,
+        top,
+        n as f64 * group,
+        ph,
+        n as f64,
+        ymax.max(0.01),
+        10.0,
+        false,
+    );
     // The x ticks of `axes` are goal counts; the goal ids are the labels that matter.
     for g in 0..n {
         let x0 = left + g as f64 * group + 3.0;
@@ -456,7 +505,11 @@ fn pursuit_svg(c: &Comparison) -> String {
                 COLOURS[i % COLOURS.len()]
             );
         }
-        let colour = if c.goals[g].valid == Some(false) { "#c92a2a" } else { "#222" };
+        let colour = if c.goals[g].valid == Some(false) {
+            "#c92a2a"
+        } else {
+            "#222"
+        };
         let _ = writeln!(
             s,
             r##"<text transform="translate({:.1},{:.1}) rotate(-60)" font-size="10" text-anchor="end" fill="{colour}">{}</text>"##,

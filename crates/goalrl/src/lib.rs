@@ -31,8 +31,8 @@
 #![warn(missing_docs)]
 
 pub mod agent;
-pub mod allgoal;
 pub mod agreement;
+pub mod allgoal;
 pub mod compound;
 pub mod dynaq;
 pub mod env;

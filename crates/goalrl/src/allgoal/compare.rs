@@ -25,11 +25,11 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
-use super::competence::{greedy_competence, metric_of, random_competence, start_poses, CompetenceParams};
+use super::competence::{greedy_competence, random_competence, start_poses, CompetenceParams};
 use super::learner::{AllGoal, AllGoalParams, GoalSet, PlanFor};
 use super::select::{Situation, Strategy};
 use crate::dynaq::DynaQParams;
-use crate::env::{ActionSet, EpuckEnv, Environment};
+use crate::env::{ActionSet, Environment, EpuckEnv};
 use crate::error::{Error, Result};
 use crate::goal::Catalog;
 use crate::reward::{GoalType, Primitive, RewardParams};
@@ -47,40 +47,59 @@ pub struct GoalSource {
     pub reward: GoalType,
 }
 
-/// When a goal counts as mastered.
+/// When a goal counts as mastered: its competence beats the random policy's by a one-sided
+/// Welch's t-test at [`ALPHA`](crate::agreement::ALPHA) = 0.05 (the project's test of
+/// "learned", [`welch`](crate::agreement::welch)) over the test runs (start poses × repeats
+/// against start poses × random runs), and its mean exceeds the random policy's by at least the
+/// larger of a gap in the metric's units and `spread` standard deviations of the random policy's
+/// runs, so that a small but consistent gain does not count (the random policy already meets
+/// aG1, "no change", on ~390 of 500 steps, ± 12: a policy at 400 is not a master of it).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct MasteryParams {
-    /// Competence must be at least this multiple of the random policy's (default 2).
-    pub ratio: f64,
-    /// … and exceed it by at least this much for M1, periods per test run (default 1).
+    /// Least gain for M1, periods per test run (default 1).
     pub gap_m1: f64,
     /// … for M5, percentage points (default 2).
     pub gap_m5: f64,
     /// … for M2, steps per test run (default 5).
     pub gap_m2: f64,
+    /// … for the other metrics (default 1).
+    pub gap_other: f64,
+    /// Least gain in standard deviations of the random policy's runs (default 2).
+    pub spread: f64,
 }
 
 impl Default for MasteryParams {
     fn default() -> Self {
         Self {
-            ratio: 2.0,
             gap_m1: 1.0,
             gap_m5: 2.0,
             gap_m2: 5.0,
+            gap_other: 1.0,
+            spread: 2.0,
         }
     }
 }
 
 impl MasteryParams {
-    /// Whether `competence` (in `metric`) is mastery against the random policy's `random`.
-    pub fn mastered(&self, metric: &str, competence: f64, random: f64) -> bool {
-        let gap = match metric {
+    /// The least gain for `metric`.
+    pub fn gap(&self, metric: &str) -> f64 {
+        match metric {
             "M1" => self.gap_m1,
             "M5" => self.gap_m5,
-            _ => self.gap_m2,
-        };
-        competence >= self.ratio * random && competence >= random + gap
+            "M2" => self.gap_m2,
+            _ => self.gap_other,
+        }
+    }
+
+    /// Whether the test runs `competence` (in `metric`) are mastery against the random policy's
+    /// runs `random`.
+    pub fn mastered(&self, metric: &str, competence: &[f64], random: &[f64]) -> bool {
+        let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len().max(1) as f64;
+        let (mr, n) = (mean(random), random.len().max(2) as f64);
+        let sd = (random.iter().map(|x| (x - mr).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
+        mean(competence) >= mr + self.gap(metric).max(self.spread * sd)
+            && crate::agreement::welch(metric, competence, random, true).is_some_and(|w| w.better)
     }
 }
 
@@ -170,14 +189,17 @@ pub struct GoalInfo {
 pub struct StrategyResult {
     /// Its name.
     pub name: String,
-    /// Mean competence over the repeats, `[test][goal]`, at [`Comparison::test_steps`].
+    /// Mean competence over the repeats and start poses, `[test][goal]`, at
+    /// [`Comparison::test_steps`].
     pub competence: Vec<Vec<f64>>,
+    /// Per goal and test, whether it passes the mastery level then (all repeats' runs).
+    pub mastered_then: Vec<Vec<bool>>,
     /// Per goal, the first test step from which it stays mastered to the end (`None`: not
-    /// mastered at the end).
+    /// mastered at the end), on all the repeats' runs.
     pub mastered_at: Vec<Option<u64>>,
-    /// Goals mastered at the end (mean curve).
+    /// Goals mastered at the end (all repeats' runs).
     pub mastered: usize,
-    /// Goals mastered at the end in each repeat (its own curve).
+    /// Goals mastered at the end in each repeat (its own runs).
     pub mastered_per_repeat: Vec<usize>,
     /// Per goal, the mean share of the budget spent pursuing it.
     pub pursued_share: Vec<f64>,
@@ -200,8 +222,10 @@ pub struct Comparison {
     pub test_steps: Vec<u64>,
     /// The goals.
     pub goals: Vec<GoalInfo>,
-    /// The random policy's competence per goal.
+    /// The random policy's mean competence per goal.
     pub random: Vec<f64>,
+    /// The random policy's test runs per goal (start poses × runs).
+    pub random_runs: Vec<Vec<f64>>,
     /// The start poses `(x, y, θ)` of the tests.
     pub poses: Vec<(f64, f64, f64)>,
     /// Per strategy.
@@ -274,12 +298,34 @@ impl AllGoalConfig {
                 "use test_steps in 1..=100000, every >= 1, poses in 1..=9",
             ));
         }
+        for ty in [
+            GoalType::Maintenance,
+            GoalType::Approach,
+            GoalType::Avoidance,
+            GoalType::Achievement,
+        ] {
+            let name = c.metrics.of(ty);
+            if !crate::metrics::NAMES.contains(&name) {
+                return Err(bad(
+                    &format!("competence.metrics.{}", ty.as_str()),
+                    format!("is `{name}`"),
+                    "use one of M1, M2, M3, M4, M5, M6, M7",
+                ));
+            }
+        }
         let m = &self.mastery;
-        if ![m.ratio, m.gap_m1, m.gap_m2, m.gap_m5].iter().all(|v| v.is_finite() && *v >= 0.0) {
+        if ![m.gap_other, m.gap_m1, m.gap_m2, m.gap_m5, m.spread]
+            .iter()
+            .all(|v| v.is_finite() && *v >= 0.0)
+        {
             return Err(bad("mastery", format!("{m:?}"), "use finite numbers >= 0"));
         }
         if self.strategy.is_empty() {
-            return Err(bad("strategy", "is empty".into(), "add at least one [[strategy]] table"));
+            return Err(bad(
+                "strategy",
+                "is empty".into(),
+                "add at least one [[strategy]] table",
+            ));
         }
         let mut names = std::collections::BTreeSet::new();
         for (i, s) in self.strategy.iter().enumerate() {
@@ -294,7 +340,11 @@ impl AllGoalConfig {
         }
         self.learner.validate(origin)?;
         if self.goals.is_empty() {
-            return Err(bad("goals", "is empty".into(), "add [[goals]] with a catalog and a reward"));
+            return Err(bad(
+                "goals",
+                "is empty".into(),
+                "add [[goals]] with a catalog and a reward",
+            ));
         }
         let mut space: Option<StateSpace> = None;
         let mut rewards = Vec::new();
@@ -306,7 +356,13 @@ impl AllGoalConfig {
             if cat.kind != src.reward.goal_kind() {
                 return Err(bad(
                     &format!("goals[{i}].reward"),
-                    format!("`{}` takes {:?} goals but `{}` holds {:?} goals", src.reward.as_str(), src.reward.goal_kind(), src.catalog, cat.kind),
+                    format!(
+                        "`{}` takes {:?} goals but `{}` holds {:?} goals",
+                        src.reward.as_str(),
+                        src.reward.goal_kind(),
+                        src.catalog,
+                        cat.kind
+                    ),
                     "use achievement for event catalogs and maintenance, approach or avoidance for state catalogs",
                 ));
             }
@@ -315,7 +371,10 @@ impl AllGoalConfig {
                 if *s0 != sp {
                     return Err(bad(
                         &format!("goals[{i}].catalog"),
-                        format!("`{}` is in space `{}`, the first catalog in `{}`", src.catalog, sp.name, s0.name),
+                        format!(
+                            "`{}` is in space `{}`, the first catalog in `{}`",
+                            src.catalog, sp.name, s0.name
+                        ),
                         "use catalogs of one state space",
                     ));
                 }
@@ -328,7 +387,7 @@ impl AllGoalConfig {
                     id: g.id.clone(),
                     meaning: g.meaning.clone(),
                     reward: src.reward,
-                    metric: metric_of(src.reward).into(),
+                    metric: self.competence.metrics.of(src.reward).into(),
                     valid: g.valid,
                 });
             }
@@ -366,8 +425,8 @@ impl AllGoalConfig {
 
 /// What one run (strategy × repeat) gives.
 struct RunOut {
-    /// `[test][goal]`.
-    competence: Vec<Vec<f64>>,
+    /// `[test][goal][pose]`.
+    competence: Vec<Vec<Vec<f64>>>,
     pursued: Vec<u64>,
 }
 
@@ -400,14 +459,17 @@ impl Prepared {
         let cfg = &self.config;
         let poses = start_poses(&self.env, cfg.competence.poses);
         let mut scratch = self.env.clone();
-        let random = random_competence(
+        let random_runs = random_competence(
             &mut scratch,
             &poses,
             &self.goals,
-            cfg.competence.test_steps,
-            cfg.competence.random_runs,
+            &cfg.competence,
             &mut rng(derive_seed(cfg.seed, &[hash_str("random-baseline")])),
         );
+        let random: Vec<f64> = random_runs
+            .iter()
+            .map(|v| v.iter().sum::<f64>() / v.len() as f64)
+            .collect();
         let jobs: Vec<(usize, u32)> = (0..cfg.strategy.len())
             .flat_map(|s| (0..cfg.repeats).map(move |r| (s, r)))
             .collect();
@@ -433,13 +495,38 @@ impl Prepared {
                 .map(|(_, o)| o)
                 .collect();
             let n = runs.len() as f64;
+            // All repeats' runs of goal `gi` at test `k`.
+            let pooled = |k: usize, gi: usize| -> Vec<f64> {
+                runs.iter().flat_map(|o| o.competence[k][gi].iter().copied()).collect()
+            };
             let competence: Vec<Vec<f64>> = (0..test_steps.len())
-                .map(|k| (0..g).map(|gi| runs.iter().map(|o| o.competence[k][gi]).sum::<f64>() / n).collect())
+                .map(|k| {
+                    (0..g)
+                        .map(|gi| {
+                            let v = pooled(k, gi);
+                            v.iter().sum::<f64>() / v.len() as f64
+                        })
+                        .collect()
+                })
                 .collect();
-            let mastered_at = self.mastered_at(&competence, &random, &test_steps);
+            let mastered_then: Vec<Vec<bool>> = (0..test_steps.len())
+                .map(|k| {
+                    (0..g)
+                        .map(|gi| self.passes(gi, &pooled(k, gi), &random_runs[gi]))
+                        .collect()
+                })
+                .collect();
+            let mastered_at = first_for_good(&mastered_then, &test_steps);
             let mastered_per_repeat = runs
                 .iter()
-                .map(|o| self.mastered_at(&o.competence, &random, &test_steps).iter().flatten().count())
+                .map(|o| {
+                    let then: Vec<Vec<bool>> = o
+                        .competence
+                        .iter()
+                        .map(|row| (0..g).map(|gi| self.passes(gi, &row[gi], &random_runs[gi])).collect())
+                        .collect();
+                    first_for_good(&then, &test_steps).iter().flatten().count()
+                })
                 .collect();
             let pursued_share: Vec<f64> = (0..g)
                 .map(|gi| runs.iter().map(|o| o.pursued[gi] as f64).sum::<f64>() / n / total as f64)
@@ -454,6 +541,7 @@ impl Prepared {
                 name: s.name(),
                 mastered: mastered_at.iter().flatten().count(),
                 competence,
+                mastered_then,
                 mastered_at,
                 mastered_per_repeat,
                 pursued_share,
@@ -468,28 +556,15 @@ impl Prepared {
             test_steps,
             goals: self.infos.clone(),
             random,
+            random_runs,
             poses: poses.iter().map(|p| (p.x, p.y, p.theta)).collect(),
             strategies,
         })
     }
 
-    /// Per goal, the first test from which `curve` stays mastered to the end.
-    fn mastered_at(&self, curve: &[Vec<f64>], random: &[f64], steps: &[u64]) -> Vec<Option<u64>> {
-        (0..self.goals.len())
-            .map(|g| {
-                let m = &self.infos[g].metric;
-                let ok = |k: usize| self.config.mastery.mastered(m, curve[k][g], random[g]);
-                let last = curve.len() - 1;
-                if !ok(last) {
-                    return None;
-                }
-                let mut first = last;
-                while first > 0 && ok(first - 1) {
-                    first -= 1;
-                }
-                Some(steps[first])
-            })
-            .collect()
+    /// Whether goal `g`'s test runs `runs` pass the mastery level.
+    fn passes(&self, g: usize, runs: &[f64], random: &[f64]) -> bool {
+        self.config.mastery.mastered(&self.infos[g].metric, runs, random)
     }
 
     fn run_one(&self, strategy: &Strategy, repeat: u32, poses: &[goalrl_sim::RobotState]) -> Result<RunOut> {
@@ -504,7 +579,6 @@ impl Prepared {
         let g_count = self.goals.len();
         let total = self.total_steps();
         let tests = self.test_steps();
-        let test_len = cfg.competence.test_steps;
         let na = env.num_actions();
         let num_states = self.space.num_states();
         let mut pursued = vec![0u64; g_count];
@@ -513,7 +587,14 @@ impl Prepared {
         let Some(mut selector) = strategy.selector(g_count) else {
             // The paper's protocol: one fresh single-goal learner per goal, in turn.
             let empty = AllGoal::new(self.params(None), &self.goals, num_states, na)?;
-            let initial = greedy_competence(&mut test_env, poses, &self.goals, &empty, test_len, &mut test_rng);
+            let initial = greedy_competence(
+                &mut test_env,
+                poses,
+                &self.goals,
+                &empty,
+                &cfg.competence,
+                &mut test_rng,
+            );
             let mut final_c = initial.clone();
             let per = cfg.steps_per_goal;
             let mut next_test = 0;
@@ -527,7 +608,7 @@ impl Prepared {
                     let global = g as u64 * per + t;
                     while next_test < tests.len() && tests[next_test] == global {
                         let mut row = final_c.clone();
-                        row[g] = competence_one(&mut test_env, poses, single, &learner, test_len, &mut test_rng);
+                        row[g] = competence_one(&mut test_env, poses, single, &learner, &cfg.competence, &mut test_rng);
                         competence.push(row);
                         next_test += 1;
                     }
@@ -542,7 +623,7 @@ impl Prepared {
                     s = s2;
                 }
                 pursued[g] = per;
-                final_c[g] = competence_one(&mut test_env, poses, single, &learner, test_len, &mut test_rng);
+                final_c[g] = competence_one(&mut test_env, poses, single, &learner, &cfg.competence, &mut test_rng);
             }
             while competence.len() < tests.len() {
                 competence.push(final_c.clone());
@@ -557,7 +638,14 @@ impl Prepared {
         let mut next_test = 0;
         for t in 0..total {
             while next_test < tests.len() && tests[next_test] == t {
-                competence.push(greedy_competence(&mut test_env, poses, &self.goals, &learner, test_len, &mut test_rng));
+                competence.push(greedy_competence(
+                    &mut test_env,
+                    poses,
+                    &self.goals,
+                    &learner,
+                    &cfg.competence,
+                    &mut test_rng,
+                ));
                 next_test += 1;
             }
             if t == end {
@@ -589,19 +677,44 @@ impl Prepared {
             std::mem::swap(&mut prev, &mut cur);
             s = s2;
         }
-        competence.push(greedy_competence(&mut test_env, poses, &self.goals, &learner, test_len, &mut test_rng));
+        competence.push(greedy_competence(
+            &mut test_env,
+            poses,
+            &self.goals,
+            &learner,
+            &cfg.competence,
+            &mut test_rng,
+        ));
         Ok(RunOut { competence, pursued })
     }
 }
 
-/// The competence of a single-goal learner's only goal.
+/// Per goal, the first test from which `then[test][goal]` holds to the end.
+fn first_for_good(then: &[Vec<bool>], steps: &[u64]) -> Vec<Option<u64>> {
+    let goals = then.first().map_or(0, Vec::len);
+    (0..goals)
+        .map(|g| {
+            let last = then.len() - 1;
+            if !then[last][g] {
+                return None;
+            }
+            let mut first = last;
+            while first > 0 && then[first - 1][g] {
+                first -= 1;
+            }
+            Some(steps[first])
+        })
+        .collect()
+}
+
+/// The competence of a single-goal learner's only goal, one value per pose.
 fn competence_one(
     env: &mut EpuckEnv,
     poses: &[goalrl_sim::RobotState],
     single: &GoalSet,
     learner: &AllGoal,
-    steps: u64,
+    p: &CompetenceParams,
     rng: &mut crate::rng::Rng,
-) -> f64 {
-    greedy_competence(env, poses, single, learner, steps, rng)[0]
+) -> Vec<f64> {
+    greedy_competence(env, poses, single, learner, p, rng).swap_remove(0)
 }

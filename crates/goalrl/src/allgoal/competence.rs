@@ -14,7 +14,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::env::{EpuckEnv, Environment};
+use crate::env::{Environment, EpuckEnv};
 use crate::metrics::MetricsAccumulator;
 use crate::reward::GoalType;
 use crate::rng::Rng;
@@ -23,7 +23,7 @@ use goalrl_sim::RobotState;
 use super::learner::{AllGoal, GoalSet};
 
 /// How competence is tested.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct CompetenceParams {
     /// Steps of each test run (default 500: 32 s of the robot's time).
@@ -32,8 +32,47 @@ pub struct CompetenceParams {
     pub poses: usize,
     /// Real steps between two tests of every goal (default 25,000: one paper trial).
     pub every: u64,
-    /// Test runs of the random policy per pose for the baseline (default 8).
+    /// Test runs of the random policy per pose for the baseline (default 16).
     pub random_runs: u32,
+    /// The metric of each goal type (default M1, M5, M5, M2: see [`metric_of`]).
+    pub metrics: CompetenceMetrics,
+}
+
+/// The competence metric of each goal type, by name (`M1` … `M7`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct CompetenceMetrics {
+    /// Maintenance (default M1).
+    pub maintenance: String,
+    /// Approach (default M5).
+    pub approach: String,
+    /// Avoidance (default M5).
+    pub avoidance: String,
+    /// Achievement (default M2).
+    pub achievement: String,
+}
+
+impl Default for CompetenceMetrics {
+    fn default() -> Self {
+        Self {
+            maintenance: metric_of(GoalType::Maintenance).into(),
+            approach: metric_of(GoalType::Approach).into(),
+            avoidance: metric_of(GoalType::Avoidance).into(),
+            achievement: metric_of(GoalType::Achievement).into(),
+        }
+    }
+}
+
+impl CompetenceMetrics {
+    /// The metric of goal type `ty`.
+    pub fn of(&self, ty: GoalType) -> &str {
+        match ty {
+            GoalType::Maintenance => &self.maintenance,
+            GoalType::Approach => &self.approach,
+            GoalType::Avoidance => &self.avoidance,
+            GoalType::Achievement => &self.achievement,
+        }
+    }
 }
 
 impl Default for CompetenceParams {
@@ -42,12 +81,14 @@ impl Default for CompetenceParams {
             test_steps: 500,
             poses: 4,
             every: 25_000,
-            random_runs: 8,
+            random_runs: 16,
+            metrics: CompetenceMetrics::default(),
         }
     }
 }
 
-/// The metric that measures a goal type's competence: M1, M5 or M2 (see the module docs).
+/// The metric that measures a goal type's competence by default: M1, M5 or M2 (see the module
+/// docs).
 pub fn metric_of(ty: GoalType) -> &'static str {
     match ty {
         GoalType::Maintenance => "M1",
@@ -93,21 +134,22 @@ pub fn start_poses(env: &EpuckEnv, n: usize) -> Vec<RobotState> {
     poses
 }
 
-/// Goal `g`'s competence under `policy(state, rng)`: its metric, averaged over one test run of
-/// `steps` steps from each pose. `env` is a scratch environment (its robot is replaced).
+/// Goal `g`'s competence under `policy(state, rng)`: `metric` of one test run of `steps` steps
+/// from each pose, one value per pose. `env` is a scratch environment (its robot is replaced).
+#[allow(clippy::too_many_arguments)]
 pub fn competence_of<P: FnMut(u64, &mut Rng) -> usize>(
     env: &mut EpuckEnv,
     poses: &[RobotState],
     goals: &GoalSet,
     g: usize,
+    metric: &str,
     steps: u64,
     mut policy: P,
     rng: &mut Rng,
-) -> f64 {
+) -> Vec<f64> {
     let n = env.space().len();
     let (mut prev, mut cur) = (vec![0.0; n], vec![0.0; n]);
-    let metric = metric_of(goals.goal_type(g));
-    let mut total = 0.0;
+    let mut values = Vec::with_capacity(poses.len());
     for pose in poses {
         env.set_robot(*pose);
         let mut acc = MetricsAccumulator::default();
@@ -122,51 +164,64 @@ pub fn competence_of<P: FnMut(u64, &mut Rng) -> usize>(
             std::mem::swap(&mut prev, &mut cur);
             s = env.state_index();
         }
-        total += acc.finish().get(metric).unwrap_or(0.0);
+        values.push(acc.finish().get(metric).unwrap_or(0.0));
     }
-    total / poses.len().max(1) as f64
+    values
 }
 
-/// Every goal's competence under its own greedy policy in `learner`.
+/// Every goal's competence under its own greedy policy in `learner`, `[goal][pose]`.
 pub fn greedy_competence(
     env: &mut EpuckEnv,
     poses: &[RobotState],
     goals: &GoalSet,
     learner: &AllGoal,
-    steps: u64,
+    p: &CompetenceParams,
     rng: &mut Rng,
-) -> Vec<f64> {
+) -> Vec<Vec<f64>> {
     (0..goals.len())
-        .map(|g| competence_of(env, poses, goals, g, steps, |s, r| learner.greedy(g, s, r), rng))
+        .map(|g| {
+            let metric = p.metrics.of(goals.goal_type(g));
+            competence_of(
+                env,
+                poses,
+                goals,
+                g,
+                metric,
+                p.test_steps,
+                |s, r| learner.greedy(g, s, r),
+                rng,
+            )
+        })
         .collect()
 }
 
-/// Every goal's competence under the uniformly random policy, averaged over `runs` runs.
+/// Every goal's competence under the uniformly random policy, `[goal][run × pose]`
+/// (`p.random_runs` runs from each pose).
 pub fn random_competence(
     env: &mut EpuckEnv,
     poses: &[RobotState],
     goals: &GoalSet,
-    steps: u64,
-    runs: u32,
+    p: &CompetenceParams,
     rng: &mut Rng,
-) -> Vec<f64> {
+) -> Vec<Vec<f64>> {
     let na = env.num_actions() as u32;
     (0..goals.len())
         .map(|g| {
-            (0..runs.max(1))
-                .map(|_| {
+            let metric = p.metrics.of(goals.goal_type(g));
+            (0..p.random_runs.max(1))
+                .flat_map(|_| {
                     competence_of(
                         env,
                         poses,
                         goals,
                         g,
-                        steps,
+                        metric,
+                        p.test_steps,
                         |_, r| crate::rng::below(r, na) as usize,
                         rng,
                     )
                 })
-                .sum::<f64>()
-                / runs.max(1) as f64
+                .collect()
         })
         .collect()
 }

@@ -24,15 +24,17 @@
 //!
 //! **Cost model** (Q-updates per real step, `G` goals, `n` planning steps): `G` direct updates,
 //! plus `n` ([`PlanFor::Pursued`]), `n · G` ([`PlanFor::All`]) or `n + k`
-//! ([`PlanFor::Rotating`]); plus `G` updates of the reach tables when they are kept
+//! ([`PlanFor::Rotating`]); plus `G + n` updates of the reach tables when they are kept
 //! ([`AllGoalParams::reach`]). Measured in `cargo bench -p goalrl --bench allgoal`.
 //!
 //! **Reach tables** (optional). For the opportunity-aware goal choice
 //! ([`select`](super::select)), each goal can also keep `P_g(S, A)`: the discounted chance of a
 //! success of `g`, learned by the same off-policy updates with reward 1 on a success (which ends
 //! the count) and 0 otherwise, started at 0: `P ← P + α [1 − P]` on a success, else
-//! `P ← P + α [γ_r max_a' P(S', a') − P]`. A goal that was never met stays at exactly 0
-//! everywhere; a goal met a few steps away from `S` reads about `γ_r^steps`.
+//! `P ← P + α [γ_r max_a' P(S', a') − P]`, from every real step for every goal and, each step,
+//! from `n` planning samples for one goal in turn (so a goal's reach spreads through the model
+//! even while it is not pursued). A goal that was never met stays at exactly 0 everywhere; a
+//! goal met a few steps away from `S` reads about `γ_r^steps`.
 //!
 //! **Storage.** As in [`DynaQ`](crate::dynaq::DynaQ): states interned into compact ids on first
 //! sight, dense arrays per compact id; one `f32` row of `A` values per state and goal.
@@ -248,6 +250,7 @@ pub struct AllGoal {
     /// Sample buffer for planning every goal on the same samples.
     samples: Vec<u32>,
     rotate: usize,
+    reach_rotate: usize,
     updates: u64,
 }
 
@@ -306,6 +309,7 @@ impl AllGoal {
             observed: Vec::with_capacity(reserve / num_actions),
             samples: Vec::with_capacity(params.dynaq.planning_steps as usize),
             rotate: 0,
+            reach_rotate: 0,
             updates: 0,
         })
     }
@@ -338,6 +342,7 @@ impl AllGoal {
         self.slot.clear();
         self.observed.clear();
         self.rotate = 0;
+        self.reach_rotate = 0;
         self.updates = 0;
     }
 
@@ -389,7 +394,8 @@ impl AllGoal {
     /// Goal `g`'s Q-values in state `s`, or `None` for a state never seen.
     pub fn q_row(&self, g: usize, s: u64) -> Option<&[f32]> {
         let a = self.num_actions;
-        self.lookup(s).map(|id| &self.q[g][id as usize * a..id as usize * a + a])
+        self.lookup(s)
+            .map(|id| &self.q[g][id as usize * a..id as usize * a + a])
     }
 
     /// `Q_g(s, a)`, or the initial value for a state never seen.
@@ -534,6 +540,31 @@ impl AllGoal {
             }
             PlanFor::All => self.plan_all::<NA>(n, rng),
         }
+        if self.params.reach.is_some() {
+            self.reach_rotate = (self.reach_rotate + 1) % self.num_goals;
+            self.plan_reach::<NA>(self.reach_rotate, n, rng);
+        }
+    }
+
+    /// `n` planning updates of goal `g`'s reach table, sampled as [`AllGoal::plan`] samples.
+    fn plan_reach<const NA: usize>(&mut self, g: usize, n: usize, rng: &mut Rng) {
+        let alpha = self.params.dynaq.alpha as f32;
+        let gr = self.params.reach.unwrap_or(0.0) as f32;
+        let na = if NA > 0 { NA } else { self.num_actions };
+        let mut local = rng.clone();
+        for _ in 0..n {
+            let k = self.sample_n::<NA>(&mut local);
+            let nx = self.next[k] as usize;
+            let p = &mut self.reach[g];
+            let target = if self.success[k] >> g & 1 == 1 {
+                1.0
+            } else {
+                gr * max_row(&p[nx * na..nx * na + na])
+            };
+            p[k] += alpha * (target - p[k]);
+        }
+        *rng = local;
+        self.updates += n as u64;
     }
 
     /// `n` planning updates of goal `g`, drawn and replayed in chunks as

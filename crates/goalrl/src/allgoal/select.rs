@@ -162,7 +162,8 @@ impl Strategy {
 
     /// Checks the parameters; `origin` and `field` (e.g. `strategy[2]`) name them in errors.
     pub fn validate(&self, origin: &str, field: &str) -> Result<()> {
-        let bad = |f: &str, problem: String, fix: &str| Err(Error::invalid(origin, format!("{field}.{f}"), problem, fix));
+        let bad =
+            |f: &str, problem: String, fix: &str| Err(Error::invalid(origin, format!("{field}.{f}"), problem, fix));
         let period = match self {
             Strategy::Paper { .. } => None,
             Strategy::RoundRobin { period, .. } | Strategy::Random { period, .. } => Some(*period),
@@ -173,10 +174,18 @@ impl Strategy {
                 ..
             } => {
                 if !(threshold.is_finite() && (0.0..=1.0).contains(threshold)) {
-                    return bad("threshold", format!("is {threshold}"), "use a chance in [0, 1], e.g. 0.1");
+                    return bad(
+                        "threshold",
+                        format!("is {threshold}"),
+                        "use a chance in [0, 1], e.g. 0.1",
+                    );
                 }
                 if !(reach_discount.is_finite() && (0.0..1.0).contains(reach_discount)) {
-                    return bad("reach_discount", format!("is {reach_discount}"), "use a discount in [0, 1), e.g. 0.9");
+                    return bad(
+                        "reach_discount",
+                        format!("is {reach_discount}"),
+                        "use a discount in [0, 1), e.g. 0.9",
+                    );
                 }
                 Some(*period)
             }
@@ -184,7 +193,11 @@ impl Strategy {
                 period, window, random, ..
             } => {
                 if *window < 2 || window % 2 != 0 {
-                    return bad("window", format!("is {window}"), "use an even number of attempts >= 2, e.g. 4");
+                    return bad(
+                        "window",
+                        format!("is {window}"),
+                        "use an even number of attempts >= 2, e.g. 4",
+                    );
                 }
                 if !(random.is_finite() && (0.0..=1.0).contains(random)) {
                     return bad("random", format!("is {random}"), "use a share in [0, 1], e.g. 0.2");
@@ -193,7 +206,11 @@ impl Strategy {
             }
         };
         if period == Some(0) {
-            return bad("period", "is 0".into(), "pursue a goal for at least one step, e.g. 1000");
+            return bad(
+                "period",
+                "is 0".into(),
+                "pursue a goal for at least one step, e.g. 1000",
+            );
         }
         Ok(())
     }

@@ -40,6 +40,13 @@ pub fn execute(args: &AllGoalArgs) -> Result<()> {
     if args.threads == Some(0) {
         bail!("--threads 0: use at least one thread, or omit it for one per core");
     }
+    if let Some(n) = args.threads {
+        let cores = std::thread::available_parallelism().map_or(1, |c| c.get());
+        let max = crate::THREADS_PER_CORE * cores;
+        if n > max {
+            bail!("--threads {n}: at most {max} on this machine ({cores} cores); results do not depend on it; fix: omit --threads or give at most {max}");
+        }
+    }
     let text = goalrl::Error::read_config(&args.config)?;
     let origin = args.config.display().to_string();
     let cfg: AllGoalConfig = toml::from_str(&text).map_err(|e| goalrl::Error::Parse {
@@ -199,6 +206,10 @@ fn report_html(c: &Comparison, md: &str, figures: &[(&str, String)]) -> String {
     let mut body = String::new();
     let mut in_table = false;
     for line in md.lines() {
+        if in_table && !line.starts_with('|') {
+            body.push_str("</table>\n");
+            in_table = false;
+        }
         if let Some(h) = line.strip_prefix("# ") {
             let _ = writeln!(body, "<h1>{}</h1>", esc(h));
         } else if let Some(h) = line.strip_prefix("## ") {
@@ -232,10 +243,6 @@ fn report_html(c: &Comparison, md: &str, figures: &[(&str, String)]) -> String {
                 }
             }
             let _ = writeln!(body, "<p>{bold}</p>");
-        }
-        if in_table {
-            body.push_str("</table>\n");
-            in_table = false;
         }
     }
     if in_table {

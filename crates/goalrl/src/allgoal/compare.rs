@@ -350,7 +350,7 @@ impl AllGoalConfig {
         let mut rewards = Vec::new();
         let mut infos = Vec::new();
         for (i, src) in self.goals.iter().enumerate() {
-            let builtin = crate::goal::Catalog::load(&src.catalog).is_ok() && !src.catalog.contains('/');
+            let builtin = Catalog::BUILTIN.contains(&src.catalog.as_str());
             let name = crate::resolve_path(base, &src.catalog, builtin);
             let cat = Catalog::load(&name)?;
             if cat.kind != src.reward.goal_kind() {
@@ -632,6 +632,7 @@ impl Prepared {
         };
 
         let mut learner = AllGoal::new(self.params(strategy.reach()), &self.goals, num_states, na)?;
+        let pure = self.goals.is_pure();
         self.goals.read(env.observation(), &mut prev);
         let mut s = env.state_index();
         let (mut goal, mut start, mut end, mut successes) = (0usize, 0u64, 0u64, 0u64);
@@ -669,8 +670,11 @@ impl Prepared {
             let a = learner.act(goal, s, eps, &mut r);
             env.step(a);
             self.goals.read(env.observation(), &mut cur);
-            let (succ, _) = self.goals.judge(&prev, &cur);
             let s2 = env.state_index();
+            let succ = match learner.recall(s, a, s2) {
+                Some(bits) if pure => bits,
+                _ => self.goals.judge(&prev, &cur).0,
+            };
             learner.learn(s, a, succ, s2, goal, &mut r);
             successes += succ >> goal & 1;
             pursued[goal] += 1;

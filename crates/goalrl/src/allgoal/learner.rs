@@ -1,7 +1,7 @@
 //! One Dyna-Q learner for a whole goal catalog: a Q-table per goal over one shared model.
 //!
 //! **Why it works.** Every goal-type reward (Equations 4–7) is a function of the transition
-//! `(S_{t−1}, S_t)` alone ([`RewardFunction`](crate::reward::RewardFunction)), so every real
+//! `(S_{t−1}, S_t)` alone ([`RewardFunction`]), so every real
 //! transition is a training example for every goal at once: each goal's Q-table takes a
 //! Q-learning update (S&B Eq. 6.8) from it with that goal's own reward, whatever goal the robot
 //! was pursuing (Q-learning is off-policy). The model `(S, A) → S'` (deterministic, last seen, as
@@ -12,8 +12,8 @@
 //! step is stored, for all goals, and kept as one bit per goal (success: σ_g, else φ_g) beside
 //! the next state: eight bytes per model entry for up to 64 goals, instead of the transition's
 //! two state vectors. This is the reward each goal's own Dyna-Q would have stored with the
-//! transition (`Model(S,A) ← (R, S')`), so for one goal the learner is exactly [`DynaQ`]
-//! (tested). With the default rewards on the learning state ([`RewardOn`](crate::reward::RewardOn))
+//! transition (`Model(S,A) ← (R, S')`), so for one goal the learner is exactly [`DynaQ`](crate::dynaq::DynaQ)
+//! (tested). With the default rewards on the learning state ([`RewardOn`])
 //! the reward is even a function of the two state indices, so the bit is also what judging
 //! `(S, S')` again would give.
 //!
@@ -220,6 +220,13 @@ impl GoalSet {
         (o.success, o.within)
     }
 
+    /// Whether every reward is a function of the two states' indices alone (rewards on the
+    /// learning state, [`RewardOn::LearningState`]): then a transition's successes can be
+    /// recalled from the model ([`AllGoal::recall`]) instead of judged again.
+    pub fn is_pure(&self) -> bool {
+        self.on == RewardOn::LearningState
+    }
+
     /// Goal `g`'s type.
     pub fn goal_type(&self, g: usize) -> GoalType {
         self.goals[g].ty
@@ -291,7 +298,7 @@ impl AllGoal {
             StateMap::Sparse(HashMap::new())
         };
         let g = goals.len();
-        let reserve = num_states.min(1 << 14) as usize * num_actions;
+        let reserve = num_states.min(1 << 12) as usize * num_actions;
         Ok(Self {
             params,
             num_actions,
@@ -649,6 +656,16 @@ impl AllGoal {
         id as usize * na + chosen
     }
 
+    /// The goals' successes stored with the model's entry for `s --a-->`, when that entry leads
+    /// to `s2`: on the learning state ([`GoalSet::is_pure`]) the successes of `s → s2`, without
+    /// judging the 34 rewards again (the real step's cost is then mostly the updates).
+    #[inline]
+    pub fn recall(&self, s: u64, a: usize, s2: u64) -> Option<u64> {
+        let (i, j) = (self.lookup(s)?, self.lookup(s2)?);
+        let k = i as usize * self.num_actions + a;
+        (self.next[k] == j).then(|| self.success[k])
+    }
+
     /// Number of distinct states seen.
     pub fn states_seen(&self) -> usize {
         self.slot.len()
@@ -657,6 +674,21 @@ impl AllGoal {
     /// Number of value updates so far (direct, reach and planning).
     pub fn updates(&self) -> u64 {
         self.updates
+    }
+
+    /// Bytes of the tables and the model in use: the states seen so far (their Q-, reach and model
+    /// rows), and the dense index of every state.
+    pub fn used_bytes(&self) -> usize {
+        let map = match &self.map {
+            StateMap::Dense(v) => v.len() * 4,
+            StateMap::Sparse(m) => m.len() * 16,
+        };
+        map + self.q.iter().map(|q| q.len() * 4).sum::<usize>()
+            + self.reach.iter().map(|q| q.len() * 4).sum::<usize>()
+            + self.next.len() * 4
+            + self.success.len() * 8
+            + self.slot.len() * 4
+            + self.observed.len() * std::mem::size_of::<Observed>()
     }
 
     /// Bytes held by the tables and the model (capacity, not counting the struct itself).

@@ -339,6 +339,13 @@ impl AllGoalConfig {
             }
         }
         self.learner.validate(origin)?;
+        if self.learner.planning != crate::dynaq::Planning::Book {
+            return Err(bad(
+                "learner.planning",
+                "is uniform-pairs".into(),
+                "the all-goal learner samples planning as the book does; remove the field",
+            ));
+        }
         if self.goals.is_empty() {
             return Err(bad(
                 "goals",

@@ -19,7 +19,7 @@ use crate::draw::{esc, ticks};
 pub struct AllGoalArgs {
     /// The comparison's config (e.g. experiments/extensions/all-goal.toml).
     pub config: PathBuf,
-    /// Output directory (created).
+    /// Output directory (created; locked while the run lasts; its files are replaced).
     #[arg(long, default_value = "out-allgoal")]
     pub out: PathBuf,
     /// A small budget for testing: 2,000 steps per goal, one repeat, short tests.
@@ -58,6 +58,9 @@ pub fn execute(args: &AllGoalArgs) -> Result<()> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(args.threads.unwrap_or(0))
         .build()?;
+    // Checked config first, then the folder: locked for this run (one run per folder, as for
+    // `run` and `reproduce`).
+    let dir = crate::outdir::OutDir::lock(&args.out)?;
     let runs = prepared.config.strategy.len() * prepared.config.repeats as usize;
     eprintln!(
         "allgoal: {} goals, {} real steps per run, {} runs",
@@ -68,23 +71,25 @@ pub fn execute(args: &AllGoalArgs) -> Result<()> {
     let start = std::time::Instant::now();
     let result = pool.install(|| prepared.run(&|d, n| eprintln!("  run {d}/{n} done")))?;
     let wall = start.elapsed().as_secs_f64();
-    std::fs::create_dir_all(args.out.join("figures")).map_err(|e| crate::outdir::out_error(&args.out, "create", &e))?;
+    let figures_dir = dir.path("figures")?;
+    std::fs::create_dir_all(&figures_dir)
+        .map_err(|e| crate::outdir::out_error(&args.out, "create its figures folder", &e))?;
     let json = serde_json::to_string_pretty(&result)?;
-    crate::write_atomic(&args.out.join("results.json"), json.as_bytes())?;
+    crate::write_atomic(&dir.path("results.json")?, json.as_bytes())?;
     let figures = [
         ("mastered.svg", mastered_svg(&result)),
         ("competence.svg", competence_svg(&result)),
         ("pursuit.svg", pursuit_svg(&result)),
     ];
     for (name, svg) in &figures {
-        let path = args.out.join("figures").join(name);
+        let path = figures_dir.join(name);
         crate::write_atomic(&path, svg.as_bytes())?;
         crate::write_atomic(&path.with_extension("png"), &crate::draw::png(svg)?)?;
     }
     let md = report_md(&result);
-    crate::write_atomic(&args.out.join("report.md"), md.as_bytes())?;
+    crate::write_atomic(&dir.path("report.md")?, md.as_bytes())?;
     crate::write_atomic(
-        &args.out.join("report.html"),
+        &dir.path("report.html")?,
         report_html(&result, &md, &figures).as_bytes(),
     )?;
     println!("{}", summary_table(&result));

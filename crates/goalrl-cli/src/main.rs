@@ -66,6 +66,9 @@ enum Cmd {
         #[command(subcommand)]
         cmd: cmd::rules::RulesCmd,
     },
+    /// Beyond the paper (Section 6.2): learn a goal catalog all at once with several ways of
+    /// choosing the goal to pursue, against the paper's protocol; writes a report.
+    Allgoal(cmd::allgoal::AllGoalArgs),
     /// Measure speed; prints one JSON object.
     Bench {
         #[command(subcommand)]
@@ -82,6 +85,7 @@ fn main() {
         Cmd::Run { experiments, run } => cmd::run::run(experiments, run),
         Cmd::Goals { cmd } => cmd::goals::run(cmd),
         Cmd::Rules { cmd } => cmd::rules::run(cmd),
+        Cmd::Allgoal(args) => cmd::allgoal::execute(&args),
         Cmd::Bench { cmd } => cmd::bench::run(cmd),
     };
     if let Err(e) = done {

@@ -15,6 +15,8 @@
 //!   ([`agreement`]);
 //! - [`figures`] — what each figure draws, computed from the trials;
 //! - [`pipeline`] — all of it as one call: [`reproduce`] the paper, or [`run`] any experiments;
+//! - [`allgoal`] — beyond the paper (its Section 6.2): the comparison of goal-selection
+//!   strategies for all-goal learning against the paper's one-goal-per-trial protocol;
 //! - [`outputs`] — the files a run writes, named before it starts so that two experiments
 //!   cannot clash.
 //!
@@ -24,6 +26,7 @@
 #![warn(missing_docs)]
 
 pub mod agreement;
+pub mod allgoal;
 pub mod builtin;
 pub mod experiment;
 pub mod figures;

@@ -44,7 +44,7 @@ pub use goals::{generate, opportunity, regions, relate, rulegen, sart};
 #[doc(no_inline)]
 pub use learn::reward::{compound, rulecheck};
 #[doc(no_inline)]
-pub use learn::{agent, dynaq, env, goal, metrics, reward, space, trial};
+pub use learn::{agent, allgoal, dynaq, env, goal, metrics, reward, space, trial};
 
 /// The README's Rust examples, compiled and run as doctests (`cargo test`), so that the
 /// "use it as a library" section stays true.

@@ -1,5 +1,6 @@
 //! One module per subcommand: its flags (clap) and the function that runs it.
 
+pub mod allgoal;
 pub mod arena;
 pub mod bench;
 pub mod goals;

@@ -76,7 +76,7 @@ impl RunArgs {
 
 /// `--threads` is refused above this many threads per core: the work is CPU-bound (one row a
 /// thread), so more threads than cores only cost memory, and creating 100,000 of them hangs.
-const THREADS_PER_CORE: usize = 8;
+pub const THREADS_PER_CORE: usize = 8;
 
 /// `goalrl reproduce`: the paper's experiments (and the state-vector sensitivity runs).
 pub fn reproduce(run: RunArgs) -> Result<()> {

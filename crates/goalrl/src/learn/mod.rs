@@ -10,7 +10,9 @@
 //!   rules ([`reward::compound`], checked by [`reward::rulecheck`]);
 //! - [`agent`], [`dynaq`] — the [`Agent`] trait and tabular Dyna-Q;
 //! - [`trial`] — one non-episodic trial, CleanRL-style, top to bottom;
-//! - [`metrics`] — M1–M7 over a trial's rewards.
+//! - [`metrics`] — M1–M7 over a trial's rewards;
+//! - [`allgoal`] — beyond the paper (its Section 6.2): every goal of a catalog learned from
+//!   every step, and strategies that choose which one to pursue.
 //!
 //! The goal catalog sits here rather than with goal generation because rewards and rules name
 //! goals: a reward needs a goal's values and free attributes, not the clustering that found it.
@@ -18,6 +20,7 @@
 //! `goalrl::learn::dynaq::DynaQ`.
 
 pub mod agent;
+pub mod allgoal;
 pub mod dynaq;
 pub mod env;
 pub mod goal;

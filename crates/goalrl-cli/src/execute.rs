@@ -10,7 +10,7 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use goalrl_repro::experiment::{Budget, Experiment};
+use goalrl_repro::experiment::{BudgetOverrides, Experiment};
 use goalrl_repro::figures::{Figure, FigureData};
 use goalrl_repro::journal::Journal;
 use goalrl_repro::outputs::FigureFile;
@@ -27,7 +27,7 @@ pub struct Options {
     /// The output directory.
     pub out: PathBuf,
     /// Trials and steps overriding the experiment files.
-    pub budget: Budget,
+    pub budget: BudgetOverrides,
     /// `--quick`.
     pub quick: bool,
     /// Worker threads (`None`: one per core).

@@ -27,7 +27,7 @@ use std::fmt::Write;
 use goalrl_repro::agreement::{matches, Agreement, Welch, READING, REL_TOLERANCE, SPREADS};
 use goalrl_repro::experiment::{FigureKind, Spread};
 use goalrl_repro::outputs::FigureFile;
-use goalrl_repro::results::{ExperimentResult, GoalResult, Results};
+use goalrl_repro::results::{ExperimentResult, Results, RowResult};
 
 /// How the run went, for the report only (never in `results.json`, which must not change from
 /// one run of the same configuration to the next).
@@ -104,7 +104,7 @@ fn num(v: f64) -> String {
 }
 
 /// Ours as `mean ± spread`, the spread of the paper's kind.
-fn ours(e: &ExperimentResult, g: &GoalResult, m: &str) -> String {
+fn ours(e: &ExperimentResult, g: &RowResult, m: &str) -> String {
     let s = &g.metrics[m];
     let spread = match e.spread {
         Spread::Sd => s.sd,
@@ -113,7 +113,7 @@ fn ours(e: &ExperimentResult, g: &GoalResult, m: &str) -> String {
     format!("{} ± {}", num(s.mean), num(spread))
 }
 
-fn paper(g: &GoalResult, m: &str) -> String {
+fn paper(g: &RowResult, m: &str) -> String {
     match g.paper.get(m) {
         Some(p) => match p.spread {
             Some(s) => format!("{} ± {}", num(p.mean), num(s)),
@@ -170,7 +170,7 @@ fn ratios(a: &Agreement) -> String {
 
 /// The rule for a notable difference: beyond two combined spreads, beyond 10% of the larger
 /// value, and at least 2 (counts) or 2 percentage points.
-pub fn notable(e: &ExperimentResult, g: &GoalResult, m: &str) -> Option<String> {
+pub fn notable(e: &ExperimentResult, g: &RowResult, m: &str) -> Option<String> {
     let p = g.paper.get(m)?;
     let s = &g.metrics[m];
     let ours_spread = match e.spread {
@@ -476,7 +476,7 @@ fn has_any_paper(e: &ExperimentResult) -> bool {
 }
 
 /// The paper's value as a cell: the mean, the printed spread below.
-fn paper_cell(g: &GoalResult, m: &str) -> String {
+fn paper_cell(g: &RowResult, m: &str) -> String {
     match g.paper.get(m) {
         Some(p) => two(
             num(p.mean),
@@ -488,7 +488,7 @@ fn paper_cell(g: &GoalResult, m: &str) -> String {
 
 /// Ours as a cell: the mean with ✓ (matched) or ≠ (not) when the paper prints a value, and the
 /// spread and the ratio ours/paper below.
-fn ours_cell(e: &ExperimentResult, g: &GoalResult, m: &str) -> String {
+fn ours_cell(e: &ExperimentResult, g: &RowResult, m: &str) -> String {
     let s = &g.metrics[m];
     let spread = match e.spread {
         Spread::Sd => s.sd,

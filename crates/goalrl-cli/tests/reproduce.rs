@@ -119,23 +119,25 @@ fn listed_files(r: &serde_json::Value) -> Vec<String> {
     v
 }
 
+/// Every file under `dir`, as `/`-separated paths starting with `rel`.
+fn walk(dir: &Path, rel: &str, v: &mut Vec<String>) {
+    for e in std::fs::read_dir(dir).unwrap() {
+        let e = e.unwrap();
+        let name = format!("{rel}{}", e.file_name().to_string_lossy());
+        if e.file_type().unwrap().is_dir() {
+            walk(&e.path(), &format!("{name}/"), v);
+        } else {
+            v.push(name);
+        }
+    }
+}
+
 /// Every file under `tables/` and `figures/` of an output directory, as `/`-separated paths
 /// relative to it, sorted.
 fn written_files(out: &Path) -> Vec<String> {
-    fn walk(dir: &Path, rel: &str, v: &mut Vec<String>) {
-        for e in std::fs::read_dir(dir).unwrap() {
-            let e = e.unwrap();
-            let name = format!("{rel}/{}", e.file_name().to_string_lossy());
-            if e.file_type().unwrap().is_dir() {
-                walk(&e.path(), &name, v);
-            } else {
-                v.push(name);
-            }
-        }
-    }
     let mut v = Vec::new();
     for d in ["tables", "figures"] {
-        walk(&out.join(d), d, &mut v);
+        walk(&out.join(d), &format!("{d}/"), &mut v);
     }
     v.sort();
     v
@@ -209,12 +211,19 @@ fn the_quick_reproduction_matches_the_golden_files_and_does_not_depend_on_thread
         }
         return;
     }
-    let mut stored: Vec<PathBuf> = vec![PathBuf::from("results.json")];
-    stored.extend(tables(&g));
+    // Both ways: every file the run writes has a golden file, and every file in the golden
+    // folder (whatever its name or place) is one the run writes.
+    let mut stored = Vec::new();
+    walk(&g, "", &mut stored);
+    stored.sort();
+    let mut want: Vec<String> = golden_files(&b)
+        .iter()
+        .map(|f| f.to_string_lossy().replace('\\', "/"))
+        .collect();
+    want.sort();
     assert_eq!(
-        stored,
-        golden_files(&b),
-        "the golden files are not those the run writes; bless with GOALRL_BLESS=1"
+        stored, want,
+        "the golden folder does not hold exactly the files the run writes; bless with GOALRL_BLESS=1"
     );
     for f in golden_files(&b) {
         let want = std::fs::read_to_string(g.join(&f))

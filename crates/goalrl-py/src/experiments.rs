@@ -11,7 +11,7 @@
 use pyo3::prelude::*;
 use std::path::Path;
 
-use goalrl_repro::experiment::{Budget, Experiment};
+use goalrl_repro::experiment::{BudgetOverrides, Experiment};
 use goalrl_repro::pipeline::{self, RunParams};
 use goalrl_repro::runner::NoStore;
 
@@ -62,7 +62,11 @@ pub fn run(
             }
         });
     }
-    let mut budget = if quick { Budget::QUICK } else { Budget::default() };
+    let mut budget = if quick {
+        BudgetOverrides::QUICK
+    } else {
+        BudgetOverrides::default()
+    };
     if trials.is_some() {
         budget.trials = trials;
     }

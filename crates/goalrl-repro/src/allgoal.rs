@@ -249,7 +249,7 @@ impl AllGoalConfig {
         let text = Error::read_config(path)?;
         let origin = path.display().to_string();
         let cfg: AllGoalConfig = toml::from_str(&text).map_err(|e| Error::Parse {
-            file: origin.clone(),
+            origin: origin.clone(),
             message: e.to_string(),
         })?;
         cfg.prepare(&origin, path.parent())

@@ -457,7 +457,7 @@ pub struct Experiment {
 
 /// Trials and steps, overriding the files' (`--quick`, `--trials`, `--steps`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-pub struct Budget {
+pub struct BudgetOverrides {
     /// Trials per row instead of the files'.
     pub trials: Option<u32>,
     /// Steps per trial instead of the files'.
@@ -466,9 +466,9 @@ pub struct Budget {
     pub long_steps: Option<u64>,
 }
 
-impl Budget {
+impl BudgetOverrides {
     /// `--quick`: 2 trials × 2,000 steps, long runs of 4,000 — a small budget for testing.
-    pub const QUICK: Budget = Budget {
+    pub const QUICK: BudgetOverrides = BudgetOverrides {
         trials: Some(2),
         steps: Some(2_000),
         long_steps: Some(4_000),
@@ -483,7 +483,7 @@ impl Experiment {
         let spec: ExperimentSpec = toml::Value::Table(table)
             .try_into()
             .map_err(|e: toml::de::Error| Error::Parse {
-                file: origin.to_string(),
+                origin: origin.to_string(),
                 message: with_field_origin(&e.to_string(), origin, &origins),
             })?;
         crate::validate::compile(spec, origin, base)
@@ -556,17 +556,17 @@ impl Experiment {
     }
 
     /// Trials after the budget override.
-    pub fn trials(&self, b: &Budget) -> u32 {
+    pub fn trials(&self, b: &BudgetOverrides) -> u32 {
         b.trials.unwrap_or(self.spec.trials)
     }
 
     /// Steps per trial after the budget override.
-    pub fn steps(&self, b: &Budget) -> u64 {
+    pub fn steps(&self, b: &BudgetOverrides) -> u64 {
         b.steps.unwrap_or(self.spec.steps)
     }
 
     /// The long runs the figures ask for, one per row (validated): `(row index, steps, figure id)`.
-    pub fn long_runs(&self, b: &Budget) -> Vec<(usize, u64, String)> {
+    pub fn long_runs(&self, b: &BudgetOverrides) -> Vec<(usize, u64, String)> {
         let mut runs: Vec<(usize, u64, String)> = Vec::new();
         for f in self.spec.figures.iter().filter(|f| f.kind == FigureKind::Trajectory) {
             if let (Some(steps), Some(row)) = (f.steps, self.row_index(&f.row)) {
@@ -730,7 +730,7 @@ fn with_parents(
     origins: &mut Origins,
 ) -> Result<toml::Table> {
     let parse = |e: toml::de::Error| Error::Parse {
-        file: origin.to_string(),
+        origin: origin.to_string(),
         message: e.to_string(),
     };
     let mut table: toml::Table = toml::from_str(text).map_err(parse)?;
@@ -1028,7 +1028,10 @@ mod tests {
         assert!(err.contains("figure[1].steps") && err.contains("same `steps`"), "{err}");
         let same = two.replace("steps = 2000", "steps = 1000");
         let e = Experiment::from_toml(&same, "mini.toml", None).unwrap();
-        assert_eq!(e.long_runs(&Budget::default()), vec![(0, 1000, "a".to_string())]);
+        assert_eq!(
+            e.long_runs(&BudgetOverrides::default()),
+            vec![(0, 1000, "a".to_string())]
+        );
     }
 
     #[test]
@@ -1152,12 +1155,18 @@ mod tests {
     #[test]
     fn the_budget_overrides_the_files() {
         let e = Experiment::from_toml(MINI, "mini.toml", None).unwrap();
-        let b = Budget {
+        let b = BudgetOverrides {
             trials: Some(1),
             steps: Some(50),
             long_steps: None,
         };
         assert_eq!((e.trials(&b), e.steps(&b)), (1, 50));
-        assert_eq!((e.trials(&Budget::default()), e.steps(&Budget::default())), (3, 200));
+        assert_eq!(
+            (
+                e.trials(&BudgetOverrides::default()),
+                e.steps(&BudgetOverrides::default())
+            ),
+            (3, 200)
+        );
     }
 }

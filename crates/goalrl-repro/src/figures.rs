@@ -20,7 +20,7 @@ use goalrl::opportunity::{geometric_map, GeometricMap, Grid};
 use goalrl_sim::RobotState;
 use rayon::prelude::*;
 
-use crate::experiment::{Budget, Experiment, FigureKind, TrialRecord};
+use crate::experiment::{BudgetOverrides, Experiment, FigureKind, TrialRecord};
 use crate::outputs::FigureFile;
 use crate::runner::RowRun;
 
@@ -151,7 +151,7 @@ pub fn curve_panel(e: &Experiment, ri: usize, run: &RowRun) -> CurvePanel {
 /// in parallel on the current rayon pool (the geometric maps cast rays from every cell).
 ///
 /// [`outputs::figures`]: crate::outputs::figures
-pub fn figures(exps: &[Experiment], runs: &[Vec<RowRun>], budget: &Budget) -> Vec<Figure> {
+pub fn figures(exps: &[Experiment], runs: &[Vec<RowRun>], budget: &BudgetOverrides) -> Vec<Figure> {
     let jobs: Vec<(usize, FigureFile)> = exps
         .iter()
         .enumerate()
@@ -163,7 +163,7 @@ pub fn figures(exps: &[Experiment], runs: &[Vec<RowRun>], budget: &Budget) -> Ve
 }
 
 /// One figure's data.
-fn figure(exps: &[Experiment], runs: &[Vec<RowRun>], budget: &Budget, ei: usize, file: FigureFile) -> Figure {
+fn figure(exps: &[Experiment], runs: &[Vec<RowRun>], budget: &BudgetOverrides, ei: usize, file: FigureFile) -> Figure {
     let e = &exps[ei];
     let rows = &runs[ei];
     let (trials, steps) = (e.trials(budget), e.steps(budget));

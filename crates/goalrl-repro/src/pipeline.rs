@@ -27,7 +27,7 @@ use std::time::Instant;
 
 use goalrl::error::{Error, Result};
 
-use crate::experiment::{Budget, Experiment, TrialRecord};
+use crate::experiment::{BudgetOverrides, Experiment, TrialRecord};
 use crate::figures::Figure;
 use crate::journal::Journal;
 use crate::results::Results;
@@ -37,8 +37,8 @@ use crate::runner::{count_trials, run_all, RowRun, TrialStore};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct RunParams {
     /// Trials and steps overriding the experiment files'.
-    pub budget: Budget,
-    /// Whether `budget` is [`Budget::QUICK`] (recorded in `results.json`).
+    pub budget: BudgetOverrides,
+    /// Whether `budget` is [`BudgetOverrides::QUICK`] (recorded in `results.json`).
     pub quick: bool,
     /// Worker threads (`None`: one per core). Results do not depend on it.
     pub threads: Option<usize>,
@@ -178,7 +178,7 @@ mod tests {
     fn a_run_is_the_same_on_one_thread_and_on_two() {
         let exps = vec![Experiment::load("table2-approach").unwrap()];
         let params = |threads| RunParams {
-            budget: Budget {
+            budget: BudgetOverrides {
                 trials: Some(2),
                 steps: Some(600),
                 long_steps: Some(600),

@@ -64,7 +64,7 @@ use std::collections::BTreeMap;
 use std::fmt::Write as _;
 
 use crate::agreement::{judged_metric, learned_by_reading, welch, Agreement, Welch};
-use crate::experiment::{BehaviourMeasure, Budget, Experiment, Spread, TrialRecord};
+use crate::experiment::{BehaviourMeasure, BudgetOverrides, Experiment, Spread, TrialRecord};
 use crate::outputs::FigureFile;
 use crate::runner::RowRun;
 use goalrl::metrics::{Summary, NAMES};
@@ -137,7 +137,7 @@ pub struct ExperimentResult {
     /// The paper-agreement score of this table.
     pub agreement: Agreement,
     /// One entry per row (a goal, or a compound rule set), in the report's order.
-    pub goals: Vec<GoalResult>,
+    pub goals: Vec<RowResult>,
     /// The experiment's table, `tables/<id>.csv` (relative to the output directory).
     #[serde(default)]
     pub table: String,
@@ -150,7 +150,7 @@ pub struct ExperimentResult {
 /// One row of an experiment: a goal (or a compound rule set), our metrics and the baseline's,
 /// the paper's numbers and the verdicts.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct GoalResult {
+pub struct RowResult {
     /// The row's name: a goal id (e.g. `G1`), or the `[[row]]`'s name.
     pub goal: String,
     /// What the row is: the goal's meaning, e.g. "Move forward at high speed".
@@ -386,7 +386,7 @@ fn joined(items: impl Iterator<Item = String>) -> String {
 }
 
 /// Assembles the results of finished runs.
-pub fn assemble(exps: &[Experiment], runs: &[Vec<RowRun>], budget: &Budget, quick: bool) -> Results {
+pub fn assemble(exps: &[Experiment], runs: &[Vec<RowRun>], budget: &BudgetOverrides, quick: bool) -> Results {
     let screening = screen_rows(exps);
     let experiments: Vec<ExperimentResult> = exps
         .iter()
@@ -394,7 +394,7 @@ pub fn assemble(exps: &[Experiment], runs: &[Vec<RowRun>], budget: &Budget, quic
         .zip(&screening)
         .map(|((e, rows), verdicts)| {
             let steps = e.steps(budget);
-            let goals: Vec<GoalResult> = e
+            let goals: Vec<RowResult> = e
                 .rows
                 .iter()
                 .zip(rows)
@@ -437,7 +437,7 @@ pub fn assemble(exps: &[Experiment], runs: &[Vec<RowRun>], budget: &Budget, quic
 }
 
 /// A table's paper-agreement score from its rows.
-fn agreement_of(goals: &[GoalResult]) -> Agreement {
+fn agreement_of(goals: &[RowResult]) -> Agreement {
     let mut a = Agreement::default();
     for g in goals {
         if let (Some(p), Some(o)) = (g.learned.paper, g.learned.reading) {
@@ -459,7 +459,7 @@ fn goal_result(
     run: &RowRun,
     screening: Option<Verdict>,
     steps: u64,
-) -> GoalResult {
+) -> RowResult {
     let metrics: BTreeMap<String, Summary> = NAMES.iter().map(|m| (m.to_string(), run.summary(m))).collect();
     let baseline: BTreeMap<String, Summary> = NAMES.iter().map(|m| (m.to_string(), run.baseline_summary(m))).collect();
     let paper: BTreeMap<String, PaperValue> = e
@@ -503,7 +503,7 @@ fn goal_result(
         crate::experiment::RowReward::Compound(c) => rule_shares(c, run),
         crate::experiment::RowReward::Primitive(_) => vec![],
     };
-    GoalResult {
+    RowResult {
         goal: r.name.clone(),
         label: r.label.clone(),
         arena: r.arena.clone(),

@@ -7,7 +7,7 @@
 //! [`crate::experiment`]), so the results do not depend on the number of threads, and a
 //! resumed run gives the same bytes as an uninterrupted one.
 
-use crate::experiment::{Budget, Experiment, Policy, Recording, TrialId, TrialRecord};
+use crate::experiment::{BudgetOverrides, Experiment, Policy, Recording, TrialId, TrialRecord};
 use goalrl::error::Result;
 use goalrl::metrics::Summary;
 use goalrl_sim::RobotState;
@@ -106,7 +106,7 @@ impl TrialStore for NoStore {
 }
 
 /// Number of trials (baselines and long runs included) a run of these experiments does.
-pub fn count_trials(exps: &[Experiment], budget: &Budget) -> u64 {
+pub fn count_trials(exps: &[Experiment], budget: &BudgetOverrides) -> u64 {
     exps.iter()
         .map(|e| {
             let chains = if e.spec.baseline { 2 } else { 1 };
@@ -119,7 +119,12 @@ pub fn count_trials(exps: &[Experiment], budget: &Budget) -> u64 {
 /// already has. `on_trial(record, resumed, seconds)` is called after each trial (`seconds`: the
 /// time it took, 0 when resumed). Returns, per
 /// experiment, per row, the finished trials.
-pub fn run_all<F>(exps: &[Experiment], budget: &Budget, store: &dyn TrialStore, on_trial: F) -> Result<Vec<Vec<RowRun>>>
+pub fn run_all<F>(
+    exps: &[Experiment],
+    budget: &BudgetOverrides,
+    store: &dyn TrialStore,
+    on_trial: F,
+) -> Result<Vec<Vec<RowRun>>>
 where
     F: Fn(&TrialRecord, bool, f64) + Sync,
 {
@@ -281,7 +286,7 @@ mod tests {
         let exps = vec![Experiment::from_toml(text, "mini.toml", None).unwrap()];
         let store = Memory::default();
         let ran = std::sync::atomic::AtomicU32::new(0);
-        let runs = run_all(&exps, &Budget::default(), &store, |_, resumed, _| {
+        let runs = run_all(&exps, &BudgetOverrides::default(), &store, |_, resumed, _| {
             if !resumed {
                 ran.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
             }
@@ -312,7 +317,7 @@ mod tests {
         assert_ne!(b[0].metrics, t[0].metrics, "the baseline is another trial");
         // A second run finds all three in the store.
         ran.store(0, std::sync::atomic::Ordering::Relaxed);
-        let again = run_all(&exps, &Budget::default(), &store, |_, resumed, _| {
+        let again = run_all(&exps, &BudgetOverrides::default(), &store, |_, resumed, _| {
             if !resumed {
                 ran.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
             }
@@ -320,6 +325,6 @@ mod tests {
         .unwrap();
         assert_eq!(ran.load(std::sync::atomic::Ordering::Relaxed), 0);
         assert_eq!(again, runs);
-        assert_eq!(count_trials(&exps, &Budget::default()), 6);
+        assert_eq!(count_trials(&exps, &BudgetOverrides::default()), 6);
     }
 }

@@ -251,7 +251,7 @@ struct Check<'a> {
 impl Check<'_> {
     fn bad(&self, field: String, problem: String, fix: &str) -> SimError {
         SimError::Invalid {
-            file: self.origin.to_string(),
+            origin: self.origin.to_string(),
             field,
             problem,
             fix: fix.to_string(),
@@ -491,7 +491,7 @@ impl ArenaSpec {
     /// Parses TOML text; `origin` names the file in error messages.
     pub fn from_toml(text: &str, origin: &str) -> Result<Self, SimError> {
         toml::from_str(text).map_err(|e| SimError::Parse {
-            file: origin.to_string(),
+            origin: origin.to_string(),
             message: e.to_string(),
         })
     }

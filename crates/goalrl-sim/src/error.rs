@@ -7,18 +7,20 @@ use thiserror::Error;
 #[non_exhaustive]
 pub enum SimError {
     /// The file is not valid TOML or does not match the arena format.
-    #[error("{file}: {}", crate::input::excerpt(message))]
+    #[error("{origin}: {}", crate::input::excerpt(message))]
     Parse {
-        /// The file.
-        file: String,
+        /// Where the input came from: a file, a built-in (`built-in catalog paper-table1`)
+        /// or another origin (`robot parameters`, a flag).
+        origin: String,
         /// What is wrong, from the parser.
         message: String,
     },
     /// A field has a value the simulator cannot use.
-    #[error("{file}: field `{field}` {}; fix: {fix}", crate::input::shorten(problem))]
+    #[error("{origin}: field `{field}` {}; fix: {fix}", crate::input::shorten(problem))]
     Invalid {
-        /// The file.
-        file: String,
+        /// Where the input came from: a file, a built-in (`built-in catalog paper-table1`)
+        /// or another origin (`robot parameters`, a flag).
+        origin: String,
         /// The field, as a dotted path.
         field: String,
         /// What is wrong with its value.

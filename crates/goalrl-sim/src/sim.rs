@@ -210,7 +210,7 @@ impl Simulator {
     /// A simulator for `arena` with checked `params`.
     pub fn new(arena: Arena, params: EpuckParams) -> Result<Self, SimError> {
         params.check().map_err(|(field, problem)| SimError::Invalid {
-            file: "robot parameters".into(),
+            origin: "robot parameters".into(),
             field,
             problem,
             fix: "see EpuckParams' documentation for the valid range".into(),

@@ -7,18 +7,20 @@ use thiserror::Error;
 #[non_exhaustive]
 pub enum Error {
     /// A file is not valid TOML or does not match its format.
-    #[error("{file}: {}", goalrl_sim::input::excerpt(message))]
+    #[error("{origin}: {}", goalrl_sim::input::excerpt(message))]
     Parse {
-        /// The file.
-        file: String,
+        /// Where the input came from: a file, a built-in (`built-in catalog paper-table1`)
+        /// or another origin (`robot parameters`, a flag).
+        origin: String,
         /// What is wrong, from the parser.
         message: String,
     },
     /// A field has a value that cannot be used.
-    #[error("{file}: field `{field}` {}; fix: {fix}", goalrl_sim::input::shorten(problem))]
+    #[error("{origin}: field `{field}` {}; fix: {fix}", goalrl_sim::input::shorten(problem))]
     Invalid {
-        /// The file.
-        file: String,
+        /// Where the input came from: a file, a built-in (`built-in catalog paper-table1`)
+        /// or another origin (`robot parameters`, a flag).
+        origin: String,
         /// The field, as a dotted path.
         field: String,
         /// What is wrong with its value.
@@ -63,9 +65,9 @@ pub enum Error {
 
 impl Error {
     /// Shorthand for [`Error::Invalid`].
-    pub fn invalid(file: &str, field: impl Into<String>, problem: impl Into<String>, fix: impl Into<String>) -> Self {
+    pub fn invalid(origin: &str, field: impl Into<String>, problem: impl Into<String>, fix: impl Into<String>) -> Self {
         Error::Invalid {
-            file: file.to_string(),
+            origin: origin.to_string(),
             field: field.into(),
             problem: problem.into(),
             fix: fix.into(),

@@ -50,7 +50,7 @@ pub fn execute(args: &AllGoalArgs) -> Result<()> {
     let text = goalrl::Error::read_config(&args.config)?;
     let origin = args.config.display().to_string();
     let cfg: AllGoalConfig = toml::from_str(&text).map_err(|e| goalrl::Error::Parse {
-        file: origin.clone(),
+        origin: origin.clone(),
         message: e.to_string(),
     })?;
     let cfg = if args.quick { cfg.quick() } else { cfg };

@@ -53,9 +53,9 @@ impl RunArgs {
             }
         }
         let mut budget = if self.quick {
-            goalrl_repro::experiment::Budget::QUICK
+            goalrl_repro::experiment::BudgetOverrides::QUICK
         } else {
-            goalrl_repro::experiment::Budget::default()
+            goalrl_repro::experiment::BudgetOverrides::default()
         };
         if self.trials.is_some() {
             budget.trials = self.trials;

@@ -19,7 +19,7 @@
 //!   gathers at most [`MAX_GENERATE_STEPS`] steps; `goalrl sim` writes about 100 bytes a step
 //!   and runs at most [`MAX_SIM_STEPS`].
 
-use crate::experiment::{Budget, Experiment};
+use crate::experiment::{BudgetOverrides, Experiment};
 use goalrl::error::{Error, Result};
 pub use goalrl::input::{reward_number, MAX_GENERATE_STEPS, MAX_REWARD, MAX_SIM_STEPS};
 
@@ -46,7 +46,7 @@ fn source(e: &Experiment, flag: Option<&str>, field: &str, problem: String, fix:
 
 /// Checks `e`'s budget after the overrides of `b` (the file's own when `b` is the default).
 /// Errors name the flag when the number came from one (`--trials`, `--steps`).
-pub fn budget(e: &Experiment, b: &Budget) -> Result<()> {
+pub fn budget(e: &Experiment, b: &BudgetOverrides) -> Result<()> {
     let trials = e.trials(b);
     let steps = e.steps(b);
     let tflag = b.trials.map(|_| "--trials");

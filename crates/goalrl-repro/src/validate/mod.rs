@@ -68,7 +68,7 @@ pub(crate) fn compile(spec: ExperimentSpec, origin: &str, base: Option<&Path>) -
         rows,
         spec,
     };
-    limits::budget(&e, &crate::experiment::Budget::default())?;
+    limits::budget(&e, &crate::experiment::BudgetOverrides::default())?;
     Ok(e)
 }
 
@@ -273,125 +273,24 @@ fn rows(
     catalog: Option<&Catalog>,
     row_specs: &[RowSpec],
 ) -> Result<Vec<Row>> {
-    let body = spec.robot.body_radius;
     let mut arenas: BTreeMap<String, Arena> = BTreeMap::new();
     let spec_json = results_json(spec);
     let mut rows = Vec::new();
     for (i, r) in row_specs.iter().enumerate() {
         let field = |f: &str| format!("row[{i}].{f}");
-        let arena_name = r.arena.clone().or_else(|| spec.arena.clone()).ok_or_else(|| {
-            Error::invalid(
-                origin,
-                field("arena"),
-                "no arena is given",
-                "set `arena` at the top or in the row",
-            )
-        })?;
-        if !arenas.contains_key(&arena_name) {
-            let f = if r.arena.is_some() {
-                field("arena")
-            } else {
-                "arena".into()
-            };
-            arenas.insert(arena_name.clone(), load_arena(base, &arena_name, origin, &f, body)?);
-        }
+        let arena_name = row_arena(spec, origin, base, r, i, &mut arenas)?;
         let sim = Simulator::new(arenas[&arena_name].clone(), spec.robot.clone())?;
-        let (name, label, goal, reward, goal_meta) = if let Some(rules) = &r.rules {
-            let (c, rules_space) = load_rules(base, rules, &spec.reward_params).map_err(|e| match e {
-                // A rules file that was read but is wrong names its own file, field and fix.
-                Error::Invalid { .. } | Error::Parse { .. } => e,
-                e => Error::invalid(
-                    origin,
-                    field("rules"),
-                    format!("cannot load `{rules}`: {e}"),
-                    format!("name a built-in rule set ({}) or a rules file", one_of(Kind::Rules)),
-                ),
-            })?;
-            // The rules read the experiment's state vector: they must be written in its space.
-            if rules_space.as_ref().map(|s| s.names()) != Some(space.names()) {
-                return Err(Error::invalid(
-                    origin,
-                    field("rules"),
-                    format!(
-                        "rule set `{}` is written in space `{}`, the experiment runs in `{}`",
-                        c.name,
-                        rules_space.map_or("?".to_string(), |s| s.name),
-                        space.name
-                    ),
-                    "set the experiment's `space` (and `actions`) to the rules' space, e.g. `space = \"section5\"`",
-                ));
-            }
-            let name = r.name.clone().unwrap_or_else(|| c.name.clone());
-            let label = r.label.clone().unwrap_or_else(|| c.name.clone());
-            (name, label, None, RowReward::Compound(c), None)
-        } else {
-            let Some(goal_id) = &r.goal else {
-                return Err(Error::invalid(
-                    origin,
-                    field("goal"),
-                    "the row names neither a goal nor rules",
-                    "give the row `goal = \"G1\"` or `rules = \"wall-following\"`",
-                ));
-            };
-            let Some(c) = catalog else {
-                return Err(Error::invalid(
-                    origin,
-                    "goals",
-                    "is missing but rows name goals",
-                    "name the goal catalog with `goals = ...`",
-                ));
-            };
-            let g = c.get(goal_id).ok_or_else(|| {
-                Error::invalid(
-                    origin,
-                    if spec.rows.is_empty() {
-                        format!("only[{i}]")
-                    } else {
-                        field("goal")
-                    },
-                    format!("`{goal_id}` is not in catalog `{}`", c.name),
-                    format!(
-                        "use one of: {}",
-                        c.goals.iter().map(|g| g.id.as_str()).collect::<Vec<_>>().join(", ")
-                    ),
-                )
-            })?;
-            let ty = r.reward.or(spec.reward).ok_or_else(|| {
-                Error::invalid(
-                    origin,
-                    "reward",
-                    "is missing",
-                    "set `reward = \"maintenance\"` (or approach, avoidance, achievement)",
-                )
-            })?;
-            let want = ty.goal_kind();
-            if c.kind != want {
-                return Err(Error::invalid(
-                    origin,
-                    "reward",
-                    format!(
-                        "a {} reward needs {:?} goals but `{}` holds {:?} goals",
-                        ty.as_str(),
-                        want,
-                        c.name,
-                        c.kind
-                    ),
-                    "achievement takes event catalogs (paper-table4); the others state catalogs (paper-table1)",
-                ));
-            }
-            let p = Primitive::new(ty, g.values.clone(), spec.reward_params.clone(), space)?
-                .with_free(&g.free_mask(space))
-                .with_avoidance(spec.avoidance);
-            let name = r.name.clone().unwrap_or_else(|| g.id.clone());
-            let label = r.label.clone().unwrap_or_else(|| g.meaning.clone());
-            (
-                name,
-                label,
-                Some(g.values.clone()),
-                RowReward::Primitive(p),
-                Some((c.kind, g.valid)),
-            )
+        let reward = match &r.rules {
+            Some(rules) => rules_reward(spec, origin, base, space, r, rules, i)?,
+            None => goal_reward(spec, origin, space, catalog, r, i)?,
         };
+        let CompiledReward {
+            name,
+            label,
+            goal,
+            reward,
+            goal_meta,
+        } = reward;
         id(
             origin,
             if r.name.is_some() {
@@ -405,30 +304,7 @@ fn rows(
         )?;
         text(origin, field("label"), &label)?;
         text(origin, field("arena"), &arena_name)?;
-        if let RowReward::Compound(c) = &reward {
-            let clash = rows
-                .iter()
-                .find(|x: &&Row| matches!(&x.reward, RowReward::Compound(d) if d.name == c.name && d != c));
-            if let Some(x) = clash {
-                return Err(Error::invalid(
-                    origin,
-                    field("rules"),
-                    format!(
-                        "names a rule set `{}` unlike the one of row `{}` of the same name",
-                        c.name, x.name
-                    ),
-                    "give different rule sets different `name`s in their files",
-                ));
-            }
-        }
-        if rows.iter().any(|x: &Row| x.name == name) {
-            return Err(Error::invalid(
-                origin,
-                field("name"),
-                format!("row `{name}` appears twice"),
-                "give every row a unique name",
-            ));
-        }
+        distinct(origin, i, &rows, &name, &reward)?;
         let fingerprint = fingerprint(&RowKey {
             version: env!("CARGO_PKG_VERSION"),
             experiment: &spec_json,
@@ -449,6 +325,197 @@ fn rows(
         });
     }
     Ok(rows)
+}
+
+/// A row's reward as compiled, with the names it gives the row.
+struct CompiledReward {
+    name: String,
+    label: String,
+    goal: Option<Vec<f64>>,
+    reward: RowReward,
+    goal_meta: Option<(goalrl::goal::GoalKind, Option<bool>)>,
+}
+
+/// Row `i`'s arena (its own or the experiment's), loaded once per name into `arenas`.
+fn row_arena(
+    spec: &ExperimentSpec,
+    origin: &str,
+    base: Option<&Path>,
+    r: &RowSpec,
+    i: usize,
+    arenas: &mut BTreeMap<String, Arena>,
+) -> Result<String> {
+    let field = |f: &str| format!("row[{i}].{f}");
+    let arena_name = r.arena.clone().or_else(|| spec.arena.clone()).ok_or_else(|| {
+        Error::invalid(
+            origin,
+            field("arena"),
+            "no arena is given",
+            "set `arena` at the top or in the row",
+        )
+    })?;
+    if !arenas.contains_key(&arena_name) {
+        let f = if r.arena.is_some() {
+            field("arena")
+        } else {
+            "arena".into()
+        };
+        let arena = load_arena(base, &arena_name, origin, &f, spec.robot.body_radius)?;
+        arenas.insert(arena_name.clone(), arena);
+    }
+    Ok(arena_name)
+}
+
+/// A compound row: its rule set, which must be written in the experiment's state space.
+fn rules_reward(
+    spec: &ExperimentSpec,
+    origin: &str,
+    base: Option<&Path>,
+    space: &StateSpace,
+    r: &RowSpec,
+    rules: &str,
+    i: usize,
+) -> Result<CompiledReward> {
+    let field = |f: &str| format!("row[{i}].{f}");
+    let (c, rules_space) = load_rules(base, rules, &spec.reward_params).map_err(|e| match e {
+        // A rules file that was read but is wrong names its own file, field and fix.
+        Error::Invalid { .. } | Error::Parse { .. } => e,
+        e => Error::invalid(
+            origin,
+            field("rules"),
+            format!("cannot load `{rules}`: {e}"),
+            format!("name a built-in rule set ({}) or a rules file", one_of(Kind::Rules)),
+        ),
+    })?;
+    // The rules read the experiment's state vector: they must be written in its space.
+    if rules_space.as_ref().map(|s| s.names()) != Some(space.names()) {
+        return Err(Error::invalid(
+            origin,
+            field("rules"),
+            format!(
+                "rule set `{}` is written in space `{}`, the experiment runs in `{}`",
+                c.name,
+                rules_space.map_or("?".to_string(), |s| s.name),
+                space.name
+            ),
+            "set the experiment's `space` (and `actions`) to the rules' space, e.g. `space = \"section5\"`",
+        ));
+    }
+    Ok(CompiledReward {
+        name: r.name.clone().unwrap_or_else(|| c.name.clone()),
+        label: r.label.clone().unwrap_or_else(|| c.name.clone()),
+        goal: None,
+        reward: RowReward::Compound(c),
+        goal_meta: None,
+    })
+}
+
+/// A goal row: the catalog's goal with the row's (or the experiment's) goal type, which must
+/// suit the catalog's kind (events for achievement, states for the others).
+fn goal_reward(
+    spec: &ExperimentSpec,
+    origin: &str,
+    space: &StateSpace,
+    catalog: Option<&Catalog>,
+    r: &RowSpec,
+    i: usize,
+) -> Result<CompiledReward> {
+    let field = |f: &str| format!("row[{i}].{f}");
+    let Some(goal_id) = &r.goal else {
+        return Err(Error::invalid(
+            origin,
+            field("goal"),
+            "the row names neither a goal nor rules",
+            "give the row `goal = \"G1\"` or `rules = \"wall-following\"`",
+        ));
+    };
+    let Some(c) = catalog else {
+        return Err(Error::invalid(
+            origin,
+            "goals",
+            "is missing but rows name goals",
+            "name the goal catalog with `goals = ...`",
+        ));
+    };
+    let g = c.get(goal_id).ok_or_else(|| {
+        Error::invalid(
+            origin,
+            if spec.rows.is_empty() {
+                format!("only[{i}]")
+            } else {
+                field("goal")
+            },
+            format!("`{goal_id}` is not in catalog `{}`", c.name),
+            format!(
+                "use one of: {}",
+                c.goals.iter().map(|g| g.id.as_str()).collect::<Vec<_>>().join(", ")
+            ),
+        )
+    })?;
+    let ty = r.reward.or(spec.reward).ok_or_else(|| {
+        Error::invalid(
+            origin,
+            "reward",
+            "is missing",
+            "set `reward = \"maintenance\"` (or approach, avoidance, achievement)",
+        )
+    })?;
+    let want = ty.goal_kind();
+    if c.kind != want {
+        return Err(Error::invalid(
+            origin,
+            "reward",
+            format!(
+                "a {} reward needs {:?} goals but `{}` holds {:?} goals",
+                ty.as_str(),
+                want,
+                c.name,
+                c.kind
+            ),
+            "achievement takes event catalogs (paper-table4); the others state catalogs (paper-table1)",
+        ));
+    }
+    let p = Primitive::new(ty, g.values.clone(), spec.reward_params.clone(), space)?
+        .with_free(&g.free_mask(space))
+        .with_avoidance(spec.avoidance);
+    Ok(CompiledReward {
+        name: r.name.clone().unwrap_or_else(|| g.id.clone()),
+        label: r.label.clone().unwrap_or_else(|| g.meaning.clone()),
+        goal: Some(g.values.clone()),
+        reward: RowReward::Primitive(p),
+        goal_meta: Some((c.kind, g.valid)),
+    })
+}
+
+/// Row `i` against the rows before it: a unique name, and no two different rule sets under
+/// one name (their tables and figures would be confused).
+fn distinct(origin: &str, i: usize, rows: &[Row], name: &str, reward: &RowReward) -> Result<()> {
+    let field = |f: &str| format!("row[{i}].{f}");
+    if let RowReward::Compound(c) = reward {
+        let clash = rows
+            .iter()
+            .find(|x| matches!(&x.reward, RowReward::Compound(d) if d.name == c.name && d != c));
+        if let Some(x) = clash {
+            return Err(Error::invalid(
+                origin,
+                field("rules"),
+                format!(
+                    "names a rule set `{}` unlike the one of row `{}` of the same name",
+                    c.name, x.name
+                ),
+                "give different rule sets different `name`s in their files",
+            ));
+        }
+    }
+    if rows.iter().any(|x| x.name == name) {
+        return Err(Error::invalid(
+            origin,
+            field("name"),
+            format!("row `{name}` appears twice"),
+            "give every row a unique name",
+        ));
+    }
+    Ok(())
 }
 
 /// A rule set (built-in name or file, relative to `base`) and the state space it is written in.
@@ -670,7 +737,7 @@ pub fn together(exps: &[Experiment]) -> Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::experiment::Budget;
+    use crate::experiment::BudgetOverrides;
 
     const MINI: &str = "id = \"mini\"\narena = \"small-25cm\"\ngoals = \"paper-table1\"\nonly = [\"G1\", \"G2\"]\nreward = \"maintenance\"\ntrials = 2\nsteps = 100\n";
 
@@ -779,20 +846,20 @@ mod tests {
         assert!(e.contains("figure[0].steps"), "{e}");
         // The flags are checked the same way, and named.
         let x = Experiment::from_toml(MINI, "x.toml", None).unwrap();
-        let b = Budget {
+        let b = BudgetOverrides {
             steps: Some(1_000_000_000_000_000),
-            ..Budget::default()
+            ..BudgetOverrides::default()
         };
         let e = limits::budget(&x, &b).unwrap_err().to_string();
         assert!(e.starts_with("--steps: ") && e.contains("fix"), "{e}");
-        let b = Budget {
+        let b = BudgetOverrides {
             trials: Some(9_000),
             steps: Some(90_000_000),
-            ..Budget::default()
+            ..BudgetOverrides::default()
         };
         let e = limits::budget(&x, &b).unwrap_err().to_string();
         assert!(e.contains("in all"), "{e}");
-        limits::budget(&x, &Budget::default()).unwrap();
+        limits::budget(&x, &BudgetOverrides::default()).unwrap();
     }
 
     #[test]

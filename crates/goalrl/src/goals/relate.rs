@@ -250,7 +250,7 @@ pub fn rewarded(candidates: &[Candidate], states: &[f64], space: &StateSpace) ->
             let mut b = Bits::new(steps);
             for t in 1..steps {
                 let (prev, cur) = (&states[(t - 1) * dim..t * dim], &states[t * dim..(t + 1) * dim]);
-                if c.reward.judge(prev, cur).0 {
+                if c.reward.judge(prev, cur).success {
                     b.set(t);
                 }
             }

@@ -56,7 +56,7 @@ impl Agent for DynaQ {
 /// The uniformly random policy: every action with probability `1 / num_actions`, nothing
 /// learned. A baseline that shows how often a goal is met by chance.
 ///
-/// (The reproduction's baseline, `GoalResult.baseline` in `results.json`, is Dyna-Q at ε = 1
+/// (The reproduction's baseline, `RowResult.baseline` in `results.json`, is Dyna-Q at ε = 1
 /// without planning — the same policy — so that its random stream stays that of the published
 /// golden files.)
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

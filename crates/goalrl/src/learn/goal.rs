@@ -128,7 +128,7 @@ impl Catalog {
     /// Parses and validates catalog text; `origin` names the file in errors.
     pub fn from_toml(text: &str, origin: &str) -> Result<Self> {
         let c: Catalog = toml::from_str(text).map_err(|e| Error::Parse {
-            file: origin.to_string(),
+            origin: origin.to_string(),
             message: e.to_string(),
         })?;
         c.validate(origin)?;

@@ -35,6 +35,6 @@ pub use env::{ActionSet, Environment, EpuckEnv, Observable};
 pub use goal::{Catalog, Goal, GoalKind};
 pub use metrics::{Metrics, MetricsAccumulator, Summary};
 pub use reward::compound::Compound;
-pub use reward::{GoalType, Outcome, Primitive, RewardFunction, RewardOn, RewardParams};
+pub use reward::{GoalType, Judgement, Outcome, Primitive, RewardFunction, RewardOn, RewardParams};
 pub use space::{Attribute, Binning, StateSpace};
 pub use trial::{run_trial, TrialResult};

@@ -386,7 +386,7 @@ impl Compound {
 /// Parses a rules file's text.
 pub fn parse_rules(text: &str, origin: &str) -> Result<RulesSpec> {
     toml::from_str(text).map_err(|e| Error::Parse {
-        file: origin.to_string(),
+        origin: origin.to_string(),
         message: e.to_string(),
     })
 }

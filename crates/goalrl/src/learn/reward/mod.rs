@@ -372,6 +372,23 @@ pub trait RewardFunction: Sync {
     fn evaluate(&self, prev: &[f64], cur: &[f64]) -> Outcome;
 }
 
+/// How one transition stands against one goal: [`Primitive::judge`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Judgement {
+    /// The goal type's condition holds: the reward is σ (Equations 4–7).
+    pub success: bool,
+    /// `S_t` (or, for achievement, `E_t`) lies within ρ of the goal (M7 counts these steps).
+    pub within: bool,
+}
+
+impl Judgement {
+    /// A judgement.
+    #[inline]
+    pub fn new(success: bool, within: bool) -> Self {
+        Judgement { success, within }
+    }
+}
+
 /// One goal-type reward for one goal.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Primitive {
@@ -459,20 +476,20 @@ impl Primitive {
             .eval_with(self.active.iter().copied(), |i| v.get(s, i), &self.goal, &self.angles)
     }
 
-    /// Success of the transition, and whether `S_t` (or `E_t`) is within ρ of the goal.
+    /// How the transition `prev → cur` stands against the goal (Equations 4–7).
     #[inline]
-    pub fn judge(&self, prev: &[f64], cur: &[f64]) -> (bool, bool) {
+    pub fn judge(&self, prev: &[f64], cur: &[f64]) -> Judgement {
         let p = &self.params;
         let rho = p.rho;
         match self.ty {
             GoalType::Maintenance => {
                 let d = self.distance_to(cur); // Eq. 4
-                (d < rho, d < rho)
+                Judgement::new(d < rho, d < rho)
             }
             GoalType::Approach => {
                 let d = self.distance_to(cur);
                 let d0 = self.distance_to(prev);
-                (d < d0 && d > rho, d < rho) // Eq. 5
+                Judgement::new(d < d0 && d > rho, d < rho) // Eq. 5
             }
             GoalType::Avoidance => {
                 let d = self.distance_to(cur);
@@ -482,7 +499,7 @@ impl Primitive {
                     AvoidanceMode::MovingAway => d > d0,
                     AvoidanceMode::StayingAway => d > rho,
                 };
-                (ok, d < rho)
+                Judgement::new(ok, d < rho)
             }
             GoalType::Achievement => {
                 let v = &self.view;
@@ -495,7 +512,7 @@ impl Primitive {
                     &self.angles,
                 );
                 let changed = p.events == EventSteps::Every || (0..cur.len()).any(|i| v.get(prev, i) != v.get(cur, i));
-                (d < rho && changed, d < rho)
+                Judgement::new(d < rho && changed, d < rho)
             }
         }
     }
@@ -504,7 +521,7 @@ impl Primitive {
 impl RewardFunction for Primitive {
     #[inline]
     fn evaluate(&self, prev: &[f64], cur: &[f64]) -> Outcome {
-        let (success, within) = self.judge(prev, cur);
+        let Judgement { success, within } = self.judge(prev, cur);
         Outcome {
             reward: if success { self.params.sigma } else { self.params.phi },
             success,

@@ -168,8 +168,7 @@ fn ratios(a: &Agreement) -> String {
         .join(", ")
 }
 
-/// The rule for a notable difference: beyond two combined spreads, beyond 10% of the larger
-/// value, and at least 2 (counts) or 2 percentage points.
+/// A notable difference ([`goalrl_repro::agreement::notable`]) in words.
 pub fn notable(e: &ExperimentResult, g: &RowResult, m: &str) -> Option<String> {
     let p = g.paper.get(m)?;
     let s = &g.metrics[m];
@@ -177,9 +176,7 @@ pub fn notable(e: &ExperimentResult, g: &RowResult, m: &str) -> Option<String> {
         Spread::Sd => s.sd,
         Spread::Ci95 => s.ci95,
     };
-    let diff = s.mean - p.mean;
-    let band = 2.0 * (p.spread.unwrap_or(0.0).powi(2) + ours_spread.powi(2)).sqrt();
-    if diff.abs() > band && diff.abs() > 0.1 * p.mean.abs().max(s.mean.abs()) && diff.abs() >= 2.0 {
+    if goalrl_repro::agreement::notable(p.mean, p.spread, s.mean, ours_spread) {
         let how = if p.mean.abs() > 1e-9 {
             format!("{:.2}× the paper's", s.mean / p.mean)
         } else {

@@ -141,7 +141,7 @@ pub fn matches(paper: f64, spread: Option<f64>, ours: f64) -> bool {
 /// Whether our mean differs notably from a printed one: by more than twice the combined spread
 /// (the paper's ± and ours, of the same kind), more than 10% of the larger value, and at least
 /// 2 units (counts, or percentage points). The reports list such differences per goal, each
-/// with its explanation; this is a reporting rule, separate from [`matches`], which scores.
+/// with its explanation; this is a reporting rule, separate from [`matches()`], which scores.
 pub fn notable(paper: f64, paper_spread: Option<f64>, ours: f64, ours_spread: f64) -> bool {
     let diff = ours - paper;
     let band = 2.0 * (paper_spread.unwrap_or(0.0).powi(2) + ours_spread.powi(2)).sqrt();
@@ -291,7 +291,10 @@ mod tests {
     #[test]
     fn a_notable_difference_exceeds_the_spreads_ten_percent_and_two_units() {
         assert!(notable(37.0, Some(8.0), 80.0, 10.0));
-        assert!(!notable(37.0, Some(8.0), 50.0, 10.0), "within twice the combined spread");
+        assert!(
+            !notable(37.0, Some(8.0), 50.0, 10.0),
+            "within twice the combined spread"
+        );
         assert!(!notable(1.0, None, 2.5, 0.0), "less than 2 units");
         assert!(!notable(1000.0, None, 1050.0, 0.0), "within 10%");
     }

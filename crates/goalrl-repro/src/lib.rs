@@ -39,3 +39,10 @@ pub mod validate;
 
 pub use goalrl::{Error, Result};
 pub use pipeline::{reproduce, run, RunOutput, RunParams};
+
+/// The README's Rust examples, compiled and run as doctests (`cargo test`), so that the
+/// "use it as a library" section stays true (here, where all three library crates are in
+/// reach).
+#[cfg(doctest)]
+#[doc = include_str!("../../../README.md")]
+pub struct ReadmeDoctests;

@@ -46,12 +46,6 @@ pub use learn::reward::{compound, rulecheck};
 #[doc(no_inline)]
 pub use learn::{agent, allgoal, dynaq, env, goal, metrics, reward, space, trial};
 
-/// The README's Rust examples, compiled and run as doctests (`cargo test`), so that the
-/// "use it as a library" section stays true.
-#[cfg(doctest)]
-#[doc = include_str!("../../../README.md")]
-pub struct ReadmeDoctests;
-
 pub use agent::{Agent, RandomAgent};
 pub use env::Environment;
 pub use error::{Error, Result};

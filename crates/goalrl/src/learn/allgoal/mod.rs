@@ -17,7 +17,7 @@
 //! (`experiments/extensions/all-goal.toml`; `goalrl allgoal` on the command line), is
 //! `goalrl_repro::allgoal`: it judges mastery with the reproduction's baseline test.
 //!
-//! Method and results: `docs/EXTENSIONS-6.2.md`.
+//! Method and results: `docs/EXTENSIONS.md (Section 6.2)`.
 
 pub mod competence;
 pub mod learner;

@@ -71,6 +71,20 @@ pub const RULES: [(&str, &str); 3] = [
     ("track-following", include_str!("../rules/track-following.toml")),
 ];
 
+/// The built-in of `table` named `name`, made; otherwise the error a loader gives for `field`,
+/// listing the names (and `alternative`, when there is one besides them).
+pub(crate) fn make<T>(table: &[Named<T>], kind: Kind, field: &str, name: &str, alternative: &str) -> crate::Result<T> {
+    match table.iter().find(|(n, _)| *n == name) {
+        Some((_, make)) => Ok(make()),
+        None => Err(crate::Error::invalid(
+            kind.noun(),
+            field,
+            format!("`{name}` is not a known {}", kind.noun()),
+            format!("use {}{alternative}", one_of(kind)),
+        )),
+    }
+}
+
 /// The built-in names of a kind, in order.
 pub fn names(kind: Kind) -> Vec<&'static str> {
     match kind {

@@ -23,33 +23,7 @@ pub enum GoalsCmd {
     List,
     /// Random-policy experience, clustered into maintenance.toml (states) and achievement.toml
     /// (events), screened and described.
-    Generate {
-        /// Preset name (`goalrl arena list`) or arena TOML file.
-        #[arg(long, default_value = "open-5m")]
-        arena: String,
-        /// Steps of random experience to cluster.
-        #[arg(long, default_value_t = 100_000)]
-        steps: u64,
-        /// SART vigilance, a similarity threshold in [0, 1]: higher gives more clusters.
-        #[arg(long, default_value_t = 0.85)]
-        vigilance: f64,
-        /// Vigilance for the events (default: --vigilance).
-        #[arg(long)]
-        event_vigilance: Option<f64>,
-        /// Seed of the random experience.
-        #[arg(long, default_value_t = 1)]
-        seed: u64,
-        #[arg(long, default_value = "section4", help = format!("State space: {}", names(Kind::Space).join(", ")))]
-        space: String,
-        #[arg(long, default_value = "section4", help = format!("Action set: {}", names(Kind::ActionSet).join(", ")))]
-        actions: String,
-        /// Flag clusters smaller than this (default 0.02% of the steps).
-        #[arg(long)]
-        min_cluster: Option<u64>,
-        /// Output folder for maintenance.toml and achievement.toml.
-        #[arg(long)]
-        out: PathBuf,
-    },
+    Generate(GenerateArgs),
     /// Print a catalog as a table: id, attributes, cluster size, valid or why not, description.
     Show {
         /// A built-in catalog (`goalrl goals list`) or a catalog TOML file.
@@ -81,47 +55,44 @@ pub fn run(cmd: GoalsCmd) -> Result<()> {
             print!("{}", match_table(&r, &c)?);
             Ok(())
         }
-        GoalsCmd::Generate {
-            arena,
-            steps,
-            vigilance,
-            event_vigilance,
-            seed,
-            space,
-            actions,
-            min_cluster,
-            out,
-        } => generate(Generate {
-            arena,
-            steps,
-            vigilance,
-            event_vigilance,
-            seed,
-            space,
-            actions,
-            min_cluster,
-            out,
-        }),
+        GoalsCmd::Generate(args) => generate(args),
     }
 }
 
 /// `goals generate`'s flags.
-struct Generate {
-    arena: String,
-    steps: u64,
-    vigilance: f64,
-    event_vigilance: Option<f64>,
-    seed: u64,
-    space: String,
-    actions: String,
-    min_cluster: Option<u64>,
-    out: PathBuf,
+#[derive(clap::Args)]
+pub struct GenerateArgs {
+    /// Preset name (`goalrl arena list`) or arena TOML file.
+    #[arg(long, default_value = "open-5m")]
+    pub arena: String,
+    /// Steps of random experience to cluster.
+    #[arg(long, default_value_t = 100_000)]
+    pub steps: u64,
+    /// SART vigilance, a similarity threshold in [0, 1]: higher gives more clusters.
+    #[arg(long, default_value_t = 0.85)]
+    pub vigilance: f64,
+    /// Vigilance for the events (default: --vigilance).
+    #[arg(long)]
+    pub event_vigilance: Option<f64>,
+    /// Seed of the random experience.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    #[arg(long, default_value = "section4", help = format!("State space: {}", names(Kind::Space).join(", ")))]
+    pub space: String,
+    #[arg(long, default_value = "section4", help = format!("Action set: {}", names(Kind::ActionSet).join(", ")))]
+    pub actions: String,
+    /// Flag clusters smaller than this (default 0.02% of the steps).
+    #[arg(long)]
+    pub min_cluster: Option<u64>,
+    /// Output folder for maintenance.toml and achievement.toml.
+    #[arg(long)]
+    pub out: PathBuf,
 }
 
 /// `goals generate`: every flag checked, then experience gathered, clustered, screened and
 /// written as two catalogs.
-fn generate(a: Generate) -> Result<()> {
-    let Generate {
+fn generate(a: GenerateArgs) -> Result<()> {
+    let GenerateArgs {
         arena,
         steps,
         vigilance,

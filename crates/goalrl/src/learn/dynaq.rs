@@ -185,10 +185,73 @@ struct Observed {
     id: u32,
 }
 
+/// Compact ids of the states seen, numbered in order of first sight (shared by [`DynaQ`] and
+/// the all-goal learner). Spaces of at most [`DENSE_LIMIT`] states get a dense table, so that
+/// the hot path — a seen state — is one load; larger spaces a hash map. In the dense table
+/// `u32::MAX` marks a state not seen yet: a packed `Option<u32>` (4 bytes a state instead of 8),
+/// never visible outside this type.
 #[derive(Debug, Clone)]
-enum StateMap {
+pub(crate) enum StateIds {
     Dense(Vec<u32>),
     Sparse(HashMap<u64, u32>),
+}
+
+impl StateIds {
+    /// An empty map for a space of `num_states` states.
+    pub(crate) fn new(num_states: u64) -> Self {
+        if num_states <= DENSE_LIMIT {
+            StateIds::Dense(vec![u32::MAX; num_states as usize])
+        } else {
+            StateIds::Sparse(HashMap::new())
+        }
+    }
+
+    /// Forgets every state.
+    pub(crate) fn clear(&mut self) {
+        match self {
+            StateIds::Dense(v) => v.fill(u32::MAX),
+            StateIds::Sparse(m) => m.clear(),
+        }
+    }
+
+    /// The id of `s` when the table is dense and `s` was seen: the hot path.
+    #[inline(always)]
+    pub(crate) fn dense_hit(&self, s: u64) -> Option<u32> {
+        match self {
+            StateIds::Dense(v) => Some(v[s as usize]).filter(|&id| id != u32::MAX),
+            StateIds::Sparse(_) => None,
+        }
+    }
+
+    /// The id of `s`, if seen.
+    pub(crate) fn get(&self, s: u64) -> Option<u32> {
+        let id = match self {
+            StateIds::Dense(v) => *v.get(s as usize)?,
+            StateIds::Sparse(m) => *m.get(&s)?,
+        };
+        (id != u32::MAX).then_some(id)
+    }
+
+    /// The id of `s`, giving it `fresh` when unseen; whether it was new.
+    pub(crate) fn get_or_insert(&mut self, s: u64, fresh: u32) -> (u32, bool) {
+        let slot = match self {
+            StateIds::Dense(v) => &mut v[s as usize],
+            StateIds::Sparse(m) => m.entry(s).or_insert(u32::MAX),
+        };
+        if *slot != u32::MAX {
+            return (*slot, false);
+        }
+        *slot = fresh;
+        (fresh, true)
+    }
+
+    /// Bytes in use (`len`) or reserved (`capacity`).
+    pub(crate) fn bytes(&self, capacity: bool) -> usize {
+        match self {
+            StateIds::Dense(v) => (if capacity { v.capacity() } else { v.len() }) * 4,
+            StateIds::Sparse(m) => (if capacity { m.capacity() } else { m.len() }) * 16,
+        }
+    }
 }
 
 /// `max` of a row of Q-values (see [`DynaQ::max_q`]).
@@ -265,7 +328,7 @@ pub(crate) const NTH_BIT: [[u8; 9]; 256] = {
 pub struct DynaQ {
     params: DynaQParams,
     num_actions: usize,
-    map: StateMap,
+    map: StateIds,
     /// Q-values, `[id * A + a]`: kept apart from the model so that the table the `max` reads
     /// stays small (20 bytes a state for 5 actions; a trial's few thousand states fit in L1).
     q: Vec<f32>,
@@ -292,11 +355,7 @@ impl DynaQ {
                 "use between 1 and 64 actions",
             ));
         }
-        let map = if num_states <= DENSE_LIMIT {
-            StateMap::Dense(vec![u32::MAX; num_states as usize])
-        } else {
-            StateMap::Sparse(HashMap::new())
-        };
+        let map = StateIds::new(num_states);
         let reserve = num_states.min(1 << 16) as usize;
         Ok(Self {
             params,
@@ -318,10 +377,7 @@ impl DynaQ {
 
     /// Forgets everything (a fresh Q-table and model), keeping the memory.
     pub fn reset(&mut self) {
-        match &mut self.map {
-            StateMap::Dense(v) => v.fill(u32::MAX),
-            StateMap::Sparse(m) => m.clear(),
-        }
+        self.map.clear();
         self.q.clear();
         self.entries.clear();
         self.slot.clear();
@@ -335,27 +391,19 @@ impl DynaQ {
     /// line.
     #[inline(always)]
     fn id(&mut self, s: u64) -> u32 {
-        if let StateMap::Dense(v) = &self.map {
-            let id = v[s as usize];
-            if id != u32::MAX {
-                return id;
-            }
+        match self.map.dense_hit(s) {
+            Some(id) => id,
+            None => self.intern(s),
         }
-        self.intern(s)
     }
 
     #[cold]
     #[inline(never)]
     fn intern(&mut self, s: u64) -> u32 {
-        let fresh = self.slot.len() as u32;
-        let slot = match &mut self.map {
-            StateMap::Dense(v) => &mut v[s as usize],
-            StateMap::Sparse(m) => m.entry(s).or_insert(u32::MAX),
-        };
-        if *slot != u32::MAX {
-            return *slot;
+        let (fresh, new) = self.map.get_or_insert(s, self.slot.len() as u32);
+        if !new {
+            return fresh;
         }
-        *slot = fresh;
         let e = Entry {
             reward: 0.0,
             next: UNSEEN,
@@ -368,11 +416,7 @@ impl DynaQ {
     }
 
     fn lookup(&self, s: u64) -> Option<u32> {
-        let id = match &self.map {
-            StateMap::Dense(v) => *v.get(s as usize)?,
-            StateMap::Sparse(m) => *m.get(&s)?,
-        };
-        (id != u32::MAX).then_some(id)
+        self.map.get(s)
     }
 
     /// `max_a Q(id, a)`.

@@ -97,16 +97,8 @@ impl ActionSet {
 
     /// A set by name ([`crate::builtin::ACTION_SETS`]: `section4`, `section5`).
     pub fn preset(name: &str) -> Result<Self> {
-        use crate::builtin::{one_of, Kind, ACTION_SETS};
-        match ACTION_SETS.iter().find(|(n, _)| *n == name) {
-            Some((_, make)) => Ok(make()),
-            None => Err(Error::invalid(
-                "action set",
-                "actions",
-                format!("`{name}` is not a known action set"),
-                format!("use {}", one_of(Kind::ActionSet)),
-            )),
-        }
+        use crate::builtin::{make, Kind, ACTION_SETS};
+        make(&ACTION_SETS, Kind::ActionSet, "actions", name, "")
     }
 
     /// Number of actions.

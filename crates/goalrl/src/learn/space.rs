@@ -282,16 +282,8 @@ impl StateSpace {
 
     /// A preset by name ([`crate::builtin::SPACES`]: `section4`, `section4-lr`, `section5`).
     pub fn preset(name: &str) -> Result<Self> {
-        use crate::builtin::{one_of, Kind, SPACES};
-        match SPACES.iter().find(|(n, _)| *n == name) {
-            Some((_, make)) => Ok(make()),
-            None => Err(Error::invalid(
-                "state space",
-                "space",
-                format!("`{name}` is not a known state space"),
-                format!("use {}, or define the attributes inline", one_of(Kind::Space)),
-            )),
-        }
+        use crate::builtin::{make, Kind, SPACES};
+        make(&SPACES, Kind::Space, "space", name, ", or define the attributes inline")
     }
 
     /// Number of attributes.

@@ -40,9 +40,8 @@
 //! sight, dense arrays per compact id; one `f32` row of `A` values per state and goal.
 
 use rand::RngExt;
-use std::collections::HashMap;
 
-use crate::dynaq::{greedy_nan, max_row, nth_set_bit, DynaQParams, Planning, DENSE_LIMIT, NTH_BIT};
+use crate::dynaq::{greedy_nan, max_row, nth_set_bit, DynaQParams, Planning, StateIds, NTH_BIT};
 use crate::error::{Error, Result};
 use crate::reward::{GoalType, Primitive, RewardFunction, RewardOn};
 use crate::rng::{below, lemire, Rng};
@@ -100,12 +99,6 @@ impl Default for AllGoalParams {
 struct Observed {
     mask: u64,
     id: u32,
-}
-
-#[derive(Debug, Clone)]
-enum StateMap {
-    Dense(Vec<u32>),
-    Sparse(HashMap<u64, u32>),
 }
 
 /// The goals' rewards, judged together on each transition.
@@ -239,7 +232,7 @@ pub struct AllGoal {
     params: AllGoalParams,
     num_actions: usize,
     num_goals: usize,
-    map: StateMap,
+    map: StateIds,
     /// Per goal, Q-values `[id * A + a]`.
     q: Vec<Vec<f32>>,
     /// Per goal, the reach tables `[id * A + a]` (empty when not kept).
@@ -292,11 +285,7 @@ impl AllGoal {
                 "use between 1 and 64 actions",
             ));
         }
-        let map = if num_states <= DENSE_LIMIT {
-            StateMap::Dense(vec![u32::MAX; num_states as usize])
-        } else {
-            StateMap::Sparse(HashMap::new())
-        };
+        let map = StateIds::new(num_states);
         let g = goals.len();
         let reserve = num_states.min(1 << 12) as usize * num_actions;
         Ok(Self {
@@ -338,10 +327,7 @@ impl AllGoal {
 
     /// Forgets everything, keeping the memory.
     pub fn reset(&mut self) {
-        match &mut self.map {
-            StateMap::Dense(v) => v.fill(u32::MAX),
-            StateMap::Sparse(m) => m.clear(),
-        }
+        self.map.clear();
         self.q.iter_mut().for_each(Vec::clear);
         self.reach.iter_mut().for_each(Vec::clear);
         self.next.clear();
@@ -355,27 +341,19 @@ impl AllGoal {
 
     #[inline(always)]
     fn id(&mut self, s: u64) -> u32 {
-        if let StateMap::Dense(v) = &self.map {
-            let id = v[s as usize];
-            if id != u32::MAX {
-                return id;
-            }
+        match self.map.dense_hit(s) {
+            Some(id) => id,
+            None => self.intern(s),
         }
-        self.intern(s)
     }
 
     #[cold]
     #[inline(never)]
     fn intern(&mut self, s: u64) -> u32 {
-        let fresh = self.slot.len() as u32;
-        let slot = match &mut self.map {
-            StateMap::Dense(v) => &mut v[s as usize],
-            StateMap::Sparse(m) => m.entry(s).or_insert(u32::MAX),
-        };
-        if *slot != u32::MAX {
-            return *slot;
+        let (fresh, new) = self.map.get_or_insert(s, self.slot.len() as u32);
+        if !new {
+            return fresh;
         }
-        *slot = fresh;
         let na = self.num_actions;
         let init = self.params.dynaq.q_init as f32;
         for q in &mut self.q {
@@ -391,11 +369,7 @@ impl AllGoal {
     }
 
     fn lookup(&self, s: u64) -> Option<u32> {
-        let id = match &self.map {
-            StateMap::Dense(v) => *v.get(s as usize)?,
-            StateMap::Sparse(m) => *m.get(&s)?,
-        };
-        (id != u32::MAX).then_some(id)
+        self.map.get(s)
     }
 
     /// Goal `g`'s Q-values in state `s`, or `None` for a state never seen.
@@ -679,10 +653,7 @@ impl AllGoal {
     /// Bytes of the tables and the model in use: the states seen so far (their Q-, reach and model
     /// rows), and the dense index of every state.
     pub fn used_bytes(&self) -> usize {
-        let map = match &self.map {
-            StateMap::Dense(v) => v.len() * 4,
-            StateMap::Sparse(m) => m.len() * 16,
-        };
+        let map = self.map.bytes(false);
         map + self.q.iter().map(|q| q.len() * 4).sum::<usize>()
             + self.reach.iter().map(|q| q.len() * 4).sum::<usize>()
             + self.next.len() * 4
@@ -693,10 +664,7 @@ impl AllGoal {
 
     /// Bytes held by the tables and the model (capacity, not counting the struct itself).
     pub fn memory_bytes(&self) -> usize {
-        let map = match &self.map {
-            StateMap::Dense(v) => v.capacity() * 4,
-            StateMap::Sparse(m) => m.capacity() * 16,
-        };
+        let map = self.map.bytes(true);
         map + self.q.iter().map(|q| q.capacity() * 4).sum::<usize>()
             + self.reach.iter().map(|q| q.capacity() * 4).sum::<usize>()
             + self.next.capacity() * 4

@@ -238,7 +238,15 @@ impl Reward {
                 goal_id: format!("rule{i}"),
             });
         }
-        let c = Compound::from_rules(name.to_string(), compiled, phi, on, &space);
+        let c = Compound::from_rules(
+            &format!("compound rules `{name}`"),
+            name.to_string(),
+            compiled,
+            phi,
+            on,
+            &space,
+        )
+        .py()?;
         Ok(Reward {
             dim: space.len(),
             kind: Kind::Compound(c),

@@ -54,6 +54,9 @@ def test_compound_rules_of_ones_own_and_the_papers():
     assert wall.dim == 11 and wall.goal_type == "compound"
     with pytest.raises(goalrl.ConfigError, match="x9"):
         Compound([("x9 > 0", near_zero)])
+    # Rules of one's own get the rule checker too: the second rule is always shadowed.
+    with pytest.raises(goalrl.ConfigError, match=r"rule\[1\]"):
+        Compound([("x0 >= 0", near_zero), ("x0 >= 0.5", near_one)])
 
 
 def test_bad_rewards_raise_config_errors_that_are_value_errors():

@@ -248,7 +248,9 @@ class Compound(RewardFunction):
     ``track-following``) or a rules file, read with ``rho``/``sigma``/``phi``/``on`` (keywords as
     :class:`Primitive`; the file's rules are checked when they load); or a list of
     ``(condition, reward)`` pairs of one's own, conditions such as ``"x0 > 0.5 and x1 == 1"`` over
-    the rewards' attribute names (all rewards in one space).
+    the rewards' attribute names (all rewards in one space). Rules of one's own are checked as
+    rules files are: a rule that can never fire (earlier rules always hold first) or never reward
+    raises :class:`ConfigError` naming ``rule[i]``.
     """
 
     def __init__(self, rules: Union[str, Sequence[Tuple[str, Primitive]]], *, rho: float = 0.9,

@@ -356,16 +356,29 @@ impl Compound {
     }
 
     /// A rule set of already compiled rules over `space`, without a rules file: what the Python
-    /// package builds for rules of one's own. Unlike [`Compound::from_spec`] it does not run the
-    /// load-time rule check ([`crate::rulecheck`]); `phi` is the reward when no rule holds and
-    /// `on` says how conditions read the state.
-    pub fn from_rules(name: String, rules: Vec<Rule>, phi: f64, on: RewardOn, space: &StateSpace) -> Self {
-        Compound {
+    /// package builds for rules of one's own. `phi` is the reward when no rule holds and `on`
+    /// says how conditions read the state. The same load-time check as [`Compound::from_spec`]
+    /// runs ([`crate::rulecheck`]): a rule that can never fire or never reward is refused, with
+    /// `origin` and the rule's index in the error.
+    pub fn from_rules(
+        origin: &str,
+        name: String,
+        rules: Vec<Rule>,
+        phi: f64,
+        on: RewardOn,
+        space: &StateSpace,
+    ) -> Result<Self> {
+        let compound = Compound {
             name,
             rules,
             phi,
             view: View::new(on, space),
+        };
+        let report = crate::rulecheck::check(&compound, space);
+        if let Some((i, why, fix)) = report.first_problem() {
+            return Err(Error::invalid(origin, format!("rule[{i}]"), why, fix));
         }
+        Ok(compound)
     }
 
     /// The index of the rule that applies to `state`.

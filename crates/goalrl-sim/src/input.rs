@@ -1,6 +1,6 @@
 //! What comes in from files: bounded reading, and the checks on names and text that end up in
 //! file names, SVG and HTML. Shared by the simulator's arena files and the library's
-//! experiments, catalogs and rules (`goalrl::validate`).
+//! experiments, catalogs and rules (`goalrl::input`, `goalrl_repro::validate`).
 //!
 //! Design decisions:
 //!

@@ -1019,6 +1019,25 @@ mod tests {
     }
 
     #[test]
+    fn an_arena_files_geometry_changes_the_fingerprint_but_its_words_do_not() {
+        let dir = std::env::temp_dir().join(format!("goalrl-arena-key-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let arena = |max: f64, description: &str| {
+            let text = format!(
+                "name = \"box\"\ndescription = \"{description}\"\n[[rectangle]]\nmin = [0.0, 0.0]\nmax = [{max}, {max}]\n\
+                 [start]\nx = 0.1\ny = 0.1\ntheta_deg = 0.0\n"
+            );
+            std::fs::write(dir.join("box.toml"), text).unwrap();
+            let exp = MINI.replace("arena = \"small-25cm\"", "arena = \"box.toml\"");
+            Experiment::from_toml(&exp, "mini.toml", Some(&dir)).unwrap().rows[0].fingerprint
+        };
+        let (a, b, c) = (arena(0.3, "a box"), arena(0.3, "another word"), arena(0.31, "a box"));
+        let _ = std::fs::remove_dir_all(&dir);
+        assert_eq!(a, b, "the description is words");
+        assert_ne!(a, c, "the walls moved");
+    }
+
+    #[test]
     fn a_row_has_one_long_run() {
         let two = format!(
             "{MINI}[[figure]]\nid = \"a\"\nkind = \"trajectory\"\nrow = \"G1\"\nsteps = 1000\n\

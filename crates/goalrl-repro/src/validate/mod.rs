@@ -305,11 +305,16 @@ fn rows(
         text(origin, field("label"), &label)?;
         text(origin, field("arena"), &arena_name)?;
         distinct(origin, i, &rows, &name, &reward)?;
+        // The arena as written, its words left out: editing an arena file's geometry between a
+        // run and its resume must not reuse the old trials; editing its description need not.
+        let mut arena_spec = sim.arena().spec.clone();
+        arena_spec.description.clear();
         let fingerprint = fingerprint(&RowKey {
             version: env!("CARGO_PKG_VERSION"),
             experiment: &spec_json,
             row: &name,
             arena: &arena_name,
+            arena_spec: &arena_spec,
             reward: RewardKey::of(&reward),
         });
         rows.push(Row {
@@ -552,6 +557,8 @@ struct RowKey<'a> {
     experiment: &'a str,
     row: &'a str,
     arena: &'a str,
+    /// The arena's geometry and start pose, as its file (or preset) gives them.
+    arena_spec: &'a goalrl_sim::ArenaSpec,
     reward: RewardKey<'a>,
 }
 

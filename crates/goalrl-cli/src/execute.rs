@@ -16,6 +16,7 @@ use goalrl_repro::journal::Journal;
 use goalrl_repro::outputs::FigureFile;
 use goalrl_repro::pipeline::{RunOutput, RunParams};
 use goalrl_repro::runner::count_trials;
+use goalrl_repro::sweep::Sweep;
 
 use crate::draw;
 use crate::outdir::OutDir;
@@ -36,17 +37,38 @@ pub struct Options {
     pub force: bool,
     /// The command line, for the report's run details.
     pub command: String,
+    /// Compute nothing: every trial must already be in the journal (after the Ray backend or a
+    /// merge of shards filled it).
+    pub journal_only: bool,
 }
 
 /// Runs experiments into `opts.out`: the library's pipeline ([`goalrl_repro::pipeline::run`]),
 /// with the journal in the output folder, a progress bar, and every output file written
 /// atomically. Every input was validated when `exps` were compiled.
 pub fn execute(exps: &[Experiment], opts: &Options) -> Result<()> {
+    execute_with(exps, None, opts, |_| Ok(()))
+}
+
+/// [`execute`] for a sweep's points: no figures unless the sweep keeps them, the sweep's section
+/// in `results.json`, and its tables `sweep.csv` and `summary.csv`. `before(dir)` runs once the
+/// folder is locked and checked, before the journal is opened: another process may fill the
+/// journal there (the Ray backend), or the merge of shards copies theirs in. With
+/// `opts.journal_only`, nothing is computed: every trial must then be in the journal.
+pub fn execute_sweep(sweep: &Sweep, opts: &Options, before: impl FnOnce(&OutDir) -> Result<()>) -> Result<()> {
+    execute_with(&sweep.experiments, Some(sweep), opts, before)
+}
+
+fn execute_with(
+    exps: &[Experiment],
+    sweep: Option<&Sweep>,
+    opts: &Options,
+    before: impl FnOnce(&OutDir) -> Result<()>,
+) -> Result<()> {
     let params = RunParams {
         budget: opts.budget,
         quick: opts.quick,
         threads: opts.threads,
-        figures: true,
+        figures: sweep.is_none_or(|s| s.spec.figures),
     };
     // Two experiments writing one file, or a budget that cannot finish, would fail after all
     // the work: refuse them now, before the output directory is created.
@@ -57,7 +79,19 @@ pub fn execute(exps: &[Experiment], opts: &Options) -> Result<()> {
     // another configuration's results is refused (or, with --force, emptied) under the lock.
     let dir = OutDir::lock(out)?;
     check_out(exps, opts)?;
+    before(&dir)?;
     let journal = Journal::open(&dir.path("journal.jsonl")?)?;
+    if opts.journal_only {
+        let missing = goalrl_repro::runner::missing(exps, &opts.budget, &journal);
+        if !missing.is_empty() {
+            anyhow::bail!(
+                "{} of {} jobs still lack trials in {}; fix: run the same command again (it resumes)",
+                missing.len(),
+                goalrl_repro::runner::jobs(exps, &opts.budget).len(),
+                dir.path("journal.jsonl")?.display()
+            );
+        }
+    }
     // Ctrl-C: every finished trial is already in the journal (one line each, a partial last line
     // is dropped on resume) and result files are only ever renamed into place, so stopping at
     // once leaves a consistent directory. Say how to resume.
@@ -87,7 +121,10 @@ pub fn execute(exps: &[Experiment], opts: &Options) -> Result<()> {
         .progress_chars("=> "),
     );
     bar.set_message("running");
-    let output = goalrl_repro::pipeline::run(exps, &params, &journal, |_, _| bar.inc(1))?;
+    let output = match sweep {
+        Some(s) => goalrl_repro::sweep::run(s, &params, &journal, |_, _| bar.inc(1))?,
+        None => goalrl_repro::pipeline::run(exps, &params, &journal, |_, _| bar.inc(1))?,
+    };
     bar.finish_and_clear();
     let RunOutput {
         results,
@@ -99,6 +136,10 @@ pub fn execute(exps: &[Experiment], opts: &Options) -> Result<()> {
     write_atomic(&dir.path("results.json")?, json.as_bytes())?;
     for e in &results.experiments {
         write_atomic(&dir.path(&e.table)?, e.to_csv().as_bytes())?;
+    }
+    if let Some(info) = &results.sweep {
+        write_atomic(&dir.path("sweep.csv")?, info.points_csv(&results).as_bytes())?;
+        write_atomic(&dir.path("summary.csv")?, info.summary_csv().as_bytes())?;
     }
 
     let t1 = Instant::now();
@@ -198,6 +239,9 @@ fn check_out(exps: &[Experiment], opts: &Options) -> Result<()> {
         "report.html",
         "timing.json",
         "journal.jsonl",
+        "sweep.csv",
+        "summary.csv",
+        goalrl_repro::sweep::shard::MANIFEST,
     ] {
         let _ = std::fs::remove_file(opts.out.join(f));
     }
@@ -294,8 +338,13 @@ fn summary(r: &goalrl_repro::results::Results, out: &Path, total: u64, resumed: 
         );
     }
     eprintln!(
-        "wrote {}/report.html (and report.md, results.json, tables/, figures/)",
-        out.display()
+        "wrote {}/report.html (and report.md, results.json, tables/, figures/{})",
+        out.display(),
+        if r.sweep.is_some() {
+            ", sweep.csv, summary.csv"
+        } else {
+            ""
+        }
     );
 }
 

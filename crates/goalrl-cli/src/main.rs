@@ -56,6 +56,9 @@ enum Cmd {
         #[command(flatten)]
         run: cmd::run::RunArgs,
     },
+    /// Run a sweep file (a grid or list of changes to an experiment): here, as one shard
+    /// (--shard K/N, joined by `goalrl sweep merge`), or on a Ray cluster (--backend ray).
+    Sweep(cmd::sweep::SweepArgs),
     /// List, show and compare goal catalogs; generate goals from experience (SART).
     Goals {
         #[command(subcommand)]
@@ -83,6 +86,7 @@ fn main() {
         Cmd::Sim(args) => cmd::sim::run(args),
         Cmd::Reproduce { run } => cmd::run::reproduce(run),
         Cmd::Run { experiments, run } => cmd::run::run(experiments, run),
+        Cmd::Sweep(args) => cmd::sweep::run(args),
         Cmd::Goals { cmd } => cmd::goals::run(cmd),
         Cmd::Rules { cmd } => cmd::rules::run(cmd),
         Cmd::Allgoal(args) => cmd::allgoal::execute(&args),

@@ -46,10 +46,7 @@ pub fn run(
                 } else {
                     format!("<dict {i}>")
                 };
-                let v: toml::Value = serde_json::from_str(value)
-                    .map_err(|e| config(format!("{origin}: cannot be written as an experiment file: {e}")))?;
-                let text = toml::to_string(&v)
-                    .map_err(|e| config(format!("{origin}: cannot be written as an experiment file (TOML has no null; leave such keys out): {e}")))?;
+                let text = dict_toml(&origin, value)?;
                 Experiment::from_toml(&text, &origin, base.as_deref().map(Path::new)).py()?
             }
             _ => {
@@ -62,6 +59,24 @@ pub fn run(
             }
         });
     }
+    let budget = budget(trials, steps, quick);
+    let params = RunParams {
+        budget,
+        quick,
+        threads,
+        figures: false,
+    };
+    pipeline::check(&exps, &params).py()?;
+    check_threads(threads)?;
+    let results = py.detach(|| -> goalrl::Result<String> {
+        let out = pipeline::run(&exps, &params, &NoStore, |_, _| {})?;
+        Ok(serde_json::to_string_pretty(&out.results).expect("results serialise") + "\n")
+    });
+    results.py()
+}
+
+/// The budget overrides of `trials`, `steps` and `quick`, as the command line's flags.
+pub(crate) fn budget(trials: Option<u32>, steps: Option<u64>, quick: bool) -> BudgetOverrides {
     let mut budget = if quick {
         BudgetOverrides::QUICK
     } else {
@@ -73,35 +88,34 @@ pub fn run(
     if steps.is_some() {
         budget.steps = steps;
     }
-    let params = RunParams {
-        budget,
-        quick,
-        threads,
-        figures: false,
-    };
-    pipeline::check(&exps, &params).py()?;
-    // As the command line's --threads: the work is CPU-bound, more threads than cores only cost
-    // memory.
+    budget
+}
+
+/// As the command line's --threads: the work is CPU-bound, more threads than cores only cost
+/// memory.
+pub(crate) fn check_threads(threads: Option<usize>) -> PyResult<()> {
     let cores = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
     match threads {
-        Some(0) => {
-            return Err(config(
-                "threads: is 0; fix: omit it for one thread per core, or give at least 1",
-            ));
-        }
-        Some(n) if n > 8 * cores => {
-            return Err(config(format!(
-                "threads: {n} is more than 8 per core ({cores} cores); results do not depend on the thread count; fix: omit it, or give at most {}",
-                8 * cores
-            )));
-        }
-        _ => {}
+        Some(0) => Err(config(
+            "threads: is 0; fix: omit it for one thread per core, or give at least 1",
+        )),
+        Some(n) if n > 8 * cores => Err(config(format!(
+            "threads: {n} is more than 8 per core ({cores} cores); results do not depend on the thread count; fix: omit it, or give at most {}",
+            8 * cores
+        ))),
+        _ => Ok(()),
     }
-    let results = py.detach(|| -> goalrl::Result<String> {
-        let out = pipeline::run(&exps, &params, &NoStore, |_, _| {})?;
-        Ok(serde_json::to_string_pretty(&out.results).expect("results serialise") + "\n")
-    });
-    results.py()
+}
+
+/// A dict from Python (its JSON) as the text of a TOML file, for `origin`'s messages.
+pub(crate) fn dict_toml(origin: &str, value: &str) -> PyResult<String> {
+    let v: toml::Value = serde_json::from_str(value)
+        .map_err(|e| config(format!("{origin}: cannot be written as an experiment file: {e}")))?;
+    toml::to_string(&v).map_err(|e| {
+        config(format!(
+            "{origin}: cannot be written as a TOML file (TOML has no null; leave such keys out): {e}"
+        ))
+    })
 }
 
 /// The built-in experiment ids.

@@ -7,7 +7,7 @@
 //! module. Long Rust work (batches, vector steps, SART, experiments, goal generation, rendering)
 //! releases the GIL. Errors become the package's exception classes (module `errors`).
 //!
-//! Experiment code is used in the module `experiments` only.
+//! Experiment code is used in the modules `experiments` and `sweeps` only.
 
 use pyo3::prelude::*;
 
@@ -17,6 +17,7 @@ mod experiments;
 mod goals;
 mod rewards;
 mod sart;
+mod sweeps;
 
 #[pymodule]
 fn _goalrl(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -31,6 +32,8 @@ fn _goalrl(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(goals::generate_goals, m)?)?;
     m.add_function(wrap_pyfunction!(experiments::run, m)?)?;
     m.add_function(wrap_pyfunction!(experiments::builtin_experiments, m)?)?;
+    m.add_class::<sweeps::SweepPlan>()?;
+    m.add_function(wrap_pyfunction!(sweeps::run_sweep_batch, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

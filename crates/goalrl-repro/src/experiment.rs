@@ -478,8 +478,25 @@ impl BudgetOverrides {
 impl Experiment {
     /// Parses and validates an experiment; relative paths are resolved against `base`.
     pub fn from_toml(text: &str, origin: &str, base: Option<&Path>) -> Result<Self> {
+        let table: toml::Table = toml::from_str(text).map_err(|e: toml::de::Error| Error::Parse {
+            origin: origin.to_string(),
+            message: e.to_string(),
+        })?;
+        Self::from_table(table, origin, base, |_| Ok(()))
+    }
+
+    /// [`Experiment::from_toml`] from a parsed table, with `edit` applied to the table after
+    /// `extends` is resolved and before it is read as an experiment (a sweep sets each point's
+    /// id and seeds there, from what its parents say).
+    pub(crate) fn from_table(
+        table: toml::Table,
+        origin: &str,
+        base: Option<&Path>,
+        edit: impl FnOnce(&mut toml::Table) -> Result<()>,
+    ) -> Result<Self> {
         let mut origins = Origins::new();
-        let table = with_parents(text, origin, base, 0, &mut origins)?;
+        let mut table = with_parents(table, origin, base, 0, &mut origins)?;
+        edit(&mut table)?;
         let spec: ExperimentSpec = toml::Value::Table(table)
             .try_into()
             .map_err(|e: toml::de::Error| Error::Parse {
@@ -723,17 +740,12 @@ type Origins = BTreeMap<String, String>;
 /// changed fields. Relative paths resolve against the extending file. `origins` records which
 /// file each field came from, so that an error in a merged field names the file to fix.
 fn with_parents(
-    text: &str,
+    mut table: toml::Table,
     origin: &str,
     base: Option<&Path>,
     depth: u32,
     origins: &mut Origins,
 ) -> Result<toml::Table> {
-    let parse = |e: toml::de::Error| Error::Parse {
-        origin: origin.to_string(),
-        message: e.to_string(),
-    };
-    let mut table: toml::Table = toml::from_str(text).map_err(parse)?;
     let Some(parent) = table.remove("extends") else {
         record(origins, "", &table, origin);
         return Ok(table);
@@ -760,7 +772,11 @@ fn with_parents(
             (t, path)
         }
     };
-    let mut merged = with_parents(&ptext, &porigin, base, depth + 1, origins)?;
+    let ptable: toml::Table = toml::from_str(&ptext).map_err(|e: toml::de::Error| Error::Parse {
+        origin: porigin.clone(),
+        message: e.to_string(),
+    })?;
+    let mut merged = with_parents(ptable, &porigin, base, depth + 1, origins)?;
     merge(&mut merged, table, "", origin, origins);
     Ok(merged)
 }

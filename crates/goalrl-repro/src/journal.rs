@@ -30,7 +30,9 @@ type Key = (String, String, TrialId, Policy);
 pub struct Journal {
     path: PathBuf,
     file: Mutex<File>,
-    entries: HashMap<Key, TrialRecord>,
+    /// What the file holds: read at opening, and every trial put since.
+    entries: Mutex<HashMap<Key, TrialRecord>>,
+    opened: usize,
     unreadable: usize,
     corrupt: usize,
 }
@@ -39,8 +41,10 @@ pub struct Journal {
 const PREFIX: &[u8] = b"{\"crc32\":\"";
 const TRIAL: &[u8] = b"\",\"trial\":";
 
-/// One journal line: the record with its checksum, newline included.
-fn encode(record: &TrialRecord) -> Vec<u8> {
+/// One journal line: the record with its checksum, newline included. Also how finished trials
+/// travel from a distributed worker back to the run that journals them
+/// ([`crate::sweep::remote`]), so that they arrive checked.
+pub fn encode(record: &TrialRecord) -> Vec<u8> {
     let body = serde_json::to_vec(record).expect("records serialise");
     let mut line = Vec::with_capacity(body.len() + 40);
     line.extend_from_slice(PREFIX);
@@ -52,7 +56,8 @@ fn encode(record: &TrialRecord) -> Vec<u8> {
 }
 
 /// How a line read back.
-enum Line {
+pub enum Line {
+    /// The record, its checksum verified.
     Record(Box<TrialRecord>),
     /// No checksum, or not this version's format.
     Unreadable,
@@ -60,7 +65,8 @@ enum Line {
     Corrupt,
 }
 
-fn decode(line: &[u8]) -> Line {
+/// Reads one line (without its newline) back: the record, if its checksum holds.
+pub fn decode(line: &[u8]) -> Line {
     let Some(rest) = line.strip_prefix(PREFIX) else {
         return Line::Unreadable;
     };
@@ -118,7 +124,8 @@ impl Journal {
         Ok(Journal {
             path: path.to_path_buf(),
             file: Mutex::new(file),
-            entries,
+            opened: entries.len(),
+            entries: Mutex::new(entries),
             unreadable,
             corrupt,
         })
@@ -136,13 +143,49 @@ impl Journal {
 
     /// Number of trials read at opening.
     pub fn len(&self) -> usize {
-        self.entries.len()
+        self.opened
     }
 
     /// Whether no trial was read at opening (trials put since are not counted, as in
     /// [`Journal::len`]).
     pub fn is_empty(&self) -> bool {
-        self.entries.is_empty()
+        self.opened == 0
+    }
+
+    /// Every trial the journal holds now, in no particular order.
+    pub fn records(&self) -> Vec<TrialRecord> {
+        self.entries.lock().expect("journal lock").values().cloned().collect()
+    }
+
+    /// Puts `record` unless the journal already holds that trial with that fingerprint;
+    /// returns whether it was written. A trial that comes back twice (a retried task, a resumed
+    /// chain run again whole) is kept once. One that comes back *different* from the journal's
+    /// copy is refused: the same trial with the same settings must give the same bytes
+    /// everywhere, and a difference means two builds of goalrl disagree.
+    pub fn put_new(&self, record: &TrialRecord) -> Result<bool> {
+        let key = (
+            record.experiment.clone(),
+            record.row.clone(),
+            record.trial,
+            record.policy,
+        );
+        if let Some(old) = self.entries.lock().expect("journal lock").get(&key) {
+            if old.fingerprint == record.fingerprint {
+                if old != record {
+                    return Err(Error::Io {
+                        file: self.path.display().to_string(),
+                        message: format!(
+                            "trial {:?} of row {} of {} came back different from the journal's copy with the same settings; \
+                             fix: run every worker on the same goalrl build",
+                            record.trial, record.row, record.experiment
+                        ),
+                    });
+                }
+                return Ok(false);
+            }
+        }
+        self.put(record)?;
+        Ok(true)
     }
 }
 
@@ -156,6 +199,8 @@ impl TrialStore for Journal {
         fingerprint: u64,
     ) -> Option<TrialRecord> {
         self.entries
+            .lock()
+            .expect("journal lock")
             .get(&(experiment.to_string(), row.to_string(), trial, policy))
             .filter(|r| r.fingerprint == fingerprint)
             .cloned()
@@ -166,7 +211,16 @@ impl TrialStore for Journal {
         let mut f = self.file.lock().expect("journal lock");
         f.write_all(&line)
             .and_then(|_| f.flush())
-            .map_err(|e| Error::io(&self.path, e))
+            .map_err(|e| Error::io(&self.path, e))?;
+        drop(f);
+        let key = (
+            record.experiment.clone(),
+            record.row.clone(),
+            record.trial,
+            record.policy,
+        );
+        self.entries.lock().expect("journal lock").insert(key, record.clone());
+        Ok(())
     }
 }
 

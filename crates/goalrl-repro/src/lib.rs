@@ -15,6 +15,8 @@
 //!   ([`agreement`]);
 //! - [`figures`] — what each figure draws, computed from the trials;
 //! - [`pipeline`] — all of it as one call: [`reproduce`] the paper, or [`run`] any experiments;
+//! - [`sweep`] — grids and lists of changes to an experiment, run locally, in shards, or as
+//!   batches in other processes (the Python package's Ray backend), with the same results;
 //! - [`allgoal`] — beyond the paper (its Section 6.2): the comparison of goal-selection
 //!   strategies for all-goal learning against the paper's one-goal-per-trial protocol;
 //! - [`outputs`] — the files a run writes, named before it starts so that two experiments
@@ -35,6 +37,7 @@ pub mod outputs;
 pub mod pipeline;
 pub mod results;
 pub mod runner;
+pub mod sweep;
 pub mod validate;
 
 pub use goalrl::{Error, Result};

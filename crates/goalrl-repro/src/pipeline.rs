@@ -89,16 +89,7 @@ pub fn run(
     on_trial: impl Fn(&TrialRecord, bool) + Sync,
 ) -> Result<RunOutput> {
     check(exps, params)?;
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(params.threads.unwrap_or(0))
-        .build()
-        .map_err(|e| {
-            Error::flag(
-                "--threads",
-                format!("cannot start the thread pool: {e}"),
-                "give fewer threads",
-            )
-        })?;
+    let pool = pool(params.threads)?;
     let budget = &params.budget;
     let resumed = AtomicU64::new(0);
     let per_exp = Mutex::new(BTreeMap::<String, f64>::new());
@@ -137,6 +128,20 @@ pub fn run(
         figures,
         stats,
     })
+}
+
+/// The rayon pool a run works in: `threads` threads (`None`: one per core).
+pub fn pool(threads: Option<usize>) -> Result<rayon::ThreadPool> {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.unwrap_or(0))
+        .build()
+        .map_err(|e| {
+            Error::flag(
+                "--threads",
+                format!("cannot start the thread pool: {e}"),
+                "give fewer threads",
+            )
+        })
 }
 
 /// Step 1: what can be refused before any work.

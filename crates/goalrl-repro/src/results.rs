@@ -56,6 +56,10 @@
 //!   `rules` (per rule: `when`, `goal`, `type`, `active_pct`, `rewarded_pct`,
 //!   `baseline_active_pct`).
 //!
+//! Also added within version 1: `sweep` (top level, after `experiments`), only in the results of
+//! `goalrl sweep`: the swept fields, each point's coordinates (each point is one entry of
+//! `experiments`) and a summary per swept value ([`crate::sweep`]).
+//!
 //! The file holds no times and no absolute paths, so the same configuration gives the same bytes. The `version` changes when a field
 //! changes meaning or disappears; new fields may be added within a version.
 
@@ -83,6 +87,10 @@ pub struct Results {
     pub agreement: Agreement,
     /// One entry per experiment, in the order the experiments were given.
     pub experiments: Vec<ExperimentResult>,
+    /// A sweep's axes, points and summary per swept value ([`crate::sweep::SweepInfo`]);
+    /// absent for other runs.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sweep: Option<crate::sweep::SweepInfo>,
 }
 
 /// The settings of the run that wrote the file: the crate version and the budget overrides.
@@ -433,6 +441,7 @@ pub fn assemble(exps: &[Experiment], runs: &[Vec<RowRun>], budget: &BudgetOverri
         },
         agreement: Agreement::total(experiments.iter().filter(|e| !e.sensitivity).map(|e| &e.agreement)),
         experiments,
+        sweep: None,
     }
 }
 

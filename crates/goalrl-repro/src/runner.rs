@@ -7,10 +7,11 @@
 //! [`crate::experiment`]), so the results do not depend on the number of threads, and a
 //! resumed run gives the same bytes as an uninterrupted one.
 
+use serde::{Deserialize, Serialize};
+
 use crate::experiment::{BudgetOverrides, Experiment, Policy, Recording, TrialId, TrialRecord};
 use goalrl::error::Result;
 use goalrl::metrics::Summary;
-use goalrl_sim::RobotState;
 
 /// The finished trials of one row, in order.
 #[derive(Debug, Clone, PartialEq)]
@@ -77,11 +78,85 @@ fn mean_curve_of(trials: &[TrialRecord]) -> Vec<f64> {
 }
 
 /// A unit of work: a row's chain of trials (of the learner or of the random baseline), or one
-/// long run.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Task {
-    Chain { exp: usize, row: usize, policy: Policy },
-    Long { exp: usize, row: usize, steps: u64 },
+/// long run. The trials of a chain run one after another (each starts where the previous one
+/// ended), so a job is what can be spread over threads, processes or machines; its trials are
+/// looked up in the store one by one, so a half-finished chain resumes where it stopped.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Job {
+    /// Every trial of a row, in order, with `policy` acting.
+    Chain {
+        /// Index of the experiment in the run.
+        exp: usize,
+        /// Index of the row in its experiment.
+        row: usize,
+        /// Who acts.
+        policy: Policy,
+    },
+    /// A trajectory figure's long run of a row.
+    Long {
+        /// Index of the experiment in the run.
+        exp: usize,
+        /// Index of the row in its experiment.
+        row: usize,
+        /// Steps of the run.
+        steps: u64,
+    },
+}
+
+impl Job {
+    /// The experiment's index.
+    pub fn exp(&self) -> usize {
+        match *self {
+            Job::Chain { exp, .. } | Job::Long { exp, .. } => exp,
+        }
+    }
+
+    /// The trials of this job: `(trial, steps, policy)`, in the order they run.
+    pub fn trials(&self, exps: &[Experiment], budget: &BudgetOverrides) -> Vec<(TrialId, u64, Policy)> {
+        match *self {
+            Job::Chain { exp, policy, .. } => {
+                let e = &exps[exp];
+                (0..e.trials(budget))
+                    .map(|n| (TrialId::Chain(n), e.steps(budget), policy))
+                    .collect()
+            }
+            Job::Long { steps, .. } => vec![(TrialId::Long, steps, Policy::Learner)],
+        }
+    }
+
+    fn row(&self) -> usize {
+        match *self {
+            Job::Chain { row, .. } | Job::Long { row, .. } => row,
+        }
+    }
+}
+
+/// Every job of a run of `exps`, in a fixed order: per experiment, its long runs, then per row
+/// the learner's chain and the baseline's. Job `i` of this list is the same job on every
+/// machine, which is what shards and distributed backends split.
+pub fn jobs(exps: &[Experiment], budget: &BudgetOverrides) -> Vec<Job> {
+    let mut jobs = Vec::new();
+    for (ei, e) in exps.iter().enumerate() {
+        for (row, steps, _) in e.long_runs(budget) {
+            jobs.push(Job::Long { exp: ei, row, steps });
+        }
+        for row in 0..e.rows.len() {
+            jobs.push(Job::Chain {
+                exp: ei,
+                row,
+                policy: Policy::Learner,
+            });
+            if e.spec.baseline {
+                jobs.push(Job::Chain {
+                    exp: ei,
+                    row,
+                    policy: Policy::Random,
+                });
+            }
+        }
+    }
+    jobs
 }
 
 /// Where finished trials are kept and looked up (the journal; in memory for tests).
@@ -105,6 +180,59 @@ impl TrialStore for NoStore {
     }
 }
 
+/// A store in memory, filled from finished trials (a merge of shards' journals, or trials
+/// gathered from remote workers); what is put later is kept too.
+#[derive(Default)]
+pub struct MemoryStore(std::sync::Mutex<std::collections::HashMap<(String, String, TrialId, Policy), TrialRecord>>);
+
+impl MemoryStore {
+    /// A store holding `records` (a later record of the same trial replaces an earlier one).
+    pub fn of(records: impl IntoIterator<Item = TrialRecord>) -> Self {
+        let s = MemoryStore::default();
+        for r in records {
+            s.insert(r);
+        }
+        s
+    }
+
+    fn insert(&self, r: TrialRecord) {
+        let key = (r.experiment.clone(), r.row.clone(), r.trial, r.policy);
+        self.0.lock().expect("store lock").insert(key, r);
+    }
+
+    /// Trials held.
+    pub fn len(&self) -> usize {
+        self.0.lock().expect("store lock").len()
+    }
+
+    /// Whether it holds none.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+}
+
+impl TrialStore for MemoryStore {
+    fn get(
+        &self,
+        experiment: &str,
+        row: &str,
+        trial: TrialId,
+        policy: Policy,
+        fingerprint: u64,
+    ) -> Option<TrialRecord> {
+        self.0
+            .lock()
+            .expect("store lock")
+            .get(&(experiment.to_string(), row.to_string(), trial, policy))
+            .filter(|r| r.fingerprint == fingerprint)
+            .cloned()
+    }
+    fn put(&self, record: &TrialRecord) -> Result<()> {
+        self.insert(record.clone());
+        Ok(())
+    }
+}
+
 /// Number of trials (baselines and long runs included) a run of these experiments does.
 pub fn count_trials(exps: &[Experiment], budget: &BudgetOverrides) -> u64 {
     exps.iter()
@@ -117,8 +245,7 @@ pub fn count_trials(exps: &[Experiment], budget: &BudgetOverrides) -> u64 {
 
 /// Runs every row of every experiment (in the current rayon pool), skipping trials the store
 /// already has. `on_trial(record, resumed, seconds)` is called after each trial (`seconds`: the
-/// time it took, 0 when resumed). Returns, per
-/// experiment, per row, the finished trials.
+/// time it took, 0 when resumed). Returns, per experiment, per row, the finished trials.
 pub fn run_all<F>(
     exps: &[Experiment],
     budget: &BudgetOverrides,
@@ -128,90 +255,96 @@ pub fn run_all<F>(
 where
     F: Fn(&TrialRecord, bool, f64) + Sync,
 {
+    let all = jobs(exps, budget);
+    let done = run_jobs(exps, budget, store, &all, on_trial)?;
+    Ok(gather(exps, &all, done))
+}
+
+/// Runs `jobs` (in the current rayon pool, one job per worker at a time), skipping trials the
+/// store already has; returns each job's trials, in the order of `jobs`.
+pub fn run_jobs<F>(
+    exps: &[Experiment],
+    budget: &BudgetOverrides,
+    store: &dyn TrialStore,
+    jobs: &[Job],
+    on_trial: F,
+) -> Result<Vec<Vec<TrialRecord>>>
+where
+    F: Fn(&TrialRecord, bool, f64) + Sync,
+{
     use rayon::prelude::*;
-    let mut tasks = Vec::new();
-    for (ei, e) in exps.iter().enumerate() {
-        for (row, steps, _) in e.long_runs(budget) {
-            tasks.push(Task::Long { exp: ei, row, steps });
-        }
-        for row in 0..e.rows.len() {
-            tasks.push(Task::Chain {
-                exp: ei,
-                row,
-                policy: Policy::Learner,
-            });
-            if e.spec.baseline {
-                tasks.push(Task::Chain {
-                    exp: ei,
-                    row,
-                    policy: Policy::Random,
-                });
-            }
-        }
-    }
-    // One trial: from the store if it holds it with these settings, else run and stored.
-    let fetch = |e: &Experiment,
-                 row: usize,
-                 trial: TrialId,
-                 steps: u64,
-                 start: Option<&RobotState>,
-                 rec: Recording,
-                 policy: Policy|
-     -> Result<TrialRecord> {
-        let r = &e.rows[row];
+    jobs.par_iter()
+        .map(|job| run_job(exps, budget, store, job, &on_trial))
+        .collect()
+}
+
+/// Runs one job on the calling thread: each of its trials from the store if it holds it with
+/// these settings, else run and stored.
+pub fn run_job<F>(
+    exps: &[Experiment],
+    budget: &BudgetOverrides,
+    store: &dyn TrialStore,
+    job: &Job,
+    on_trial: F,
+) -> Result<Vec<TrialRecord>>
+where
+    F: Fn(&TrialRecord, bool, f64),
+{
+    let e = &exps[job.exp()];
+    let row = job.row();
+    let r = &e.rows[row];
+    let mut out: Vec<TrialRecord> = Vec::new();
+    for (trial, steps, policy) in job.trials(exps, budget) {
         if let Some(t) = store
             .get(&e.spec.id, &r.name, trial, policy, r.fingerprint)
             .filter(|t| t.steps == steps)
         {
             on_trial(&t, true, 0.0);
-            return Ok(t);
+            out.push(t);
+            continue;
         }
+        let start = out.last().map(|t| t.end);
+        let rec = match (job, policy) {
+            (Job::Long { .. }, _) => Recording {
+                trajectory: true,
+                rewards: false,
+            },
+            (Job::Chain { .. }, Policy::Learner) => e.recording(row, trial),
+            // The baseline records its curve only (no trajectory, no reward map).
+            (Job::Chain { .. }, Policy::Random) => Recording::default(),
+        };
         let t0 = std::time::Instant::now();
-        let t = e.run_row_trial(row, trial, steps, start, rec, policy)?;
+        let t = e.run_row_trial(row, trial, steps, start.as_ref(), rec, policy)?;
         let secs = t0.elapsed().as_secs_f64();
         store.put(&t)?;
         on_trial(&t, false, secs);
-        Ok(t)
-    };
-    let done: Vec<(Task, Vec<TrialRecord>)> = tasks
-        .par_iter()
-        .map(|&task| -> Result<(Task, Vec<TrialRecord>)> {
-            let mut out: Vec<TrialRecord> = Vec::new();
-            match task {
-                Task::Chain { exp, row, policy } => {
-                    let e = &exps[exp];
-                    let steps = e.steps(budget);
-                    for n in 0..e.trials(budget) {
-                        let trial = TrialId::Chain(n);
-                        let start = out.last().map(|t| t.end);
-                        // The baseline records its curve only (no trajectory, no reward map).
-                        let rec = match policy {
-                            Policy::Learner => e.recording(row, trial),
-                            Policy::Random => Recording::default(),
-                        };
-                        out.push(fetch(e, row, trial, steps, start.as_ref(), rec, policy)?);
-                    }
-                }
-                Task::Long { exp, row, steps } => {
-                    let rec = Recording {
-                        trajectory: true,
-                        rewards: false,
-                    };
-                    out.push(fetch(
-                        &exps[exp],
-                        row,
-                        TrialId::Long,
-                        steps,
-                        None,
-                        rec,
-                        Policy::Learner,
-                    )?);
-                }
-            }
-            Ok((task, out))
-        })
-        .collect::<Result<Vec<_>>>()?;
+        out.push(t);
+    }
+    Ok(out)
+}
 
+/// The jobs of which the store lacks a trial (with these settings), with their index in
+/// [`jobs`]: what a run that must not compute anything (a merge of shards, the end of a
+/// distributed run) checks before it assembles results.
+pub fn missing(exps: &[Experiment], budget: &BudgetOverrides, store: &dyn TrialStore) -> Vec<(usize, Job)> {
+    jobs(exps, budget)
+        .into_iter()
+        .enumerate()
+        .filter(|(_, job)| {
+            let e = &exps[job.exp()];
+            let r = &e.rows[job.row()];
+            job.trials(exps, budget).into_iter().any(|(trial, steps, policy)| {
+                store
+                    .get(&e.spec.id, &r.name, trial, policy, r.fingerprint)
+                    .filter(|t| t.steps == steps)
+                    .is_none()
+            })
+        })
+        .collect()
+}
+
+/// Sorts finished jobs (`done[i]` the trials of `jobs[i]`) into rows: per experiment, per row.
+pub fn gather(exps: &[Experiment], jobs: &[Job], done: Vec<Vec<TrialRecord>>) -> Vec<Vec<RowRun>> {
     let mut runs: Vec<Vec<RowRun>> = exps
         .iter()
         .map(|e| {
@@ -225,22 +358,22 @@ where
                 .collect()
         })
         .collect();
-    for (task, recs) in done {
-        match task {
-            Task::Chain {
+    for (job, recs) in jobs.iter().zip(done) {
+        match *job {
+            Job::Chain {
                 exp,
                 row,
                 policy: Policy::Learner,
             } => runs[exp][row].trials = recs,
-            Task::Chain {
+            Job::Chain {
                 exp,
                 row,
                 policy: Policy::Random,
             } => runs[exp][row].baseline = recs,
-            Task::Long { exp, row, .. } => runs[exp][row].long.extend(recs),
+            Job::Long { exp, row, .. } => runs[exp][row].long.extend(recs),
         }
     }
-    Ok(runs)
+    runs
 }
 
 #[cfg(test)]

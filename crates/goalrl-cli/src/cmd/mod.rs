@@ -7,3 +7,4 @@ pub mod goals;
 pub mod rules;
 pub mod run;
 pub mod sim;
+pub mod sweep;

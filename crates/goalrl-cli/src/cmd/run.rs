@@ -70,6 +70,7 @@ impl RunArgs {
             threads: self.threads,
             force: self.force,
             command: std::env::args().collect::<Vec<_>>().join(" "),
+            journal_only: false,
         })
     }
 }

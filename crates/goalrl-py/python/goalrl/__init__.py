@@ -9,7 +9,9 @@ Avoidance, and Achievement Goal Types" (Frontiers in Neurorobotics, 2018), as a 
 - :class:`goalrl.wrappers.GoalTypeReward`: those rewards, and metrics M1-M7, for any environment;
 - :mod:`goalrl.metrics`, :mod:`goalrl.sart`, :mod:`goalrl.goals`: metrics, SART clustering,
   goal catalogs and generation;
-- :func:`run`: the paper's experiments, or one's own, with the command line's results.
+- :func:`run`: the paper's experiments, or one's own, with the command line's results;
+- :func:`sweep`: grids of changes to an experiment, here or on a Ray cluster, with the same
+  results either way.
 
 Errors are :class:`GoalrlError` subclasses (:mod:`goalrl.errors`). docs/PYTHON.md is the guide.
 """
@@ -20,6 +22,7 @@ from . import _goalrl, errors, goals, metrics, rewards, sart
 from .envs import EpuckEnv, EpuckGoalEnv, register_envs
 from .errors import ConfigError, FileError, GoalrlError, RenderError
 from .experiments import Results, builtin_experiments, run
+from .sweeps import sweep
 from .vector import EpuckVectorEnv
 from .wrappers import GoalTypeReward
 
@@ -31,6 +34,7 @@ __all__ = [
     "EpuckVectorEnv",
     "GoalTypeReward",
     "run",
+    "sweep",
     "Results",
     "builtin_experiments",
     "GoalrlError",

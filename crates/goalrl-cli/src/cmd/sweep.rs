@@ -1,0 +1,290 @@
+//! `goalrl sweep`: a sweep file run here on rayon (the default), as one shard of it
+//! (`--shard K/N`), or on a Ray cluster through the Python package (`--backend ray`); and
+//! `goalrl sweep merge`, which joins shards. Every way ends in the same assembly from the
+//! journal, so `results.json` is the same bytes (`goalrl_repro::sweep`).
+
+use anyhow::{bail, Context, Result};
+use indicatif::{ProgressBar, ProgressStyle};
+use std::path::{Path, PathBuf};
+
+use goalrl_repro::journal::Journal;
+use goalrl_repro::pipeline::RunParams;
+use goalrl_repro::runner::{jobs, missing, MemoryStore};
+use goalrl_repro::sweep::shard::{check_set, Manifest, Shard, MANIFEST};
+use goalrl_repro::sweep::Sweep;
+
+use crate::cmd::run::RunArgs;
+use crate::execute::{self, Options};
+use crate::outdir::OutDir;
+use crate::write_atomic;
+
+/// Where a sweep's jobs run.
+#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Backend {
+    /// Here, on rayon's thread pool (--threads).
+    Local,
+    /// On a Ray cluster, through the Python package (`pip install ./crates/goalrl-py ray`).
+    Ray,
+}
+
+#[derive(clap::Args)]
+#[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
+pub struct SweepArgs {
+    #[command(subcommand)]
+    cmd: Option<SweepCmd>,
+    /// The sweep file (docs/SWEEPS.md): a base experiment and a grid or list of changes.
+    #[arg(value_name = "SWEEP.toml", required = true)]
+    spec: Option<PathBuf>,
+    #[command(flatten)]
+    run: RunArgs,
+    /// Run only slice K of N of the sweep's jobs (1 <= K <= N; e.g. a SLURM array task), into
+    /// --out; join the slices with `goalrl sweep merge`.
+    #[arg(long, value_name = "K/N")]
+    shard: Option<String>,
+    /// Where the jobs run: here (local) or on a Ray cluster (ray).
+    #[arg(long, value_enum, default_value = "local")]
+    backend: Backend,
+    /// With --backend ray: the cluster's address (default: RAY_ADDRESS, else a local cluster
+    /// started for the run).
+    #[arg(long)]
+    address: Option<String>,
+    /// With --backend ray: jobs per Ray task (default: about four tasks per CPU of the cluster).
+    #[arg(long)]
+    batch: Option<usize>,
+}
+
+#[derive(clap::Subcommand)]
+enum SweepCmd {
+    /// Join the folders of every shard of a sweep into its results (the same as one run).
+    Merge {
+        /// The shards' folders (each written by `goalrl sweep SWEEP.toml --shard K/N --out DIR`).
+        #[arg(required = true, value_name = "DIR")]
+        dirs: Vec<PathBuf>,
+        /// Output directory of the merged results.
+        #[arg(long)]
+        out: PathBuf,
+        /// The sweep file, if it moved since the shards ran (default: the path in shard.json).
+        #[arg(long, value_name = "SWEEP.toml")]
+        spec: Option<PathBuf>,
+        /// Replace results of another run in --out.
+        #[arg(long)]
+        force: bool,
+    },
+}
+
+/// `goalrl sweep …`.
+pub fn run(args: SweepArgs) -> Result<()> {
+    if let Some(SweepCmd::Merge { dirs, out, spec, force }) = args.cmd {
+        return merge(&dirs, &out, spec.as_deref(), force);
+    }
+    let path = args.spec.clone().expect("clap requires the sweep file");
+    let opts = args.run.options()?;
+    // Every point compiled (every file read, every field checked) before any work.
+    let sweep = Sweep::load(&path)?;
+    let shard = args.shard.as_deref().map(Shard::parse).transpose()?;
+    if args.backend == Backend::Local && (args.address.is_some() || args.batch.is_some()) {
+        bail!("--address and --batch are for --backend ray; fix: add --backend ray, or leave them out");
+    }
+    match (shard, args.backend) {
+        (Some(_), Backend::Ray) => {
+            bail!("--shard with --backend ray: the cluster runs every job of the sweep itself; fix: give one of them")
+        }
+        (Some(k), Backend::Local) => run_shard(&sweep, &path, k, &opts),
+        (None, Backend::Local) => execute::execute_sweep(&sweep, &opts, |_| Ok(())),
+        (None, Backend::Ray) => {
+            let opts = Options {
+                journal_only: true,
+                ..opts
+            };
+            execute::execute_sweep(&sweep, &opts, |dir| ray(&path, &opts, dir, &args))
+        }
+    }
+}
+
+/// The Python that runs the Ray driver: `$GOALRL_PYTHON`, else `python3`.
+fn python() -> String {
+    std::env::var("GOALRL_PYTHON").unwrap_or_else(|_| "python3".to_string())
+}
+
+/// Fills `dir/journal.jsonl` with every trial of the sweep through the Python package's Ray
+/// driver (`python -m goalrl ray-sweep`); the caller then assembles the results from it.
+fn ray(path: &Path, opts: &Options, dir: &OutDir, args: &SweepArgs) -> Result<()> {
+    let py = python();
+    let journal = dir.path("journal.jsonl")?;
+    let mut cmd = std::process::Command::new(&py);
+    cmd.args(["-m", "goalrl", "ray-sweep", "--journal"])
+        .arg(&journal)
+        .arg(path);
+    if let Some(t) = opts.budget.trials {
+        cmd.args(["--trials", &t.to_string()]);
+    }
+    if let Some(s) = opts.budget.steps {
+        cmd.args(["--steps", &s.to_string()]);
+    }
+    if opts.quick {
+        cmd.arg("--quick");
+    }
+    if let Some(a) = &args.address {
+        cmd.args(["--address", a]);
+    }
+    if let Some(b) = args.batch {
+        cmd.args(["--batch", &b.to_string()]);
+    }
+    let status = cmd.status().map_err(|e| {
+        anyhow::anyhow!(
+            "--backend ray: cannot start `{py}`: {e}; fix: the Ray backend runs through the Python package: \
+             install it and Ray (`pip install ./crates/goalrl-py ray`), or set GOALRL_PYTHON to a Python that has both"
+        )
+    })?;
+    if !status.success() {
+        bail!(
+            "--backend ray: the Ray driver (`{py} -m goalrl ray-sweep`) failed ({status}); the trials it finished are in {}; \
+             fix: see its message above, then run the same command again (it resumes)",
+            journal.display()
+        );
+    }
+    Ok(())
+}
+
+/// `--shard K/N`: this slice's jobs into `--out` (journal and `shard.json`), no results.
+fn run_shard(sweep: &Sweep, path: &Path, shard: Shard, opts: &Options) -> Result<()> {
+    let params = RunParams {
+        budget: opts.budget,
+        quick: opts.quick,
+        threads: opts.threads,
+        figures: false,
+    };
+    goalrl_repro::pipeline::check(&sweep.experiments, &params)?;
+    let fingerprint = format!("{:016x}", sweep.fingerprint(&opts.budget));
+    let all = jobs(&sweep.experiments, &opts.budget);
+    let mine = shard.select(&all);
+    let dir = OutDir::lock(&opts.out)?;
+    let spec = std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf());
+    let mut manifest = Manifest {
+        sweep: sweep.spec.id.clone(),
+        spec: spec.display().to_string(),
+        fingerprint,
+        shard,
+        budget: opts.budget,
+        quick: opts.quick,
+        jobs: mine.len(),
+        complete: false,
+    };
+    if let Ok(old) = Manifest::read(&opts.out) {
+        let same = (&old.fingerprint, old.shard, old.budget) == (&manifest.fingerprint, shard, opts.budget);
+        if !same && !opts.force {
+            bail!(
+                "{} holds shard {} of sweep `{}` ({}), not shard {shard} of this one ({}); fix: choose a new --out, or add --force",
+                opts.out.display(),
+                old.shard,
+                old.sweep,
+                old.fingerprint,
+                manifest.fingerprint
+            );
+        }
+        if !same {
+            let _ = std::fs::remove_file(opts.out.join("journal.jsonl"));
+        }
+    }
+    let write = |m: &Manifest| -> Result<()> {
+        write_atomic(
+            &dir.path(MANIFEST)?,
+            (serde_json::to_string_pretty(m)? + "\n").as_bytes(),
+        )
+    };
+    write(&manifest)?;
+    let journal = Journal::open(&dir.path("journal.jsonl")?)?;
+    let trials: u64 = mine
+        .iter()
+        .map(|(_, j)| j.trials(&sweep.experiments, &opts.budget).len() as u64)
+        .sum();
+    let bar = bar(trials);
+    let t0 = std::time::Instant::now();
+    let ran = goalrl_repro::sweep::run_shard(sweep, &params, shard, &journal, |_, _| bar.inc(1))?;
+    bar.finish_and_clear();
+    manifest.complete = true;
+    write(&manifest)?;
+    eprintln!(
+        "shard {shard} of sweep `{}`: {ran} of {} jobs ({trials} trials) in {:.1} s into {}",
+        sweep.spec.id,
+        all.len(),
+        t0.elapsed().as_secs_f64(),
+        opts.out.display()
+    );
+    eprintln!("when every shard is done: goalrl sweep merge DIR1 DIR2 … --out OUT");
+    Ok(())
+}
+
+fn bar(len: u64) -> ProgressBar {
+    let bar = ProgressBar::new(len);
+    bar.set_style(
+        ProgressStyle::with_template("{spinner} [{bar:40}] {pos}/{len} trials  {elapsed_precise} (eta {eta})")
+            .expect("valid template")
+            .progress_chars("=> "),
+    );
+    bar
+}
+
+/// `goalrl sweep merge`: checks the shards, reads their journals, and writes the sweep's results
+/// into `out` exactly as one unsharded run would.
+fn merge(dirs: &[PathBuf], out: &Path, spec: Option<&Path>, force: bool) -> Result<()> {
+    let set: Vec<(PathBuf, Manifest)> = dirs
+        .iter()
+        .map(|d| Ok((d.clone(), Manifest::read(d)?)))
+        .collect::<Result<_>>()?;
+    check_set(&set)?;
+    let first = &set[0].1;
+    let path = spec
+        .map(Path::to_path_buf)
+        .unwrap_or_else(|| PathBuf::from(&first.spec));
+    let sweep = Sweep::load(&path).with_context(|| format!("reading the sweep the shards ran ({})", path.display()))?;
+    let fingerprint = format!("{:016x}", sweep.fingerprint(&first.budget));
+    if fingerprint != first.fingerprint {
+        bail!(
+            "{} is not the sweep the shards ran (its trials' fingerprint is {fingerprint}, the shards' {}): it changed since, \
+             or goalrl did; fix: give --spec the file they ran, or run the shards again",
+            path.display(),
+            first.fingerprint
+        );
+    }
+    let mut records = Vec::new();
+    for (d, _) in &set {
+        let j = Journal::open(&d.join("journal.jsonl"))?;
+        records.extend(j.records());
+    }
+    let store = MemoryStore::of(records.iter().cloned());
+    let lacking = missing(&sweep.experiments, &first.budget, &store);
+    if let Some((i, _)) = lacking.first() {
+        let k = Shard::of(*i, first.shard.n);
+        bail!(
+            "{} jobs lack trials in the shards' journals (the first is job {i}, of shard {k}); fix: run shard {k} again \
+             with the same command (it resumes), then merge",
+            lacking.len()
+        );
+    }
+    let opts = Options {
+        out: out.to_path_buf(),
+        budget: first.budget,
+        quick: first.quick,
+        threads: None,
+        force,
+        command: std::env::args().collect::<Vec<_>>().join(" "),
+        journal_only: true,
+    };
+    // This sweep's trials, each once, into the merged folder's journal.
+    let belongs = |r: &goalrl_repro::experiment::TrialRecord| {
+        sweep
+            .experiments
+            .iter()
+            .filter(|e| e.spec.id == r.experiment)
+            .flat_map(|e| &e.rows)
+            .any(|row| row.name == r.row && row.fingerprint == r.fingerprint)
+    };
+    execute::execute_sweep(&sweep, &opts, |dir| {
+        let journal = Journal::open(&dir.path("journal.jsonl")?)?;
+        for rec in records.iter().filter(|r| belongs(r)) {
+            journal.put_new(rec)?;
+        }
+        Ok(())
+    })
+}

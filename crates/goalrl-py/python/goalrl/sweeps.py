@@ -1,0 +1,194 @@
+"""Sweeps from Python, here or on a Ray cluster: ``goalrl.sweep(spec, backend=...)``.
+
+A sweep file (docs/SWEEPS.md) is a base experiment and a grid or list of changes; every point
+is one experiment. ``backend="local"`` runs it here on rayon's threads, as ``goalrl sweep``
+does. ``backend="ray"`` runs its jobs (a row's chain of trials, or a long run) as Ray tasks,
+many jobs per task and one Rust thread per task, so that Ray's scheduler owns the cores:
+
+1. the driver (this process) compiles and validates the sweep, opens its journal and lists the
+   jobs that still lack trials;
+2. it sends batches of them as tasks (``num_cpus=1``, ``max_retries``: a task whose worker dies
+   is run again), with the sweep's text in Ray's object store;
+3. each worker compiles the same sweep (once per process), refuses to run if its fingerprint
+   differs from the driver's, runs its jobs and returns the trials as checksummed journal lines;
+4. the driver takes each finished batch into the journal as it arrives (a trial already there
+   is not written twice), so a driver that is stopped resumes where it was;
+5. when no job is pending, the results are assembled from the journal exactly as a local run
+   assembles them: ``results.json`` is the same bytes.
+
+``python -m goalrl ray-sweep --journal FILE SWEEP.toml [...]`` is steps 1-4 alone: what
+``goalrl sweep SWEEP.toml --backend ray`` runs before it writes its outputs (the command line
+then assembles them from the journal).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import sys
+import tempfile
+import time
+from typing import Any, Mapping, Optional, Sequence, Tuple, Union
+
+from . import _goalrl
+from .errors import ConfigError, GoalrlError
+from .experiments import Results
+
+__all__ = ["sweep", "BACKENDS"]
+
+BACKENDS = ("local", "ray")
+
+Spec = Union[str, "os.PathLike[str]", Mapping[str, Any]]
+
+
+def _plan(spec: Spec, journal: Optional[str], trials: Optional[int], steps: Optional[int], quick: bool,
+          base: Union[None, str, "os.PathLike[str]"]) -> Any:
+    if isinstance(spec, Mapping):
+        kind, value = "json", json.dumps(dict(spec))
+    elif isinstance(spec, (str, os.PathLike)):
+        kind, value = "path", os.fspath(spec)
+    else:
+        raise ConfigError(f"spec: {spec!r}; fix: give a sweep file's path or a dict")
+    b = os.fspath(base) if base is not None else os.getcwd()
+    return _goalrl.SweepPlan(kind, value, b, trials, steps, bool(quick), journal)
+
+
+def _run_batch(args: Tuple[Any, ...], jobs: Sequence[int]) -> bytes:
+    """A Ray task: jobs ``jobs`` of the sweep ``args`` (``SweepPlan.worker_args()``)."""
+    from goalrl import _goalrl as native  # imported in the worker process
+
+    return native.run_sweep_batch(*args, list(jobs))
+
+
+def _log(quiet: bool, msg: str) -> None:
+    if not quiet:
+        print(msg, file=sys.stderr, flush=True)
+
+
+def run_on_ray(plan: Any, *, address: Optional[str] = None, batch: Optional[int] = None,
+               max_retries: int = 3, quiet: bool = False) -> dict:
+    """Runs every pending job of ``plan`` (a ``_goalrl.SweepPlan`` with a journal) as Ray tasks
+    and takes their trials into its journal; returns counts (jobs, batches, tasks, trials new and
+    repeated, seconds). Connects to ``address`` (default: ``RAY_ADDRESS``, else a local cluster)
+    unless Ray is already initialised in this process."""
+    try:
+        import ray
+    except ImportError:
+        raise GoalrlError("backend='ray' needs Ray: pip install ray") from None
+    if max_retries < 0:
+        raise ConfigError(f"max_retries: {max_retries}; fix: give 0 or more")
+    if batch is not None and batch < 1:
+        raise ConfigError(f"batch: {batch}; fix: give at least 1 job per task")
+    started = time.perf_counter()
+    pending = list(plan.pending())
+    stats = {"jobs": plan.jobs, "pending": len(pending), "batches": 0, "new": 0, "repeated": 0, "seconds": 0.0}
+    if not pending:
+        return stats
+    ours = not ray.is_initialized()
+    if ours:
+        ray.init(address=address, log_to_driver=False, logging_level="warning", include_dashboard=False)
+    try:
+        cpus = max(1, int(ray.cluster_resources().get("CPU", 1)))
+        size = batch or max(1, math.ceil(len(pending) / (4 * cpus)))
+        batches = [pending[i:i + size] for i in range(0, len(pending), size)]
+        stats["batches"] = len(batches)
+        _log(quiet, f"ray: {len(pending)} of {plan.jobs} jobs in {len(batches)} tasks of up to {size} on {cpus} CPUs")
+        task = ray.remote(num_cpus=1, max_retries=max_retries)(_run_batch)
+        args = ray.put(plan.worker_args())
+        refs = {task.remote(args, b): b for b in batches}
+        done_batches = 0
+        while refs:
+            ready, _ = ray.wait(list(refs), num_returns=1)
+            for r in ready:
+                jobs = refs.pop(r)
+                try:
+                    lines = ray.get(r)
+                except ray.exceptions.RayTaskError as e:
+                    cause = getattr(e, "cause", None)
+                    if isinstance(cause, GoalrlError):
+                        raise type(cause)(str(cause)) from None
+                    raise GoalrlError(f"a Ray task (jobs {jobs[0]}..{jobs[-1]}) failed: {e}; the trials of the other "
+                                      "tasks are in the journal: run again to resume") from None
+                except ray.exceptions.RayError as e:
+                    raise GoalrlError(f"a Ray task (jobs {jobs[0]}..{jobs[-1]}) was lost after {max_retries} retries: "
+                                      f"{type(e).__name__}; the trials of the other tasks are in the journal: run again "
+                                      "to resume") from None
+                new, repeated = plan.accept(lines)
+                stats["new"] += new
+                stats["repeated"] += repeated
+                done_batches += 1
+                _log(quiet, f"ray: {done_batches}/{len(batches)} tasks done")
+    finally:
+        if ours:
+            ray.shutdown()
+    stats["seconds"] = time.perf_counter() - started
+    return stats
+
+
+def sweep(spec: Spec, *, backend: str = "local", journal: Union[None, str, "os.PathLike[str]"] = None,
+          trials: Optional[int] = None, steps: Optional[int] = None, quick: bool = False,
+          threads: Optional[int] = None, address: Optional[str] = None, batch: Optional[int] = None,
+          max_retries: int = 3, base: Union[None, str, "os.PathLike[str]"] = None,
+          quiet: bool = True) -> Results:
+    """Runs a sweep and returns its :class:`goalrl.Results` (``results["sweep"]`` holds the axes,
+    the points and the summary per swept value).
+
+    ``spec`` is a sweep file or a dict of its fields (relative paths from ``base``, default the
+    current folder). ``backend`` is ``"local"`` (rayon, ``threads`` threads) or ``"ray"``
+    (``address``: the cluster, default ``RAY_ADDRESS`` or a local one; ``batch``: jobs per task,
+    default about four tasks per CPU; ``max_retries``: runs of a task whose worker died). With
+    ``journal`` (a file), finished trials are kept there and a second call resumes from them;
+    without, the Ray backend keeps them in a temporary file. ``trials``/``steps``/``quick``
+    override the budget as the command line's flags do. Results are the same bytes
+    (:meth:`Results.to_json`) whatever the backend, batch or thread count, and equal to
+    ``goalrl sweep``'s ``results.json``. Invalid input raises :class:`goalrl.ConfigError` before
+    any work.
+    """
+    if backend not in BACKENDS:
+        raise ConfigError(f"backend: {backend!r}; fix: give one of {', '.join(BACKENDS)}")
+    if backend == "local" and (address is not None or batch is not None):
+        raise ConfigError("address and batch are for backend='ray'; fix: add backend='ray', or leave them out")
+    tmp = None
+    path = os.fspath(journal) if journal is not None else None
+    if backend == "ray" and path is None:
+        tmp = tempfile.TemporaryDirectory(prefix="goalrl-sweep-")
+        path = os.path.join(tmp.name, "journal.jsonl")
+    try:
+        plan = _plan(spec, path, trials, steps, quick, base)
+        if backend == "ray":
+            run_on_ray(plan, address=address, batch=batch, max_retries=max_retries, quiet=quiet)
+            text = plan.finish(threads, False)
+        else:
+            text = plan.finish(threads, True)
+    finally:
+        if tmp is not None:
+            tmp.cleanup()
+    return Results(json.loads(text), text)
+
+
+def main(argv: Optional[Sequence[str]] = None) -> int:
+    """``python -m goalrl ray-sweep``: fill a sweep's journal on a Ray cluster (what
+    ``goalrl sweep --backend ray`` runs)."""
+    p = argparse.ArgumentParser(prog="python -m goalrl ray-sweep",
+                                description="Run a sweep's pending jobs on Ray into its journal.")
+    p.add_argument("spec", help="the sweep file")
+    p.add_argument("--journal", required=True, help="the journal file (created when missing)")
+    p.add_argument("--trials", type=int)
+    p.add_argument("--steps", type=int)
+    p.add_argument("--quick", action="store_true")
+    p.add_argument("--address", help="the Ray cluster (default: RAY_ADDRESS, else a local one)")
+    p.add_argument("--batch", type=int, help="jobs per task")
+    p.add_argument("--max-retries", type=int, default=3)
+    a = p.parse_args(argv)
+    try:
+        plan = _plan(a.spec, a.journal, a.trials, a.steps, a.quick, None)
+        s = run_on_ray(plan, address=a.address, batch=a.batch, max_retries=a.max_retries)
+    except GoalrlError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
+    print(f"ray: {s['pending']} jobs run in {s['batches']} tasks, {s['new']} trials journaled "
+          f"({s['repeated']} repeated) in {s['seconds']:.1f} s", file=sys.stderr)
+    return 0
+

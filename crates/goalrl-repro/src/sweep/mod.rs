@@ -1,0 +1,645 @@
+//! Sweeps as data: a grid (or a list) of changes to an experiment, expanded into one experiment
+//! per point, run like any other, and summarised per swept value.
+//!
+//! ```toml
+//! id = "alpha-gamma"              # names the points' experiments: alpha-gamma-1, alpha-gamma-2, …
+//! title = "Step size and discount on Table 1"
+//! base = "table1-maintenance"     # the experiment every point starts from (a built-in id or a
+//!                                 # file, relative to this one); a swept `extends` replaces it
+//! seeds = "per-point"             # or "base" (below)
+//! figures = false                 # default: no figures, no long trajectory runs
+//!
+//! [set]                           # fields every point changes
+//! trials = 5
+//! steps = 10000
+//!
+//! [grid]                          # every combination of these values
+//! learner.alpha = [0.1, 0.3, 0.5]
+//! learner.gamma = [0.9, 0.95]
+//! seed = [1, 2, 3]                # replicates are a swept seed
+//!
+//! [[point]]                       # or (and) a list of points, each combined with the grid
+//! only = ["G1"]
+//! ```
+//!
+//! A field is any experiment field by its dotted path (`learner.epsilon`, `reward_params.rho`,
+//! `robot.wheel_radius`, `extends`, `only`, …), with the value it would have in an experiment
+//! file. The grid's axes are taken in the order of their paths (alphabetical; `toml` keeps
+//! tables sorted), the first axis varying slowest; listed points come in file order, each
+//! combined with every grid combination. `id` and `seeds_from` cannot be swept: the sweep sets
+//! them.
+//!
+//! **Seeds from coordinates.** A trial's seed derives from `(seed, seeds_from, row, trial)`
+//! ([`Experiment::trial_seed`]). With `seeds = "per-point"` (the default) each point's
+//! `seeds_from` is `<sweep id>/<its coordinates>` (`alpha-gamma/learner.alpha = 0.3, …`), so
+//! every trial's random streams follow from the sweep's id, the point's coordinates, the row and
+//! the trial number: not from the point's position in the grid, the shard that runs it, the
+//! machine or the thread. Adding values to the grid leaves the other points' seeds alone. With
+//! `seeds = "base"` every point uses its base experiment's trial seeds (common random numbers),
+//! so a point that changes nothing reproduces the base experiment's numbers exactly, and
+//! differences between points come from the changes alone; a swept `seed` still separates
+//! replicates.
+//!
+//! **Validation.** Every point is compiled (every file read, every field checked, by
+//! [`crate::validate`]) when the sweep is loaded, before any work: an error names the sweep file,
+//! the point and its coordinates, and the field. A grid of more than [`MAX_POINTS`] points is
+//! refused before it is expanded.
+//!
+//! **Running.** A sweep is a list of experiments, so it runs by [`crate::pipeline::run`] (locally,
+//! on rayon) and its `results.json` is the usual one with a `sweep` section ([`SweepInfo`]: the
+//! axes, each point's coordinates, and a summary per swept value). Its work is split into
+//! [`crate::runner::Job`]s (a row's chain of trials, or a long run): [`shard`] runs a slice of
+//! them and merges slices, [`remote`] runs batches of them in other processes (the Ray backend
+//! of the Python package) and takes their trials back into the journal. Whatever splits the
+//! work, the trials are the same, and the results are assembled from the journal in one fixed
+//! order, so `results.json` is the same bytes.
+
+pub mod remote;
+pub mod shard;
+mod summary;
+
+pub use summary::{AxisInfo, PointInfo, SummaryLine, SweepInfo};
+
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+use goalrl::error::{Error, Result};
+use goalrl::rng::hash_str;
+
+use crate::experiment::{BudgetOverrides, Experiment, TrialRecord};
+use crate::pipeline::{RunOutput, RunParams};
+use crate::results::Results;
+use crate::runner::TrialStore;
+
+/// At most this many points per sweep (each point is a whole experiment, compiled up front).
+pub const MAX_POINTS: usize = 100_000;
+
+/// How the points' trial seeds are chosen (see the module docs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum SeedMode {
+    /// From the sweep's id and the point's coordinates (the default).
+    #[default]
+    PerPoint,
+    /// The base experiment's seeds for every point (common random numbers).
+    Base,
+}
+
+/// A sweep file as written.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepSpec {
+    /// Names the sweep's points (`<id>-1`, `<id>-2`, …): a plain file name.
+    pub id: String,
+    /// Words for the report (default: the id).
+    #[serde(default)]
+    pub title: String,
+    /// The experiment every point extends: a built-in id or a file relative to the sweep file
+    /// (required unless every point sets `extends`).
+    #[serde(default)]
+    pub base: Option<String>,
+    /// How trial seeds are chosen.
+    #[serde(default)]
+    pub seeds: SeedMode,
+    /// Keep the base experiment's figures (and their long runs) in every point (default false).
+    #[serde(default)]
+    pub figures: bool,
+    /// Fields every point sets.
+    #[serde(default)]
+    pub set: toml::Table,
+    /// Every combination of these values: dotted field paths to arrays of values.
+    #[serde(default)]
+    pub grid: toml::Table,
+    /// Listed points (`[[point]]`), each combined with every grid combination.
+    #[serde(default, rename = "point")]
+    pub points: Vec<toml::Table>,
+}
+
+/// One swept field and its values, in the order points take them.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Axis {
+    /// The field's dotted path.
+    pub field: String,
+    /// Its values.
+    pub values: Vec<toml::Value>,
+}
+
+/// One point of the sweep: the field values it sets.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Point {
+    /// `(dotted path, value)`, listed fields first, then the grid's in axis order.
+    pub coords: Vec<(String, toml::Value)>,
+}
+
+impl Point {
+    /// `learner.alpha = 0.3, learner.gamma = 0.9` (`base` for a point that changes nothing).
+    pub fn describe(&self) -> String {
+        if self.coords.is_empty() {
+            return "base".to_string();
+        }
+        self.coords
+            .iter()
+            .map(|(k, v)| format!("{k} = {v}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
+
+    /// The value this point gives `field`, if it sets it.
+    pub fn get(&self, field: &str) -> Option<&toml::Value> {
+        self.coords.iter().find(|(k, _)| k == field).map(|(_, v)| v)
+    }
+}
+
+/// A compiled, validated sweep: its points and one experiment per point.
+#[derive(Debug, Clone)]
+pub struct Sweep {
+    /// The file as written.
+    pub spec: SweepSpec,
+    /// Where it came from (for messages).
+    pub origin: String,
+    /// The swept fields (listed points' fields first, then the grid's).
+    pub axes: Vec<Axis>,
+    /// The points; `points[i]` is `experiments[i]`.
+    pub points: Vec<Point>,
+    /// One compiled experiment per point.
+    pub experiments: Vec<Experiment>,
+}
+
+/// Fields a sweep sets itself.
+const RESERVED: [&str; 2] = ["id", "seeds_from"];
+
+impl Sweep {
+    /// Reads and validates a sweep file (relative paths start from its folder).
+    pub fn load(path: &Path) -> Result<Self> {
+        let text = goalrl_sim::input::read_config(path).map_err(|e| Error::Io {
+            file: path.display().to_string(),
+            message: format!("{e}; give a sweep TOML file"),
+        })?;
+        Self::from_toml(&text, &path.display().to_string(), path.parent())
+    }
+
+    /// Parses, expands and validates a sweep; every point is compiled. Relative paths are
+    /// resolved against `base`.
+    pub fn from_toml(text: &str, origin: &str, base: Option<&Path>) -> Result<Self> {
+        let spec: SweepSpec = toml::from_str(text).map_err(|e: toml::de::Error| Error::Parse {
+            origin: origin.to_string(),
+            message: e.to_string(),
+        })?;
+        let o = origin;
+        if !goalrl::input::is_file_name(&spec.id) {
+            return Err(Error::invalid(
+                o,
+                "id",
+                format!("`{}` is not a plain file name (it names the points' tables)", spec.id),
+                "use letters, digits, `-`, `_` or `.`, e.g. `id = \"alpha-sweep\"`",
+            ));
+        }
+        let set = flatten(&spec.set, "");
+        for (path, _) in &set {
+            reserved(o, &format!("set.{path}"), path)?;
+            if path == "extends" {
+                return Err(Error::invalid(
+                    o,
+                    "set.extends",
+                    "sets the experiment to start from",
+                    "write it as `base = \"…\"`, or sweep it in `[grid]`",
+                ));
+            }
+        }
+        let listed: Vec<Vec<(String, toml::Value)>> = spec.points.iter().map(|p| flatten(p, "")).collect();
+        for (i, p) in listed.iter().enumerate() {
+            for (path, _) in p {
+                reserved(o, &format!("point[{i}].{path}"), path)?;
+            }
+        }
+        let mut grid: Vec<Axis> = Vec::new();
+        for (path, v) in flatten(&spec.grid, "") {
+            reserved(o, &format!("grid.{path}"), &path)?;
+            let values = match v {
+                toml::Value::Array(a) if !a.is_empty() => a,
+                toml::Value::Array(_) => {
+                    return Err(Error::invalid(
+                        o,
+                        format!("grid.{path}"),
+                        "has no values",
+                        "give at least one value, or remove the line",
+                    ))
+                }
+                other => {
+                    return Err(Error::invalid(
+                        o,
+                        format!("grid.{path}"),
+                        format!("is {other}, not a list of values"),
+                        format!("write `{path} = [{other}]`, or set it in `[set]`"),
+                    ))
+                }
+            };
+            if let Some(i) = listed.iter().position(|p| p.iter().any(|(k, _)| *k == path)) {
+                return Err(Error::invalid(
+                    o,
+                    format!("grid.{path}"),
+                    format!("is also set by point[{i}]"),
+                    "sweep a field in the grid or in the listed points, not both",
+                ));
+            }
+            grid.push(Axis { field: path, values });
+        }
+        let base_missing = spec.base.is_none();
+        if base_missing && !grid.iter().any(|a| a.field == "extends") {
+            if let Some(i) = listed.iter().position(|p| !p.iter().any(|(k, _)| k == "extends")) {
+                let which = if spec.points.is_empty() {
+                    "the sweep".to_string()
+                } else {
+                    format!("point[{i}]")
+                };
+                return Err(Error::invalid(
+                    o,
+                    "base",
+                    format!("is missing, and {which} sets no `extends`"),
+                    "name the experiment to start from: `base = \"table1-maintenance\"` (a built-in id or a file)",
+                ));
+            }
+            if listed.is_empty() {
+                return Err(Error::invalid(
+                    o,
+                    "base",
+                    "is missing",
+                    "name the experiment to start from: `base = \"table1-maintenance\"` (a built-in id or a file)",
+                ));
+            }
+        }
+        let n_listed = listed.len().max(1);
+        let count = grid
+            .iter()
+            .try_fold(n_listed, |n, a| n.checked_mul(a.values.len()))
+            .filter(|&n| n <= MAX_POINTS);
+        let Some(count) = count else {
+            return Err(Error::invalid(
+                o,
+                "grid",
+                format!("has more than {MAX_POINTS} points"),
+                "sweep fewer values, or split the sweep into several files",
+            ));
+        };
+        let points = expand(&listed, &grid, count);
+        let mut axes: Vec<Axis> = Vec::new();
+        for p in &listed {
+            for (k, v) in p {
+                match axes.iter_mut().find(|a| a.field == *k) {
+                    Some(a) if !a.values.contains(v) => a.values.push(v.clone()),
+                    Some(_) => {}
+                    None => axes.push(Axis {
+                        field: k.clone(),
+                        values: vec![v.clone()],
+                    }),
+                }
+            }
+        }
+        axes.extend(grid);
+        let experiments = points
+            .iter()
+            .enumerate()
+            .map(|(i, p)| compile_point(&spec, o, base, i, p))
+            .collect::<Result<Vec<_>>>()?;
+        Ok(Sweep {
+            spec,
+            origin: origin.to_string(),
+            axes,
+            points,
+            experiments,
+        })
+    }
+
+    /// A hash of everything that determines the sweep's trials under `budget`: each point's id
+    /// and each row's fingerprint (which hashes the row's settings, arena and reward, and the
+    /// program's version). Shards and distributed workers compare it to make sure they run the
+    /// same sweep.
+    pub fn fingerprint(&self, budget: &BudgetOverrides) -> u64 {
+        let mut s = format!("{}|{:?}", self.spec.id, budget);
+        for e in &self.experiments {
+            s.push_str(&format!("|{}:{}x{}", e.spec.id, e.trials(budget), e.steps(budget)));
+            for r in &e.rows {
+                s.push_str(&format!(",{}={:016x}", r.name, r.fingerprint));
+            }
+        }
+        hash_str(&s)
+    }
+
+    /// The sweep's section of `results.json`, from the assembled results of its points.
+    pub fn info(&self, results: &Results) -> SweepInfo {
+        summary::info(self, results)
+    }
+
+    /// Adds the sweep's section to `results` (assembled from this sweep's points), and, when the
+    /// sweep draws no figures, removes the figure files the points would otherwise list.
+    pub fn attach(&self, results: &mut Results) {
+        if !self.spec.figures {
+            for e in &mut results.experiments {
+                e.figures.clear();
+            }
+        }
+        results.sweep = Some(self.info(results));
+    }
+}
+
+/// Runs the whole sweep (as [`crate::pipeline::run`] runs experiments: on a rayon pool of
+/// `params.threads`, resuming from `store`) and adds the sweep's section to the results.
+/// Figure data is computed only when the sweep keeps its figures.
+pub fn run(
+    sweep: &Sweep,
+    params: &RunParams,
+    store: &dyn TrialStore,
+    on_trial: impl Fn(&TrialRecord, bool) + Sync,
+) -> Result<RunOutput> {
+    let params = RunParams {
+        figures: params.figures && sweep.spec.figures,
+        ..*params
+    };
+    let mut out = crate::pipeline::run(&sweep.experiments, &params, store, on_trial)?;
+    sweep.attach(&mut out.results);
+    Ok(out)
+}
+
+/// Runs shard `shard`'s jobs only ([`shard`]), on a rayon pool of `params.threads`, keeping
+/// their trials in `store`; returns how many jobs it ran.
+pub fn run_shard(
+    sweep: &Sweep,
+    params: &RunParams,
+    which: shard::Shard,
+    store: &dyn TrialStore,
+    on_trial: impl Fn(&TrialRecord, bool) + Sync,
+) -> Result<usize> {
+    crate::pipeline::check(&sweep.experiments, params)?;
+    let pool = crate::pipeline::pool(params.threads)?;
+    let all = crate::runner::jobs(&sweep.experiments, &params.budget);
+    let mine: Vec<crate::runner::Job> = which.select(&all).into_iter().map(|(_, j)| j).collect();
+    pool.install(|| {
+        crate::runner::run_jobs(&sweep.experiments, &params.budget, store, &mine, |r, resumed, _| {
+            on_trial(r, resumed)
+        })
+    })?;
+    Ok(mine.len())
+}
+
+/// Refuses a field the sweep sets itself.
+fn reserved(origin: &str, field: &str, path: &str) -> Result<()> {
+    if RESERVED.contains(&path) {
+        return Err(Error::invalid(
+            origin,
+            field,
+            "is set by the sweep for each point",
+            "remove it: points are named `<sweep id>-<n>` and their seeds follow `seeds = \"per-point\" | \"base\"`",
+        ));
+    }
+    Ok(())
+}
+
+/// `(dotted path, value)` of every leaf of `t` (a table value is a path, anything else a
+/// leaf), in path order.
+fn flatten(t: &toml::Table, prefix: &str) -> Vec<(String, toml::Value)> {
+    let mut out = Vec::new();
+    for (k, v) in t {
+        let path = if prefix.is_empty() {
+            k.clone()
+        } else {
+            format!("{prefix}.{k}")
+        };
+        match v {
+            toml::Value::Table(sub) if !sub.is_empty() => out.extend(flatten(sub, &path)),
+            _ => out.push((path, v.clone())),
+        }
+    }
+    out
+}
+
+/// Every listed point (or one empty point) combined with every grid combination, the last axis
+/// varying fastest.
+fn expand(listed: &[Vec<(String, toml::Value)>], grid: &[Axis], count: usize) -> Vec<Point> {
+    let empty = [Vec::new()];
+    let listed = if listed.is_empty() { &empty[..] } else { listed };
+    let mut points = Vec::with_capacity(count);
+    for l in listed {
+        let mut idx = vec![0usize; grid.len()];
+        'combos: loop {
+            let mut coords = l.clone();
+            coords.extend(
+                grid.iter()
+                    .zip(&idx)
+                    .map(|(a, &i)| (a.field.clone(), a.values[i].clone())),
+            );
+            points.push(Point { coords });
+            // The odometer: the last axis turns fastest.
+            let mut d = grid.len();
+            loop {
+                if d == 0 {
+                    break 'combos;
+                }
+                d -= 1;
+                idx[d] += 1;
+                if idx[d] < grid[d].values.len() {
+                    continue 'combos;
+                }
+                idx[d] = 0;
+            }
+        }
+    }
+    points
+}
+
+/// Sets `value` at the dotted `path` of `t`, creating tables on the way (and replacing a
+/// non-table in the way).
+fn set_path(t: &mut toml::Table, path: &str, value: toml::Value) {
+    match path.split_once('.') {
+        None => {
+            t.insert(path.to_string(), value);
+        }
+        Some((head, rest)) => {
+            let entry = t
+                .entry(head.to_string())
+                .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+            if !entry.is_table() {
+                *entry = toml::Value::Table(toml::Table::new());
+            }
+            if let toml::Value::Table(sub) = entry {
+                set_path(sub, rest, value);
+            }
+        }
+    }
+}
+
+/// Point `i` as an experiment: `extends` the base (or its own), `[set]`, its coordinates; then
+/// its id, seeds, title, and (without `figures`) no figures.
+fn compile_point(spec: &SweepSpec, origin: &str, base: Option<&Path>, i: usize, p: &Point) -> Result<Experiment> {
+    let mut table = spec.set.clone();
+    if let Some(b) = &spec.base {
+        table.insert("extends".into(), toml::Value::String(b.clone()));
+    }
+    for (k, v) in &p.coords {
+        set_path(&mut table, k, v.clone());
+    }
+    let coords = p.describe();
+    let point_origin = format!("{origin} (point {}: {coords})", i + 1);
+    let id = format!("{}-{}", spec.id, i + 1);
+    let title = if spec.title.is_empty() {
+        spec.id.clone()
+    } else {
+        spec.title.clone()
+    };
+    Experiment::from_table(table, &point_origin, base, |t| {
+        let parent = |k: &str| t.get(k).and_then(|v| v.as_str()).map(str::to_string);
+        let seeds_from = match spec.seeds {
+            SeedMode::PerPoint => format!("{}/{coords}", spec.id),
+            SeedMode::Base => parent("seeds_from").or_else(|| parent("id")).unwrap_or_default(),
+        };
+        t.insert("id".into(), id.into());
+        t.insert("seeds_from".into(), seeds_from.into());
+        t.insert("title".into(), format!("{title}: {coords}").into());
+        t.insert("sensitivity".into(), true.into());
+        // The base's words describe the base, not this point.
+        for k in ["discussion", "explain", "paper_note"] {
+            t.remove(k);
+        }
+        if !spec.figures {
+            t.remove("figure");
+        }
+        Ok(())
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const GRID: &str = r#"
+id = "sw"
+base = "table2-approach"
+[set]
+trials = 2
+steps = 300
+only = ["G1", "G2"]
+[grid]
+learner.alpha = [0.1, 0.5]
+seed = [1, 2, 3]
+"#;
+
+    #[test]
+    fn a_grid_expands_in_path_order_last_axis_fastest() {
+        let s = Sweep::from_toml(GRID, "sw.toml", None).unwrap();
+        assert_eq!(s.points.len(), 6);
+        assert_eq!(
+            s.axes.iter().map(|a| a.field.as_str()).collect::<Vec<_>>(),
+            ["learner.alpha", "seed"]
+        );
+        let d: Vec<String> = s.points.iter().map(Point::describe).collect();
+        assert_eq!(d[0], "learner.alpha = 0.1, seed = 1");
+        assert_eq!(d[1], "learner.alpha = 0.1, seed = 2");
+        assert_eq!(d[3], "learner.alpha = 0.5, seed = 1");
+        let e = &s.experiments[4];
+        assert_eq!(e.spec.id, "sw-5");
+        assert_eq!(
+            (e.spec.learner.alpha, e.spec.seed, e.spec.trials, e.spec.steps),
+            (0.5, 2, 2, 300)
+        );
+        assert_eq!(e.rows.len(), 2);
+        assert!(e.spec.figures.is_empty(), "no figures by default");
+        assert!(e.spec.sensitivity);
+    }
+
+    #[test]
+    fn seeds_follow_coordinates_not_positions() {
+        let s = Sweep::from_toml(GRID, "sw.toml", None).unwrap();
+        // The same point in a bigger grid keeps its seeds (and so its trials).
+        let bigger = GRID.replace("[0.1, 0.5]", "[0.05, 0.1, 0.5]");
+        let b = Sweep::from_toml(&bigger, "sw.toml", None).unwrap();
+        let (e, f) = (&s.experiments[0], &b.experiments[3]);
+        assert_eq!(s.points[0], b.points[3]);
+        assert_ne!(e.spec.id, f.spec.id);
+        assert_eq!(
+            e.trial_seed(0, crate::experiment::TrialId::Chain(1)),
+            f.trial_seed(0, crate::experiment::TrialId::Chain(1))
+        );
+        // Different coordinates, different seeds.
+        assert_ne!(
+            s.experiments[0].trial_seed(0, crate::experiment::TrialId::Chain(0)),
+            s.experiments[3].trial_seed(0, crate::experiment::TrialId::Chain(0))
+        );
+        // "base": every point shares the base experiment's seeds.
+        let common = Sweep::from_toml(&GRID.replace("[set]", "seeds = \"base\"\n[set]"), "sw.toml", None).unwrap();
+        let base = Experiment::load("table2-approach").unwrap();
+        let t = crate::experiment::TrialId::Chain(0);
+        assert_eq!(
+            common.experiments[0].spec.seeds_from.as_deref(),
+            Some("table2-approach")
+        );
+        assert_eq!(
+            common.experiments[0].trial_seed(0, t),
+            common.experiments[3].trial_seed(0, t)
+        );
+        let mut base_seed1 = base.spec.clone();
+        base_seed1.seed = 1;
+        assert_eq!(
+            common.experiments[0].trial_seed(0, t),
+            crate::validate::compile(base_seed1, "x", None)
+                .unwrap()
+                .trial_seed(0, t)
+        );
+    }
+
+    #[test]
+    fn listed_points_combine_with_the_grid() {
+        let text = r#"
+id = "mix"
+[set]
+trials = 1
+steps = 100
+[[point]]
+extends = "table1-maintenance"
+only = ["G1"]
+[[point]]
+extends = "table3-avoidance"
+only = ["G3"]
+[grid]
+reward_params.rho = [0.1, 0.2]
+"#;
+        let s = Sweep::from_toml(text, "mix.toml", None).unwrap();
+        assert_eq!(s.points.len(), 4);
+        assert_eq!(s.axes.len(), 3, "{:?}", s.axes);
+        assert_eq!(s.experiments[2].spec.reward, Some(goalrl::reward::GoalType::Avoidance));
+        assert_eq!(s.experiments[3].spec.reward_params.rho, 0.2);
+    }
+
+    fn err(text: &str) -> String {
+        Sweep::from_toml(text, "bad.toml", None).unwrap_err().to_string()
+    }
+
+    #[test]
+    fn bad_sweeps_are_refused_naming_the_field() {
+        let e = err("id = \"s\"\nbase = \"table1-maintenance\"\n[grid]\nlearner.alpah = [0.1]\n");
+        assert!(
+            e.contains("bad.toml (point 1: learner.alpah = 0.1)") && e.contains("alpah"),
+            "{e}"
+        );
+        let e = err("id = \"s\"\nbase = \"table1-maintenance\"\n[grid]\nlearner.alpha = 0.1\n");
+        assert!(e.contains("field `grid.learner.alpha` is 0.1, not a list"), "{e}");
+        let e = err("id = \"s\"\nbase = \"table1-maintenance\"\n[grid]\nlearner.alpha = []\n");
+        assert!(e.contains("has no values"), "{e}");
+        let e = err("id = \"s\"\n[grid]\nlearner.alpha = [0.1]\n");
+        assert!(e.contains("field `base` is missing"), "{e}");
+        let e = err("id = \"s\"\nbase = \"table1-maintenance\"\n[grid]\nid = [\"a\"]\n");
+        assert!(e.contains("`grid.id` is set by the sweep"), "{e}");
+        let e = err("id = \"a/b\"\nbase = \"table1-maintenance\"\n");
+        assert!(e.contains("field `id`"), "{e}");
+        let e = err("id = \"s\"\nbase = \"table1-maintenance\"\n[grid]\nseed = [1, 2]\n[[point]]\nseed = 3\n");
+        assert!(e.contains("also set by point[0]"), "{e}");
+        let e = err("id = \"s\"\nbase = \"table1-maintenance\"\nbogus = 1\n");
+        assert!(e.contains("bogus"), "{e}");
+        let big: Vec<String> = (0..400).map(|i| i.to_string()).collect();
+        let e = err(&format!(
+            "id = \"s\"\nbase = \"table1-maintenance\"\n[grid]\nseed = [{0}]\nsteps = [{0}]\n",
+            big.join(",")
+        ));
+        assert!(e.contains("more than 100000 points"), "{e}");
+        let e = err("id = \"s\"\nbase = \"table1-maintenance\"\n[grid]\nsteps = [100, 0]\n");
+        assert!(e.contains("point 2: steps = 0"), "{e}");
+    }
+}

@@ -1,0 +1,258 @@
+//! Shards: one slice of a sweep's jobs per process (a SLURM array task, or one machine each), and
+//! the merge of their journals into the whole sweep's results.
+//!
+//! Shard `K/N` (1 ≤ K ≤ N) takes the jobs `i` of [`crate::runner::jobs`] with `i mod N = K − 1`:
+//! round robin, so that the expensive and the cheap points spread over the shards alike. Job
+//! `i` is the same job wherever it runs and its trials' seeds follow from their coordinates, so
+//! a shard's trials are the very trials the whole sweep would run.
+//!
+//! A shard's folder holds its `journal.jsonl` and a [`Manifest`] (`shard.json`): which sweep
+//! (its file, and the [`super::Sweep::fingerprint`] of its trials under the budget), which
+//! shard, and the budget. [`check_set`] accepts a set of manifests only if they are one sweep's
+//! shards `1..N`, each once; the merge then reads every journal into one store, refuses to go on
+//! if any job still lacks a trial (naming the shard that should have run it), and assembles the
+//! results exactly as an unsharded run does: the same bytes.
+
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+use goalrl::error::{Error, Result};
+
+use crate::experiment::BudgetOverrides;
+use crate::runner::Job;
+
+/// One slice of a sweep: shard `k` of `n`, 1-based.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Shard {
+    /// Which shard, `1..=n`.
+    pub k: u32,
+    /// How many shards.
+    pub n: u32,
+}
+
+impl Shard {
+    /// Parses `K/N` (as `--shard` takes it; SLURM's `$SLURM_ARRAY_TASK_ID` is 1-based with
+    /// `--array=1-N`).
+    pub fn parse(text: &str) -> Result<Self> {
+        let bad = |problem: String| {
+            Error::flag(
+                "--shard",
+                problem,
+                "give K/N with 1 <= K <= N, e.g. --shard 2/8 for the second of eight shards",
+            )
+        };
+        let (k, n) = text
+            .split_once('/')
+            .ok_or_else(|| bad(format!("`{text}` is not K/N")))?;
+        let num = |s: &str| {
+            s.trim()
+                .parse::<u32>()
+                .map_err(|_| bad(format!("`{text}`: `{s}` is not a whole number")))
+        };
+        let (k, n) = (num(k)?, num(n)?);
+        if n == 0 || k == 0 || k > n {
+            return Err(bad(format!("`{text}` is not a shard of {n}")));
+        }
+        Ok(Shard { k, n })
+    }
+
+    /// Whether job `index` (of [`crate::runner::jobs`]) is this shard's.
+    pub fn takes(&self, index: usize) -> bool {
+        index % self.n as usize == (self.k - 1) as usize
+    }
+
+    /// The shard that runs job `index`.
+    pub fn of(index: usize, n: u32) -> Shard {
+        Shard {
+            k: (index % n as usize) as u32 + 1,
+            n,
+        }
+    }
+
+    /// This shard's jobs, with their indices.
+    pub fn select(&self, jobs: &[Job]) -> Vec<(usize, Job)> {
+        jobs.iter()
+            .copied()
+            .enumerate()
+            .filter(|(i, _)| self.takes(*i))
+            .collect()
+    }
+}
+
+impl std::fmt::Display for Shard {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}/{}", self.k, self.n)
+    }
+}
+
+/// `shard.json`: what a shard's folder holds.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Manifest {
+    /// The sweep's id.
+    pub sweep: String,
+    /// The sweep file, as an absolute path when it was given as a file (for the merge to read
+    /// it again; `goalrl sweep merge --spec` gives another).
+    pub spec: String,
+    /// [`super::Sweep::fingerprint`] of the sweep under the budget, in hex.
+    pub fingerprint: String,
+    /// Which shard.
+    pub shard: Shard,
+    /// The budget's overrides (`--trials`, `--steps`, `--quick`).
+    pub budget: BudgetOverrides,
+    /// Whether `--quick` was given.
+    pub quick: bool,
+    /// The shard's jobs.
+    pub jobs: usize,
+    /// Whether every job of the shard finished.
+    pub complete: bool,
+}
+
+/// The file name of a shard's manifest.
+pub const MANIFEST: &str = "shard.json";
+
+impl Manifest {
+    /// Reads `dir/shard.json`.
+    pub fn read(dir: &Path) -> Result<Self> {
+        let path = dir.join(MANIFEST);
+        let text = std::fs::read_to_string(&path).map_err(|e| Error::Io {
+            file: path.display().to_string(),
+            message: format!("{e}; fix: give folders written by `goalrl sweep SWEEP.toml --shard K/N --out DIR`"),
+        })?;
+        serde_json::from_str(&text).map_err(|e| Error::Parse {
+            origin: path.display().to_string(),
+            message: format!("{e} (not a shard manifest of this goalrl version?)"),
+        })
+    }
+}
+
+/// Checks that `set` (folder, manifest) is one sweep's shards `1..N`, each once, all finished.
+pub fn check_set(set: &[(PathBuf, Manifest)]) -> Result<()> {
+    let Some((d0, first)) = set.first() else {
+        return Err(Error::flag(
+            "merge",
+            "no shard folders given",
+            "give the folders of every shard",
+        ));
+    };
+    let n = first.shard.n;
+    let mut seen: Vec<Option<&Path>> = vec![None; n as usize];
+    for (dir, m) in set {
+        let here = || dir.display().to_string();
+        if (&m.sweep, &m.fingerprint, m.budget, m.quick)
+            != (&first.sweep, &first.fingerprint, first.budget, first.quick)
+        {
+            return Err(Error::flag(
+                "merge",
+                format!(
+                    "{} holds sweep `{}` ({} {:?}) but {} holds sweep `{}` ({} {:?})",
+                    here(),
+                    m.sweep,
+                    m.fingerprint,
+                    m.budget,
+                    d0.display(),
+                    first.sweep,
+                    first.fingerprint,
+                    first.budget
+                ),
+                "merge the shards of one sweep, run with the same file and budget flags",
+            ));
+        }
+        if m.shard.n != n {
+            return Err(Error::flag(
+                "merge",
+                format!(
+                    "{} is shard {} but {} is shard {}",
+                    here(),
+                    m.shard,
+                    d0.display(),
+                    first.shard
+                ),
+                "merge shards of one split (the same N)",
+            ));
+        }
+        if let Some(other) = seen[(m.shard.k - 1) as usize].replace(dir) {
+            return Err(Error::flag(
+                "merge",
+                format!("shard {} is given twice: {} and {}", m.shard, other.display(), here()),
+                "give each shard's folder once",
+            ));
+        }
+        if !m.complete {
+            return Err(Error::flag(
+                "merge",
+                format!("shard {} in {} did not finish", m.shard, here()),
+                format!(
+                    "run the same `goalrl sweep … --shard {} --out {}` again (it resumes), then merge",
+                    m.shard,
+                    here()
+                ),
+            ));
+        }
+    }
+    let missing: Vec<String> = seen
+        .iter()
+        .enumerate()
+        .filter(|(_, d)| d.is_none())
+        .map(|(k, _)| format!("{}/{n}", k + 1))
+        .collect();
+    if !missing.is_empty() {
+        return Err(Error::flag(
+            "merge",
+            format!("shards {} are missing", missing.join(", ")),
+            "give the folder of every shard 1..N",
+        ));
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shards_parse_and_partition_the_jobs() {
+        assert_eq!(Shard::parse("2/3").unwrap(), Shard { k: 2, n: 3 });
+        for bad in ["0/3", "4/3", "1/0", "3", "a/b", "-1/3"] {
+            assert!(Shard::parse(bad).unwrap_err().to_string().contains("--shard"), "{bad}");
+        }
+        let n = 4;
+        for i in 0..50 {
+            let owners: Vec<u32> = (1..=n).filter(|&k| Shard { k, n }.takes(i)).collect();
+            assert_eq!(owners, vec![Shard::of(i, n).k], "job {i}");
+        }
+    }
+
+    fn manifest(k: u32, n: u32) -> (PathBuf, Manifest) {
+        (
+            PathBuf::from(format!("s{k}")),
+            Manifest {
+                sweep: "sw".into(),
+                spec: "sw.toml".into(),
+                fingerprint: "ab".into(),
+                shard: Shard { k, n },
+                budget: BudgetOverrides::default(),
+                quick: false,
+                jobs: 3,
+                complete: true,
+            },
+        )
+    }
+
+    #[test]
+    fn a_set_of_shards_is_checked_whole() {
+        assert!(check_set(&[manifest(1, 2), manifest(2, 2)]).is_ok());
+        let e = check_set(&[manifest(1, 3), manifest(3, 3)]).unwrap_err().to_string();
+        assert!(e.contains("shards 2/3 are missing"), "{e}");
+        let e = check_set(&[manifest(1, 2), manifest(1, 2)]).unwrap_err().to_string();
+        assert!(e.contains("given twice"), "{e}");
+        let mut other = manifest(2, 2);
+        other.1.fingerprint = "cd".into();
+        let e = check_set(&[manifest(1, 2), other]).unwrap_err().to_string();
+        assert!(e.contains("merge the shards of one sweep"), "{e}");
+        let mut unfinished = manifest(2, 2);
+        unfinished.1.complete = false;
+        let e = check_set(&[manifest(1, 2), unfinished]).unwrap_err().to_string();
+        assert!(e.contains("did not finish"), "{e}");
+    }
+}

@@ -320,9 +320,14 @@ fn summary(r: &goalrl_repro::results::Results, out: &Path, total: u64, resumed: 
         total, resumed, threads, wall
     );
     let width = r.experiments.iter().map(|e| e.id.len()).max().unwrap_or(0).max(24);
-    for e in &r.experiments {
+    // A sweep may have thousands of points: the first ten, then a count (all are in the report).
+    const SHOWN: usize = 10;
+    for e in r.experiments.iter().take(SHOWN) {
         let line = report::score_line(&e.agreement);
         eprintln!("  {:<width$} {:>2} rows  {line}", e.id, e.goals.len());
+    }
+    if r.experiments.len() > SHOWN {
+        eprintln!("  … and {} more experiments (report.md)", r.experiments.len() - SHOWN);
     }
     if r.agreement.numbers.of > 0 {
         let rows: usize = r
@@ -337,14 +342,19 @@ fn summary(r: &goalrl_repro::results::Results, out: &Path, total: u64, resumed: 
             report::score_line(&r.agreement)
         );
     }
+    let figures = if r.experiments.iter().any(|e| !e.figures.is_empty()) {
+        ", figures/"
+    } else {
+        ""
+    };
+    let sweep = if r.sweep.is_some() {
+        ", sweep.csv, summary.csv"
+    } else {
+        ""
+    };
     eprintln!(
-        "wrote {}/report.html (and report.md, results.json, tables/, figures/{})",
-        out.display(),
-        if r.sweep.is_some() {
-            ", sweep.csv, summary.csv"
-        } else {
-            ""
-        }
+        "wrote {}/report.html (and report.md, results.json, tables/{figures}{sweep})",
+        out.display()
     );
 }
 

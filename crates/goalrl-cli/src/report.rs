@@ -698,6 +698,9 @@ fn is_reproduction(r: &Results) -> bool {
 
 /// The report's title.
 fn title(r: &Results) -> String {
+    if let Some(sw) = &r.sweep {
+        return format!("goalrl sweep: {} ({})", sw.title, sw.id);
+    }
     if is_reproduction(r) {
         return "goalrl reproduction of Dhakan et al., goal-type rewards".to_string();
     }
@@ -717,14 +720,17 @@ fn title(r: &Results) -> String {
 
 /// The sections of the table of contents: `(anchor, title)`.
 fn contents(r: &Results) -> Vec<(String, String)> {
-    let mut c = vec![
-        ("summary".to_string(), "Summary".to_string()),
+    let mut c = vec![("summary".to_string(), "Summary".to_string())];
+    if r.sweep.is_some() {
+        c.push(("sweep".to_string(), "The sweep, per swept value".to_string()));
+    }
+    c.extend([
         ("run".to_string(), "Run details".to_string()),
         (
             "definitions".to_string(),
             "Definitions: M1–M7 and Equations 4–7".to_string(),
         ),
-    ];
+    ]);
     for e in &r.experiments {
         c.push((e.id.clone(), format!("{} ({})", e.title, e.id)));
     }
@@ -790,6 +796,62 @@ fn run_rows(r: &Results, run: Option<&RunDetails>) -> Vec<(String, String)> {
     rows
 }
 
+/// The sweep's paragraph and its table per swept value (`summary.csv` in words).
+fn sweep_section(sw: &goalrl_repro::sweep::SweepInfo) -> (String, Table) {
+    let fields: Vec<String> = sw
+        .axes
+        .iter()
+        .map(|a| format!("`{}` ({} values)", a.field, a.values.len()))
+        .collect();
+    let seeds = match sw.seeds {
+        goalrl_repro::sweep::SeedMode::PerPoint => "each point's trial seeds follow from its coordinates",
+        goalrl_repro::sweep::SeedMode::Base => {
+            "every point uses its base experiment's trial seeds (common random numbers)"
+        }
+    };
+    let text = format!(
+        "{} points over {}; {seeds}. Each point is one experiment below (`{}-1` …). Per swept value and row: \
+         the points with that value, how many learned the row against the random baseline, and the mean over \
+         those points of each metric's mean over trials (the other fields averaged over the grid). \
+         `sweep.csv` has one line per point and row, `summary.csv` this table.",
+        sw.points.len(),
+        if fields.is_empty() {
+            "no field".to_string()
+        } else {
+            fields.join(", ")
+        },
+        sw.id
+    );
+    let mut header: Vec<String> = ["field", "value", "row", "points", "learned"]
+        .map(String::from)
+        .to_vec();
+    header.extend(goalrl::metrics::NAMES.iter().map(|m| m.to_string()));
+    let rows = sw
+        .summary
+        .iter()
+        .map(|l| {
+            let value = match &l.value {
+                serde_json::Value::String(s) => s.clone(),
+                v => v.to_string(),
+            };
+            let mut row = vec![
+                l.field.clone(),
+                value,
+                l.row.clone(),
+                l.points.to_string(),
+                format!("{}/{}", l.learned[0], l.learned[1]),
+            ];
+            row.extend(
+                goalrl::metrics::NAMES
+                    .iter()
+                    .map(|m| l.mean.get(*m).copied().flatten().map(num).unwrap_or_default()),
+            );
+            row
+        })
+        .collect();
+    (text, Table::new(header, rows))
+}
+
 /// `report.md`.
 pub fn markdown(r: &Results, extra: &Extra) -> String {
     let mut s = String::new();
@@ -812,6 +874,12 @@ pub fn markdown(r: &Results, extra: &Extra) -> String {
     } else {
         let _ = writeln!(s, "\n{}\n", verdict_rules());
         let _ = writeln!(s, "{RULE}\n");
+    }
+    if let Some(sw) = &r.sweep {
+        let (text, table) = sweep_section(sw);
+        let _ = writeln!(s, "<a id=\"sweep\"></a>\n## The sweep, per swept value\n\n{text}\n");
+        md_table(&mut s, &table);
+        let _ = writeln!(s);
     }
     let _ = writeln!(s, "<a id=\"run\"></a>\n## Run details\n");
     for (k, v) in run_rows(r, extra.run) {
@@ -894,6 +962,17 @@ evidence, is in docs/DEFINITIONS.md of the project.";
 
 /// The paragraph under the title.
 fn intro(r: &Results) -> String {
+    if let Some(sw) = &r.sweep {
+        return format!(
+            "goalrl {}: the sweep `{}`, {} points, each one experiment with the rewards of Equations 4–7 and \
+             the metrics M1–M7 (definitions below), marked as sensitivity runs (the paper's values are shown \
+             where the base experiment has them). `results.json` holds every metric of every trial and, \
+             under `sweep`, each point's coordinates and the summary per swept value.",
+            r.config.goalrl,
+            sw.id,
+            sw.points.len()
+        );
+    }
     if is_reproduction(r) {
         format!(
             "goalrl {} reproducing Dhakan, Merrick, Rano and Siddique, \"Intrinsic Rewards for Maintenance, \
@@ -973,6 +1052,15 @@ pub fn html(r: &Results, svgs: &BTreeMap<String, String>, extra: &Extra) -> Stri
     } else {
         let _ = writeln!(s, "<p>{}</p>", h(&verdict_rules()));
         let _ = writeln!(s, "<p>{}</p>", h(RULE));
+    }
+    if let Some(sw) = &r.sweep {
+        let (text, table) = sweep_section(sw);
+        let _ = writeln!(
+            s,
+            "<h2 id=\"sweep\">The sweep, per swept value</h2>\n<p>{}</p>",
+            inline(&text)
+        );
+        html_table(&mut s, &table);
     }
     s.push_str("<h2 id=\"run\">Run details</h2>\n<table class=\"details\">\n");
     for (k, v) in run_rows(r, extra.run) {

@@ -19,3 +19,20 @@ def cli() -> pathlib.Path:
     if not p.is_file():
         pytest.skip("no goalrl binary: run cargo build --release -p goalrl-cli, or ./test.sh")
     return p
+
+
+def pytest_configure(config):
+    config.addinivalue_line(
+        "markers",
+        "ray: needs a running Ray cluster at RAY_ADDRESS (./test.sh starts one: .ci/with-ray-cluster)",
+    )
+
+
+@pytest.fixture(scope="session")
+def ray_address() -> str:
+    """The Ray cluster the `ray` tests run on (./test.sh starts one on loopback and sets
+    RAY_ADDRESS; run `pytest -m "not ray"` without one)."""
+    address = os.environ.get("RAY_ADDRESS")
+    if not address:
+        pytest.skip("no RAY_ADDRESS: ./test.sh starts a local cluster for these tests")
+    return address

@@ -21,3 +21,18 @@ fn every_shipped_experiment_file_compiles() {
     }
     assert!(n >= 4);
 }
+
+#[test]
+fn every_shipped_sweep_compiles() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../experiments/sweeps");
+    let mut n = 0;
+    for e in std::fs::read_dir(&dir).unwrap() {
+        let p = e.unwrap().path();
+        if p.extension().is_some_and(|x| x == "toml") {
+            let s = goalrl_repro::sweep::Sweep::load(&p).unwrap();
+            assert!(s.points.len() >= 4, "{}", p.display());
+            n += 1;
+        }
+    }
+    assert!(n >= 2);
+}

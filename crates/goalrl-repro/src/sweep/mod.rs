@@ -586,6 +586,38 @@ seed = [1, 2, 3]
     }
 
     #[test]
+    fn with_the_base_seeds_a_point_that_changes_nothing_reproduces_the_base() {
+        let text = "id = \"b\"\nbase = \"table2-approach\"\nseeds = \"base\"\n[set]\nonly = [\"G1\", \"G3\"]\n[grid]\nlearner.alpha = [0.1, 0.5]\n";
+        let s = Sweep::from_toml(text, "b.toml", None).unwrap();
+        let base = Experiment::load("table2-approach").unwrap();
+        assert_eq!(base.spec.learner.alpha, 0.1, "the first point is the base's default");
+        let budget = BudgetOverrides {
+            trials: Some(2),
+            steps: Some(700),
+            long_steps: Some(700),
+        };
+        let store = crate::runner::NoStore;
+        let points = crate::runner::run_all(&s.experiments, &budget, &store, |_, _, _| {}).unwrap();
+        let base_runs = crate::runner::run_all(std::slice::from_ref(&base), &budget, &store, |_, _, _| {}).unwrap();
+        for (ri, r) in s.experiments[0].rows.iter().enumerate() {
+            let bi = base.row_index(&r.name).unwrap();
+            let key = |t: &TrialRecord| (t.metrics.clone(), t.end, t.curve.clone(), t.behaviour);
+            let same = |a: &[TrialRecord], b: &[TrialRecord]| {
+                a.iter().map(key).collect::<Vec<_>>() == b.iter().map(key).collect::<Vec<_>>()
+            };
+            assert!(same(&points[0][ri].trials, &base_runs[0][bi].trials), "row {}", r.name);
+            assert!(
+                same(&points[0][ri].baseline, &base_runs[0][bi].baseline),
+                "row {}",
+                r.name
+            );
+            // The other point changes alpha only: same baseline, other learner trials.
+            assert!(same(&points[1][ri].baseline, &base_runs[0][bi].baseline));
+            assert!(!same(&points[1][ri].trials, &base_runs[0][bi].trials));
+        }
+    }
+
+    #[test]
     fn listed_points_combine_with_the_grid() {
         let text = r#"
 id = "mix"

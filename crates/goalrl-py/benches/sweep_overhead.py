@@ -20,13 +20,13 @@ import time
 import goalrl
 from goalrl import _goalrl
 
-# Short trials, so that what is measured is the backend, not the learning: 10 points x 4 rows x
-# (learner, baseline) = 80 jobs of 5 trials of 200 steps.
+# Trials of 10 steps, so that what is measured is the backend, not the learning: 50 points x
+# 4 rows x (learner, baseline) = 400 jobs of one trial each.
 SHORT = {
     "id": "overhead",
     "base": "table2-approach",
-    "set": {"trials": 5, "steps": 200, "only": ["G1", "G2", "G3", "G4"]},
-    "grid": {"seed": list(range(1, 11))},
+    "set": {"trials": 1, "steps": 10, "only": ["G1", "G2", "G3", "G4"]},
+    "grid": {"seed": list(range(1, 51))},
 }
 
 # The paper's budget: 25,000 steps per trial (Table 2's setting), 2 rows x 10 trials, with
@@ -100,7 +100,7 @@ def accept_cost(spec, repeat: int) -> float:
 
 def main() -> None:
     ap = argparse.ArgumentParser()
-    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--repeat", type=int, default=5)
     a = ap.parse_args()
     address = os.environ.get("RAY_ADDRESS")
     if not address:
@@ -113,7 +113,7 @@ def main() -> None:
     jobs_short = _goalrl.SweepPlan("json", json.dumps(SHORT), os.getcwd()).jobs
     local2 = best(lambda: goalrl.sweep(SHORT, threads=2), a.repeat)
     ray_times = {}
-    for batch in (1, 4, 20):
+    for batch in (1, 10, 100):
         ray_times[batch] = best(lambda: ray_run(SHORT, address, batch), a.repeat)
     # One core, the paper's budget: what a trial costs.
     n_paper = trials_of(PAPER)
@@ -135,8 +135,9 @@ def main() -> None:
             "ray_s_by_batch": {str(b): round(t, 4) for b, t in ray_times.items()},
             "ray_overhead_ms_per_trial_by_batch": {
                 str(b): round(1000 * (t - local2) / n_short, 3) for b, t in ray_times.items()},
-            "ray_overhead_ms_per_task_by_batch": {
-                str(b): round(1000 * (t - local2) / -(-jobs_short // b), 3) for b, t in ray_times.items()},
+            "tasks_by_batch": {str(b): -(-jobs_short // b) for b in ray_times},
+            # The cost of a task: the difference between 1 and 100 jobs per task, per task saved.
+            "ray_ms_per_task": round(1000 * (ray_times[1] - ray_times[100]) / (jobs_short - -(-jobs_short // 100)), 3),
         },
         "paper_budget": {
             "trials": n_paper,

@@ -90,3 +90,13 @@ def test_a_worker_refuses_a_sweep_other_than_the_drivers(spec):
     with pytest.raises(goalrl.ConfigError, match="fingerprint"):
         goalrl._goalrl.run_sweep_batch(other, origin, base, trials, steps, quick, fingerprint, [0])
     json.loads(lines.splitlines()[0])  # journal lines are JSON
+
+
+def test_one_driver_per_journal(spec, tmp_path):
+    fcntl = pytest.importorskip("fcntl")
+    journal = tmp_path / "journal.jsonl"
+    with open(str(journal) + ".lock", "a+") as held:
+        fcntl.flock(held, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        with pytest.raises(goalrl.GoalrlError, match="another sweep is using it"):
+            goalrl.sweep(spec, journal=journal)
+    assert goalrl.sweep(spec, journal=journal)["sweep"]["id"] == "py-sweep"

@@ -130,7 +130,11 @@ fn ray(path: &Path, opts: &Options, dir: &OutDir, args: &SweepArgs) -> Result<()
     if let Some(b) = args.batch {
         cmd.args(["--batch", &b.to_string()]);
     }
-    let status = cmd.status().map_err(|e| {
+    let status = cmd.status();
+    // The driver's own lock on the journal (it may run without this command); this command holds
+    // the folder's lock, so no other run is using it.
+    let _ = std::fs::remove_file(dir.path("journal.jsonl.lock")?);
+    let status = status.map_err(|e| {
         anyhow::anyhow!(
             "--backend ray: cannot start `{py}`: {e}; fix: the Ray backend runs through the Python package: \
              install it and Ray (`pip install ./crates/goalrl-py ray`), or set GOALRL_PYTHON to a Python that has both"

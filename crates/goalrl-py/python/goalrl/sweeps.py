@@ -55,6 +55,31 @@ def _plan(spec: Spec, journal: Optional[str], trials: Optional[int], steps: Opti
     return _goalrl.SweepPlan(kind, value, b, trials, steps, bool(quick), journal)
 
 
+class _JournalLock:
+    """One driver per journal: an exclusive advisory lock on ``JOURNAL.lock`` (POSIX ``flock``;
+    released by the system if the process dies), refused at once when another process holds it."""
+
+    def __init__(self, journal: str) -> None:
+        self._f = None
+        try:
+            import fcntl
+        except ImportError:  # pragma: no cover - Windows: no lock, as documented
+            return
+        self._f = open(journal + ".lock", "a+")
+        try:
+            fcntl.flock(self._f, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            self._f.close()
+            self._f = None
+            raise GoalrlError(f"journal {journal}: another sweep is using it (its .lock is held); fix: wait for it, "
+                              "or give another journal") from None
+
+    def release(self) -> None:
+        if self._f is not None:
+            self._f.close()
+            self._f = None
+
+
 def _run_batch(args: Tuple[Any, ...], jobs: Sequence[int]) -> bytes:
     """A Ray task: jobs ``jobs`` of the sweep ``args`` (``SweepPlan.worker_args()``)."""
     from goalrl import _goalrl as native  # imported in the worker process
@@ -155,7 +180,10 @@ def sweep(spec: Spec, *, backend: str = "local", journal: Union[None, str, "os.P
     if backend == "ray" and path is None:
         tmp = tempfile.TemporaryDirectory(prefix="goalrl-sweep-")
         path = os.path.join(tmp.name, "journal.jsonl")
+    lock = None
     try:
+        if path is not None:
+            lock = _JournalLock(path)
         plan = _plan(spec, path, trials, steps, quick, base)
         if backend == "ray":
             run_on_ray(plan, address=address, batch=batch, max_retries=max_retries, quiet=quiet)
@@ -163,6 +191,8 @@ def sweep(spec: Spec, *, backend: str = "local", journal: Union[None, str, "os.P
         else:
             text = plan.finish(threads, True)
     finally:
+        if lock is not None:
+            lock.release()
         if tmp is not None:
             tmp.cleanup()
     return Results(json.loads(text), text)
@@ -182,12 +212,17 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     p.add_argument("--batch", type=int, help="jobs per task")
     p.add_argument("--max-retries", type=int, default=3)
     a = p.parse_args(argv)
+    lock = None
     try:
+        lock = _JournalLock(a.journal)
         plan = _plan(a.spec, a.journal, a.trials, a.steps, a.quick, None)
         s = run_on_ray(plan, address=a.address, batch=a.batch, max_retries=a.max_retries)
     except GoalrlError as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
+    finally:
+        if lock is not None:
+            lock.release()
     print(f"ray: {s['pending']} jobs run in {s['batches']} tasks, {s['new']} trials journaled "
           f"({s['repeated']} repeated) in {s['seconds']:.1f} s", file=sys.stderr)
     return 0

@@ -640,6 +640,22 @@ reward_params.rho = [0.1, 0.2]
         assert_eq!(s.experiments[3].spec.reward_params.rho, 0.2);
     }
 
+    #[test]
+    fn extends_can_be_swept() {
+        let text = "id = \"ex\"\nseeds = \"base\"\n[set]\ntrials = 1\nsteps = 100\nonly = [\"G1\"]\n[grid]\nextends = [\"table1-maintenance\", \"table3-avoidance\"]\n";
+        let s = Sweep::from_toml(text, "ex.toml", None).unwrap();
+        let types: Vec<_> = s.experiments.iter().map(|e| e.spec.reward).collect();
+        use goalrl::reward::GoalType::*;
+        assert_eq!(types, [Some(Maintenance), Some(Avoidance)]);
+        // Each point takes its own parent's seeds.
+        let from: Vec<_> = s.experiments.iter().map(|e| e.spec.seeds_from.clone()).collect();
+        assert_eq!(
+            from,
+            [Some("table1-maintenance".into()), Some("table3-avoidance".into())]
+        );
+        assert_eq!(s.points[1].describe(), "extends = \"table3-avoidance\"");
+    }
+
     fn err(text: &str) -> String {
         Sweep::from_toml(text, "bad.toml", None).unwrap_err().to_string()
     }

@@ -601,7 +601,7 @@ seed = [1, 2, 3]
         let base_runs = crate::runner::run_all(std::slice::from_ref(&base), &budget, &store, |_, _, _| {}).unwrap();
         for (ri, r) in s.experiments[0].rows.iter().enumerate() {
             let bi = base.row_index(&r.name).unwrap();
-            let key = |t: &TrialRecord| (t.metrics.clone(), t.end, t.curve.clone(), t.behaviour);
+            let key = |t: &TrialRecord| (t.metrics, t.end, t.curve.clone(), t.behaviour);
             let same = |a: &[TrialRecord], b: &[TrialRecord]| {
                 a.iter().map(key).collect::<Vec<_>>() == b.iter().map(key).collect::<Vec<_>>()
             };

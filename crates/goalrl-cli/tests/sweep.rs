@@ -192,3 +192,33 @@ fn bad_sweeps_and_flags_are_refused_before_any_work() {
     );
     let _ = std::fs::remove_dir_all(&d);
 }
+
+#[test]
+fn a_sweep_that_keeps_its_figures_draws_them_and_shards_its_long_runs() {
+    let d = fresh("sweep-figures");
+    let s = spec(
+        &d,
+        "id = \"fig\"\nbase = \"table1-maintenance\"\nfigures = true\n[set]\nonly = [\"G1\", \"G3\"]\n\
+         [[set.figure]]\nid = \"long\"\nkind = \"trajectory\"\nrow = \"G1\"\nsteps = 3000\n\
+         [[set.figure]]\nid = \"map\"\nkind = \"opportunity\"\nrow = \"G3\"\n[grid]\nlearner.gamma = [0.9, 0.95]\n",
+    );
+    let whole = d.join("whole");
+    ok(&[&s, &"--quick", &"--out", &whole]);
+    let r: serde_json::Value = serde_json::from_str(&read(whole.join("results.json"))).unwrap();
+    let figs = r["experiments"][1]["figures"].as_array().unwrap();
+    let kinds: Vec<&str> = figs.iter().map(|f| f["kind"].as_str().unwrap()).collect();
+    assert_eq!(kinds, ["trajectory", "opportunity", "curve"], "{figs:?}");
+    for f in figs {
+        let svg = whole.join(f["svg"].as_str().unwrap());
+        assert!(svg.is_file(), "{}", svg.display());
+    }
+    let (a, b) = (d.join("a"), d.join("b"));
+    ok(&[&s, &"--quick", &"--shard", &"1/2", &"--out", &a]);
+    ok(&[&s, &"--quick", &"--shard", &"2/2", &"--out", &b]);
+    let merged = d.join("merged");
+    ok(&[&"merge", &a, &b, &"--out", &merged]);
+    assert_eq!(read(merged.join("results.json")), read(whole.join("results.json")));
+    let f = figs[0]["svg"].as_str().unwrap();
+    assert_eq!(read(merged.join(f)), read(whole.join(f)), "the same drawing");
+    let _ = std::fs::remove_dir_all(&d);
+}

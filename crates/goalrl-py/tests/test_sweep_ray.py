@@ -135,3 +135,32 @@ def test_a_driver_killed_mid_sweep_resumes_from_its_journal(tmp_path, cli, ray_a
     assert (out / "results.json").read_text() == expected
     lines = journal_lines(out)
     assert len(lines) == len(set(lines)) == len(journal_lines(tmp_path / "local")), "each trial once"
+
+
+class OtherFingerprint:
+    """A plan whose workers are sent another fingerprint, as if a node had other files."""
+
+    def __init__(self, plan):
+        self.plan = plan
+        self.jobs = plan.jobs
+
+    def pending(self):
+        return self.plan.pending()
+
+    def worker_args(self):
+        args = list(self.plan.worker_args())
+        args[-1] = "0" * 16
+        return tuple(args)
+
+    def accept(self, lines):
+        return self.plan.accept(lines)
+
+
+def test_a_worker_whose_sweep_differs_refuses_and_the_driver_says_why(tmp_path, ray_address):
+    from goalrl.sweeps import run_on_ray
+
+    spec = write(tmp_path, SMALL)
+    plan = goalrl._goalrl.SweepPlan("path", str(spec), None, None, None, False, str(tmp_path / "j.jsonl"))
+    with pytest.raises(goalrl.ConfigError, match="fingerprint .* the driver's 0000000000000000"):
+        run_on_ray(OtherFingerprint(plan), address=ray_address, batch=4, quiet=True)
+    assert plan.pending() == list(range(plan.jobs)), "nothing was journaled"

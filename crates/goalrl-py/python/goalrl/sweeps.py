@@ -123,33 +123,51 @@ def run_on_ray(plan: Any, *, address: Optional[str] = None, batch: Optional[int]
         task = ray.remote(num_cpus=1, max_retries=max_retries)(_run_batch)
         args = ray.put(plan.worker_args())
         refs = {task.remote(args, b): b for b in batches}
-        done_batches = 0
-        while refs:
-            ready, _ = ray.wait(list(refs), num_returns=1)
-            for r in ready:
-                jobs = refs.pop(r)
+        try:
+            _gather(ray, plan, refs, stats, len(batches), max_retries, quiet)
+        except BaseException:
+            # Stop what is still queued or running (best effort): its trials would be dropped.
+            for r in refs:
                 try:
-                    lines = ray.get(r)
-                except ray.exceptions.RayTaskError as e:
-                    cause = getattr(e, "cause", None)
-                    if isinstance(cause, GoalrlError):
-                        raise type(cause)(str(cause)) from None
-                    raise GoalrlError(f"a Ray task (jobs {jobs[0]}..{jobs[-1]}) failed: {e}; the trials of the other "
-                                      "tasks are in the journal: run again to resume") from None
-                except ray.exceptions.RayError as e:
-                    raise GoalrlError(f"a Ray task (jobs {jobs[0]}..{jobs[-1]}) was lost after {max_retries} retries: "
-                                      f"{type(e).__name__}; the trials of the other tasks are in the journal: run again "
-                                      "to resume") from None
-                new, repeated = plan.accept(lines)
-                stats["new"] += new
-                stats["repeated"] += repeated
-                done_batches += 1
-                _log(quiet, f"ray: {done_batches}/{len(batches)} tasks done")
+                    ray.cancel(r)
+                except Exception:  # pragma: no cover - depends on the task's state
+                    pass
+            raise
     finally:
         if ours:
             ray.shutdown()
     stats["seconds"] = time.perf_counter() - started
     return stats
+
+
+def _gather(ray: Any, plan: Any, refs: dict, stats: dict, total: int, max_retries: int, quiet: bool) -> None:
+    """Takes each task's trials into the journal as it finishes (``refs``: task -> its jobs)."""
+    done_batches = 0
+    while refs:
+        ready, _ = ray.wait(list(refs), num_returns=1)
+        for r in ready:
+            jobs = refs.pop(r)
+            try:
+                lines = ray.get(r)
+            except ray.exceptions.RayTaskError as e:
+                cause = getattr(e, "cause", None)
+                if isinstance(cause, GoalrlError):
+                    raise type(cause)(str(cause)) from None
+                hint = ""
+                if "No module named 'goalrl'" in str(e):
+                    hint = ("; fix: install the goalrl wheel (and Ray) into the Python that runs the cluster's "
+                            "workers, on every node")
+                raise GoalrlError(f"a Ray task (jobs {jobs[0]}..{jobs[-1]}) failed: {e}{hint}; the trials of the "
+                                  "other tasks are in the journal: run again to resume") from None
+            except ray.exceptions.RayError as e:
+                raise GoalrlError(f"a Ray task (jobs {jobs[0]}..{jobs[-1]}) was lost after {max_retries} retries: "
+                                  f"{type(e).__name__}; the trials of the other tasks are in the journal: run again "
+                                  "to resume") from None
+            new, repeated = plan.accept(lines)
+            stats["new"] += new
+            stats["repeated"] += repeated
+            done_batches += 1
+            _log(quiet, f"ray: {done_batches}/{total} tasks done")
 
 
 def sweep(spec: Spec, *, backend: str = "local", journal: Union[None, str, "os.PathLike[str]"] = None,

@@ -510,6 +510,9 @@ fn compile_point(spec: &SweepSpec, origin: &str, base: Option<&Path>, i: usize, 
 mod tests {
     use super::*;
 
+    /// Trial 1 of row G2 of point 5 of [`GRID`] (see `seeds_are_pinned`).
+    const PINNED_SEED: u64 = 0xe31d_6dc8_1554_8103;
+
     const GRID: &str = r#"
 id = "sw"
 base = "table2-approach"
@@ -615,6 +618,18 @@ seed = [1, 2, 3]
             assert!(same(&points[1][ri].baseline, &base_runs[0][bi].baseline));
             assert!(!same(&points[1][ri].trials, &base_runs[0][bi].trials));
         }
+    }
+
+    #[test]
+    fn seeds_are_pinned() {
+        // A point's seeds come from the text of its coordinates (`Point::describe`), so that
+        // text is part of the results: changing how it is written changes every sweep's trials.
+        // These values pin it, as the generator's golden values pin the generator.
+        let s = Sweep::from_toml(GRID, "sw.toml", None).unwrap();
+        let e = &s.experiments[4];
+        assert_eq!(e.spec.seeds_from.as_deref(), Some("sw/learner.alpha = 0.5, seed = 2"));
+        let t = crate::experiment::TrialId::Chain(1);
+        assert_eq!(e.trial_seed(1, t), PINNED_SEED, "{:#x}", e.trial_seed(1, t));
     }
 
     #[test]

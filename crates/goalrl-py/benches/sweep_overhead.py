@@ -13,12 +13,12 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import platform
 import tempfile
 import time
 
 import goalrl
 from goalrl import _goalrl
+from step_speed import cpu as cpu_model  # this folder's other bench (run as a script: on sys.path)
 
 # Trials of 10 steps, so that what is measured is the backend, not the learning: 50 points x
 # 4 rows x (learner, baseline) = 400 jobs of one trial each.
@@ -49,17 +49,6 @@ MANY = {
     "set": {"trials": 1, "steps": 100},
     "grid": {"seed": list(range(1, 201))},
 }
-
-
-def cpu_model() -> str:
-    try:
-        with open("/proc/cpuinfo") as f:
-            for line in f:
-                if line.startswith("model name"):
-                    return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or platform.machine()
 
 
 def trials_of(spec) -> int:

@@ -14,24 +14,21 @@
 //! checksum guards against accidents, not against someone who recomputes it. Lines without one
 //! (an older version's) are [`Journal::unreadable`] and rerun the same way.
 
-use std::collections::HashMap;
 use std::fs::{File, OpenOptions};
 use std::io::{Read, Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
 use crate::experiment::{Policy, TrialId, TrialRecord};
-use crate::runner::TrialStore;
+use crate::runner::{MemoryStore, TrialStore};
 use goalrl::error::{Error, Result};
-
-type Key = (String, String, TrialId, Policy);
 
 /// A journal file.
 pub struct Journal {
     path: PathBuf,
     file: Mutex<File>,
     /// What the file holds: read at opening, and every trial put since.
-    entries: Mutex<HashMap<Key, TrialRecord>>,
+    entries: MemoryStore,
     opened: usize,
     unreadable: usize,
     corrupt: usize,
@@ -106,7 +103,7 @@ impl Journal {
         }
         file.seek(SeekFrom::Start(complete as u64))
             .map_err(|e| Error::io(path, e))?;
-        let mut entries = HashMap::new();
+        let mut records = Vec::new();
         let (mut unreadable, mut corrupt) = (0, 0);
         for line in text[..complete].split(|&b| b == b'\n') {
             if line.is_empty() {
@@ -114,18 +111,18 @@ impl Journal {
             }
             // A line that does not read back is dropped, not fatal: its trial runs again.
             match decode(line) {
-                Line::Record(r) => {
-                    entries.insert((r.experiment.clone(), r.row.clone(), r.trial, r.policy), *r);
-                }
+                Line::Record(r) => records.push(*r),
                 Line::Unreadable => unreadable += 1,
                 Line::Corrupt => corrupt += 1,
             }
         }
+        // A trial journaled twice (by an earlier version) counts once, the later line winning.
+        let entries = MemoryStore::of(records);
         Ok(Journal {
             path: path.to_path_buf(),
             file: Mutex::new(file),
             opened: entries.len(),
-            entries: Mutex::new(entries),
+            entries,
             unreadable,
             corrupt,
         })
@@ -154,7 +151,7 @@ impl Journal {
 
     /// Every trial the journal holds now, in no particular order.
     pub fn records(&self) -> Vec<TrialRecord> {
-        self.entries.lock().expect("journal lock").values().cloned().collect()
+        self.entries.records()
     }
 
     /// Puts `record` unless the journal already holds that trial with that fingerprint;
@@ -163,26 +160,19 @@ impl Journal {
     /// copy is refused: the same trial with the same settings must give the same bytes
     /// everywhere, and a difference means two builds of goalrl disagree.
     pub fn put_new(&self, record: &TrialRecord) -> Result<bool> {
-        let key = (
-            record.experiment.clone(),
-            record.row.clone(),
-            record.trial,
-            record.policy,
-        );
-        if let Some(old) = self.entries.lock().expect("journal lock").get(&key) {
-            if old.fingerprint == record.fingerprint {
-                if old != record {
-                    return Err(Error::Io {
-                        file: self.path.display().to_string(),
-                        message: format!(
-                            "trial {:?} of row {} of {} came back different from the journal's copy with the same settings; \
-                             fix: run every worker on the same goalrl build",
-                            record.trial, record.row, record.experiment
-                        ),
-                    });
-                }
-                return Ok(false);
+        let (e, r) = (&record.experiment, &record.row);
+        if let Some(old) = self.entries.get(e, r, record.trial, record.policy, record.fingerprint) {
+            if &old != record {
+                return Err(Error::Io {
+                    file: self.path.display().to_string(),
+                    message: format!(
+                        "trial {:?} of row {} of {} came back different from the journal's copy with the same settings; \
+                         fix: run every worker on the same goalrl build",
+                        record.trial, record.row, record.experiment
+                    ),
+                });
             }
+            return Ok(false);
         }
         self.put(record)?;
         Ok(true)
@@ -198,12 +188,7 @@ impl TrialStore for Journal {
         policy: Policy,
         fingerprint: u64,
     ) -> Option<TrialRecord> {
-        self.entries
-            .lock()
-            .expect("journal lock")
-            .get(&(experiment.to_string(), row.to_string(), trial, policy))
-            .filter(|r| r.fingerprint == fingerprint)
-            .cloned()
+        self.entries.get(experiment, row, trial, policy, fingerprint)
     }
 
     fn put(&self, record: &TrialRecord) -> Result<()> {
@@ -213,14 +198,7 @@ impl TrialStore for Journal {
             .and_then(|_| f.flush())
             .map_err(|e| Error::io(&self.path, e))?;
         drop(f);
-        let key = (
-            record.experiment.clone(),
-            record.row.clone(),
-            record.trial,
-            record.policy,
-        );
-        self.entries.lock().expect("journal lock").insert(key, record.clone());
-        Ok(())
+        self.entries.put(record)
     }
 }
 

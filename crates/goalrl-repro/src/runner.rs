@@ -209,6 +209,11 @@ impl MemoryStore {
     pub fn is_empty(&self) -> bool {
         self.len() == 0
     }
+
+    /// Every trial held, in no particular order.
+    pub fn records(&self) -> Vec<TrialRecord> {
+        self.0.lock().expect("store lock").values().cloned().collect()
+    }
 }
 
 impl TrialStore for MemoryStore {
@@ -379,45 +384,12 @@ pub fn gather(exps: &[Experiment], jobs: &[Job], done: Vec<Vec<TrialRecord>>) ->
 #[cfg(test)]
 mod tests {
     use super::*;
-    use std::sync::Mutex;
-
-    /// A store in memory.
-    #[derive(Default)]
-    struct Memory(Mutex<Vec<TrialRecord>>);
-
-    impl TrialStore for Memory {
-        fn get(
-            &self,
-            experiment: &str,
-            row: &str,
-            trial: TrialId,
-            policy: Policy,
-            fingerprint: u64,
-        ) -> Option<TrialRecord> {
-            self.0
-                .lock()
-                .unwrap()
-                .iter()
-                .find(|r| {
-                    r.experiment == experiment
-                        && r.row == row
-                        && r.trial == trial
-                        && r.policy == policy
-                        && r.fingerprint == fingerprint
-                })
-                .cloned()
-        }
-        fn put(&self, record: &TrialRecord) -> Result<()> {
-            self.0.lock().unwrap().push(record.clone());
-            Ok(())
-        }
-    }
 
     #[test]
     fn the_pose_carries_over_and_stored_trials_are_not_run_again() {
         let text = "id = \"mini\"\narena = \"small-25cm\"\ngoals = \"paper-table1\"\nonly = [\"G1\"]\nreward = \"approach\"\ntrials = 3\nsteps = 150\n";
         let exps = vec![Experiment::from_toml(text, "mini.toml", None).unwrap()];
-        let store = Memory::default();
+        let store = MemoryStore::default();
         let ran = std::sync::atomic::AtomicU32::new(0);
         let runs = run_all(&exps, &BudgetOverrides::default(), &store, |_, resumed, _| {
             if !resumed {

@@ -170,6 +170,10 @@ fn bad_sweeps_and_flags_are_refused_before_any_work() {
         &["--shard with --backend ray"],
     );
     refused(&[&s, &"--address", &"127.0.0.1:1", &"--out", &out], &["--backend ray"]);
+    refused(
+        &[&s, &"--backend", &"ray", &"--batch", &"0", &"--out", &out],
+        &["--batch 0"],
+    );
     assert!(!out.exists(), "nothing written for a refused sweep");
     // The Ray backend without a Python that has goalrl and Ray says how to get one.
     let mut c = goalrl();

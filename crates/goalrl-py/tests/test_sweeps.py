@@ -100,3 +100,13 @@ def test_one_driver_per_journal(spec, tmp_path):
         with pytest.raises(goalrl.GoalrlError, match="another sweep is using it"):
             goalrl.sweep(spec, journal=journal)
     assert goalrl.sweep(spec, journal=journal)["sweep"]["id"] == "py-sweep"
+
+
+def test_the_ray_driver_refuses_a_sweep_compiled_otherwise_than_by_the_command_line(spec, tmp_path, capsys):
+    from goalrl.sweeps import main
+
+    journal = tmp_path / "journal.jsonl"
+    code = main(["--journal", str(journal), "--expect-fingerprint", "0" * 16, str(spec)])
+    assert code == 2
+    assert "different builds" in capsys.readouterr().err
+    assert journal.read_text() == "", "nothing run"

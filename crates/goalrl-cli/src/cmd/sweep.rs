@@ -82,6 +82,9 @@ pub fn run(args: SweepArgs) -> Result<()> {
     // Every point compiled (every file read, every field checked) before any work.
     let sweep = Sweep::load(&path)?;
     let shard = args.shard.as_deref().map(Shard::parse).transpose()?;
+    if args.batch == Some(0) {
+        bail!("--batch 0: a task runs at least one job; fix: give 1 or more, or leave it out");
+    }
     if args.backend == Backend::Local && (args.address.is_some() || args.batch.is_some()) {
         bail!("--address and --batch are for --backend ray; fix: add --backend ray, or leave them out");
     }
@@ -96,7 +99,7 @@ pub fn run(args: SweepArgs) -> Result<()> {
                 journal_only: true,
                 ..opts
             };
-            execute::execute_sweep(&sweep, &opts, |dir| ray(&path, &opts, dir, &args))
+            execute::execute_sweep(&sweep, &opts, |dir| ray(&sweep, &path, &opts, dir, &args))
         }
     }
 }
@@ -108,12 +111,15 @@ fn python() -> String {
 
 /// Fills `dir/journal.jsonl` with every trial of the sweep through the Python package's Ray
 /// driver (`python -m goalrl ray-sweep`); the caller then assembles the results from it.
-fn ray(path: &Path, opts: &Options, dir: &OutDir, args: &SweepArgs) -> Result<()> {
+fn ray(sweep: &Sweep, path: &Path, opts: &Options, dir: &OutDir, args: &SweepArgs) -> Result<()> {
     let py = python();
     let journal = dir.path("journal.jsonl")?;
     let mut cmd = std::process::Command::new(&py);
+    // The driver refuses to run unless its goalrl compiles the same trials as this one.
+    let fingerprint = format!("{:016x}", sweep.fingerprint(&opts.budget));
     cmd.args(["-m", "goalrl", "ray-sweep", "--journal"])
         .arg(&journal)
+        .args(["--expect-fingerprint", &fingerprint])
         .arg(path);
     if let Some(t) = opts.budget.trials {
         cmd.args(["--trials", &t.to_string()]);
@@ -241,7 +247,12 @@ fn merge(dirs: &[PathBuf], out: &Path, spec: Option<&Path>, force: bool) -> Resu
     let path = spec
         .map(Path::to_path_buf)
         .unwrap_or_else(|| PathBuf::from(&first.spec));
-    let sweep = Sweep::load(&path).with_context(|| format!("reading the sweep the shards ran ({})", path.display()))?;
+    let sweep = Sweep::load(&path).with_context(|| {
+        format!(
+            "reading the sweep the shards ran ({}; if it moved, give its new place with --spec FILE)",
+            path.display()
+        )
+    })?;
     let fingerprint = format!("{:016x}", sweep.fingerprint(&first.budget));
     if fingerprint != first.fingerprint {
         bail!(

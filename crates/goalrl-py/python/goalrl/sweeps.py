@@ -229,11 +229,18 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     p.add_argument("--address", help="the Ray cluster (default: RAY_ADDRESS, else a local one)")
     p.add_argument("--batch", type=int, help="jobs per task")
     p.add_argument("--max-retries", type=int, default=3)
+    p.add_argument("--expect-fingerprint", help="refuse to run unless the sweep's fingerprint is this (the "
+                   "command line's, so that both compile the same trials)")
     a = p.parse_args(argv)
     lock = None
     try:
         lock = _JournalLock(a.journal)
         plan = _plan(a.spec, a.journal, a.trials, a.steps, a.quick, None)
+        if a.expect_fingerprint and plan.fingerprint != a.expect_fingerprint:
+            raise ConfigError(f"this Python's goalrl {_goalrl.__version__} compiles the sweep to fingerprint "
+                              f"{plan.fingerprint}, the command line to {a.expect_fingerprint}: they are different "
+                              "builds; fix: install the wheel built with the command line (pip install "
+                              "./crates/goalrl-py), or set GOALRL_PYTHON to a Python that has it")
         s = run_on_ray(plan, address=a.address, batch=a.batch, max_retries=a.max_retries)
     except GoalrlError as e:
         print(f"error: {e}", file=sys.stderr)

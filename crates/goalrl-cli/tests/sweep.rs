@@ -170,6 +170,7 @@ fn bad_sweeps_and_flags_are_refused_before_any_work() {
         &["--shard with --backend ray"],
     );
     refused(&[&s, &"--address", &"127.0.0.1:1", &"--out", &out], &["--backend ray"]);
+    refused(&[&s, &"--max-retries", &"5", &"--out", &out], &["--backend ray"]);
     refused(
         &[&s, &"--backend", &"ray", &"--batch", &"0", &"--out", &out],
         &["--batch 0"],

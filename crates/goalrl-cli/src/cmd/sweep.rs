@@ -51,6 +51,9 @@ pub struct SweepArgs {
     /// With --backend ray: jobs per Ray task (default: about four tasks per CPU of the cluster).
     #[arg(long)]
     batch: Option<usize>,
+    /// With --backend ray: how many times Ray runs a task again when its worker dies.
+    #[arg(long, default_value_t = 3)]
+    max_retries: u32,
 }
 
 #[derive(clap::Subcommand)]
@@ -85,8 +88,8 @@ pub fn run(args: SweepArgs) -> Result<()> {
     if args.batch == Some(0) {
         bail!("--batch 0: a task runs at least one job; fix: give 1 or more, or leave it out");
     }
-    if args.backend == Backend::Local && (args.address.is_some() || args.batch.is_some()) {
-        bail!("--address and --batch are for --backend ray; fix: add --backend ray, or leave them out");
+    if args.backend == Backend::Local && (args.address.is_some() || args.batch.is_some() || args.max_retries != 3) {
+        bail!("--address, --batch and --max-retries are for --backend ray; fix: add --backend ray, or leave them out");
     }
     match (shard, args.backend) {
         (Some(_), Backend::Ray) => {
@@ -136,6 +139,7 @@ fn ray(sweep: &Sweep, path: &Path, opts: &Options, dir: &OutDir, args: &SweepArg
     if let Some(b) = args.batch {
         cmd.args(["--batch", &b.to_string()]);
     }
+    cmd.args(["--max-retries", &args.max_retries.to_string()]);
     let status = cmd.status();
     // The driver's own lock on the journal (it may run without this command); this command holds
     // the folder's lock, so no other run is using it.

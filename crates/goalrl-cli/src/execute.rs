@@ -80,6 +80,9 @@ fn execute_with(
     let dir = OutDir::lock(out)?;
     check_out(exps, opts)?;
     before(&dir)?;
+    // The journal's own lock, which a Python sweep (`goalrl.sweep(…, journal=…)`, the Ray
+    // driver) takes too: taken after `before`, in which the Ray driver holds it.
+    let _journal_lock = dir.lock_journal()?;
     let journal = Journal::open(&dir.path("journal.jsonl")?)?;
     if opts.journal_only {
         let missing = goalrl_repro::runner::missing(exps, &opts.budget, &journal);

@@ -101,6 +101,28 @@ impl OutDir {
         Ok(dir)
     }
 
+    /// Takes the lock of the folder's journal, `journal.jsonl.lock` (the lock the Python
+    /// package's sweeps take on a journal), held until the file is dropped; refused at once
+    /// when another process holds it.
+    pub fn lock_journal(&self) -> Result<std::fs::File> {
+        let path = self.path("journal.jsonl.lock")?;
+        let file = std::fs::OpenOptions::new()
+            .write(true)
+            .create(true)
+            .truncate(false)
+            .open(&path)
+            .map_err(|e| out_error(&self.root, "create the journal's lock file", &e))?;
+        match fs4::FileExt::try_lock(&file) {
+            Ok(()) => Ok(file),
+            Err(fs4::TryLockError::WouldBlock) => bail!(
+                "--out {}: its journal is in use by another process (a Python `goalrl.sweep` with this journal?); \
+                 fix: wait for it to finish, or give this run another --out",
+                self.root.display()
+            ),
+            Err(fs4::TryLockError::Error(e)) => Err(out_error(&self.root, "lock the journal", &e)),
+        }
+    }
+
     /// `root/rel`, refused unless every component of `rel` is a plain name.
     pub fn path(&self, rel: impl AsRef<Path>) -> Result<PathBuf> {
         under(&self.root, rel.as_ref())

@@ -34,6 +34,7 @@ fn _goalrl(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(experiments::builtin_experiments, m)?)?;
     m.add_class::<sweeps::SweepPlan>()?;
     m.add_function(wrap_pyfunction!(sweeps::run_sweep_batch, m)?)?;
+    m.add_function(wrap_pyfunction!(sweeps::build_id, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -69,6 +69,16 @@ fn compile(s: &Source) -> PyResult<Sweep> {
     Sweep::from_toml(&s.text, &s.origin, Some(&s.base)).py()
 }
 
+/// `SweepPlan.worker_args()`: the sweep's text, origin and base folder, the budget, the
+/// fingerprint and the build id.
+type WorkerArgs = (String, String, String, Option<u32>, Option<u64>, bool, String, String);
+
+/// This build's id (`goalrl_repro::BUILD_ID`): builds with the same id compute the same trials.
+#[pyfunction]
+pub fn build_id() -> &'static str {
+    goalrl_repro::BUILD_ID
+}
+
 /// The driver's side of a sweep (see the module docs).
 #[pyclass(module = "goalrl._goalrl")]
 pub struct SweepPlan {
@@ -150,8 +160,8 @@ impl SweepPlan {
     }
 
     /// What `run_sweep_batch` needs besides the jobs: `(text, origin, base, trials, steps,
-    /// quick, fingerprint)`.
-    fn worker_args(&self) -> (String, String, String, Option<u32>, Option<u64>, bool, String) {
+    /// quick, fingerprint, build)`.
+    fn worker_args(&self) -> WorkerArgs {
         (
             self.source.text.clone(),
             self.source.origin.clone(),
@@ -160,6 +170,7 @@ impl SweepPlan {
             self.budget.steps,
             self.quick,
             self.fingerprint(),
+            goalrl_repro::BUILD_ID.to_string(),
         )
     }
 
@@ -214,10 +225,11 @@ impl SweepPlan {
 static COMPILED: Mutex<Option<(u64, Arc<Sweep>)>> = Mutex::new(None);
 
 /// A worker's side: runs jobs `jobs` of the sweep `(text, origin, base)` under the budget, on
-/// this thread without the GIL, after checking the sweep's fingerprint against the driver's;
-/// returns the trials as journal lines.
+/// this thread without the GIL, after checking that this build is the driver's (`build`) and
+/// that the sweep compiles to the driver's fingerprint here (the same files); returns the
+/// trials as journal lines.
 #[pyfunction]
-#[pyo3(signature = (text, origin, base, trials, steps, quick, fingerprint, jobs))]
+#[pyo3(signature = (text, origin, base, trials, steps, quick, fingerprint, build, jobs))]
 #[allow(clippy::too_many_arguments)]
 pub fn run_sweep_batch<'py>(
     py: Python<'py>,
@@ -228,8 +240,16 @@ pub fn run_sweep_batch<'py>(
     steps: Option<u64>,
     quick: bool,
     fingerprint: String,
+    build: String,
     jobs: Vec<usize>,
 ) -> PyResult<Bound<'py, PyBytes>> {
+    if build != goalrl_repro::BUILD_ID {
+        return Err(config(format!(
+            "this worker's goalrl is build {}, the driver's build {build}: they may compute other trials; fix: install \
+             the same goalrl wheel on every node as on the driver",
+            goalrl_repro::BUILD_ID
+        )));
+    }
     let key = hash_str(&format!("{text}\u{0}{origin}\u{0}{base}"));
     let budget = budget(trials, steps, quick);
     let source = Source {

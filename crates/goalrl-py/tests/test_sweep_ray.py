@@ -149,7 +149,7 @@ class OtherFingerprint:
 
     def worker_args(self):
         args = list(self.plan.worker_args())
-        args[-1] = "0" * 16
+        args[6] = "0" * 16  # the fingerprint
         return tuple(args)
 
     def accept(self, lines):

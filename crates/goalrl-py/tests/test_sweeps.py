@@ -83,12 +83,15 @@ def test_bad_sweeps_are_refused_before_any_work(spec, tmp_path):
 
 def test_a_worker_refuses_a_sweep_other_than_the_drivers(spec):
     plan = goalrl._goalrl.SweepPlan("path", str(spec), None, None, None, False, None)
-    text, origin, base, trials, steps, quick, fingerprint = plan.worker_args()
-    lines = goalrl._goalrl.run_sweep_batch(text, origin, base, trials, steps, quick, fingerprint, [0, 5])
+    text, origin, base, trials, steps, quick, fingerprint, build = plan.worker_args()
+    assert build == goalrl._goalrl.build_id()
+    lines = goalrl._goalrl.run_sweep_batch(text, origin, base, trials, steps, quick, fingerprint, build, [0, 5])
     assert len(lines.splitlines()) == 4, "two jobs of two trials"
     other = text.replace("steps = 1000", "steps = 900")
     with pytest.raises(goalrl.ConfigError, match="fingerprint"):
-        goalrl._goalrl.run_sweep_batch(other, origin, base, trials, steps, quick, fingerprint, [0])
+        goalrl._goalrl.run_sweep_batch(other, origin, base, trials, steps, quick, fingerprint, build, [0])
+    with pytest.raises(goalrl.ConfigError, match="build 0000000000000000"):
+        goalrl._goalrl.run_sweep_batch(text, origin, base, trials, steps, quick, fingerprint, "0" * 16, [0])
     json.loads(lines.splitlines()[0])  # journal lines are JSON
 
 
@@ -108,5 +111,29 @@ def test_the_ray_driver_refuses_a_sweep_compiled_otherwise_than_by_the_command_l
     journal = tmp_path / "journal.jsonl"
     code = main(["--journal", str(journal), "--expect-fingerprint", "0" * 16, str(spec)])
     assert code == 2
-    assert "different builds" in capsys.readouterr().err
+    assert "it read other files" in capsys.readouterr().err
     assert journal.read_text() == "", "nothing run"
+    code = main(["--journal", str(journal), "--expect-build", "0" * 16, str(spec)])
+    assert code == 2
+    assert "the command line build 0000000000000000" in capsys.readouterr().err
+
+
+def test_ray_arguments_and_journal_folders_are_checked_before_any_work(spec, tmp_path):
+    journal = tmp_path / "jb.jsonl"
+    with pytest.raises(goalrl.ConfigError, match="batch: 0"):
+        goalrl.sweep(spec, backend="ray", batch=0, journal=journal)
+    with pytest.raises(goalrl.ConfigError, match="max_retries: -5"):
+        goalrl.sweep(spec, max_retries=-5, journal=journal)
+    assert not journal.exists() and not (tmp_path / "jb.jsonl.lock").exists()
+    with pytest.raises(goalrl.FileError, match="cannot create its lock file"):
+        goalrl.sweep(spec, journal=tmp_path / "missing" / "j.jsonl")
+
+
+def test_the_command_line_and_python_do_not_share_a_journal_at_once(spec, tmp_path, cli):
+    fcntl = pytest.importorskip("fcntl")
+    out = tmp_path / "out"
+    out.mkdir()
+    with open(out / "journal.jsonl.lock", "a+") as held:
+        fcntl.flock(held, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        r = subprocess.run([str(cli), "sweep", str(spec), "--out", str(out)], capture_output=True, text=True)
+    assert r.returncode == 2 and "its journal is in use by another process" in r.stderr, r.stderr

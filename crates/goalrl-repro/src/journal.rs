@@ -85,6 +85,21 @@ pub fn decode(line: &[u8]) -> Line {
     }
 }
 
+/// The records of complete lines, with the counts of unreadable and corrupt lines. A line that
+/// does not read back is dropped, not fatal: its trial runs again.
+fn parse(text: &[u8]) -> (Vec<TrialRecord>, usize, usize) {
+    let mut records = Vec::new();
+    let (mut unreadable, mut corrupt) = (0, 0);
+    for line in text.split(|&b| b == b'\n').filter(|l| !l.is_empty()) {
+        match decode(line) {
+            Line::Record(r) => records.push(*r),
+            Line::Unreadable => unreadable += 1,
+            Line::Corrupt => corrupt += 1,
+        }
+    }
+    (records, unreadable, corrupt)
+}
+
 impl Journal {
     /// Opens (or creates) the journal at `path`, reading what it holds.
     pub fn open(path: &Path) -> Result<Self> {
@@ -103,19 +118,7 @@ impl Journal {
         }
         file.seek(SeekFrom::Start(complete as u64))
             .map_err(|e| Error::io(path, e))?;
-        let mut records = Vec::new();
-        let (mut unreadable, mut corrupt) = (0, 0);
-        for line in text[..complete].split(|&b| b == b'\n') {
-            if line.is_empty() {
-                continue;
-            }
-            // A line that does not read back is dropped, not fatal: its trial runs again.
-            match decode(line) {
-                Line::Record(r) => records.push(*r),
-                Line::Unreadable => unreadable += 1,
-                Line::Corrupt => corrupt += 1,
-            }
-        }
+        let (records, unreadable, corrupt) = parse(&text[..complete]);
         // A trial journaled twice (by an earlier version) counts once, the later line winning.
         let entries = MemoryStore::of(records);
         Ok(Journal {
@@ -126,6 +129,16 @@ impl Journal {
             unreadable,
             corrupt,
         })
+    }
+
+    /// The trials of the journal at `path`, read only (nothing is created, truncated or
+    /// locked): a partial last line, as a killed run leaves, is ignored, and lines that fail
+    /// their checksum or do not read back are skipped. For merging journals written elsewhere,
+    /// perhaps copied read-only.
+    pub fn read(path: &Path) -> Result<Vec<TrialRecord>> {
+        let text = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+        let complete = text.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+        Ok(parse(&text[..complete]).0)
     }
 
     /// Lines whose checksum failed (edited or damaged); their trials are run again.
@@ -161,16 +174,23 @@ impl Journal {
     /// everywhere, and a difference means two builds of goalrl disagree.
     pub fn put_new(&self, record: &TrialRecord) -> Result<bool> {
         let (e, r) = (&record.experiment, &record.row);
-        if let Some(old) = self.entries.get(e, r, record.trial, record.policy, record.fingerprint) {
+        // A copy of another budget (other steps) is another trial: the runner does not reuse it.
+        let old = self
+            .entries
+            .get(e, r, record.trial, record.policy, record.fingerprint)
+            .filter(|old| old.steps == record.steps);
+        if let Some(old) = old {
             if &old != record {
-                return Err(Error::Io {
-                    file: self.path.display().to_string(),
-                    message: format!(
-                        "trial {:?} of row {} of {} came back different from the journal's copy with the same settings; \
-                         fix: run every worker on the same goalrl build",
+                return Err(Error::invalid(
+                    &self.path.display().to_string(),
+                    format!(
+                        "trial {:?} of row {} of {}",
                         record.trial, record.row, record.experiment
                     ),
-                });
+                    "came back different from the journal's copy with the same settings and steps: two builds \
+                     of goalrl disagree",
+                    "run the driver and every worker on the same goalrl build",
+                ));
             }
             return Ok(false);
         }
@@ -300,6 +320,39 @@ mod tests {
         std::fs::write(&path, [serde_json::to_vec(&t).unwrap(), b"\n".to_vec()].concat()).unwrap();
         let j = Journal::open(&path).unwrap();
         assert_eq!((j.len(), j.corrupt(), j.unreadable()), (0, 0, 1));
+        let _ = std::fs::remove_file(&path);
+    }
+
+    #[test]
+    fn a_trial_of_another_budget_is_another_trial_and_reading_changes_nothing() {
+        let e = Experiment::load("small-arena").unwrap();
+        let run = |steps| {
+            e.run_row_trial(0, TrialId::Chain(0), steps, None, Recording::default(), Policy::Learner)
+                .unwrap()
+        };
+        let (short, long) = (run(100), run(150));
+        let path = std::env::temp_dir().join(format!("goalrl-journal-budget-{}.jsonl", std::process::id()));
+        let _ = std::fs::remove_file(&path);
+        let j = Journal::open(&path).unwrap();
+        assert!(j.put_new(&short).unwrap());
+        assert!(!j.put_new(&short).unwrap(), "the same trial is kept once");
+        assert!(j.put_new(&long).unwrap(), "another budget's trial is not a conflict");
+        let mut changed = long.clone();
+        changed.metrics.m2 += 1.0;
+        let err = j.put_new(&changed).unwrap_err().to_string();
+        assert!(
+            err.contains("came back different") && err.contains("same goalrl build"),
+            "{err}"
+        );
+        drop(j);
+        // A partial last line; `read` skips it and leaves the file as it is.
+        let mut f = OpenOptions::new().append(true).open(&path).unwrap();
+        f.write_all(b"{\"crc32\":\"00").unwrap();
+        drop(f);
+        let before = std::fs::read(&path).unwrap();
+        let records = Journal::read(&path).unwrap();
+        assert_eq!(records, vec![short, long]);
+        assert_eq!(std::fs::read(&path).unwrap(), before, "read only");
         let _ = std::fs::remove_file(&path);
     }
 }

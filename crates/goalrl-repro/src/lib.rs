@@ -41,6 +41,12 @@ pub mod sweep;
 pub mod validate;
 
 pub use goalrl::{Error, Result};
+
+/// This build's id: a hash of the sources and built-in data of `goalrl-sim`, `goalrl` and this
+/// crate, and of the dependencies' versions (`Cargo.lock`), set by `build.rs`. Builds with the
+/// same id compute the same trials; a distributed sweep's driver and workers must agree on it
+/// ([`sweep::remote`]).
+pub const BUILD_ID: &str = env!("GOALRL_BUILD_ID");
 pub use pipeline::{reproduce, run, RunOutput, RunParams};
 
 /// The README's Rust examples, compiled and run as doctests (`cargo test`), so that the

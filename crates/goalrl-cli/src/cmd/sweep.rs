@@ -51,9 +51,9 @@ pub struct SweepArgs {
     /// With --backend ray: jobs per Ray task (default: about four tasks per CPU of the cluster).
     #[arg(long)]
     batch: Option<usize>,
-    /// With --backend ray: how many times Ray runs a task again when its worker dies.
-    #[arg(long, default_value_t = 3)]
-    max_retries: u32,
+    /// With --backend ray: how many times Ray runs a task again when its worker dies (default 3).
+    #[arg(long)]
+    max_retries: Option<u32>,
 }
 
 #[derive(clap::Subcommand)]
@@ -81,20 +81,23 @@ pub fn run(args: SweepArgs) -> Result<()> {
         return merge(&dirs, &out, spec.as_deref(), force);
     }
     let path = args.spec.clone().expect("clap requires the sweep file");
+    // The flags first (cheap), then every point compiled (every file read, every field
+    // checked), all before any work.
     let opts = args.run.options()?;
-    // Every point compiled (every file read, every field checked) before any work.
-    let sweep = Sweep::load(&path)?;
     let shard = args.shard.as_deref().map(Shard::parse).transpose()?;
     if args.batch == Some(0) {
         bail!("--batch 0: a task runs at least one job; fix: give 1 or more, or leave it out");
     }
-    if args.backend == Backend::Local && (args.address.is_some() || args.batch.is_some() || args.max_retries != 3) {
+    if args.backend == Backend::Local && (args.address.is_some() || args.batch.is_some() || args.max_retries.is_some())
+    {
         bail!("--address, --batch and --max-retries are for --backend ray; fix: add --backend ray, or leave them out");
     }
+    if shard.is_some() && args.backend == Backend::Ray {
+        bail!("--shard with --backend ray: the cluster runs every job of the sweep itself; fix: give one of them");
+    }
+    let sweep = Sweep::load(&path)?;
     match (shard, args.backend) {
-        (Some(_), Backend::Ray) => {
-            bail!("--shard with --backend ray: the cluster runs every job of the sweep itself; fix: give one of them")
-        }
+        (Some(_), Backend::Ray) => unreachable!("refused above"),
         (Some(k), Backend::Local) => run_shard(&sweep, &path, k, &opts),
         (None, Backend::Local) => execute::execute_sweep(&sweep, &opts, |_| Ok(())),
         (None, Backend::Ray) => {
@@ -123,6 +126,7 @@ fn ray(sweep: &Sweep, path: &Path, opts: &Options, dir: &OutDir, args: &SweepArg
     cmd.args(["-m", "goalrl", "ray-sweep", "--journal"])
         .arg(&journal)
         .args(["--expect-fingerprint", &fingerprint])
+        .args(["--expect-build", goalrl_repro::BUILD_ID])
         .arg(path);
     if let Some(t) = opts.budget.trials {
         cmd.args(["--trials", &t.to_string()]);
@@ -139,12 +143,10 @@ fn ray(sweep: &Sweep, path: &Path, opts: &Options, dir: &OutDir, args: &SweepArg
     if let Some(b) = args.batch {
         cmd.args(["--batch", &b.to_string()]);
     }
-    cmd.args(["--max-retries", &args.max_retries.to_string()]);
-    let status = cmd.status();
-    // The driver's own lock on the journal (it may run without this command); this command holds
-    // the folder's lock, so no other run is using it.
-    let _ = std::fs::remove_file(dir.path("journal.jsonl.lock")?);
-    let status = status.map_err(|e| {
+    if let Some(r) = args.max_retries {
+        cmd.args(["--max-retries", &r.to_string()]);
+    }
+    let status = cmd.status().map_err(|e| {
         anyhow::anyhow!(
             "--backend ray: cannot start `{py}`: {e}; fix: the Ray backend runs through the Python package: \
              install it and Ray (`pip install ./crates/goalrl-py ray`), or set GOALRL_PYTHON to a Python that has both"
@@ -268,8 +270,8 @@ fn merge(dirs: &[PathBuf], out: &Path, spec: Option<&Path>, force: bool) -> Resu
     }
     let mut records = Vec::new();
     for (d, _) in &set {
-        let j = Journal::open(&d.join("journal.jsonl"))?;
-        records.extend(j.records());
+        // Read only: the shards' folders may be copies, read-only, and are left as they are.
+        records.extend(Journal::read(&d.join("journal.jsonl"))?);
     }
     let store = MemoryStore::of(records.iter().cloned());
     let lacking = missing(&sweep.experiments, &first.budget, &store);

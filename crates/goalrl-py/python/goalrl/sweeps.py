@@ -33,7 +33,7 @@ import time
 from typing import Any, Mapping, Optional, Sequence, Tuple, Union
 
 from . import _goalrl
-from .errors import ConfigError, GoalrlError
+from .errors import ConfigError, FileError, GoalrlError
 from .experiments import Results
 
 __all__ = ["sweep", "BACKENDS"]
@@ -56,8 +56,11 @@ def _plan(spec: Spec, journal: Optional[str], trials: Optional[int], steps: Opti
 
 
 class _JournalLock:
-    """One driver per journal: an exclusive advisory lock on ``JOURNAL.lock`` (POSIX ``flock``;
-    released by the system if the process dies), refused at once when another process holds it."""
+    """One process per journal: an exclusive advisory lock on ``JOURNAL.lock`` (POSIX ``flock``;
+    released by the system if the process dies), refused at once when another process holds it.
+    ``goalrl sweep`` takes the same lock on its ``journal.jsonl``. The file stays (removing a lock
+    file that others may have opened would let two processes hold "the" lock); on Windows there
+    is no lock."""
 
     def __init__(self, journal: str) -> None:
         self._f = None
@@ -65,7 +68,11 @@ class _JournalLock:
             import fcntl
         except ImportError:  # pragma: no cover - Windows: no lock, as documented
             return
-        self._f = open(journal + ".lock", "a+")
+        try:
+            self._f = open(journal + ".lock", "a+")
+        except OSError as e:
+            raise FileError(f"journal {journal}: cannot create its lock file: {e}; fix: give a journal in a folder "
+                            "that exists and may be written") from None
         try:
             fcntl.flock(self._f, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except OSError:
@@ -92,6 +99,13 @@ def _log(quiet: bool, msg: str) -> None:
         print(msg, file=sys.stderr, flush=True)
 
 
+def _check_ray_args(batch: Optional[int], max_retries: int) -> None:
+    if max_retries < 0:
+        raise ConfigError(f"max_retries: {max_retries}; fix: give 0 or more")
+    if batch is not None and batch < 1:
+        raise ConfigError(f"batch: {batch}; fix: give at least 1 job per task")
+
+
 def run_on_ray(plan: Any, *, address: Optional[str] = None, batch: Optional[int] = None,
                max_retries: int = 3, quiet: bool = False) -> dict:
     """Runs every pending job of ``plan`` (a ``_goalrl.SweepPlan`` with a journal) as Ray tasks
@@ -102,10 +116,7 @@ def run_on_ray(plan: Any, *, address: Optional[str] = None, batch: Optional[int]
         import ray
     except ImportError:
         raise GoalrlError("backend='ray' needs Ray: pip install ray") from None
-    if max_retries < 0:
-        raise ConfigError(f"max_retries: {max_retries}; fix: give 0 or more")
-    if batch is not None and batch < 1:
-        raise ConfigError(f"batch: {batch}; fix: give at least 1 job per task")
+    _check_ray_args(batch, max_retries)
     started = time.perf_counter()
     pending = list(plan.pending())
     stats = {"jobs": plan.jobs, "pending": len(pending), "batches": 0, "new": 0, "repeated": 0, "seconds": 0.0}
@@ -126,7 +137,8 @@ def run_on_ray(plan: Any, *, address: Optional[str] = None, batch: Optional[int]
         try:
             _gather(ray, plan, refs, stats, len(batches), max_retries, quiet)
         except BaseException:
-            # Stop what is still queued or running (best effort): its trials would be dropped.
+            # Keep what already finished, then stop what is still queued or running (best effort).
+            _drain(ray, plan, refs)
             for r in refs:
                 try:
                     ray.cancel(r)
@@ -138,6 +150,21 @@ def run_on_ray(plan: Any, *, address: Optional[str] = None, batch: Optional[int]
             ray.shutdown()
     stats["seconds"] = time.perf_counter() - started
     return stats
+
+
+def _drain(ray: Any, plan: Any, refs: dict) -> None:
+    """Takes the trials of every task that has finished into the journal (after another task
+    failed), so that a second run does not redo them; tasks that failed are left out."""
+    try:
+        ready, _ = ray.wait(list(refs), num_returns=len(refs), timeout=0)
+    except Exception:  # pragma: no cover - the cluster may be gone
+        return
+    for r in ready:
+        refs.pop(r, None)
+        try:
+            plan.accept(ray.get(r))
+        except Exception:
+            pass
 
 
 def _gather(ray: Any, plan: Any, refs: dict, stats: dict, total: int, max_retries: int, quiet: bool) -> None:
@@ -193,6 +220,7 @@ def sweep(spec: Spec, *, backend: str = "local", journal: Union[None, str, "os.P
         raise ConfigError(f"backend: {backend!r}; fix: give one of {', '.join(BACKENDS)}")
     if backend == "local" and (address is not None or batch is not None):
         raise ConfigError("address and batch are for backend='ray'; fix: add backend='ray', or leave them out")
+    _check_ray_args(batch, max_retries)
     tmp = None
     path = os.fspath(journal) if journal is not None else None
     if backend == "ray" and path is None:
@@ -231,16 +259,23 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     p.add_argument("--max-retries", type=int, default=3)
     p.add_argument("--expect-fingerprint", help="refuse to run unless the sweep's fingerprint is this (the "
                    "command line's, so that both compile the same trials)")
+    p.add_argument("--expect-build", help="refuse to run unless this Python's goalrl is this build (the command "
+                   "line's)")
     a = p.parse_args(argv)
     lock = None
     try:
         lock = _JournalLock(a.journal)
+        _check_ray_args(a.batch, a.max_retries)
+        if a.expect_build and _goalrl.build_id() != a.expect_build:
+            raise ConfigError(f"this Python's goalrl is build {_goalrl.build_id()}, the command line build "
+                              f"{a.expect_build}: they may compute other trials; fix: install the wheel built with the "
+                              "command line (pip install ./crates/goalrl-py), or set GOALRL_PYTHON to a Python that "
+                              "has it")
         plan = _plan(a.spec, a.journal, a.trials, a.steps, a.quick, None)
         if a.expect_fingerprint and plan.fingerprint != a.expect_fingerprint:
-            raise ConfigError(f"this Python's goalrl {_goalrl.__version__} compiles the sweep to fingerprint "
-                              f"{plan.fingerprint}, the command line to {a.expect_fingerprint}: they are different "
-                              "builds; fix: install the wheel built with the command line (pip install "
-                              "./crates/goalrl-py), or set GOALRL_PYTHON to a Python that has it")
+            raise ConfigError(f"this Python's goalrl compiles the sweep to fingerprint {plan.fingerprint}, the "
+                              f"command line to {a.expect_fingerprint}: it read other files; fix: run both from the "
+                              "same folder, on the same files")
         s = run_on_ray(plan, address=a.address, batch=a.batch, max_retries=a.max_retries)
     except GoalrlError as e:
         print(f"error: {e}", file=sys.stderr)

@@ -139,7 +139,7 @@ impl Point {
         }
         self.coords
             .iter()
-            .map(|(k, v)| format!("{k} = {v}"))
+            .map(|(k, v)| format!("{k} = {}", canonical(v)))
             .collect::<Vec<_>>()
             .join(", ")
     }
@@ -195,75 +195,46 @@ impl Sweep {
             ));
         }
         let set = flatten(&spec.set, "");
+        no_twice(o, "set", &set)?;
         for (path, _) in &set {
             reserved(o, &format!("set.{path}"), path)?;
-            if path == "extends" {
-                return Err(Error::invalid(
-                    o,
-                    "set.extends",
-                    "sets the experiment to start from",
-                    "write it as `base = \"…\"`, or sweep it in `[grid]`",
-                ));
+            let overridden = match path.as_str() {
+                "extends" => Some("sets the experiment to start from; fix: write it as `base = \"…\"`, or sweep it in `[grid]`"),
+                "figure" if !spec.figures => Some("would be dropped: a sweep draws no figures unless `figures = true`; fix: add `figures = true` at the top"),
+                "title" | "sensitivity" | "discussion" | "explain" | "paper_note" => Some(
+                    "is set by the sweep for each point (the title from the sweep's and the coordinates; points are sensitivity runs without the base's words); fix: remove it",
+                ),
+                _ => None,
+            };
+            if let Some(why) = overridden {
+                let (problem, fix) = why.split_once("; fix: ").expect("problem; fix");
+                return Err(Error::invalid(o, format!("set.{path}"), problem, fix));
             }
         }
         let listed: Vec<Vec<(String, toml::Value)>> = spec.points.iter().map(|p| flatten(p, "")).collect();
         for (i, p) in listed.iter().enumerate() {
+            let table = format!("point[{i}]");
+            no_twice(o, &table, p)?;
             for (path, _) in p {
-                reserved(o, &format!("point[{i}].{path}"), path)?;
+                reserved(o, &format!("{table}.{path}"), path)?;
+                clash(o, &format!("{table}.{path}"), path, &set, "[set]")?;
             }
         }
-        let mut grid: Vec<Axis> = Vec::new();
-        for (path, v) in flatten(&spec.grid, "") {
-            reserved(o, &format!("grid.{path}"), &path)?;
-            let values = match v {
-                toml::Value::Array(a) if !a.is_empty() => a,
-                toml::Value::Array(_) => {
-                    return Err(Error::invalid(
-                        o,
-                        format!("grid.{path}"),
-                        "has no values",
-                        "give at least one value, or remove the line",
-                    ))
-                }
-                other => {
-                    return Err(Error::invalid(
-                        o,
-                        format!("grid.{path}"),
-                        format!("is {other}, not a list of values"),
-                        format!("write `{path} = [{other}]`, or set it in `[set]`"),
-                    ))
-                }
+        let grid = grid_axes(o, &spec.grid, &set, &listed)?;
+        if spec.base.is_none() && !grid.iter().any(|a| a.field == "extends") {
+            let without = if listed.is_empty() {
+                Some("the sweep sets no `extends` in `[grid]` or `[[point]]`".to_string())
+            } else {
+                listed
+                    .iter()
+                    .position(|p| !p.iter().any(|(k, _)| k == "extends"))
+                    .map(|i| format!("point[{i}] sets no `extends`"))
             };
-            if let Some(i) = listed.iter().position(|p| p.iter().any(|(k, _)| *k == path)) {
-                return Err(Error::invalid(
-                    o,
-                    format!("grid.{path}"),
-                    format!("is also set by point[{i}]"),
-                    "sweep a field in the grid or in the listed points, not both",
-                ));
-            }
-            grid.push(Axis { field: path, values });
-        }
-        let base_missing = spec.base.is_none();
-        if base_missing && !grid.iter().any(|a| a.field == "extends") {
-            if let Some(i) = listed.iter().position(|p| !p.iter().any(|(k, _)| k == "extends")) {
-                let which = if spec.points.is_empty() {
-                    "the sweep".to_string()
-                } else {
-                    format!("point[{i}]")
-                };
+            if let Some(which) = without {
                 return Err(Error::invalid(
                     o,
                     "base",
-                    format!("is missing, and {which} sets no `extends`"),
-                    "name the experiment to start from: `base = \"table1-maintenance\"` (a built-in id or a file)",
-                ));
-            }
-            if listed.is_empty() {
-                return Err(Error::invalid(
-                    o,
-                    "base",
-                    "is missing",
+                    format!("is missing, and {which}"),
                     "name the experiment to start from: `base = \"table1-maintenance\"` (a built-in id or a file)",
                 ));
             }
@@ -315,7 +286,8 @@ impl Sweep {
     /// program's version). Shards and distributed workers compare it to make sure they run the
     /// same sweep.
     pub fn fingerprint(&self, budget: &BudgetOverrides) -> u64 {
-        let mut s = format!("{}|{:?}", self.spec.id, budget);
+        let written = serde_json::to_string(budget).expect("budgets serialise");
+        let mut s = format!("{}|{written}", self.spec.id);
         for e in &self.experiments {
             s.push_str(&format!("|{}:{}x{}", e.spec.id, e.trials(budget), e.steps(budget)));
             for r in &e.rows {
@@ -361,7 +333,8 @@ pub fn run(
 }
 
 /// Runs shard `shard`'s jobs only ([`shard`]), on a rayon pool of `params.threads`, keeping
-/// their trials in `store`; returns how many jobs it ran.
+/// their trials in `store` (and taking those it already holds from it); returns the number of
+/// the shard's jobs, resumed ones included.
 pub fn run_shard(
     sweep: &Sweep,
     params: &RunParams,
@@ -379,6 +352,105 @@ pub fn run_shard(
         })
     })?;
     Ok(mine.len())
+}
+
+/// Whether two dotted paths name the same field or one lies inside the other.
+fn overlaps(a: &str, b: &str) -> bool {
+    a == b || a.starts_with(&format!("{b}.")) || b.starts_with(&format!("{a}."))
+}
+
+/// Refuses a table (`[set]`, a `[[point]]`, `[grid]`) that names a field twice (a dotted key and
+/// a sub-table for the same field, or a field and one inside it).
+fn no_twice(origin: &str, table: &str, fields: &[(String, toml::Value)]) -> Result<()> {
+    for (i, (a, _)) in fields.iter().enumerate() {
+        if let Some((b, _)) = fields[..i].iter().find(|(b, _)| overlaps(a, b)) {
+            return Err(Error::invalid(
+                origin,
+                format!("{table}.{a}"),
+                format!("and `{b}` name the same field"),
+                "give each field once (a dotted key and a sub-table are the same field)",
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Refuses `field` (at `path`) when `others` (of `where_`) also set it: which one would win
+/// would be a silent choice.
+fn clash(origin: &str, field: &str, path: &str, others: &[(String, toml::Value)], where_: &str) -> Result<()> {
+    if let Some((b, _)) = others.iter().find(|(b, _)| overlaps(path, b)) {
+        return Err(Error::invalid(
+            origin,
+            field,
+            format!("is also set by `{b}` in {where_}"),
+            "set a field in one place: `[set]` for every point, `[grid]` or `[[point]]` to sweep it",
+        ));
+    }
+    Ok(())
+}
+
+/// The grid's axes, in the order of their paths, each a non-empty list of values, none set
+/// elsewhere in the file.
+fn grid_axes(
+    origin: &str,
+    grid: &toml::Table,
+    set: &[(String, toml::Value)],
+    listed: &[Vec<(String, toml::Value)>],
+) -> Result<Vec<Axis>> {
+    let mut fields = flatten(grid, "");
+    // Sorted by the whole path, so that `"learner.alpha"` (one quoted key) and `learner.alpha`
+    // (a sub-table) take the same place.
+    fields.sort_by(|a, b| a.0.cmp(&b.0));
+    no_twice(origin, "grid", &fields)?;
+    let mut axes = Vec::new();
+    for (path, v) in fields {
+        let field = format!("grid.{path}");
+        reserved(origin, &field, &path)?;
+        clash(origin, &field, &path, set, "[set]")?;
+        for (i, p) in listed.iter().enumerate() {
+            clash(origin, &field, &path, p, &format!("point[{i}]"))?;
+        }
+        let values = match v {
+            toml::Value::Array(a) if !a.is_empty() => a,
+            toml::Value::Array(_) => {
+                return Err(Error::invalid(
+                    origin,
+                    field,
+                    "has no values",
+                    "give at least one value, or remove the line",
+                ))
+            }
+            other => {
+                return Err(Error::invalid(
+                    origin,
+                    field,
+                    format!("is {other}, not a list of values"),
+                    format!("write `{path} = [{other}]`, or set it in `[set]`"),
+                ))
+            }
+        };
+        axes.push(Axis { field: path, values });
+    }
+    Ok(axes)
+}
+
+/// A value as the text a point's seeds derive from: written by this crate, not by the `toml`
+/// crate, so that a new `toml` cannot change any sweep's trials. Floats as Rust's shortest
+/// round-trip form (`0.1`, `1e-5`, `1.0`), strings quoted with `\` and `"` escaped, arrays as
+/// `[a, b]`, tables as `{ k = v, … }` in key order.
+fn canonical(v: &toml::Value) -> String {
+    match v {
+        toml::Value::String(s) => format!("\"{}\"", s.replace('\\', "\\\\").replace('"', "\\\"")),
+        toml::Value::Integer(i) => i.to_string(),
+        toml::Value::Float(f) => format!("{f:?}"),
+        toml::Value::Boolean(b) => b.to_string(),
+        toml::Value::Datetime(d) => d.to_string(),
+        toml::Value::Array(a) => format!("[{}]", a.iter().map(canonical).collect::<Vec<_>>().join(", ")),
+        toml::Value::Table(t) => {
+            let kv: Vec<String> = t.iter().map(|(k, v)| format!("{k} = {}", canonical(v))).collect();
+            format!("{{ {} }}", kv.join(", "))
+        }
+    }
 }
 
 /// Refuses a field the sweep sets itself.
@@ -470,7 +542,10 @@ fn set_path(t: &mut toml::Table, path: &str, value: toml::Value) {
 /// Point `i` as an experiment: `extends` the base (or its own), `[set]`, its coordinates; then
 /// its id, seeds, title, and (without `figures`) no figures.
 fn compile_point(spec: &SweepSpec, origin: &str, base: Option<&Path>, i: usize, p: &Point) -> Result<Experiment> {
-    let mut table = spec.set.clone();
+    let mut table = toml::Table::new();
+    for (k, v) in flatten(&spec.set, "") {
+        set_path(&mut table, &k, v);
+    }
     if let Some(b) = &spec.base {
         table.insert("extends".into(), toml::Value::String(b.clone()));
     }
@@ -656,6 +731,33 @@ reward_params.rho = [0.1, 0.2]
     }
 
     #[test]
+    fn set_takes_dotted_keys_as_the_grid_does() {
+        let text = "id = \"d\"\nbase = \"table2-approach\"\n[set]\n\"learner.alpha\" = 0.3\nlearner.gamma = 0.8\n[grid]\nseed = [1]\n";
+        let s = Sweep::from_toml(text, "d.toml", None).unwrap();
+        let l = &s.experiments[0].spec.learner;
+        assert_eq!((l.alpha, l.gamma), (0.3, 0.8));
+    }
+
+    #[test]
+    fn the_text_seeds_derive_from_is_our_own() {
+        let p = |coords: Vec<(&str, toml::Value)>| Point {
+            coords: coords.into_iter().map(|(k, v)| (k.to_string(), v)).collect(),
+        };
+        let t: toml::Table = toml::from_str("e = { kind = \"constant\", value = 1e-5 }").unwrap();
+        let point = p(vec![
+            ("a", toml::Value::Float(1e-5)),
+            ("b", toml::Value::Float(1.0)),
+            ("c", toml::Value::String("G\"8\\".into())),
+            ("d", toml::Value::Array(vec!["G8".into(), 2.into()])),
+            ("e", t["e"].clone()),
+        ]);
+        assert_eq!(
+            point.describe(),
+            "a = 1e-5, b = 1.0, c = \"G\\\"8\\\\\", d = [\"G8\", 2], e = { kind = \"constant\", value = 1e-5 }"
+        );
+    }
+
+    #[test]
     fn extends_can_be_swept() {
         let text = "id = \"ex\"\nseeds = \"base\"\n[set]\ntrials = 1\nsteps = 100\nonly = [\"G1\"]\n[grid]\nextends = [\"table1-maintenance\", \"table3-avoidance\"]\n";
         let s = Sweep::from_toml(text, "ex.toml", None).unwrap();
@@ -687,13 +789,38 @@ reward_params.rho = [0.1, 0.2]
         let e = err("id = \"s\"\nbase = \"table1-maintenance\"\n[grid]\nlearner.alpha = []\n");
         assert!(e.contains("has no values"), "{e}");
         let e = err("id = \"s\"\n[grid]\nlearner.alpha = [0.1]\n");
-        assert!(e.contains("field `base` is missing"), "{e}");
+        assert!(
+            e.contains("field `base` is missing, and the sweep sets no `extends`"),
+            "{e}"
+        );
+        let e = err("id = \"s\"\n[[point]]\nextends = \"table1-maintenance\"\n[[point]]\nseed = 2\n");
+        assert!(
+            e.contains("field `base` is missing, and point[1] sets no `extends`"),
+            "{e}"
+        );
         let e = err("id = \"s\"\nbase = \"table1-maintenance\"\n[grid]\nid = [\"a\"]\n");
         assert!(e.contains("`grid.id` is set by the sweep"), "{e}");
         let e = err("id = \"a/b\"\nbase = \"table1-maintenance\"\n");
         assert!(e.contains("field `id`"), "{e}");
         let e = err("id = \"s\"\nbase = \"table1-maintenance\"\n[grid]\nseed = [1, 2]\n[[point]]\nseed = 3\n");
-        assert!(e.contains("also set by point[0]"), "{e}");
+        assert!(e.contains("`grid.seed` is also set by `seed` in point[0]"), "{e}");
+        // A field given twice in the grid (a quoted dotted key and a sub-table).
+        let e = err(
+            "id = \"s\"\nbase = \"table1-maintenance\"\n[grid]\n\"learner.alpha\" = [0.1]\nlearner.alpha = [0.2]\n",
+        );
+        assert!(e.contains("name the same field"), "{e}");
+        let e = err("id = \"s\"\nbase = \"table1-maintenance\"\n[grid]\n\"learner.epsilon.value\" = [0.2]\n[grid.learner]\nepsilon = [{ kind = \"constant\", value = 0.1 }]\n");
+        assert!(e.contains("name the same field"), "{e}");
+        // [set] and a swept field, or a field the sweep overrides.
+        let e = err("id = \"s\"\nbase = \"table1-maintenance\"\n[set]\nseed = 9\n[grid]\nseed = [1, 2]\n");
+        assert!(e.contains("`grid.seed` is also set by `seed` in [set]"), "{e}");
+        let e = err("id = \"s\"\nbase = \"table1-maintenance\"\n[set]\ntitle = \"x\"\n");
+        assert!(e.contains("`set.title` is set by the sweep"), "{e}");
+        let e = err("id = \"s\"\nbase = \"table1-maintenance\"\n[[set.figure]]\nid = \"t\"\nkind = \"trajectory\"\nrow = \"G1\"\n");
+        assert!(
+            e.contains("`set.figure` would be dropped") && e.contains("figures = true"),
+            "{e}"
+        );
         let e = err("id = \"s\"\nbase = \"table1-maintenance\"\nbogus = 1\n");
         assert!(e.contains("bogus"), "{e}");
         let big: Vec<String> = (0..400).map(|i| i.to_string()).collect();

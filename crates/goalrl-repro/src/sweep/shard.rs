@@ -119,10 +119,19 @@ impl Manifest {
             file: path.display().to_string(),
             message: format!("{e}; fix: give folders written by `goalrl sweep SWEEP.toml --shard K/N --out DIR`"),
         })?;
-        serde_json::from_str(&text).map_err(|e| Error::Parse {
+        let m: Manifest = serde_json::from_str(&text).map_err(|e| Error::Parse {
             origin: path.display().to_string(),
             message: format!("{e} (not a shard manifest of this goalrl version?)"),
-        })
+        })?;
+        if m.shard.n == 0 || m.shard.k == 0 || m.shard.k > m.shard.n {
+            return Err(Error::invalid(
+                &path.display().to_string(),
+                "shard",
+                format!("{} is not a shard of {}", m.shard, m.shard.n),
+                "give the folder as `goalrl sweep --shard K/N` wrote it (the file was edited)",
+            ));
+        }
+        Ok(m)
     }
 }
 
@@ -254,5 +263,17 @@ mod tests {
         unfinished.1.complete = false;
         let e = check_set(&[manifest(1, 2), unfinished]).unwrap_err().to_string();
         assert!(e.contains("did not finish"), "{e}");
+    }
+
+    #[test]
+    fn an_edited_manifest_is_refused_when_read() {
+        let dir = std::env::temp_dir().join(format!("goalrl-manifest-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let mut m = manifest(2, 3).1;
+        m.shard.k = 5;
+        std::fs::write(dir.join(MANIFEST), serde_json::to_string(&m).unwrap()).unwrap();
+        let e = Manifest::read(&dir).unwrap_err().to_string();
+        assert!(e.contains("field `shard` 5/3 is not a shard of 3"), "{e}");
+        let _ = std::fs::remove_dir_all(&dir);
     }
 }

@@ -84,7 +84,7 @@ fn json(v: &toml::Value) -> serde_json::Value {
     serde_json::to_value(v).unwrap_or(serde_json::Value::Null)
 }
 
-/// A value as a CSV cell: strings bare, anything else as TOML writes it, quoted when needed.
+/// A value as a CSV cell: strings bare, anything else as JSON writes it, quoted when needed.
 fn cell(v: &serde_json::Value) -> String {
     let text = match v {
         serde_json::Value::String(s) => s.clone(),

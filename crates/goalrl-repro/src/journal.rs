@@ -177,8 +177,7 @@ impl Journal {
         // A copy of another budget (other steps) is another trial: the runner does not reuse it.
         let old = self
             .entries
-            .get(e, r, record.trial, record.policy, record.fingerprint)
-            .filter(|old| old.steps == record.steps);
+            .finished(e, r, record.trial, record.policy, record.fingerprint, record.steps);
         if let Some(old) = old {
             if &old != record {
                 return Err(Error::invalid(

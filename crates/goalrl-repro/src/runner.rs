@@ -7,8 +7,6 @@
 //! [`crate::experiment`]), so the results do not depend on the number of threads, and a
 //! resumed run gives the same bytes as an uninterrupted one.
 
-use serde::{Deserialize, Serialize};
-
 use crate::experiment::{BudgetOverrides, Experiment, Policy, Recording, TrialId, TrialRecord};
 use goalrl::error::Result;
 use goalrl::metrics::Summary;
@@ -81,8 +79,7 @@ fn mean_curve_of(trials: &[TrialRecord]) -> Vec<f64> {
 /// long run. The trials of a chain run one after another (each starts where the previous one
 /// ended), so a job is what can be spread over threads, processes or machines; its trials are
 /// looked up in the store one by one, so a half-finished chain resumes where it stopped.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Job {
     /// Every trial of a row, in order, with `policy` acting.
     Chain {
@@ -166,6 +163,22 @@ pub trait TrialStore: Sync {
         -> Option<TrialRecord>;
     /// Stores a finished trial. Called from worker threads.
     fn put(&self, record: &TrialRecord) -> Result<()>;
+
+    /// The stored trial that counts as finished for a run of `steps` steps: this fingerprint and
+    /// these steps (a trial of another budget is another trial). Every lookup of the runner
+    /// goes through it.
+    fn finished(
+        &self,
+        experiment: &str,
+        row: &str,
+        trial: TrialId,
+        policy: Policy,
+        fingerprint: u64,
+        steps: u64,
+    ) -> Option<TrialRecord> {
+        self.get(experiment, row, trial, policy, fingerprint)
+            .filter(|t| t.steps == steps)
+    }
 }
 
 /// A store that keeps nothing.
@@ -300,10 +313,7 @@ where
     let r = &e.rows[row];
     let mut out: Vec<TrialRecord> = Vec::new();
     for (trial, steps, policy) in job.trials(exps, budget) {
-        if let Some(t) = store
-            .get(&e.spec.id, &r.name, trial, policy, r.fingerprint)
-            .filter(|t| t.steps == steps)
-        {
+        if let Some(t) = store.finished(&e.spec.id, &r.name, trial, policy, r.fingerprint, steps) {
             on_trial(&t, true, 0.0);
             out.push(t);
             continue;
@@ -340,8 +350,7 @@ pub fn missing(exps: &[Experiment], budget: &BudgetOverrides, store: &dyn TrialS
             let r = &e.rows[job.row()];
             job.trials(exps, budget).into_iter().any(|(trial, steps, policy)| {
                 store
-                    .get(&e.spec.id, &r.name, trial, policy, r.fingerprint)
-                    .filter(|t| t.steps == steps)
+                    .finished(&e.spec.id, &r.name, trial, policy, r.fingerprint, steps)
                     .is_none()
             })
         })

@@ -293,17 +293,9 @@ fn merge(dirs: &[PathBuf], out: &Path, spec: Option<&Path>, force: bool) -> Resu
         journal_only: true,
     };
     // This sweep's trials, each once, into the merged folder's journal.
-    let belongs = |r: &goalrl_repro::experiment::TrialRecord| {
-        sweep
-            .experiments
-            .iter()
-            .filter(|e| e.spec.id == r.experiment)
-            .flat_map(|e| &e.rows)
-            .any(|row| row.name == r.row && row.fingerprint == r.fingerprint)
-    };
     execute::execute_sweep(&sweep, &opts, |dir| {
         let journal = Journal::open(&dir.path("journal.jsonl")?)?;
-        for rec in records.iter().filter(|r| belongs(r)) {
+        for rec in records.iter().filter(|r| sweep.owns(r)) {
             journal.put_new(rec)?;
         }
         Ok(())

@@ -297,6 +297,16 @@ impl Sweep {
         hash_str(&s)
     }
 
+    /// Whether `record` is a trial of this sweep: of one of its points' rows, with that row's
+    /// settings (fingerprint).
+    pub fn owns(&self, record: &TrialRecord) -> bool {
+        self.experiments
+            .iter()
+            .filter(|e| e.spec.id == record.experiment)
+            .flat_map(|e| &e.rows)
+            .any(|r| r.name == record.row && r.fingerprint == record.fingerprint)
+    }
+
     /// The sweep's section of `results.json`, from the assembled results of its points.
     pub fn info(&self, results: &Results) -> SweepInfo {
         summary::info(self, results)

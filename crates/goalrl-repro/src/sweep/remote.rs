@@ -77,23 +77,15 @@ pub fn accept(sweep: &Sweep, journal: &Journal, lines: &[u8]) -> Result<Accepted
                 ))
             }
         };
-        let row = sweep
-            .experiments
-            .iter()
-            .find(|e| e.spec.id == record.experiment)
-            .and_then(|e| e.rows.iter().find(|r| r.name == record.row));
-        match row {
-            Some(r) if r.fingerprint == record.fingerprint => {}
-            _ => {
-                return Err(Error::flag(
-                    "worker",
-                    format!(
-                        "a worker returned trial {:?} of row {} of {} with settings this sweep does not have",
-                        record.trial, record.row, record.experiment
-                    ),
-                    "run every worker with the same goalrl build and the same files as the driver",
-                ))
-            }
+        if !sweep.owns(&record) {
+            return Err(Error::flag(
+                "worker",
+                format!(
+                    "a worker returned trial {:?} of row {} of {} with settings this sweep does not have",
+                    record.trial, record.row, record.experiment
+                ),
+                "run every worker with the same goalrl build and the same files as the driver",
+            ));
         }
         if journal.put_new(&record)? {
             done.new += 1;

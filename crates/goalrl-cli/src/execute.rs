@@ -140,9 +140,20 @@ fn execute_with(
     for e in &results.experiments {
         write_atomic(&dir.path(&e.table)?, e.to_csv().as_bytes())?;
     }
+    // A sweep's tables, and its summary drawn: one chart per swept field.
+    let mut sweep_svgs: Vec<(String, String)> = Vec::new();
     if let Some(info) = &results.sweep {
         write_atomic(&dir.path("sweep.csv")?, info.points_csv(&results).as_bytes())?;
         write_atomic(&dir.path("summary.csv")?, info.summary_csv().as_bytes())?;
+        for chart in info.charts(&results) {
+            let title = format!("{} / {}: {} by {}", info.id, chart.field, chart.metric, chart.field);
+            let svg = draw::sweep_svg(&title, &chart);
+            let file = goalrl_repro::sweep::chart_file(&chart.field, "svg");
+            write_atomic(&dir.path(&file)?, svg.as_bytes())?;
+            let png = draw::png(&svg).with_context(|| format!("rasterising {file}"))?;
+            write_atomic(&dir.path(goalrl_repro::sweep::chart_file(&chart.field, "png"))?, &png)?;
+            sweep_svgs.push((file, svg));
+        }
     }
 
     let t1 = Instant::now();
@@ -154,7 +165,11 @@ fn execute_with(
     })?;
     let t_fig = stats.figure_seconds + t1.elapsed().as_secs_f64();
     let facts: BTreeMap<String, String> = drawn.iter().map(|d| (d.file.svg.clone(), d.facts.clone())).collect();
-    let svgs: BTreeMap<String, String> = drawn.into_iter().map(|d| (d.file.svg, d.svg)).collect();
+    let svgs: BTreeMap<String, String> = drawn
+        .into_iter()
+        .map(|d| (d.file.svg, d.svg))
+        .chain(sweep_svgs)
+        .collect();
     let wall = t0.elapsed().as_secs_f64();
     let details = report::RunDetails {
         command: opts.command.clone(),
@@ -345,7 +360,7 @@ fn summary(r: &goalrl_repro::results::Results, out: &Path, total: u64, resumed: 
             report::score_line(&r.agreement)
         );
     }
-    let figures = if r.experiments.iter().any(|e| !e.figures.is_empty()) {
+    let figures = if r.sweep.is_some() || r.experiments.iter().any(|e| !e.figures.is_empty()) {
         ", figures/"
     } else {
         ""

@@ -745,7 +745,19 @@ fn run_rows(r: &Results, run: Option<&RunDetails>) -> Vec<(String, String)> {
     let c = &r.config;
     let budget = match (c.trials, c.steps) {
         _ if c.quick => "--quick: 2 trials × 2,000 steps per row, long runs 4,000 steps".to_string(),
-        (None, None) => "the experiment files' (the paper's: 10 trials × 25,000 steps per row)".to_string(),
+        (None, None) => {
+            let sizes: std::collections::BTreeSet<(u32, u64)> =
+                r.experiments.iter().map(|e| (e.trials, e.steps)).collect();
+            let words: Vec<String> = sizes
+                .iter()
+                .map(|(t, st)| format!("{t} trials × {} steps", crate::thousands(*st)))
+                .collect();
+            if sizes.iter().all(|&s| s == (10, 25_000)) {
+                "the experiment files' (the paper's: 10 trials × 25,000 steps per row)".to_string()
+            } else {
+                format!("the experiment files' own: {} per row", words.join(" / "))
+            }
+        }
         (t, st) => format!(
             "{} trials × {} steps per row (overriding the experiment files)",
             t.map(|t| t.to_string()).unwrap_or_else(|| "the files'".into()),
@@ -830,13 +842,9 @@ fn sweep_section(sw: &goalrl_repro::sweep::SweepInfo) -> (String, Table) {
         .summary
         .iter()
         .map(|l| {
-            let value = match &l.value {
-                serde_json::Value::String(s) => s.clone(),
-                v => v.to_string(),
-            };
             let mut row = vec![
                 l.field.clone(),
-                value,
+                goalrl_repro::sweep::label(&l.value),
                 l.row.clone(),
                 l.points.to_string(),
                 format!("{}/{}", l.learned[0], l.learned[1]),
@@ -850,6 +858,16 @@ fn sweep_section(sw: &goalrl_repro::sweep::SweepInfo) -> (String, Table) {
         })
         .collect();
     (text, Table::new(header, rows))
+}
+
+/// The caption under a sweep's chart of `field`.
+fn chart_caption(field: &str) -> String {
+    format!(
+        "`{field}`: per row, the mean over the points with each value (the other fields averaged over the grid) \
+         of the metric that judges learning for the rows' goal type (M1 maintenance, M5 approach and avoidance, \
+         M2 achievement and compound; M2 when the rows mix types), each point's value a mean over its trials. \
+         The numbers are in the table below and in `summary.csv`."
+    )
 }
 
 /// `report.md`.
@@ -878,6 +896,10 @@ pub fn markdown(r: &Results, extra: &Extra) -> String {
     if let Some(sw) = &r.sweep {
         let (text, table) = sweep_section(sw);
         let _ = writeln!(s, "<a id=\"sweep\"></a>\n## The sweep, per swept value\n\n{text}\n");
+        for a in &sw.axes {
+            let file = goalrl_repro::sweep::chart_file(&a.field, "svg");
+            let _ = writeln!(s, "![{}]({file})\n\n*{}*\n", a.field, chart_caption(&a.field));
+        }
         md_table(&mut s, &table);
         let _ = writeln!(s);
     }
@@ -1060,6 +1082,18 @@ pub fn html(r: &Results, svgs: &BTreeMap<String, String>, extra: &Extra) -> Stri
             "<h2 id=\"sweep\">The sweep, per swept value</h2>\n<p>{}</p>",
             inline(&text)
         );
+        for a in &sw.axes {
+            let file = goalrl_repro::sweep::chart_file(&a.field, "svg");
+            if let Some(svg) = svgs.get(&file) {
+                let _ = writeln!(
+                    s,
+                    "<figure id=\"sweep/{}\">{}<figcaption>{}</figcaption></figure>",
+                    h(&a.field),
+                    svg.trim_start_matches(|c| c != '<'),
+                    inline(&chart_caption(&a.field))
+                );
+            }
+        }
         html_table(&mut s, &table);
     }
     s.push_str("<h2 id=\"run\">Run details</h2>\n<table class=\"details\">\n");

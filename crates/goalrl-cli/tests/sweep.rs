@@ -80,7 +80,10 @@ fn local_threads_resume_shards_and_merge_give_the_same_bytes() {
     assert_eq!(sw["points"][4]["coords"]["learner.alpha"], 0.5);
     assert_eq!(sw["points"][4]["coords"]["seed"], 2);
     assert_eq!(sw["summary"].as_array().unwrap().len(), 10);
-    assert!(!one.join("figures").exists(), "a sweep draws no figures by default");
+    assert!(
+        !one.join("figures/ag-1").exists(),
+        "a sweep draws none of its points' figures by default"
+    );
     // The summary's mean is the mean of the points' means (alpha = 0.5, row G1: points 4-6).
     let m2 = |i: usize| {
         r["experiments"][i]["goals"][0]["metrics"]["M2"]["mean"]
@@ -122,6 +125,17 @@ fn local_threads_resume_shards_and_merge_give_the_same_bytes() {
     ok(&[&"merge", &shards[2], &shards[0], &shards[1], &"--out", &merged]);
     assert_eq!(read(merged.join("results.json")), expected, "merged");
     assert_eq!(read(merged.join("summary.csv")), read(one.join("summary.csv")));
+    // One chart per swept field, of the approach goals' judged metric (M5), the same when merged.
+    for field in ["learner.alpha", "seed"] {
+        let svg = read(one.join(format!("figures/sweep/{field}.svg")));
+        assert!(
+            svg.contains(&format!("M5 by {field}")) && svg.contains(">G2</text>"),
+            "{field}"
+        );
+        assert_eq!(read(merged.join(format!("figures/sweep/{field}.svg"))), svg);
+        assert!(one.join(format!("figures/sweep/{field}.png")).is_file());
+    }
+    assert!(read(one.join("report.md")).contains("![seed](figures/sweep/seed.svg)"));
     assert_eq!(lines(&merged), lines(&one), "nothing duplicated");
 
     // A missing shard, a shard given twice, or a changed sweep file are refused.

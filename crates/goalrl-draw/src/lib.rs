@@ -653,6 +653,116 @@ pub fn curves_svg(title: &str, window: u64, steps: u64, trials: u32, panels: &[C
     s
 }
 
+pub use goalrl_repro::sweep::SweepChart;
+
+/// Colours of a chart's lines, one per row (cycled beyond eight).
+const PALETTE: [&str; 8] = [
+    "#1f5fa8", "#d6604d", "#2a9d8f", "#8c6bb1", "#e9a23b", "#4d4d4d", "#b8336a", "#6a994e",
+];
+
+/// A sweep's chart: the rows' mean of one metric (y, on round ticks from 0) at each value of
+/// one swept field (x, the values evenly spaced in the sweep's order, so that numbers and names
+/// alike can be swept), a line and dots per row, the rows named in a legend at the right. A
+/// value no point reached leaves a gap in its row's line.
+pub fn sweep_svg(title: &str, chart: &SweepChart) -> String {
+    let (left, top, pw, ph): (f64, f64, f64, f64) = (70.0, 44.0, 520.0, 280.0);
+    let legend_w = 150.0;
+    let width = left + pw + 24.0 + legend_w;
+    let rows_h = 18.0 * chart.series.len() as f64;
+    let height = (top + ph + 56.0).max(top + rows_h + 20.0);
+    let mut s = String::new();
+    header(&mut s, width, height);
+    let _ = writeln!(
+        s,
+        r##"<text x="20" y="24" font-size="14" fill="#222">{}</text>"##,
+        esc(title)
+    );
+    let ymax = chart
+        .series
+        .iter()
+        .flat_map(|(_, ys)| ys.iter().flatten().copied())
+        .fold(0.0_f64, f64::max);
+    let (yt, ytop) = ticks(ymax.max(1e-9), 5);
+    let ystep = yt.get(1).copied().unwrap_or(1.0);
+    let n = chart.values.len().max(1);
+    let x = |i: usize| left + pw * (i as f64 + 0.5) / n as f64;
+    let y = |v: f64| top + ph - (v.clamp(0.0, ytop) / ytop) * ph;
+    let _ = writeln!(
+        s,
+        r##"<rect x="{left}" y="{top}" width="{pw}" height="{ph}" fill="#fff" stroke="#bbb"/>"##
+    );
+    for &t in &yt {
+        let py = y(t);
+        let _ = writeln!(
+            s,
+            r##"<line x1="{left}" y1="{py:.1}" x2="{:.1}" y2="{py:.1}" stroke="#eee"/><text x="{:.1}" y="{:.1}" font-size="11" text-anchor="end" fill="#444">{}</text>"##,
+            left + pw,
+            left - 5.0,
+            py + 4.0,
+            tick_label(t, ystep)
+        );
+    }
+    for (i, v) in chart.values.iter().enumerate() {
+        let _ = writeln!(
+            s,
+            r##"<line x1="{0:.1}" y1="{1:.1}" x2="{0:.1}" y2="{2:.1}" stroke="#888"/><text x="{0:.1}" y="{3:.1}" font-size="11" text-anchor="middle" fill="#444">{4}</text>"##,
+            x(i),
+            top + ph,
+            top + ph + 4.0,
+            top + ph + 17.0,
+            esc(v)
+        );
+    }
+    for (k, (row, ys)) in chart.series.iter().enumerate() {
+        let colour = PALETTE[k % PALETTE.len()];
+        // Beyond eight rows the colours repeat, dashed the second time round, dotted the third.
+        let dash = ["", r#" stroke-dasharray="6 3""#, r#" stroke-dasharray="2 3""#][(k / PALETTE.len()) % 3];
+        let mut d = String::new();
+        let mut pen_up = true;
+        for (i, v) in ys.iter().enumerate() {
+            match v {
+                Some(v) => {
+                    let _ = write!(d, "{}{:.1},{:.1} ", if pen_up { "M" } else { "L" }, x(i), y(*v));
+                    let _ = writeln!(
+                        s,
+                        r##"<circle cx="{:.1}" cy="{:.1}" r="3.5" fill="{colour}"/>"##,
+                        x(i),
+                        y(*v)
+                    );
+                    pen_up = false;
+                }
+                None => pen_up = true,
+            }
+        }
+        let _ = writeln!(
+            s,
+            r##"<path d="{d}" fill="none" stroke="{colour}" stroke-width="2"{dash}/>"##
+        );
+        let ly = top + 8.0 + 18.0 * k as f64;
+        let lx = left + pw + 24.0;
+        let _ = writeln!(
+            s,
+            r##"<line x1="{lx:.1}" y1="{ly:.1}" x2="{:.1}" y2="{ly:.1}" stroke="{colour}" stroke-width="2"{dash}/><circle cx="{:.1}" cy="{ly:.1}" r="3.5" fill="{colour}"/><text x="{:.1}" y="{:.1}" font-size="12" fill="#222">{}</text>"##,
+            lx + 22.0,
+            lx + 11.0,
+            lx + 28.0,
+            ly + 4.0,
+            esc(row)
+        );
+    }
+    let _ = writeln!(
+        s,
+        r##"<text x="{:.1}" y="{:.1}" font-size="12" text-anchor="middle" fill="#444">{}</text><text transform="translate(18,{:.1}) rotate(-90)" font-size="12" text-anchor="middle" fill="#444">{}, mean over the points</text>"##,
+        left + pw / 2.0,
+        top + ph + 40.0,
+        esc(&chart.field),
+        top + ph / 2.0,
+        esc(&chart.metric)
+    );
+    s.push_str("</svg>\n");
+    s
+}
+
 /// Rasterises an SVG to PNG. Text uses the system's fonts when there are any (the picture is
 /// the same SVG; only the glyphs depend on the machine).
 pub fn png(svg: &str) -> Result<Vec<u8>, Error> {

@@ -58,7 +58,7 @@ pub mod remote;
 pub mod shard;
 mod summary;
 
-pub use summary::{AxisInfo, PointInfo, SummaryLine, SweepInfo};
+pub use summary::{chart_file, label, AxisInfo, PointInfo, SummaryLine, SweepChart, SweepInfo};
 
 use serde::{Deserialize, Serialize};
 use std::path::Path;

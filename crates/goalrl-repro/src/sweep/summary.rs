@@ -16,7 +16,9 @@
 //! field, the others averaged over the grid.
 //!
 //! `sweep.csv` has one line per point and row (its coordinates, the verdict and the metric
-//! means); `summary.csv` one per summary line.
+//! means); `summary.csv` one per summary line. [`SweepInfo::charts`] draws the summary as one
+//! chart per swept field: the rows' mean of the metric that judges learning, against the
+//! field's values.
 
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -86,10 +88,7 @@ fn json(v: &toml::Value) -> serde_json::Value {
 
 /// A value as a CSV cell: strings bare, anything else as JSON writes it, quoted when needed.
 fn cell(v: &serde_json::Value) -> String {
-    let text = match v {
-        serde_json::Value::String(s) => s.clone(),
-        other => other.to_string(),
-    };
+    let text = label(v);
     if text.contains([',', '"', '\n']) {
         format!("\"{}\"", text.replace('"', "\"\""))
     } else {
@@ -181,7 +180,94 @@ pub(super) fn info(sweep: &Sweep, results: &Results) -> SweepInfo {
     }
 }
 
+/// One swept field's chart ([`SweepInfo::charts`]): per row, the mean over points of `metric`
+/// at each of the field's values.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepChart {
+    /// The swept field.
+    pub field: String,
+    /// Its values, as the x axis labels them.
+    pub values: Vec<String>,
+    /// The metric drawn (`M1`…`M7`).
+    pub metric: String,
+    /// Per row: its name and the metric's mean at each value (`None`: no point has it).
+    pub series: Vec<(String, Vec<Option<f64>>)>,
+}
+
+/// The chart's file, relative to the output folder: `figures/sweep/<field>.svg` (or `.png`).
+pub fn chart_file(field: &str, ext: &str) -> String {
+    format!("figures/sweep/{field}.{ext}")
+}
+
+/// A value as a label (charts, tables): strings bare, anything else as JSON writes it.
+pub fn label(v: &serde_json::Value) -> String {
+    match v {
+        serde_json::Value::String(s) => s.clone(),
+        other => other.to_string(),
+    }
+}
+
+/// The metric that judges learning for every row of `rows` (results rows' `reward`), if they
+/// share one; else M2, the steps rewarded, which every goal type has.
+fn shared_metric<'a>(rewards: impl Iterator<Item = &'a str>) -> String {
+    use crate::experiment::RewardKind;
+    let kind = |r: &str| match goalrl::reward::GoalType::parse(r) {
+        Some(t) => RewardKind::Goal(t),
+        None => RewardKind::Compound,
+    };
+    let mut metrics = rewards.map(|r| crate::agreement::judged_metric(kind(r)).as_str().to_string());
+    let first = metrics.next().unwrap_or_else(|| "M2".to_string());
+    if metrics.all(|m| m == first) {
+        first
+    } else {
+        "M2".to_string()
+    }
+}
+
 impl SweepInfo {
+    /// One chart per swept field, from the summary (see the module docs).
+    pub fn charts(&self, results: &Results) -> Vec<SweepChart> {
+        let metric = shared_metric(
+            results
+                .experiments
+                .iter()
+                .flat_map(|e| e.goals.iter().map(|g| g.reward.as_str())),
+        );
+        self.axes
+            .iter()
+            .map(|a| {
+                let mut rows: Vec<String> = Vec::new();
+                for l in self.summary.iter().filter(|l| l.field == a.field) {
+                    if !rows.contains(&l.row) {
+                        rows.push(l.row.clone());
+                    }
+                }
+                let series = rows
+                    .into_iter()
+                    .map(|row| {
+                        let ys = a
+                            .values
+                            .iter()
+                            .map(|v| {
+                                self.summary
+                                    .iter()
+                                    .find(|l| l.field == a.field && &l.value == v && l.row == row)
+                                    .and_then(|l| l.mean.get(&metric).copied().flatten())
+                            })
+                            .collect();
+                        (row, ys)
+                    })
+                    .collect();
+                SweepChart {
+                    field: a.field.clone(),
+                    values: a.values.iter().map(label).collect(),
+                    metric: metric.clone(),
+                    series,
+                }
+            })
+            .collect()
+    }
+
     /// `sweep.csv`: one line per point and row of `results` (this sweep's).
     pub fn points_csv(&self, results: &Results) -> String {
         let mut s = String::from("point,experiment");

@@ -13,7 +13,7 @@
 #![warn(missing_docs)]
 
 mod raster;
-pub use raster::{rgb, scene_rgb, Error};
+pub use raster::{fonts, rgb, scene_rgb, Error};
 
 use goalrl::opportunity::Grid;
 use goalrl_sim::{RobotState, Simulator, Track, Vec2};
@@ -763,8 +763,8 @@ pub fn sweep_svg(title: &str, chart: &SweepChart) -> String {
     s
 }
 
-/// Rasterises an SVG to PNG. Text uses the system's fonts when there are any (the picture is
-/// the same SVG; only the glyphs depend on the machine).
+/// Rasterises an SVG to PNG, its text in the embedded DejaVu Sans ([`fonts`]): the same
+/// bytes on every machine.
 pub fn png(svg: &str) -> Result<Vec<u8>, Error> {
     raster::render(svg)?.encode_png().map_err(|e| Error::Png(e.to_string()))
 }

@@ -25,17 +25,33 @@ pub enum Error {
     Png(String),
 }
 
-/// Renders SVG text to a pixmap at its own size. Text uses the system's fonts when there are any
-/// (loaded once per process).
-pub(crate) fn render(svg: &str) -> Result<tiny_skia::Pixmap, Error> {
+/// The fonts every drawing's text is set in: DejaVu Sans, regular and bold, embedded in the
+/// binary (the `dejavu` crate, DejaVu Fonts 2.37) and parsed once per process.
+///
+/// Why embedded: the drawings ask for "DejaVu Sans, Arial, sans-serif", and the system's fonts
+/// differ between machines, so PNGs did too. And the system font database (`fontdb`'s
+/// `load_system_fonts`) refers to font *files*: every text run re-read its file from disk, 8 % of
+/// a reproduction's CPU time in a profile and most of its system time (docs/PERFORMANCE.md). With
+/// the fonts in memory, a PNG is the same bytes on every machine (tested) and no file is read.
+/// Glyphs DejaVu Sans lacks (emoji, CJK) are not drawn in PNGs; the SVGs keep the text.
+pub fn fonts() -> Arc<usvg::fontdb::Database> {
     static FONTS: OnceLock<Arc<usvg::fontdb::Database>> = OnceLock::new();
-    let fonts = FONTS.get_or_init(|| {
-        let mut db = usvg::fontdb::Database::new();
-        db.load_system_fonts();
-        Arc::new(db)
-    });
+    FONTS
+        .get_or_init(|| {
+            let mut db = usvg::fontdb::Database::new();
+            db.load_font_data(dejavu::sans::regular().to_vec());
+            db.load_font_data(dejavu::sans::bold().to_vec());
+            db.set_sans_serif_family("DejaVu Sans");
+            Arc::new(db)
+        })
+        .clone()
+}
+
+/// Renders SVG text to a pixmap at its own size, its text in the embedded [`fonts`].
+pub(crate) fn render(svg: &str) -> Result<tiny_skia::Pixmap, Error> {
+    let fonts = fonts();
     let opt = usvg::Options {
-        fontdb: fonts.clone(),
+        fontdb: fonts,
         ..usvg::Options::default()
     };
     let tree = usvg::Tree::from_str(svg, &opt)?;
@@ -82,5 +98,30 @@ mod tests {
         moved.x += 0.05;
         let (_, _, px2) = scene_rgb(&sim, &moved, &[]).unwrap();
         assert_ne!(px, px2);
+    }
+
+    #[test]
+    fn text_is_drawn_in_the_embedded_font_whatever_the_system_has() {
+        // Two faces, both DejaVu Sans, none from the system; a label changes the picture (its
+        // glyphs are drawn), and the same drawing rasterises to the same bytes.
+        let db = fonts();
+        assert_eq!(db.len(), 2);
+        assert!(db
+            .faces()
+            .all(|f| f.families.iter().any(|(name, _)| name == "DejaVu Sans")));
+        let svg = |label: &str| {
+            format!(
+                r#"<svg xmlns="http://www.w3.org/2000/svg" width="120" height="40" font-family="DejaVu Sans, Arial, sans-serif"><rect width="120" height="40" fill="white"/><text x="5" y="25" font-size="14">{label}</text></svg>"#
+            )
+        };
+        let (a, b) = (render(&svg("M2 = 42")).unwrap(), render(&svg("")).unwrap());
+        assert_ne!(a.data(), b.data(), "the text is drawn");
+        assert_eq!(render(&svg("M2 = 42")).unwrap().data(), a.data());
+        // The bytes of this PNG, pinned: the same on every machine (no system font is read).
+        let png = a.encode_png().unwrap();
+        let hash = png.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| {
+            (h ^ u64::from(b)).wrapping_mul(0x100_0000_01b3)
+        });
+        assert_eq!(hash, 0xfa88_9422_981f_e2a5, "PNG hash {hash:#x}");
     }
 }

@@ -69,7 +69,9 @@ def test_ray_gives_the_local_bytes_from_python_and_the_command_line(tmp_path, cl
     p = ray_cli(cli, spec, tmp_path / "ray", "--address", ray_address)
     log, _ = p.communicate(timeout=300)
     assert p.returncode == 0, log
-    assert "ray: 16 of 16 jobs" in log, log
+    # 4 points x 2 rows of learner chains, and one baseline walk per seed (2) that the rows of
+    # both alpha values share.
+    assert "ray: 10 of 10 jobs" in log, log
     assert (tmp_path / "ray" / "results.json").read_text() == expected
     for f in ("sweep.csv", "summary.csv"):
         assert (tmp_path / "ray" / f).read_text() == (tmp_path / "local" / f).read_text()
@@ -130,7 +132,7 @@ def test_a_driver_killed_mid_sweep_resumes_from_its_journal(tmp_path, cli, ray_a
     again = ray_cli(cli, spec, out, "--address", ray_address)
     log, _ = again.communicate(timeout=300)
     assert again.returncode == 0, log
-    total = 2 * 3 * 4
+    total = 3 * 4 + 4  # learner chains (3 rows x 4 points), and one baseline walk per seed
     assert f"of {total} jobs" in log and f"ray: {total} of {total} jobs" not in log, log
     assert (out / "results.json").read_text() == expected
     lines = journal_lines(out)

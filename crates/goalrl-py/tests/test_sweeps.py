@@ -60,7 +60,8 @@ def test_a_journal_keeps_the_trials_and_a_second_call_resumes(spec, tmp_path):
     lines = journal.read_text().splitlines()
     assert len(lines) == 4 * 2 * 2 * 2, "points x rows x (learner, baseline) x trials"
     plan = goalrl._goalrl.SweepPlan("path", str(spec), None, None, None, False, str(journal))
-    assert plan.pending() == [] and plan.jobs == 16
+    # 4 points x 2 rows of learner chains, and one shared baseline walk per seed (2).
+    assert plan.pending() == [] and plan.jobs == 10
     again = goalrl.sweep(spec, journal=journal)
     assert again.to_json() == first.to_json()
     assert journal.read_text().splitlines() == lines, "nothing run or written twice"

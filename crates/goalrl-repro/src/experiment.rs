@@ -62,6 +62,7 @@ use std::path::Path;
 
 use goalrl_sim::{EpuckParams, RobotState, Simulator, LEFT, RIGHT};
 
+use goalrl::agent::RandomAgent;
 use goalrl::compound::Compound;
 use goalrl::dynaq::{DynaQ, DynaQParams};
 use goalrl::env::{ActionSet, Environment, EpuckEnv};
@@ -69,10 +70,10 @@ use goalrl::error::{Error, Result};
 use goalrl::goal::GoalKind;
 use goalrl::metrics::Metrics;
 use goalrl::opportunity::Grid;
-use goalrl::reward::{AvoidanceMode, GoalType, Outcome, Primitive, RewardFunction, RewardOn, RewardParams};
+use goalrl::reward::{AvoidanceMode, GoalType, Outcome, Primitive, RewardFunction, RewardOn, RewardParams, StateMemo};
 use goalrl::rng::{derive_seed, hash_str, rng};
 use goalrl::space::StateSpace;
-use goalrl::trial::run_trial;
+use goalrl::trial::{run_trial, run_walk};
 
 /// The paper's experiments that `goalrl reproduce` also runs with rewards on the state vector,
 /// beside the default learning state, as sensitivity runs: the two tables where that choice
@@ -403,6 +404,21 @@ impl RewardFunction for RowReward {
             RowReward::Compound(c) => c.evaluate(prev, cur),
         }
     }
+
+    fn memo(&self, space: &StateSpace) -> Option<StateMemo> {
+        match self {
+            RowReward::Primitive(p) => p.memo(space),
+            RowReward::Compound(c) => c.memo(space),
+        }
+    }
+
+    #[inline]
+    fn evaluate_at(&self, memo: &mut StateMemo, prev: &[f64], cur: &[f64], s_prev: u64, s_cur: u64) -> Outcome {
+        match self {
+            RowReward::Primitive(p) => p.evaluate_at(memo, prev, cur, s_prev, s_cur),
+            RowReward::Compound(c) => c.evaluate_at(memo, prev, cur, s_prev, s_cur),
+        }
+    }
 }
 
 /// A compiled row: everything one chain of trials needs.
@@ -427,6 +443,9 @@ pub struct Row {
     pub behaviour: Option<BehaviourMeasure>,
     /// Hash of everything that determines this row's results (journal key).
     pub fingerprint: u64,
+    /// Hash of everything its random-policy walk depends on (arena, robot, space, actions,
+    /// seed): rows with the same `walk` (and steps) share their baseline walks.
+    pub walk: u64,
 }
 
 impl Row {
@@ -623,30 +642,32 @@ impl Experiment {
         )
     }
 
-    /// The seed of a trial of `policy`: the learner's is [`Experiment::trial_seed`], the
-    /// baseline's is derived from it, so the baseline never shares a random stream with it.
+    /// The seed of a trial of `policy`: the learner's is [`Experiment::trial_seed`]; the random
+    /// baseline's is its walk's ([`Experiment::walk_seed`]).
     pub fn policy_seed(&self, row: usize, trial: TrialId, policy: Policy) -> u64 {
         match policy {
             Policy::Learner => self.trial_seed(row, trial),
-            Policy::Random => derive_seed(self.trial_seed(row, trial), &[hash_str("random-policy")]),
+            Policy::Random => self.walk_seed(row, trial),
         }
     }
 
-    /// The learner parameters of `policy` (the random baseline: ε = 1 constant, no planning).
-    pub fn learner_params(&self, policy: Policy) -> DynaQParams {
-        match policy {
-            Policy::Learner => self.spec.learner,
-            Policy::Random => DynaQParams {
-                epsilon: goalrl::dynaq::Epsilon::Constant { value: 1.0 },
-                planning_steps: 0,
-                ..self.spec.learner
-            },
-        }
+    /// The seed of trial `trial` of row `row`'s random-policy walk: a function of the row's
+    /// walk key ([`Row::walk`]: arena, robot, space, actions, the experiment's seed) and the
+    /// trial's number only, so every row (of any experiment) with the same environment walks the
+    /// same walk, and no walk shares a stream with a learner's trial.
+    pub fn walk_seed(&self, row: usize, trial: TrialId) -> u64 {
+        derive_seed(self.rows[row].walk, &[hash_str("random-walk"), trial.seed_index()])
+    }
+
+    /// The learner's parameters (Dyna-Q as the experiment sets it).
+    pub fn learner_params(&self) -> DynaQParams {
+        self.spec.learner
     }
 
     /// Runs trial `trial` of row `row` with `policy` acting, from `start` (the arena's start
     /// pose when `None`). (One trial of a compiled row; [`goalrl::trial::run_trial`] is the
-    /// loop it drives.)
+    /// loop it drives. The random policy's trial is the row's share of its walk,
+    /// [`run_walk_trial`].)
     pub fn run_row_trial(
         &self,
         row: usize,
@@ -656,13 +677,17 @@ impl Experiment {
         rec: Recording,
         policy: Policy,
     ) -> Result<TrialRecord> {
+        if policy == Policy::Random {
+            let mut recs = run_walk_trial(&[(self, row)], trial, steps, start)?;
+            return Ok(recs.remove(0));
+        }
         let r = &self.rows[row];
-        let seed = self.policy_seed(row, trial, policy);
+        let seed = self.trial_seed(row, trial);
         let mut env = EpuckEnv::new(r.sim.clone(), self.space.clone(), self.actions, derive_seed(seed, &[1]))?;
         if let Some(s) = start {
             env.set_robot(*s);
         }
-        let mut agent = DynaQ::new(self.learner_params(policy), self.space.num_states(), env.num_actions())?;
+        let mut agent = DynaQ::new(self.learner_params(), self.space.num_states(), env.num_actions())?;
         let mut rng = rng(derive_seed(seed, &[2]));
         let stride = (steps / TRAJECTORY_POINTS).max(1);
         let mut trajectory = Vec::new();
@@ -674,11 +699,7 @@ impl Experiment {
         }
         let mut behaviour = Behaviour::default();
         let mut last = env.robot().position();
-        let compound = match &r.reward {
-            RowReward::Compound(c) => Some(c),
-            RowReward::Primitive(_) => None,
-        };
-        let mut rule_steps = vec![[0u64; 2]; compound.map_or(0, |c| c.rules.len())];
+        let mut rules = RuleCounts::of(&r.reward);
         let res = run_trial(
             &mut env,
             &r.reward,
@@ -696,19 +717,8 @@ impl Experiment {
                         *cells.entry(c).or_default() += 1;
                     }
                 }
-                // Behaviour, from the simulator (not from the reward).
-                let forward = p.wheels[LEFT].measured > 0.0 && p.wheels[RIGHT].measured > 0.0 && !p.blocked;
-                behaviour.forward_along_wall += (forward && (p.readings.ir(2) || p.readings.ir(5))) as u64;
-                behaviour.contacts += p.blocked as u64;
-                behaviour.on_track += p.readings.dark(1) as u64;
-                behaviour.distance += (p.position() - last).norm();
-                last = p.position();
-                if let Some(c) = compound {
-                    if let Some(i) = c.rule_for(e.observation()) {
-                        rule_steps[i][0] += 1;
-                        rule_steps[i][1] += o.success as u64;
-                    }
-                }
+                behaviour.observe(p, &mut last);
+                rules.count(e.observation(), o.success);
             },
         );
         Ok(TrialRecord {
@@ -717,7 +727,7 @@ impl Experiment {
             trial,
             policy,
             behaviour,
-            rule_steps,
+            rule_steps: rules.steps,
             fingerprint: r.fingerprint,
             steps,
             metrics: res.metrics,
@@ -727,6 +737,124 @@ impl Experiment {
             reward_cells: rec.rewards.then(|| cells.into_iter().map(|(c, n)| [c, n]).collect()),
         })
     }
+}
+
+/// Compound rows: per rule, `[steps active, steps rewarded]`.
+struct RuleCounts<'a> {
+    compound: Option<&'a Compound>,
+    steps: Vec<[u64; 2]>,
+}
+
+impl<'a> RuleCounts<'a> {
+    fn of(reward: &'a RowReward) -> Self {
+        let compound = match reward {
+            RowReward::Compound(c) => Some(c),
+            RowReward::Primitive(_) => None,
+        };
+        RuleCounts {
+            compound,
+            steps: vec![[0u64; 2]; compound.map_or(0, |c| c.rules.len())],
+        }
+    }
+
+    #[inline]
+    fn count(&mut self, observation: &[f64], success: bool) {
+        if let Some(i) = self.compound.and_then(|c| c.rule_for(observation)) {
+            self.steps[i][0] += 1;
+            self.steps[i][1] += success as u64;
+        }
+    }
+}
+
+impl Behaviour {
+    /// Adds one step of the robot at `p` (`last`: its previous position, updated).
+    #[inline]
+    fn observe(&mut self, p: &RobotState, last: &mut goalrl_sim::Vec2) {
+        let forward = p.wheels[LEFT].measured > 0.0 && p.wheels[RIGHT].measured > 0.0 && !p.blocked;
+        self.forward_along_wall += (forward && (p.readings.ir(2) || p.readings.ir(5))) as u64;
+        self.contacts += p.blocked as u64;
+        self.on_track += p.readings.dark(1) as u64;
+        self.distance += (p.position() - *last).norm();
+        *last = p.position();
+    }
+}
+
+/// Trial `trial` of the random policy's walk shared by `members` (rows, each of its experiment,
+/// all with one walk key, [`Row::walk`]), from `start`: the walk is run once, with the uniformly
+/// random policy ([`RandomAgent`], nothing learned), and scored for every member's reward (its
+/// metrics, curve and rule counts); one record per member, in order. A member's record is the
+/// same whichever other members share the walk. Baselines record no trajectory or reward map.
+pub fn run_walk_trial(
+    members: &[(&Experiment, usize)],
+    trial: TrialId,
+    steps: u64,
+    start: Option<&RobotState>,
+) -> Result<Vec<TrialRecord>> {
+    let Some(&(e0, row0)) = members.first() else {
+        return Ok(vec![]);
+    };
+    let walk = e0.rows[row0].walk;
+    if let Some((e, row)) = members.iter().find(|(e, row)| e.rows[*row].walk != walk) {
+        return Err(Error::invalid(
+            &e.origin,
+            format!("row `{}`", e.rows[*row].name),
+            "has another environment than the walk it was given to share",
+            "report this: the runner groups rows by walk key",
+        ));
+    }
+    let r0 = &e0.rows[row0];
+    let seed = e0.walk_seed(row0, trial);
+    let mut env = EpuckEnv::new(r0.sim.clone(), e0.space.clone(), e0.actions, derive_seed(seed, &[1]))?;
+    if let Some(s) = start {
+        env.set_robot(*s);
+    }
+    let mut rng = rng(derive_seed(seed, &[2]));
+    let rewards: Vec<(&dyn RewardFunction, u64)> = members
+        .iter()
+        .map(|(e, row)| (&e.rows[*row].reward as &dyn RewardFunction, e.spec.curve_window))
+        .collect();
+    let mut rules: Vec<RuleCounts> = members
+        .iter()
+        .map(|(e, row)| RuleCounts::of(&e.rows[*row].reward))
+        .collect();
+    let mut behaviour = Behaviour::default();
+    let mut last = env.robot().position();
+    let results = run_walk(
+        &mut env,
+        &rewards,
+        &mut RandomAgent::new(e0.actions.len()),
+        steps,
+        &mut rng,
+        |_, e: &EpuckEnv, outcomes| {
+            behaviour.observe(e.robot(), &mut last);
+            for (k, o) in outcomes.iter().enumerate() {
+                rules[k].count(e.observation(), o.success);
+            }
+        },
+    );
+    Ok(members
+        .iter()
+        .zip(results)
+        .zip(rules)
+        .map(|((&(e, row), res), rules)| {
+            let r = &e.rows[row];
+            TrialRecord {
+                experiment: e.spec.id.clone(),
+                row: r.name.clone(),
+                trial,
+                policy: Policy::Random,
+                behaviour,
+                rule_steps: rules.steps,
+                fingerprint: r.fingerprint,
+                steps,
+                metrics: res.metrics,
+                curve: res.curve,
+                end: *env.robot(),
+                trajectory: None,
+                reward_cells: None,
+            }
+        })
+        .collect())
 }
 
 /// Which file each field of a merged experiment came from, by dotted path (`learner.epsilon`).

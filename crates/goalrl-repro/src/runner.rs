@@ -75,20 +75,27 @@ fn mean_curve_of(trials: &[TrialRecord]) -> Vec<f64> {
         .collect()
 }
 
-/// A unit of work: a row's chain of trials (of the learner or of the random baseline), or one
-/// long run. The trials of a chain run one after another (each starts where the previous one
-/// ended), so a job is what can be spread over threads, processes or machines; its trials are
-/// looked up in the store one by one, so a half-finished chain resumes where it stopped.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// A unit of work: a row's chain of learner trials, a random-policy walk shared by rows, or one
+/// long run. The trials of a chain (and of a walk) run one after another (each starts where the
+/// previous one ended), so a job is what can be spread over threads, processes or machines; its
+/// trials are looked up in the store one by one, so a half-finished job resumes where it
+/// stopped.
+#[derive(Debug, Clone, PartialEq, Eq)]
 pub enum Job {
-    /// Every trial of a row, in order, with `policy` acting.
+    /// Every learner trial of a row, in order.
     Chain {
         /// Index of the experiment in the run.
         exp: usize,
         /// Index of the row in its experiment.
         row: usize,
-        /// Who acts.
-        policy: Policy,
+    },
+    /// The random baseline: one chain of random-policy walks scored for every member row
+    /// (`(experiment, row)` indices, in run order), all with the same walk key
+    /// ([`crate::experiment::Row::walk`]) and steps. Each member gets its own records (its
+    /// experiment's trial count of them); the walk is run once.
+    Walk {
+        /// The rows sharing the walk, in run order.
+        members: Vec<(usize, usize)>,
     },
     /// A trajectory figure's long run of a row.
     Long {
@@ -101,59 +108,98 @@ pub enum Job {
     },
 }
 
-impl Job {
-    /// The experiment's index.
-    pub fn exp(&self) -> usize {
-        match *self {
-            Job::Chain { exp, .. } | Job::Long { exp, .. } => exp,
-        }
-    }
+/// One record a job produces: `(experiment index, row index, trial, steps, policy)`.
+pub type Expected = (usize, usize, TrialId, u64, Policy);
 
-    /// The trials of this job: `(trial, steps, policy)`, in the order they run.
-    pub fn trials(&self, exps: &[Experiment], budget: &BudgetOverrides) -> Vec<(TrialId, u64, Policy)> {
-        match *self {
-            Job::Chain { exp, policy, .. } => {
-                let e = &exps[exp];
+impl Job {
+    /// Every record this job produces, in the order it returns them ([`run_job`]): a chain's
+    /// trials in order; a walk's per member, each member's trials in order; the long run.
+    pub fn expected(&self, exps: &[Experiment], budget: &BudgetOverrides) -> Vec<Expected> {
+        match self {
+            Job::Chain { exp, row } => {
+                let e = &exps[*exp];
                 (0..e.trials(budget))
-                    .map(|n| (TrialId::Chain(n), e.steps(budget), policy))
+                    .map(|n| (*exp, *row, TrialId::Chain(n), e.steps(budget), Policy::Learner))
                     .collect()
             }
-            Job::Long { steps, .. } => vec![(TrialId::Long, steps, Policy::Learner)],
+            Job::Walk { members } => members
+                .iter()
+                .flat_map(|&(exp, row)| {
+                    let e = &exps[exp];
+                    (0..e.trials(budget)).map(move |n| (exp, row, TrialId::Chain(n), e.steps(budget), Policy::Random))
+                })
+                .collect(),
+            Job::Long { exp, row, steps } => vec![(*exp, *row, TrialId::Long, *steps, Policy::Learner)],
         }
     }
 
-    fn row(&self) -> usize {
-        match *self {
-            Job::Chain { row, .. } | Job::Long { row, .. } => row,
+    /// An estimate of the job's cost, in simulator steps' worth of work: what shards balance and
+    /// what the runner starts first. A learner's step with `n` planning updates costs about
+    /// `1 + n / 8` random steps (on Section 4's space with n = 25, ~0.5 µs against ~0.12 µs,
+    /// docs/PERFORMANCE.md); scoring a walk for one more row about a tenth of a step.
+    pub fn cost(&self, exps: &[Experiment], budget: &BudgetOverrides) -> f64 {
+        let learner = |exp: usize| 1.0 + f64::from(exps[exp].spec.learner.planning_steps) / 8.0;
+        match self {
+            Job::Chain { exp, .. } => {
+                let e = &exps[*exp];
+                f64::from(e.trials(budget)) * e.steps(budget) as f64 * learner(*exp)
+            }
+            Job::Walk { members } => {
+                let (trials, steps) = members.iter().fold((0u32, 0u64), |(t, s), &(exp, _)| {
+                    (t.max(exps[exp].trials(budget)), s.max(exps[exp].steps(budget)))
+                });
+                f64::from(trials) * steps as f64 * (1.0 + 0.1 * members.len() as f64)
+            }
+            Job::Long { exp, steps, .. } => *steps as f64 * learner(*exp),
         }
     }
 }
 
 /// Every job of a run of `exps`, in a fixed order: per experiment, its long runs, then per row
-/// the learner's chain and the baseline's. Job `i` of this list is the same job on every
-/// machine, which is what shards and distributed backends split.
+/// the learner's chain, and the random baseline's walk where the walk's first member row is
+/// (rows of any experiment with the same walk key and steps share one walk job). Job `i` of this
+/// list is the same job on every machine, which is what shards and distributed backends split.
 pub fn jobs(exps: &[Experiment], budget: &BudgetOverrides) -> Vec<Job> {
     let mut jobs = Vec::new();
+    // Walk key and steps → index of its job in `jobs`.
+    let mut walks: std::collections::HashMap<(u64, u64), usize> = std::collections::HashMap::new();
     for (ei, e) in exps.iter().enumerate() {
         for (row, steps, _) in e.long_runs(budget) {
             jobs.push(Job::Long { exp: ei, row, steps });
         }
-        for row in 0..e.rows.len() {
-            jobs.push(Job::Chain {
-                exp: ei,
-                row,
-                policy: Policy::Learner,
-            });
+        for (row, r) in e.rows.iter().enumerate() {
+            jobs.push(Job::Chain { exp: ei, row });
             if e.spec.baseline {
-                jobs.push(Job::Chain {
-                    exp: ei,
-                    row,
-                    policy: Policy::Random,
-                });
+                match walks.entry((r.walk, e.steps(budget))) {
+                    std::collections::hash_map::Entry::Occupied(o) => {
+                        if let Job::Walk { members } = &mut jobs[*o.get()] {
+                            members.push((ei, row));
+                        }
+                    }
+                    std::collections::hash_map::Entry::Vacant(v) => {
+                        v.insert(jobs.len());
+                        jobs.push(Job::Walk {
+                            members: vec![(ei, row)],
+                        });
+                    }
+                }
             }
         }
     }
     jobs
+}
+
+/// [`Job::cost`] of each job.
+pub fn costs(exps: &[Experiment], budget: &BudgetOverrides, jobs: &[Job]) -> Vec<f64> {
+    jobs.iter().map(|j| j.cost(exps, budget)).collect()
+}
+
+/// The indices of `costs`, the costliest first (ties in index order): the order in which the
+/// runner starts jobs and shards are dealt them (longest processing time first).
+pub fn longest_first(costs: &[f64]) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..costs.len()).collect();
+    order.sort_by(|&a, &b| costs[b].total_cmp(&costs[a]).then(a.cmp(&b)));
+    order
 }
 
 /// Where finished trials are kept and looked up (the journal; in memory for tests).
@@ -251,7 +297,9 @@ impl TrialStore for MemoryStore {
     }
 }
 
-/// Number of trials (baselines and long runs included) a run of these experiments does.
+/// Number of trial records (baselines and long runs included) a run of these experiments
+/// produces: what `on_trial` is called for. (Rows that share a walk share its computation, so
+/// the baseline costs less than its count suggests.)
 pub fn count_trials(exps: &[Experiment], budget: &BudgetOverrides) -> u64 {
     exps.iter()
         .map(|e| {
@@ -263,7 +311,8 @@ pub fn count_trials(exps: &[Experiment], budget: &BudgetOverrides) -> u64 {
 
 /// Runs every row of every experiment (in the current rayon pool), skipping trials the store
 /// already has. `on_trial(record, resumed, seconds)` is called after each trial (`seconds`: the
-/// time it took, 0 when resumed). Returns, per experiment, per row, the finished trials.
+/// time it took, 0 when resumed; a walk's time is shared among the records it scored). Returns,
+/// per experiment, per row, the finished trials.
 pub fn run_all<F>(
     exps: &[Experiment],
     budget: &BudgetOverrides,
@@ -275,11 +324,16 @@ where
 {
     let all = jobs(exps, budget);
     let done = run_jobs(exps, budget, store, &all, on_trial)?;
-    Ok(gather(exps, &all, done))
+    Ok(gather(exps, budget, &all, done))
 }
 
-/// Runs `jobs` (in the current rayon pool, one job per worker at a time), skipping trials the
-/// store already has; returns each job's trials, in the order of `jobs`.
+/// Runs `jobs` on the current rayon pool's threads, skipping trials the store already has;
+/// returns each job's trials, in the order of `jobs`.
+///
+/// The jobs are taken from one queue, the costliest first ([`Job::cost`]; longest processing
+/// time first), so that a long chain does not start last and leave the other threads idle: wall
+/// time comes close to CPU time over the threads. Which thread runs a job changes nothing in
+/// its trials. After a job fails no new job is started, and the first error is returned.
 pub fn run_jobs<F>(
     exps: &[Experiment],
     budget: &BudgetOverrides,
@@ -290,14 +344,48 @@ pub fn run_jobs<F>(
 where
     F: Fn(&TrialRecord, bool, f64) + Sync,
 {
-    use rayon::prelude::*;
-    jobs.par_iter()
-        .map(|job| run_job(exps, budget, store, job, &on_trial))
-        .collect()
+    use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+    use std::sync::Mutex;
+    let order = longest_first(&costs(exps, budget, jobs));
+    let next = AtomicUsize::new(0);
+    let failed = AtomicBool::new(false);
+    let done: Vec<Mutex<Option<Result<Vec<TrialRecord>>>>> = jobs.iter().map(|_| Mutex::new(None)).collect();
+    let workers = rayon::current_num_threads().min(jobs.len()).max(1);
+    rayon::scope(|s| {
+        for _ in 0..workers {
+            s.spawn(|_| loop {
+                let k = next.fetch_add(1, Ordering::Relaxed);
+                if k >= order.len() || failed.load(Ordering::Relaxed) {
+                    break;
+                }
+                let i = order[k];
+                let r = run_job(exps, budget, store, &jobs[i], &on_trial);
+                if r.is_err() {
+                    failed.store(true, Ordering::Relaxed);
+                }
+                *done[i].lock().expect("result slot") = Some(r);
+            });
+        }
+    });
+    let mut out = Vec::with_capacity(jobs.len());
+    let mut first_err = None;
+    for slot in done {
+        match slot.into_inner().expect("result slot") {
+            Some(Ok(t)) => out.push(t),
+            Some(Err(e)) => {
+                first_err.get_or_insert(e);
+            }
+            None => {}
+        }
+    }
+    match first_err {
+        Some(e) => Err(e),
+        None => Ok(out),
+    }
 }
 
 /// Runs one job on the calling thread: each of its trials from the store if it holds it with
-/// these settings, else run and stored.
+/// these settings, else run and stored. Returns the records in [`Job::expected`]'s order.
 pub fn run_job<F>(
     exps: &[Experiment],
     budget: &BudgetOverrides,
@@ -308,25 +396,25 @@ pub fn run_job<F>(
 where
     F: Fn(&TrialRecord, bool, f64),
 {
-    let e = &exps[job.exp()];
-    let row = job.row();
-    let r = &e.rows[row];
+    if let Job::Walk { members } = job {
+        return run_walk_job(exps, budget, store, members, on_trial);
+    }
     let mut out: Vec<TrialRecord> = Vec::new();
-    for (trial, steps, policy) in job.trials(exps, budget) {
+    for (exp, row, trial, steps, policy) in job.expected(exps, budget) {
+        let e = &exps[exp];
+        let r = &e.rows[row];
         if let Some(t) = store.finished(&e.spec.id, &r.name, trial, policy, r.fingerprint, steps) {
             on_trial(&t, true, 0.0);
             out.push(t);
             continue;
         }
         let start = out.last().map(|t| t.end);
-        let rec = match (job, policy) {
-            (Job::Long { .. }, _) => Recording {
+        let rec = match job {
+            Job::Long { .. } => Recording {
                 trajectory: true,
                 rewards: false,
             },
-            (Job::Chain { .. }, Policy::Learner) => e.recording(row, trial),
-            // The baseline records its curve only (no trajectory, no reward map).
-            (Job::Chain { .. }, Policy::Random) => Recording::default(),
+            _ => e.recording(row, trial),
         };
         let t0 = std::time::Instant::now();
         let t = e.run_row_trial(row, trial, steps, start.as_ref(), rec, policy)?;
@@ -338,6 +426,69 @@ where
     Ok(out)
 }
 
+/// A walk job: trial by trial, the members that still lack the trial get it from one walk (from
+/// where the previous trial's walk ended); a trial every member has is not walked again.
+fn run_walk_job<F>(
+    exps: &[Experiment],
+    budget: &BudgetOverrides,
+    store: &dyn TrialStore,
+    members: &[(usize, usize)],
+    on_trial: F,
+) -> Result<Vec<TrialRecord>>
+where
+    F: Fn(&TrialRecord, bool, f64),
+{
+    let mut per_member: Vec<Vec<TrialRecord>> = members.iter().map(|_| Vec::new()).collect();
+    let trials = members.iter().map(|&(e, _)| exps[e].trials(budget)).max().unwrap_or(0);
+    // Where trial n starts: where trial n − 1 ended (the arena's start pose for the first).
+    let mut start: Option<goalrl_sim::RobotState> = None;
+    for n in 0..trials {
+        let trial = TrialId::Chain(n);
+        let mut end: Option<goalrl_sim::RobotState> = None;
+        let mut lacking: Vec<usize> = Vec::new();
+        for (k, &(exp, row)) in members.iter().enumerate() {
+            let e = &exps[exp];
+            if n >= e.trials(budget) {
+                continue;
+            }
+            let r = &e.rows[row];
+            match store.finished(
+                &e.spec.id,
+                &r.name,
+                trial,
+                Policy::Random,
+                r.fingerprint,
+                e.steps(budget),
+            ) {
+                Some(t) => {
+                    on_trial(&t, true, 0.0);
+                    end = Some(t.end);
+                    per_member[k].push(t);
+                }
+                None => lacking.push(k),
+            }
+        }
+        if lacking.is_empty() {
+            start = end;
+            continue;
+        }
+        let (exp0, _) = members[lacking[0]];
+        let steps = exps[exp0].steps(budget);
+        let who: Vec<(&Experiment, usize)> = lacking.iter().map(|&k| (&exps[members[k].0], members[k].1)).collect();
+        let t0 = std::time::Instant::now();
+        let recs = crate::experiment::run_walk_trial(&who, trial, steps, start.as_ref())?;
+        let secs = t0.elapsed().as_secs_f64() / recs.len().max(1) as f64;
+        for (k, t) in lacking.into_iter().zip(recs) {
+            store.put(&t)?;
+            on_trial(&t, false, secs);
+            end = Some(t.end);
+            per_member[k].push(t);
+        }
+        start = end;
+    }
+    Ok(per_member.into_iter().flatten().collect())
+}
+
 /// The jobs of which the store lacks a trial (with these settings), with their index in
 /// [`jobs`]: what a run that must not compute anything (a merge of shards, the end of a
 /// distributed run) checks before it assembles results.
@@ -346,19 +497,27 @@ pub fn missing(exps: &[Experiment], budget: &BudgetOverrides, store: &dyn TrialS
         .into_iter()
         .enumerate()
         .filter(|(_, job)| {
-            let e = &exps[job.exp()];
-            let r = &e.rows[job.row()];
-            job.trials(exps, budget).into_iter().any(|(trial, steps, policy)| {
-                store
-                    .finished(&e.spec.id, &r.name, trial, policy, r.fingerprint, steps)
-                    .is_none()
-            })
+            job.expected(exps, budget)
+                .into_iter()
+                .any(|(exp, row, trial, steps, policy)| {
+                    let e = &exps[exp];
+                    let r = &e.rows[row];
+                    store
+                        .finished(&e.spec.id, &r.name, trial, policy, r.fingerprint, steps)
+                        .is_none()
+                })
         })
         .collect()
 }
 
-/// Sorts finished jobs (`done[i]` the trials of `jobs[i]`) into rows: per experiment, per row.
-pub fn gather(exps: &[Experiment], jobs: &[Job], done: Vec<Vec<TrialRecord>>) -> Vec<Vec<RowRun>> {
+/// Sorts finished jobs (`done[i]` the trials of `jobs[i]`, in [`Job::expected`]'s order) into
+/// rows: per experiment, per row.
+pub fn gather(
+    exps: &[Experiment],
+    budget: &BudgetOverrides,
+    jobs: &[Job],
+    done: Vec<Vec<TrialRecord>>,
+) -> Vec<Vec<RowRun>> {
     let mut runs: Vec<Vec<RowRun>> = exps
         .iter()
         .map(|e| {
@@ -373,18 +532,13 @@ pub fn gather(exps: &[Experiment], jobs: &[Job], done: Vec<Vec<TrialRecord>>) ->
         })
         .collect();
     for (job, recs) in jobs.iter().zip(done) {
-        match *job {
-            Job::Chain {
-                exp,
-                row,
-                policy: Policy::Learner,
-            } => runs[exp][row].trials = recs,
-            Job::Chain {
-                exp,
-                row,
-                policy: Policy::Random,
-            } => runs[exp][row].baseline = recs,
-            Job::Long { exp, row, .. } => runs[exp][row].long.extend(recs),
+        for ((exp, row, trial, _, policy), rec) in job.expected(exps, budget).into_iter().zip(recs) {
+            let run = &mut runs[exp][row];
+            match (trial, policy) {
+                (TrialId::Long, _) => run.long.push(rec),
+                (_, Policy::Learner) => run.trials.push(rec),
+                (_, Policy::Random) => run.baseline.push(rec),
+            }
         }
     }
     runs
@@ -440,5 +594,85 @@ mod tests {
         assert_eq!(ran.load(std::sync::atomic::Ordering::Relaxed), 0);
         assert_eq!(again, runs);
         assert_eq!(count_trials(&exps, &BudgetOverrides::default()), 6);
+    }
+
+    #[test]
+    fn rows_of_one_environment_share_one_walk_scored_as_their_own() {
+        // Two experiments in one arena with one seed (maintenance and approach of two goals):
+        // one walk job for all four rows; each row's baseline is what its own walk gives.
+        let mk = |id: &str, reward: &str| {
+            let text = format!(
+                "id = \"{id}\"\narena = \"small-25cm\"\ngoals = \"paper-table1\"\nonly = [\"G1\", \"G5\"]\nreward = \"{reward}\"\ntrials = 2\nsteps = 300\n"
+            );
+            Experiment::from_toml(&text, "mini.toml", None).unwrap()
+        };
+        let mut other_seed = mk("c", "maintenance");
+        other_seed.rows.iter_mut().for_each(|r| r.walk ^= 1);
+        let exps = vec![mk("a", "maintenance"), mk("b", "approach"), other_seed];
+        let budget = BudgetOverrides::default();
+        let all = jobs(&exps, &budget);
+        let walks: Vec<&Vec<(usize, usize)>> = all
+            .iter()
+            .filter_map(|j| match j {
+                Job::Walk { members } => Some(members),
+                _ => None,
+            })
+            .collect();
+        assert_eq!(walks.len(), 2, "{all:?}");
+        assert_eq!(walks[0], &vec![(0, 0), (0, 1), (1, 0), (1, 1)]);
+        let runs = run_all(&exps, &budget, &NoStore, |_, _, _| {}).unwrap();
+        for (e, row) in [(0, 1), (1, 0)] {
+            let mut start = None;
+            for n in 0..2 {
+                let own = exps[e]
+                    .run_row_trial(
+                        row,
+                        TrialId::Chain(n),
+                        300,
+                        start.as_ref(),
+                        Recording::default(),
+                        Policy::Random,
+                    )
+                    .unwrap();
+                assert_eq!(
+                    runs[e][row].baseline[n as usize], own,
+                    "experiment {e}, row {row}, trial {n}"
+                );
+                start = Some(own.end);
+            }
+        }
+        let (a, b) = (&runs[0][0].baseline[1], &runs[1][1].baseline[1]);
+        assert_eq!(a.end, b.end, "one walk");
+        assert_ne!(a.metrics, b.metrics, "scored for each row's own reward");
+        // A half-journaled walk resumes: only the lacking records are walked again.
+        let store = MemoryStore::default();
+        run_all(&exps[..1], &budget, &store, |_, _, _| {}).unwrap();
+        let walked = std::sync::atomic::AtomicU32::new(0);
+        let again = run_all(&exps, &budget, &store, |t, resumed, _| {
+            if !resumed && t.policy == Policy::Random {
+                walked.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            }
+        })
+        .unwrap();
+        assert!(again == runs, "the resumed run differs");
+        assert_eq!(
+            walked.load(std::sync::atomic::Ordering::Relaxed),
+            2 * 2 + 2 * 2,
+            "b's rows and c's"
+        );
+    }
+
+    #[test]
+    fn the_costliest_jobs_start_first() {
+        assert_eq!(longest_first(&[1.0, 5.0, 3.0, 5.0, 0.0]), [1, 3, 2, 0, 4]);
+        // A learner's chain (Dyna-Q, n = 25) costs more than the walk of its row, and a long
+        // run's cost follows its steps.
+        let text = "id = \"mini\"\narena = \"small-25cm\"\ngoals = \"paper-table1\"\nonly = [\"G1\"]\nreward = \"approach\"\ntrials = 3\nsteps = 150\n";
+        let exps = vec![Experiment::from_toml(text, "mini.toml", None).unwrap()];
+        let b = BudgetOverrides::default();
+        let all = jobs(&exps, &b);
+        let c = costs(&exps, &b, &all);
+        assert!(matches!(all[longest_first(&c)[0]], Job::Chain { .. }), "{all:?} {c:?}");
+        assert_eq!(c[0], 3.0 * 150.0 * (1.0 + 25.0 / 8.0));
     }
 }

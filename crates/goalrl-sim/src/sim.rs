@@ -190,6 +190,9 @@ fn motor_response_with(model: MotorModel, decay: f64, w0: f64, u: f64, dt: f64) 
 ///
 /// `v = r(ωR + ωL)/2`, `w = r(ωR − ωL)/L`; for `w ≠ 0`
 /// `x' = x + v/w (sin(θ + w dt) − sin θ)`, `y' = y − v/w (cos(θ + w dt) − cos θ)`.
+///
+/// This is the reference form, with two `sin_cos` per call; [`Simulator::step`] computes the
+/// same arc with [`ArcTurn`] and one `sin_cos` per step (tested against this to 1e-12 m).
 #[inline]
 pub fn arc(x: f64, y: f64, theta: f64, v: f64, w: f64, dt: f64) -> (f64, f64, f64) {
     let dth = w * dt;
@@ -203,6 +206,74 @@ pub fn arc(x: f64, y: f64, theta: f64, v: f64, w: f64, dt: f64) -> (f64, f64, f6
         let (s1, c1) = (theta + dth).sin_cos();
         let k = v / w;
         (x + k * (s1 - s0), y - k * (c1 - c0), theta + dth)
+    }
+}
+
+/// One sub-move's turn `φ = w·h`, precomputed for the arc from a heading given as its unit vector
+/// `(cos θ, sin θ)`: `sin φ / φ`, `(cos φ − 1) / φ`, and `sin φ`, `cos φ − 1` to rotate the heading.
+///
+/// Why: the exact arc needs `sin` and `cos` of the heading before and after the move. A profile of
+/// the reproduction put `sincos` at 13 % of its time (three per step: two in the arc, one for the
+/// sensors). The heading's unit vector is rotated instead, and the functions of the small turn
+/// (|φ| ≤ 0.31 rad in a 64 ms step at full speed) come from their Taylor series, which
+/// converge to rounding (the first omitted term below 1e-17 for |φ| ≤ 0.5) and need no division
+/// by `w`, so straight motion is no special case. Larger turns (long control periods) use
+/// `sin_cos`. One `sin_cos` of the stored heading remains per step, so a step depends only on
+/// the state it starts from (a resumed run is the same run).
+#[derive(Debug, Clone, Copy)]
+pub struct ArcTurn {
+    sinc: f64,
+    cosc: f64,
+    sin: f64,
+    cosm1: f64,
+}
+
+impl ArcTurn {
+    /// The turn `phi` (rad).
+    #[inline]
+    pub fn new(phi: f64) -> Self {
+        let a = phi.abs();
+        if a <= 0.5 {
+            let x2 = phi * phi;
+            // sin x / x = 1 − x²/3! + x⁴/5! − …  (to x¹²/13!)
+            let sinc = 1.0
+                - x2 / 6.0
+                    * (1.0
+                        - x2 / 20.0 * (1.0 - x2 / 42.0 * (1.0 - x2 / 72.0 * (1.0 - x2 / 110.0 * (1.0 - x2 / 156.0)))));
+            // (1 − cos x) / x² = 1/2! − x²/4! + x⁴/6! − …  (to x¹²/14!)
+            let vers = 0.5
+                * (1.0
+                    - x2 / 12.0
+                        * (1.0
+                            - x2 / 30.0
+                                * (1.0 - x2 / 56.0 * (1.0 - x2 / 90.0 * (1.0 - x2 / 132.0 * (1.0 - x2 / 182.0))))));
+            ArcTurn {
+                sinc,
+                cosc: -vers * phi,
+                sin: sinc * phi,
+                cosm1: -vers * x2,
+            }
+        } else {
+            let (s, c) = phi.sin_cos();
+            ArcTurn {
+                sinc: s / phi,
+                cosc: (c - 1.0) / phi,
+                sin: s,
+                cosm1: c - 1.0,
+            }
+        }
+    }
+
+    /// The arc of length `l = v·h` from `(x, y)` with heading `(c, s)`: the new position and
+    /// heading. `x' = x + l (c·sinc φ + s·cosc φ)`, `y' = y + l (s·sinc φ − c·cosc φ)` — the exact
+    /// arc of [`arc`], rewritten without `v / w`.
+    #[inline]
+    pub fn apply(&self, x: f64, y: f64, c: f64, s: f64, l: f64) -> (f64, f64, f64, f64) {
+        let nx = x + l * (c * self.sinc + s * self.cosc);
+        let ny = y + l * (s * self.sinc - c * self.cosc);
+        let nc = c + (c * self.cosm1 - s * self.sin);
+        let ns = s + (s * self.cosm1 + c * self.sin);
+        (nx, ny, nc, ns)
     }
 }
 
@@ -305,21 +376,24 @@ impl Simulator {
         let n_sub = ((dist / (0.25 * p.body_radius)).ceil() as usize).clamp(1, MAX_SUB_MOVES);
         let h = dt / n_sub as f64;
         let mut blocked = false;
-        let (mut x, mut y, mut th) = (state.x, state.y, state.theta);
+        let (mut x, mut y) = (state.x, state.y);
+        // One sin_cos per step (see ArcTurn): the heading's unit vector is rotated per sub-move.
+        let (mut s, mut c) = state.theta.sin_cos();
+        let turn = ArcTurn::new(w * h);
         for _ in 0..n_sub {
-            let (nx, ny, nth) = arc(x, y, th, v, w, h);
+            let (nx, ny, nc, ns) = turn.apply(x, y, c, s, v * h);
             let (q, hit) = self.resolve(Vec2::new(x, y), Vec2::new(nx, ny));
             blocked |= hit;
             x = q.x;
             y = q.y;
-            th = nth;
+            (c, s) = (nc, ns);
         }
         state.x = x;
         state.y = y;
-        state.theta = wrap_angle(th);
+        state.theta = wrap_angle(state.theta + w * h * n_sub as f64);
         state.blocked = blocked;
         state.steps += 1;
-        self.sense(state, rng);
+        self.read_sensors(state, (s, c), Some(rng));
     }
 
     /// Pushes a disc moved from `from` (free) to `to` out of all geometry; returns the free
@@ -385,18 +459,18 @@ impl Simulator {
     }
 
     fn sense_noiseless(&self, state: &mut RobotState) {
-        self.read_sensors(state, None::<&mut crate::SimRng>);
+        self.read_sensors(state, state.theta.sin_cos(), None::<&mut crate::SimRng>);
     }
 
     /// Reads all sensors at the current pose (noise drawn from `rng` when enabled).
     pub fn sense<R: Rng + ?Sized>(&self, state: &mut RobotState, rng: &mut R) {
-        self.read_sensors(state, Some(rng));
+        self.read_sensors(state, state.theta.sin_cos(), Some(rng));
     }
 
-    fn read_sensors<R: Rng + ?Sized>(&self, state: &mut RobotState, rng: Option<&mut R>) {
+    /// Reads the sensors with the heading's `(sin θ, cos θ)` given (the step has it already).
+    fn read_sensors<R: Rng + ?Sized>(&self, state: &mut RobotState, (s, c): (f64, f64), rng: Option<&mut R>) {
         let a = &self.arena;
         let p = state.position();
-        let (s, c) = state.theta.sin_cos();
         let reach2 = self.sense_reach * self.sense_reach;
         let rmax = self.ray_max;
 
@@ -498,7 +572,7 @@ mod tests {
     use crate::arena::ArenaSpec;
     use crate::params::MotorParams;
     use crate::SimRng;
-    use rand::SeedableRng;
+    use rand::{RngExt, SeedableRng};
     use std::f64::consts::PI;
 
     fn instant() -> EpuckParams {
@@ -534,6 +608,57 @@ mod tests {
         // Straight line.
         let (x, y, th) = arc(0.0, 0.0, PI / 2.0, 0.1, 0.0, 2.0);
         assert!(x.abs() < 1e-12 && (y - 0.2).abs() < 1e-12 && th == PI / 2.0);
+    }
+
+    #[test]
+    fn the_rotated_heading_arc_matches_the_exact_arc() {
+        // Every turn the stepper can take in one sub-move, small and large (the series below
+        // |φ| = 0.5, sin_cos above): one arc against the two-sin_cos reference.
+        let mut rng = crate::SimRng::seed_from_u64(11);
+        let mut worst: f64 = 0.0;
+        for _ in 0..1_000_000 {
+            let th: f64 = rng.random_range(-PI..PI);
+            let v: f64 = rng.random_range(-0.15..0.15);
+            let w: f64 = rng.random_range(-6.0..6.0) * if rng.random_bool(0.1) { 1e-10 } else { 1.0 };
+            let h: f64 = rng.random_range(0.001..0.2);
+            let (x, y, nth) = arc(1.0, -2.0, th, v, w, h);
+            let (nx, ny, nc, ns) = ArcTurn::new(w * h).apply(1.0, -2.0, th.cos(), th.sin(), v * h);
+            worst = worst.max((nx - x).abs()).max((ny - y).abs());
+            worst = worst.max((nc - nth.cos()).abs()).max((ns - nth.sin()).abs());
+        }
+        assert!(worst < 1e-12, "largest difference {worst:e}");
+    }
+
+    #[test]
+    fn a_million_steps_stay_on_the_exact_arc() {
+        // A free robot (no walls: the kinematics alone) driven by random wheel speeds for 10⁶
+        // steps of 64 ms: the pose integrated as Simulator::step does (one sin_cos of the stored
+        // heading per step, the heading's unit vector rotated per sub-move) against the exact
+        // arc. Rounding accumulates only linearly: under 1e-8 m after 10⁶ steps (~1.6 km).
+        let mut rng = crate::SimRng::seed_from_u64(5);
+        let (mut xa, mut ya, mut ta) = (0.0f64, 0.0f64, 0.0f64);
+        let (mut xb, mut yb, mut tb) = (0.0f64, 0.0f64, 0.0f64);
+        let (dt, n_sub) = (0.064, 2);
+        let h = dt / n_sub as f64;
+        for _ in 0..1_000_000 {
+            let (l, r): (f64, f64) = (rng.random_range(-PI..PI), rng.random_range(-PI..PI));
+            let v = 0.02 * (l + r) / 2.0;
+            let w = 0.02 * (r - l) / 0.052;
+            for _ in 0..n_sub {
+                (xa, ya, ta) = arc(xa, ya, ta, v, w, h);
+            }
+            ta = wrap_angle(ta);
+            let (mut s, mut c) = tb.sin_cos();
+            let turn = ArcTurn::new(w * h);
+            for _ in 0..n_sub {
+                (xb, yb, c, s) = turn.apply(xb, yb, c, s, v * h);
+            }
+            let _ = (c, s);
+            tb = wrap_angle(tb + w * h * n_sub as f64);
+        }
+        let err = (xa - xb).abs().max((ya - yb).abs());
+        assert!(err < 1e-8, "pose differs by {err:e} m after 10^6 steps");
+        assert!((ta - tb).abs() < 1e-8 || (ta - tb).abs() > 2.0 * PI - 1e-8);
     }
 
     #[test]

@@ -31,6 +31,18 @@ pub struct RunArgs {
 }
 
 impl RunArgs {
+    /// The arguments `goalrl bench reproduce` runs the reproduction with.
+    pub fn bench(out: PathBuf, quick: bool, threads: Option<usize>) -> Self {
+        RunArgs {
+            out,
+            quick,
+            trials: None,
+            steps: None,
+            threads,
+            force: false,
+        }
+    }
+
     pub fn options(&self) -> Result<execute::Options> {
         if self.trials == Some(0) {
             bail!("--trials 0: run at least one trial");

@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 
 use goalrl_repro::journal::Journal;
 use goalrl_repro::pipeline::RunParams;
-use goalrl_repro::runner::{jobs, missing, MemoryStore};
+use goalrl_repro::runner::{costs, jobs, missing, MemoryStore};
 use goalrl_repro::sweep::shard::{check_set, Manifest, Shard, MANIFEST};
 use goalrl_repro::sweep::Sweep;
 
@@ -173,7 +173,7 @@ fn run_shard(sweep: &Sweep, path: &Path, shard: Shard, opts: &Options) -> Result
     goalrl_repro::pipeline::check(&sweep.experiments, &params)?;
     let fingerprint = format!("{:016x}", sweep.fingerprint(&opts.budget));
     let all = jobs(&sweep.experiments, &opts.budget);
-    let mine = shard.select(&all);
+    let mine = shard.select(&all, &costs(&sweep.experiments, &opts.budget, &all));
     let dir = OutDir::lock(&opts.out)?;
     let spec = std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf());
     let mut manifest = Manifest {
@@ -212,7 +212,7 @@ fn run_shard(sweep: &Sweep, path: &Path, shard: Shard, opts: &Options) -> Result
     let journal = Journal::open(&dir.path("journal.jsonl")?)?;
     let trials: u64 = mine
         .iter()
-        .map(|(_, j)| j.trials(&sweep.experiments, &opts.budget).len() as u64)
+        .map(|(_, j)| j.expected(&sweep.experiments, &opts.budget).len() as u64)
         .sum();
     let bar = bar(trials);
     let t0 = std::time::Instant::now();
@@ -276,7 +276,8 @@ fn merge(dirs: &[PathBuf], out: &Path, spec: Option<&Path>, force: bool) -> Resu
     let store = MemoryStore::of(records.iter().cloned());
     let lacking = missing(&sweep.experiments, &first.budget, &store);
     if let Some((i, _)) = lacking.first() {
-        let k = Shard::of(*i, first.shard.n);
+        let all = jobs(&sweep.experiments, &first.budget);
+        let k = Shard::of(*i, first.shard.n, &costs(&sweep.experiments, &first.budget, &all));
         bail!(
             "{} jobs lack trials in the shards' journals (the first is job {i}, of shard {k}); fix: run shard {k} again \
              with the same command (it resumes), then merge",

@@ -355,7 +355,8 @@ pub fn run_shard(
     crate::pipeline::check(&sweep.experiments, params)?;
     let pool = crate::pipeline::pool(params.threads)?;
     let all = crate::runner::jobs(&sweep.experiments, &params.budget);
-    let mine: Vec<crate::runner::Job> = which.select(&all).into_iter().map(|(_, j)| j).collect();
+    let costs = crate::runner::costs(&sweep.experiments, &params.budget, &all);
+    let mine: Vec<crate::runner::Job> = which.select(&all, &costs).into_iter().map(|(_, j)| j).collect();
     pool.install(|| {
         crate::runner::run_jobs(&sweep.experiments, &params.budget, store, &mine, |r, resumed, _| {
             on_trial(r, resumed)

@@ -109,13 +109,18 @@ mod tests {
         let _ = std::fs::remove_file(&path);
         let journal = Journal::open(&path).unwrap();
         let todo = pending(&s, &budget, &journal);
-        assert_eq!(todo.len(), 8, "2 points x 2 rows x (learner, baseline)");
+        assert_eq!(
+            todo.len(),
+            5,
+            "2 points x 2 rows of learners, and one baseline walk the 4 rows share"
+        );
         let parts = batches(&todo, 3);
-        assert_eq!(parts.iter().map(Vec::len).collect::<Vec<_>>(), [3, 3, 2]);
+        assert_eq!(parts.iter().map(Vec::len).collect::<Vec<_>>(), [3, 2]);
         let first = run_batch(&s, &budget, &parts[0]).unwrap();
-        assert_eq!(accept(&s, &journal, &first).unwrap(), Accepted { new: 6, repeated: 0 });
+        // Two learner chains of 2 trials, and the walk's 2 trials scored for 4 rows.
+        assert_eq!(accept(&s, &journal, &first).unwrap(), Accepted { new: 12, repeated: 0 });
         // Retried: the same batch again is kept once.
-        assert_eq!(accept(&s, &journal, &first).unwrap(), Accepted { new: 0, repeated: 6 });
+        assert_eq!(accept(&s, &journal, &first).unwrap(), Accepted { new: 0, repeated: 12 });
         assert_eq!(pending(&s, &budget, &journal), todo[3..].to_vec());
         for p in &parts[1..] {
             accept(&s, &journal, &run_batch(&s, &budget, p).unwrap()).unwrap();

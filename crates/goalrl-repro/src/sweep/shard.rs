@@ -1,8 +1,9 @@
 //! Shards: one slice of a sweep's jobs per process (a SLURM array task, or one machine each), and
 //! the merge of their journals into the whole sweep's results.
 //!
-//! Shard `K/N` (1 ≤ K ≤ N) takes the jobs `i` of [`crate::runner::jobs`] with `i mod N = K − 1`:
-//! round robin, so that the expensive and the cheap points spread over the shards alike. Job
+//! Shard `K/N` (1 ≤ K ≤ N) takes the jobs of [`crate::runner::jobs`] that [`Shard::plan`] gives
+//! it: balanced by estimated cost ([`Job::cost`]), longest first, so that the shards' CPU times
+//! come out alike whatever the mix of learner chains, shared baseline walks and long runs. Job
 //! `i` is the same job wherever it runs and its trials' seeds follow from their coordinates, so
 //! a shard's trials are the very trials the whole sweep would run.
 //!
@@ -56,25 +57,41 @@ impl Shard {
         Ok(Shard { k, n })
     }
 
-    /// Whether job `index` (of [`crate::runner::jobs`]) is this shard's.
-    pub fn takes(&self, index: usize) -> bool {
-        index % self.n as usize == (self.k - 1) as usize
+    /// The shard (1-based) of every job, given each job's estimated cost ([`Job::cost`]):
+    /// longest processing time first — the jobs from the costliest down (ties by index), each to
+    /// the shard with the least cost so far (ties to the lowest `k`). A pure function of the
+    /// costs, so every process computes the same plan; learner and baseline jobs and long runs
+    /// spread over the shards by what they cost, not by where they sit in the list.
+    pub fn plan(costs: &[f64], n: u32) -> Vec<u32> {
+        let n = n.max(1) as usize;
+        let order = crate::runner::longest_first(costs);
+        let mut load = vec![0.0f64; n];
+        let mut owner = vec![0u32; costs.len()];
+        for i in order {
+            let k = (0..n)
+                .min_by(|&a, &b| load[a].total_cmp(&load[b]).then(a.cmp(&b)))
+                .unwrap_or(0);
+            load[k] += costs[i];
+            owner[i] = k as u32 + 1;
+        }
+        owner
     }
 
-    /// The shard that runs job `index`.
-    pub fn of(index: usize, n: u32) -> Shard {
+    /// The shard of `n` that runs job `index`, given every job's cost ([`Shard::plan`]).
+    pub fn of(index: usize, n: u32, costs: &[f64]) -> Shard {
         Shard {
-            k: (index % n as usize) as u32 + 1,
+            k: Shard::plan(costs, n).get(index).copied().unwrap_or(1),
             n,
         }
     }
 
-    /// This shard's jobs, with their indices.
-    pub fn select(&self, jobs: &[Job]) -> Vec<(usize, Job)> {
+    /// This shard's jobs, with their indices, given every job's cost ([`Shard::plan`]).
+    pub fn select(&self, jobs: &[Job], costs: &[f64]) -> Vec<(usize, Job)> {
+        let plan = Shard::plan(costs, self.n);
         jobs.iter()
-            .copied()
+            .cloned()
             .enumerate()
-            .filter(|(i, _)| self.takes(*i))
+            .filter(|(i, _)| plan.get(*i) == Some(&self.k))
             .collect()
     }
 }
@@ -225,11 +242,24 @@ mod tests {
         for bad in ["0/3", "4/3", "1/0", "3", "a/b", "-1/3"] {
             assert!(Shard::parse(bad).unwrap_err().to_string().contains("--shard"), "{bad}");
         }
+        // Every job in exactly one shard, and the loads balanced: 50 jobs of costs 1..=50
+        // (1,275 in all) over 4 shards by longest-first greedy.
         let n = 4;
-        for i in 0..50 {
-            let owners: Vec<u32> = (1..=n).filter(|&k| Shard { k, n }.takes(i)).collect();
-            assert_eq!(owners, vec![Shard::of(i, n).k], "job {i}");
+        let costs: Vec<f64> = (1..=50).map(f64::from).collect();
+        let jobs: Vec<Job> = (0..50).map(|row| Job::Chain { exp: 0, row }).collect();
+        let mut seen = vec![0; 50];
+        let mut loads = Vec::new();
+        for k in 1..=n {
+            let mine = Shard { k, n }.select(&jobs, &costs);
+            for (i, _) in &mine {
+                seen[*i] += 1;
+                assert_eq!(Shard::of(*i, n, &costs).k, k, "job {i}");
+            }
+            loads.push(mine.iter().map(|(i, _)| costs[*i]).sum::<f64>());
         }
+        assert!(seen.iter().all(|&c| c == 1), "{seen:?}");
+        let (lo, hi) = loads.iter().fold((f64::MAX, 0.0f64), |(a, b), &l| (a.min(l), b.max(l)));
+        assert!((hi - lo) / (1_275.0 / 4.0) < 0.01, "loads {loads:?}");
     }
 
     fn manifest(k: u32, n: u32) -> (PathBuf, Manifest) {

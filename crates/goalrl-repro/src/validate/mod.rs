@@ -58,7 +58,7 @@ pub(crate) fn compile(spec: ExperimentSpec, origin: &str, base: Option<&Path>) -
     parameters(&spec, origin, &space)?;
     let catalog = catalog(&spec, origin, base, &space)?;
     let row_specs = row_specs(&spec, origin, catalog.as_ref())?;
-    let rows = rows(&spec, origin, base, &space, catalog.as_ref(), &row_specs)?;
+    let rows = rows(&spec, origin, base, &space, &actions, catalog.as_ref(), &row_specs)?;
     paper_values(&spec, origin, &rows, catalog.as_ref())?;
     figures(&spec, origin, &rows)?;
     let e = Experiment {
@@ -270,6 +270,7 @@ fn rows(
     origin: &str,
     base: Option<&Path>,
     space: &StateSpace,
+    actions: &goalrl::env::ActionSet,
     catalog: Option<&Catalog>,
     row_specs: &[RowSpec],
 ) -> Result<Vec<Row>> {
@@ -317,6 +318,17 @@ fn rows(
             arena_spec: &arena_spec,
             reward: RewardKey::of(&reward),
         });
+        let walk = hash_str(
+            &serde_json::to_string(&WalkKey {
+                version: env!("CARGO_PKG_VERSION"),
+                arena_spec: &arena_spec,
+                robot: &spec.robot,
+                space,
+                actions,
+                seed: spec.seed,
+            })
+            .expect("keys serialise"),
+        );
         rows.push(Row {
             name,
             label,
@@ -327,6 +339,7 @@ fn rows(
             reward,
             behaviour: r.behaviour,
             fingerprint,
+            walk,
         });
     }
     Ok(rows)
@@ -560,6 +573,22 @@ struct RowKey<'a> {
     /// The arena's geometry and start pose, as its file (or preset) gives them.
     arena_spec: &'a goalrl_sim::ArenaSpec,
     reward: RewardKey<'a>,
+}
+
+/// What a row's random-policy walk depends on, serialised and hashed into [`Row::walk`]: the
+/// environment (arena, robot, state space, action set) and the experiment's seed; not the goal,
+/// the reward or the learner. Rows with the same walk key (and steps) share their baseline walks
+/// (docs/DEFINITIONS.md, "The random baseline").
+///
+/// [`Row::walk`]: crate::experiment::Row::walk
+#[derive(serde::Serialize)]
+struct WalkKey<'a> {
+    version: &'a str,
+    arena_spec: &'a goalrl_sim::ArenaSpec,
+    robot: &'a goalrl_sim::EpuckParams,
+    space: &'a StateSpace,
+    actions: &'a goalrl::env::ActionSet,
+    seed: u64,
 }
 
 /// A reward's settings: every field of a compiled [`Primitive`] that its value depends on.

@@ -42,32 +42,179 @@ where
 {
     let mut prev = env.observation().to_vec();
     let mut s = env.state_index();
-    let mut acc = MetricsAccumulator::default();
-    let window = curve_window.max(1);
-    let mut curve = Vec::with_capacity((steps / window + 1) as usize);
-    let mut window_sum = 0.0;
+    let mut score = Score::new(steps, curve_window);
+    // Distances per learning state, when the reward offers to remember them (the same outcomes).
+    let mut memo = reward.memo(env.space());
     for t in 0..steps {
         let a = agent.act(s, t, steps, rng);
         env.step(a);
         let cur = env.observation();
-        let outcome = reward.evaluate(&prev, cur);
         let s2 = env.state_index();
+        let outcome = match memo.as_mut() {
+            Some(m) => reward.evaluate_at(m, &prev, cur, s, s2),
+            None => reward.evaluate(&prev, cur),
+        };
         agent.learn(s, a, outcome.reward, s2, rng);
-        acc.push(outcome.success, outcome.within);
-        window_sum += outcome.reward;
-        if (t + 1) % window == 0 {
-            curve.push(window_sum);
-            window_sum = 0.0;
-        }
+        score.push(t, &outcome);
         prev.copy_from_slice(cur);
         s = s2;
         on_step(t, env, &outcome);
     }
-    if steps % window != 0 {
-        curve.push(window_sum);
+    score.finish(steps)
+}
+
+/// Runs `steps` steps of a policy that learns nothing and reads no reward (a random walk), and
+/// scores the one walk for every reward of `rewards` (each with its own learning-curve window):
+/// the same metrics and curve that [`run_trial`] would give each reward with this policy, the
+/// walk computed once. `on_step(t, env, outcomes)` is called after every step with the outcome
+/// of each reward, in order.
+///
+/// The agent's [`Agent::learn`] is never called, so the walk cannot depend on any reward: this
+/// is what lets the reproduction share one random-policy baseline walk between every goal of an
+/// arena (docs/DEFINITIONS.md, "The random baseline").
+pub fn run_walk<E, A, F>(
+    env: &mut E,
+    rewards: &[(&dyn RewardFunction, u64)],
+    agent: &mut A,
+    steps: u64,
+    rng: &mut Rng,
+    mut on_step: F,
+) -> Vec<TrialResult>
+where
+    E: Environment + ?Sized,
+    A: Agent + ?Sized,
+    F: FnMut(u64, &E, &[Outcome]),
+{
+    let mut prev = env.observation().to_vec();
+    let mut s = env.state_index();
+    let mut scores: Vec<Score> = rewards.iter().map(|&(_, w)| Score::new(steps, w)).collect();
+    let mut memos: Vec<_> = rewards.iter().map(|(r, _)| r.memo(env.space())).collect();
+    let mut outcomes = vec![
+        Outcome {
+            reward: 0.0,
+            success: false,
+            within: false,
+        };
+        rewards.len()
+    ];
+    for t in 0..steps {
+        let a = agent.act(s, t, steps, rng);
+        env.step(a);
+        let cur = env.observation();
+        let s2 = env.state_index();
+        for (k, ((r, _), memo)) in rewards.iter().zip(&mut memos).enumerate() {
+            let o = match memo.as_mut() {
+                Some(m) => r.evaluate_at(m, &prev, cur, s, s2),
+                None => r.evaluate(&prev, cur),
+            };
+            scores[k].push(t, &o);
+            outcomes[k] = o;
+        }
+        prev.copy_from_slice(cur);
+        s = s2;
+        on_step(t, env, &outcomes);
     }
-    TrialResult {
-        metrics: acc.finish(),
-        curve,
+    scores.into_iter().map(|sc| sc.finish(steps)).collect()
+}
+
+/// The metrics and the learning curve of one reward over a trial, step by step.
+struct Score {
+    acc: MetricsAccumulator,
+    window: u64,
+    curve: Vec<f64>,
+    window_sum: f64,
+}
+
+impl Score {
+    fn new(steps: u64, curve_window: u64) -> Self {
+        let window = curve_window.max(1);
+        Score {
+            acc: MetricsAccumulator::default(),
+            window,
+            curve: Vec::with_capacity((steps / window + 1) as usize),
+            window_sum: 0.0,
+        }
+    }
+
+    #[inline]
+    fn push(&mut self, t: u64, o: &Outcome) {
+        self.acc.push(o.success, o.within);
+        self.window_sum += o.reward;
+        if (t + 1) % self.window == 0 {
+            self.curve.push(self.window_sum);
+            self.window_sum = 0.0;
+        }
+    }
+
+    fn finish(mut self, steps: u64) -> TrialResult {
+        if steps % self.window != 0 {
+            self.curve.push(self.window_sum);
+        }
+        TrialResult {
+            metrics: self.acc.finish(),
+            curve: self.curve,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::agent::RandomAgent;
+    use crate::env::{ActionSet, EpuckEnv};
+    use crate::reward::{GoalType, Primitive, RewardOn, RewardParams};
+    use crate::space::StateSpace;
+    use goalrl_sim::{Arena, EpuckParams, Simulator};
+
+    #[test]
+    fn one_walk_scored_for_many_rewards_is_each_rewards_own_trial() {
+        let space = StateSpace::section4();
+        let sim = Simulator::new(Arena::preset("small-25cm").unwrap(), EpuckParams::default()).unwrap();
+        let env0 = EpuckEnv::new(sim, space.clone(), ActionSet::section4(), 4).unwrap();
+        let g = vec![0.0, 0.0, 1.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+        let sv = RewardParams {
+            on: RewardOn::StateVector,
+            ..RewardParams::default()
+        };
+        let rewards = [
+            Primitive::new(GoalType::Maintenance, g.clone(), RewardParams::default(), &space).unwrap(),
+            Primitive::new(GoalType::Approach, g.clone(), sv, &space).unwrap(),
+            Primitive::new(GoalType::Achievement, vec![0.0; 9], RewardParams::default(), &space).unwrap(),
+        ];
+        let windows = [1_000, 300, 7];
+        let scored: Vec<(&dyn RewardFunction, u64)> = rewards
+            .iter()
+            .zip(windows)
+            .map(|(r, w)| (r as &dyn RewardFunction, w))
+            .collect();
+        let mut env = env0.clone();
+        let mut steps_seen = 0;
+        let walk = run_walk(
+            &mut env,
+            &scored,
+            &mut RandomAgent::new(5),
+            5_000,
+            &mut crate::rng::rng(8),
+            |_, _, o| {
+                assert_eq!(o.len(), 3);
+                steps_seen += 1;
+            },
+        );
+        assert_eq!(steps_seen, 5_000);
+        for (k, r) in rewards.iter().enumerate() {
+            let mut e = env0.clone();
+            let own = run_trial(
+                &mut e,
+                r,
+                &mut RandomAgent::new(5),
+                5_000,
+                windows[k],
+                &mut crate::rng::rng(8),
+                |_, _, _| {},
+            );
+            assert_eq!(walk[k], own, "reward {k}");
+            assert_eq!(e.robot(), env.robot());
+        }
+        assert!(walk[1].metrics.m2 > 0.0 && walk[2].metrics.m2 > 0.0, "{walk:?}");
     }
 }

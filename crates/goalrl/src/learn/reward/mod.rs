@@ -367,9 +367,121 @@ pub struct Outcome {
 }
 
 /// A reward computed from a transition. Implementations must be pure.
+///
+/// Only [`evaluate`](Self::evaluate) is required. A reward whose value depends on the two states
+/// only through their learning-state indices may also offer a [`StateMemo`]
+/// ([`memo`](Self::memo)), so that a trial computes what depends on one state once per state
+/// seen instead of once per step ([`run_trial`](crate::trial::run_trial) does this whenever a
+/// memo is offered); the result must be the very same [`Outcome`].
 pub trait RewardFunction: Sync {
     /// The reward for moving from `prev` to `cur`.
     fn evaluate(&self, prev: &[f64], cur: &[f64]) -> Outcome;
+
+    /// A fresh memo for states of `space` given by their dense index
+    /// ([`StateSpace::index`]), or `None` (the default) when this reward is not a function of
+    /// those indices or gains nothing from one.
+    fn memo(&self, space: &StateSpace) -> Option<StateMemo> {
+        let _ = space;
+        None
+    }
+
+    /// [`evaluate`](Self::evaluate), where `s_prev` and `s_cur` are the indices of `prev` and
+    /// `cur` in the space `memo` was made for by this reward's [`memo`](Self::memo).
+    fn evaluate_at(&self, memo: &mut StateMemo, prev: &[f64], cur: &[f64], s_prev: u64, s_cur: u64) -> Outcome {
+        let _ = (memo, s_prev, s_cur);
+        self.evaluate(prev, cur)
+    }
+}
+
+/// Per-state values a reward remembers during one trial: `d(S, G)` by the state's dense index.
+///
+/// With rewards on the learning state (the default, [`RewardOn::LearningState`]) the distance of
+/// Equations 4–6 reads each attribute as its bin's representative, so it is a function of the
+/// state's index: computed on the first visit, looked up afterwards (a trial of 25,000 steps
+/// visits ~3,000–4,000 of Section 4's 46,656 states). Dense storage, one `f64` per state of the
+/// space (373 KB for Section 4's), bounded by [`StateMemo::MAX_STATES`]; larger spaces evaluate
+/// every step.
+/// Achievement (Equation 7) depends on the pair of states: a direct-mapped cache keyed by the
+/// pair holds its event distance ([`StateMemo::for_events`]). Rewards on the state vector keep
+/// their per-step computation (exact values, nothing to share).
+#[derive(Debug, Clone)]
+pub struct StateMemo {
+    /// `d(S, G)` per state index; NaN where not computed yet.
+    distance: Vec<f64>,
+    /// Events: a direct-mapped cache of `(S_{t−1}, S_t) → (d(E_t, G), counts)`.
+    events: Vec<EventSlot>,
+}
+
+/// One slot of the event cache; `prev == u64::MAX` marks it empty.
+#[derive(Debug, Clone, Copy)]
+struct EventSlot {
+    prev: u64,
+    cur: u64,
+    d: f64,
+    counts: bool,
+}
+
+impl StateMemo {
+    /// The largest space (in states) a memo is made for: 2²⁰, 8 MiB of distances.
+    pub const MAX_STATES: u64 = 1 << 20;
+
+    /// Slots of the event cache (2¹², 128 KiB): a trial's transitions repeat a few thousand
+    /// pairs of states most of the time.
+    const EVENT_SLOTS: usize = 1 << 12;
+
+    /// A memo of per-state distances for a space of `states` states, or `None` beyond
+    /// [`StateMemo::MAX_STATES`].
+    pub fn new(states: u64) -> Option<Self> {
+        (states <= Self::MAX_STATES).then(|| StateMemo {
+            distance: vec![f64::NAN; states as usize],
+            events: vec![],
+        })
+    }
+
+    /// A memo of event distances by the pair of states (any size of space): a cache, so a
+    /// pair evicted by another is computed again.
+    pub fn for_events() -> Self {
+        StateMemo {
+            distance: vec![],
+            events: vec![
+                EventSlot {
+                    prev: u64::MAX,
+                    cur: 0,
+                    d: 0.0,
+                    counts: false,
+                };
+                Self::EVENT_SLOTS
+            ],
+        }
+    }
+
+    /// The event value remembered for the pair `(prev, cur)`, computed by `f` when not cached.
+    #[inline]
+    pub fn event(&mut self, prev: u64, cur: u64, f: impl FnOnce() -> (f64, bool)) -> (f64, bool) {
+        let h = (prev.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ cur).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        let Some(slot) = self.events.get_mut((h >> 52) as usize) else {
+            return f();
+        };
+        if slot.prev == prev && slot.cur == cur {
+            return (slot.d, slot.counts);
+        }
+        let (d, counts) = f();
+        *slot = EventSlot { prev, cur, d, counts };
+        (d, counts)
+    }
+
+    /// The value remembered for state `s`, computed by `f` on the first call.
+    #[inline]
+    pub fn distance(&mut self, s: u64, f: impl FnOnce() -> f64) -> f64 {
+        match self.distance.get_mut(s as usize) {
+            Some(d) if !d.is_nan() => *d,
+            Some(d) => {
+                *d = f();
+                *d
+            }
+            None => f(),
+        }
+    }
 }
 
 /// How one transition stands against one goal: [`Primitive::judge`].
@@ -482,18 +594,45 @@ impl Primitive {
         let p = &self.params;
         let rho = p.rho;
         match self.ty {
-            GoalType::Maintenance => {
-                let d = self.distance_to(cur); // Eq. 4
-                Judgement::new(d < rho, d < rho)
+            GoalType::Maintenance => self.judge_distances(f64::NAN, self.distance_to(cur)),
+            GoalType::Approach | GoalType::Avoidance => {
+                self.judge_distances(self.distance_to(prev), self.distance_to(cur))
             }
-            GoalType::Approach => {
-                let d = self.distance_to(cur);
-                let d0 = self.distance_to(prev);
-                Judgement::new(d < d0 && d > rho, d < rho) // Eq. 5
+            GoalType::Achievement => {
+                let (d, changed) = self.event(prev, cur);
+                Judgement::new(d < rho && changed, d < rho)
             }
-            GoalType::Avoidance => {
-                let d = self.distance_to(cur);
-                let d0 = self.distance_to(prev);
+        }
+    }
+
+    /// Achievement's `d(E_t, G)` (Equation 7, with `E_t = S_t − S_{t−1}` of the vectors as the
+    /// reward reads them) and whether the event counts ([`EventSteps`]).
+    #[inline]
+    fn event(&self, prev: &[f64], cur: &[f64]) -> (f64, bool) {
+        let (p, v) = (&self.params, &self.view);
+        let d = p.distance.event_with(
+            self.active.iter().copied(),
+            |i| v.get(prev, i),
+            |i| v.get(cur, i),
+            &self.goal,
+            &self.angles,
+        );
+        let changed = p.events == EventSteps::Every || (0..cur.len()).any(|i| v.get(prev, i) != v.get(cur, i));
+        (d, changed)
+    }
+}
+
+impl Primitive {
+    /// Equations 4–6 from the distances `d0 = d(S_{t−1}, G)` and `d = d(S_t, G)` (maintenance
+    /// reads `d` only). Not for achievement, which measures the event.
+    #[inline]
+    fn judge_distances(&self, d0: f64, d: f64) -> Judgement {
+        let rho = self.params.rho;
+        match self.ty {
+            GoalType::Maintenance => Judgement::new(d < rho, d < rho), // Eq. 4
+            GoalType::Approach => Judgement::new(d < d0 && d > rho, d < rho), // Eq. 5
+            // Avoidance (achievement never comes here: `judge` measures its event).
+            _ => {
                 let ok = match self.avoidance {
                     AvoidanceMode::Combined => d > d0 && d0 > rho, // Eq. 6
                     AvoidanceMode::MovingAway => d > d0,
@@ -501,19 +640,15 @@ impl Primitive {
                 };
                 Judgement::new(ok, d < rho)
             }
-            GoalType::Achievement => {
-                let v = &self.view;
-                // Eq. 7, with E_t = S_t − S_{t−1} of the vectors as the reward reads them.
-                let d = p.distance.event_with(
-                    self.active.iter().copied(),
-                    |i| v.get(prev, i),
-                    |i| v.get(cur, i),
-                    &self.goal,
-                    &self.angles,
-                );
-                let changed = p.events == EventSteps::Every || (0..cur.len()).any(|i| v.get(prev, i) != v.get(cur, i));
-                Judgement::new(d < rho && changed, d < rho)
-            }
+        }
+    }
+
+    #[inline]
+    fn outcome(&self, Judgement { success, within }: Judgement) -> Outcome {
+        Outcome {
+            reward: if success { self.params.sigma } else { self.params.phi },
+            success,
+            within,
         }
     }
 }
@@ -521,12 +656,39 @@ impl Primitive {
 impl RewardFunction for Primitive {
     #[inline]
     fn evaluate(&self, prev: &[f64], cur: &[f64]) -> Outcome {
-        let Judgement { success, within } = self.judge(prev, cur);
-        Outcome {
-            reward: if success { self.params.sigma } else { self.params.phi },
-            success,
-            within,
+        self.outcome(self.judge(prev, cur))
+    }
+
+    /// A memo of `d(S, G)` per state when the reward reads the learning state of `space` itself
+    /// (the same bins) and the goal is a state ([`StateMemo`]).
+    fn memo(&self, space: &StateSpace) -> Option<StateMemo> {
+        let same_bins =
+            self.view.bins.as_ref().is_some_and(|b| {
+                b.len() == space.len() && b.iter().zip(&space.attributes).all(|(b, a)| *b == a.binning)
+            });
+        if !same_bins {
+            None
+        } else if self.ty == GoalType::Achievement {
+            Some(StateMemo::for_events())
+        } else {
+            StateMemo::new(space.num_states())
         }
+    }
+
+    #[inline]
+    fn evaluate_at(&self, memo: &mut StateMemo, prev: &[f64], cur: &[f64], s_prev: u64, s_cur: u64) -> Outcome {
+        if self.ty == GoalType::Achievement {
+            let (d, counts) = memo.event(s_prev, s_cur, || self.event(prev, cur));
+            let rho = self.params.rho;
+            return self.outcome(Judgement::new(d < rho && counts, d < rho));
+        }
+        let d = memo.distance(s_cur, || self.distance_to(cur));
+        let d0 = if self.ty == GoalType::Maintenance {
+            f64::NAN
+        } else {
+            memo.distance(s_prev, || self.distance_to(prev))
+        };
+        self.outcome(self.judge_distances(d0, d))
     }
 }
 
@@ -745,5 +907,73 @@ mod tests {
             ..Default::default()
         });
         assert!(e.contains("weights"), "{e}");
+    }
+
+    #[test]
+    fn the_state_memo_gives_the_very_outcomes_of_evaluate() {
+        // A random walk in the small arena (walls, sensors and speeds all change), every goal
+        // type on the learning state, with and without the memo: the same outcome at every step.
+        use crate::env::{ActionSet, Environment, EpuckEnv};
+        use goalrl_sim::{Arena, EpuckParams, Simulator};
+        let space = StateSpace::section4();
+        let sim = Simulator::new(Arena::preset("small-25cm").unwrap(), EpuckParams::default()).unwrap();
+        let mut env = EpuckEnv::new(sim, space.clone(), ActionSet::section4(), 3).unwrap();
+        let goal = vec![1.6, 1.6, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+        let rewards: Vec<Primitive> = [GoalType::Maintenance, GoalType::Approach, GoalType::Avoidance]
+            .into_iter()
+            .map(|ty| Primitive::new(ty, goal.clone(), RewardParams::default(), &space).unwrap())
+            .chain([
+                Primitive::new(GoalType::Avoidance, goal.clone(), RewardParams::default(), &space)
+                    .unwrap()
+                    .with_avoidance(AvoidanceMode::MovingAway),
+            ])
+            .chain([
+                // Events: "right wheel speeds up" (common), and one that needs the pair's change.
+                Primitive::new(
+                    GoalType::Achievement,
+                    vec![1.4, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+                    RewardParams::default(),
+                    &space,
+                )
+                .unwrap(),
+                Primitive::new(
+                    GoalType::Achievement,
+                    vec![0.0; 9],
+                    RewardParams {
+                        events: EventSteps::OnChange,
+                        ..RewardParams::default()
+                    },
+                    &space,
+                )
+                .unwrap(),
+            ])
+            .collect();
+        let mut memos: Vec<StateMemo> = rewards.iter().map(|r| r.memo(&space).expect("a memo")).collect();
+        let mut rng = crate::rng::rng(9);
+        let (mut prev, mut s) = (env.observation().to_vec(), env.state_index());
+        let mut successes = [0u32; 6];
+        for _ in 0..20_000 {
+            env.step(crate::rng::below(&mut rng, 5) as usize);
+            let (cur, s2) = (env.observation().to_vec(), env.state_index());
+            for (k, (r, m)) in rewards.iter().zip(&mut memos).enumerate() {
+                let o = r.evaluate_at(m, &prev, &cur, s, s2);
+                assert_eq!(o, r.evaluate(&prev, &cur));
+                successes[k] += o.success as u32;
+            }
+            (prev, s) = (cur, s2);
+        }
+        assert!(
+            successes.iter().all(|&n| n > 0),
+            "every reward is met sometimes: {successes:?}"
+        );
+        // No memo where the distance is not a function of the index.
+        let sv = Primitive::new(GoalType::Maintenance, goal.clone(), sv(), &space).unwrap();
+        assert!(sv.memo(&space).is_none(), "on the state vector");
+        let ev = Primitive::new(GoalType::Achievement, goal, RewardParams::default(), &space).unwrap();
+        assert!(ev.memo(&space).is_some(), "achievement caches pairs");
+        assert!(
+            rewards[0].memo(&StateSpace::section5()).is_none(),
+            "another space's indices"
+        );
     }
 }

@@ -179,10 +179,15 @@ struct Entry {
 }
 
 /// A state in which at least one action was taken, with the mask of those actions.
+///
+/// `base` (`id · A`, the state's first entry) and `count` (the mask's population) are kept
+/// beside the mask, so that a planning sample reads one 16-byte record and no lookup table or
+/// multiply stands between drawing the state and loading its entry.
 #[derive(Debug, Clone, Copy)]
 struct Observed {
     mask: u64,
-    id: u32,
+    base: u32,
+    count: u32,
 }
 
 /// Compact ids of the states seen, numbered in order of first sight (shared by [`DynaQ`] and
@@ -510,12 +515,17 @@ impl DynaQ {
         let slot = self.slot[i as usize];
         if slot == u32::MAX {
             self.slot[i as usize] = self.observed.len() as u32;
-            self.observed.push(Observed { mask: 1 << a, id: i });
+            self.observed.push(Observed {
+                mask: 1 << a,
+                base: i * self.num_actions as u32,
+                count: 1,
+            });
             self.pairs.push(k as u32);
         } else {
             let o = &mut self.observed[slot as usize];
             if o.mask & (1 << a) == 0 {
                 o.mask |= 1 << a;
+                o.count += 1;
                 self.pairs.push(k as u32);
             }
         }
@@ -584,22 +594,19 @@ impl DynaQ {
                 let x = rand::Rng::next_u64(rng);
                 let len = self.observed.len() as u32;
                 let si = lemire((x >> 32) as u32, len).unwrap_or_else(|| below(rng, len));
-                let Observed { id, mask } = self.observed[si as usize];
+                let Observed { mask, base, count } = self.observed[si as usize];
                 let chosen = if na <= 8 {
-                    let m = mask as u8 as usize;
-                    let count = NTH_BIT[m][8] as u32;
                     let pick = if count > 1 {
                         lemire(x as u32, count).unwrap_or_else(|| below(rng, count))
                     } else {
                         0
                     };
-                    NTH_BIT[m][pick as usize] as usize
+                    NTH_BIT[mask as u8 as usize][pick as usize] as usize
                 } else {
-                    let count = mask.count_ones();
                     let pick = if count > 1 { below(rng, count) } else { 0 };
                     nth_set_bit(mask, pick)
                 };
-                id as usize * na + chosen
+                base as usize + chosen
             }
             Planning::UniformPairs => self.pairs[below(rng, self.pairs.len() as u32) as usize] as usize,
         }

@@ -45,15 +45,19 @@ where
     let mut score = Score::new(steps, curve_window);
     // Distances per learning state, when the reward offers to remember them (the same outcomes).
     let mut memo = reward.memo(env.space());
+    let mut ids = Ids::new(env.space(), memo.is_some());
+    let mut id = ids.of(s);
     for t in 0..steps {
         let a = agent.act(s, t, steps, rng);
         env.step(a);
         let cur = env.observation();
         let s2 = env.state_index();
+        let id2 = ids.of(s2);
         let outcome = match memo.as_mut() {
-            Some(m) => reward.evaluate_at(m, &prev, cur, s, s2),
+            Some(m) => reward.evaluate_at(m, &prev, cur, id, id2),
             None => reward.evaluate(&prev, cur),
         };
+        id = id2;
         agent.learn(s, a, outcome.reward, s2, rng);
         score.push(t, &outcome);
         prev.copy_from_slice(cur);
@@ -89,6 +93,8 @@ where
     let mut s = env.state_index();
     let mut scores: Vec<Score> = rewards.iter().map(|&(_, w)| Score::new(steps, w)).collect();
     let mut memos: Vec<_> = rewards.iter().map(|(r, _)| r.memo(env.space())).collect();
+    let mut ids = Ids::new(env.space(), memos.iter().any(Option::is_some));
+    let mut id = ids.of(s);
     let mut outcomes = vec![
         Outcome {
             reward: 0.0,
@@ -102,19 +108,50 @@ where
         env.step(a);
         let cur = env.observation();
         let s2 = env.state_index();
+        let id2 = ids.of(s2);
         for (k, ((r, _), memo)) in rewards.iter().zip(&mut memos).enumerate() {
             let o = match memo.as_mut() {
-                Some(m) => r.evaluate_at(m, &prev, cur, s, s2),
+                Some(m) => r.evaluate_at(m, &prev, cur, id, id2),
                 None => r.evaluate(&prev, cur),
             };
             scores[k].push(t, &o);
             outcomes[k] = o;
         }
+        id = id2;
         prev.copy_from_slice(cur);
         s = s2;
         on_step(t, env, &outcomes);
     }
     scores.into_iter().map(|sc| sc.finish(steps)).collect()
+}
+
+/// Compact ids of a trial's learning states (first visit first), for the reward memos: a memo
+/// then holds one value per state visited. Nothing is interned when no memo is used.
+struct Ids {
+    map: Option<crate::dynaq::StateIds>,
+    next: u32,
+}
+
+impl Ids {
+    fn new(space: &crate::space::StateSpace, used: bool) -> Self {
+        Ids {
+            map: used.then(|| crate::dynaq::StateIds::new(space.num_states())),
+            next: 0,
+        }
+    }
+
+    #[inline]
+    fn of(&mut self, s: u64) -> u64 {
+        let Some(map) = self.map.as_mut() else {
+            return s;
+        };
+        if let Some(id) = map.dense_hit(s) {
+            return u64::from(id);
+        }
+        let (id, new) = map.get_or_insert(s, self.next);
+        self.next += new as u32;
+        u64::from(id)
+    }
 }
 
 /// The metrics and the learning curve of one reward over a trial, step by step.

@@ -377,36 +377,40 @@ pub trait RewardFunction: Sync {
     /// The reward for moving from `prev` to `cur`.
     fn evaluate(&self, prev: &[f64], cur: &[f64]) -> Outcome;
 
-    /// A fresh memo for states of `space` given by their dense index
-    /// ([`StateSpace::index`]), or `None` (the default) when this reward is not a function of
-    /// those indices or gains nothing from one.
+    /// A fresh memo for states of `space` given by ids of their learning states (see
+    /// [`evaluate_at`](Self::evaluate_at)), or `None` (the default) when this reward is not a
+    /// function of the learning states or gains nothing from one.
     fn memo(&self, space: &StateSpace) -> Option<StateMemo> {
         let _ = space;
         None
     }
 
-    /// [`evaluate`](Self::evaluate), where `s_prev` and `s_cur` are the indices of `prev` and
-    /// `cur` in the space `memo` was made for by this reward's [`memo`](Self::memo).
+    /// [`evaluate`](Self::evaluate), where `s_prev` and `s_cur` are ids of the learning states
+    /// of `prev` and `cur` in the space `memo` was made for by this reward's
+    /// [`memo`](Self::memo): equal ids for equal learning states, different ids for different
+    /// ones, within one memo's life (a trial).
     fn evaluate_at(&self, memo: &mut StateMemo, prev: &[f64], cur: &[f64], s_prev: u64, s_cur: u64) -> Outcome {
         let _ = (memo, s_prev, s_cur);
         self.evaluate(prev, cur)
     }
 }
 
-/// Per-state values a reward remembers during one trial: `d(S, G)` by the state's dense index.
+/// Per-state values a reward remembers during one trial: `d(S, G)` by the state's id.
 ///
 /// With rewards on the learning state (the default, [`RewardOn::LearningState`]) the distance of
 /// Equations 4–6 reads each attribute as its bin's representative, so it is a function of the
-/// state's index: computed on the first visit, looked up afterwards (a trial of 25,000 steps
-/// visits ~3,000–4,000 of Section 4's 46,656 states). Dense storage, one `f64` per state of the
-/// space (373 KB for Section 4's), bounded by [`StateMemo::MAX_STATES`]; larger spaces evaluate
-/// every step.
+/// learning state: computed on the first visit, looked up afterwards (a trial of 25,000 steps
+/// visits ~3,000–4,000 of Section 4's 46,656 states). The caller names states by compact ids,
+/// numbered in order of first visit within the trial ([`run_trial`](crate::trial::run_trial)
+/// and [`run_walk`](crate::trial::run_walk) intern the space's dense indices), so a memo holds
+/// one `f64` per state *visited* — a walk scored for a hundred rows keeps a hundred small memos,
+/// not a hundred tables of the whole space — and spaces of any size are memoised.
 /// Achievement (Equation 7) depends on the pair of states: a direct-mapped cache keyed by the
 /// pair holds its event distance ([`StateMemo::for_events`]). Rewards on the state vector keep
 /// their per-step computation (exact values, nothing to share).
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Default)]
 pub struct StateMemo {
-    /// `d(S, G)` per state index; NaN where not computed yet.
+    /// `d(S, G)` per state id; NaN where not computed yet.
     distance: Vec<f64>,
     /// Events: a direct-mapped cache of `(S_{t−1}, S_t) → (d(E_t, G), counts)`.
     events: Vec<EventSlot>,
@@ -422,21 +426,14 @@ struct EventSlot {
 }
 
 impl StateMemo {
-    /// The largest space (in states) a memo is made for: 2²⁰, 8 MiB of distances.
-    pub const MAX_STATES: u64 = 1 << 20;
+    /// A memo of per-state distances, empty; it grows with the ids it is asked for.
+    pub fn new() -> Self {
+        StateMemo::default()
+    }
 
     /// Slots of the event cache (2¹², 128 KiB): a trial's transitions repeat a few thousand
     /// pairs of states most of the time.
     const EVENT_SLOTS: usize = 1 << 12;
-
-    /// A memo of per-state distances for a space of `states` states, or `None` beyond
-    /// [`StateMemo::MAX_STATES`].
-    pub fn new(states: u64) -> Option<Self> {
-        (states <= Self::MAX_STATES).then(|| StateMemo {
-            distance: vec![f64::NAN; states as usize],
-            events: vec![],
-        })
-    }
 
     /// A memo of event distances by the pair of states (any size of space): a cache, so a
     /// pair evicted by another is computed again.
@@ -470,17 +467,20 @@ impl StateMemo {
         (d, counts)
     }
 
-    /// The value remembered for state `s`, computed by `f` on the first call.
+    /// The value remembered for the state of id `s`, computed by `f` on the first call.
     #[inline]
     pub fn distance(&mut self, s: u64, f: impl FnOnce() -> f64) -> f64 {
-        match self.distance.get_mut(s as usize) {
-            Some(d) if !d.is_nan() => *d,
-            Some(d) => {
-                *d = f();
-                *d
+        let i = s as usize;
+        if let Some(&d) = self.distance.get(i) {
+            if !d.is_nan() {
+                return d;
             }
-            None => f(),
+        } else {
+            self.distance.resize(i + 1, f64::NAN);
         }
+        let d = f();
+        self.distance[i] = d;
+        d
     }
 }
 
@@ -671,7 +671,7 @@ impl RewardFunction for Primitive {
         } else if self.ty == GoalType::Achievement {
             Some(StateMemo::for_events())
         } else {
-            StateMemo::new(space.num_states())
+            Some(StateMemo::new())
         }
     }
 

@@ -5,29 +5,50 @@
 # target/, and run pytest; then the sweeps' Ray backend against a real Ray cluster started on
 # loopback for the purpose and stopped whatever happens (.ci/with-ray-cluster). Needs a Rust
 # toolchain and Python 3.9 or newer (python3, or $PYTHON); the Python packages (Ray among them)
-# come from PyPI into target/venv. GOALRL_SKIP_RAY=1 leaves the Ray part out.
+# come from PyPI into target/venv, at the versions pinned in crates/goalrl-py/constraints.txt
+# (how to refresh it: its first lines). GOALRL_SKIP_RAY=1 leaves the Ray part out.
+#
+# One build serves everything: the workspace-hack crate (crates/goalrl-hack) gives the main
+# command, the tests and the wheel one feature set, so after `cargo run --release -p goalrl-cli`
+# this compiles only the test targets, the examples, the dev-dependencies and the goalrl-py
+# cdylib with PyO3 (.ci/check-shared-build checks it).
 set -euo pipefail
 cd "$(dirname "$0")"
 if ! command -v cargo >/dev/null 2>&1 && [ -x "$HOME/.cargo/bin/cargo" ]; then export PATH="$HOME/.cargo/bin:$PATH"; fi
 
-cargo test --release
-
+mkdir -p target
 python=${PYTHON:-python3}
 venv=target/venv
-if [ ! -x "$venv/bin/python" ]; then
-  "$python" -m venv "$venv"
-fi
+constraints=crates/goalrl-py/constraints.txt
+packages=(maturin gymnasium numpy pytest pandas)
+if [ "${GOALRL_SKIP_RAY:-0}" != 1 ]; then packages+=(ray); fi
 pip_install() { "$venv/bin/python" -m pip install --quiet --disable-pip-version-check "$@"; }
-pip_install maturin gymnasium numpy pytest pandas
+# The Python packages download and install while cargo compiles and runs the Rust tests.
+(
+  if [ ! -x "$venv/bin/python" ]; then "$python" -m venv "$venv"; fi
+  pip_install -c "$constraints" "${packages[@]}"
+) > target/pip-install.log 2>&1 &
+pip_pid=$!
+
+status=0
+cargo test --release || status=$?
+if ! wait "$pip_pid"; then
+  cat target/pip-install.log >&2
+  echo "test.sh: installing the Python packages failed (log above)" >&2
+  exit 1
+fi
+[ "$status" = 0 ] || exit "$status"
+
 rm -rf target/wheels
-"$venv/bin/maturin" build --release --manifest-path crates/goalrl-py/Cargo.toml --out target/wheels
+# -i: the venv's Python, so that PyO3's build scripts see the same interpreter every time.
+"$venv/bin/maturin" build --release -i "$venv/bin/python" --manifest-path crates/goalrl-py/Cargo.toml \
+  --out target/wheels
 "$venv/bin/python" -m pip install --quiet --disable-pip-version-check --force-reinstall --no-deps target/wheels/goalrl-*.whl
 # The experiment test compares goalrl.run with this binary's results.json (built by cargo test).
 export GOALRL_CLI="$PWD/target/release/goalrl"
 "$venv/bin/python" -m pytest -q -m "not ray" crates/goalrl-py/tests
 
 if [ "${GOALRL_SKIP_RAY:-0}" != 1 ]; then
-  pip_install ray
   # A local head node with 2 CPUs on 127.0.0.1; the tests run sweeps on it through Python and the
   # command line and compare them with local runs, kill a worker and a driver mid-sweep.
   .ci/with-ray-cluster "$venv" "$venv/bin/python" -m pytest -q -m ray crates/goalrl-py/tests

@@ -52,6 +52,7 @@ impl OutDir {
             );
         }
         std::fs::create_dir_all(root).map_err(|e| out_error(root, "create the folder", &e))?;
+        check_inside(root)?;
         let path = root.join(LOCK);
         let mut file = std::fs::OpenOptions::new()
             .read(true)
@@ -158,7 +159,86 @@ pub fn under(root: &Path, rel: &Path) -> Result<PathBuf> {
             root.display()
         );
     }
+    // Nothing inside --out may be a link: a `tables` or `figures/<id>` folder linked elsewhere
+    // would put the outputs there (--out itself may be one: the user chose it).
+    let mut at = root.to_path_buf();
+    for c in rel.components() {
+        at.push(c);
+        if std::fs::symlink_metadata(&at).is_ok_and(|m| m.file_type().is_symlink()) {
+            bail!(
+                "{}: is a symbolic link inside --out {}; goalrl writes only inside its output folder; fix: remove the \
+                 link (or give another --out)",
+                at.display(),
+                root.display()
+            );
+        }
+    }
     Ok(root.join(rel))
+}
+
+/// What goalrl keeps directly inside an output folder: files, then folders. Each that exists must
+/// be what it should be — not a link, a device or a FIFO — before the folder is locked or read:
+/// otherwise the lock, the journal or the results would be written (or read) elsewhere, or a
+/// FIFO would hang the run (docs/LIMITS.md, "What may be inside --out").
+const INSIDE_FILES: [&str; 10] = [
+    LOCK,
+    "journal.jsonl",
+    "journal.jsonl.lock",
+    "results.json",
+    "timing.json",
+    "report.md",
+    "report.html",
+    "shard.json",
+    "sweep.csv",
+    "summary.csv",
+];
+const INSIDE_FOLDERS: [&str; 2] = ["tables", "figures"];
+
+/// Checks [`INSIDE_FILES`] and [`INSIDE_FOLDERS`] in `root` (and the per-experiment folders of
+/// `figures/`) without following links.
+fn check_inside(root: &Path) -> Result<()> {
+    let bad = |p: &Path, what: &str, want: &str| {
+        anyhow::anyhow!(
+            "--out {}: {} is {what}, where goalrl keeps {want}; fix: remove it (goalrl makes it again), or give another --out",
+            root.display(),
+            p.display()
+        )
+    };
+    let kind = |t: std::fs::FileType| {
+        if t.is_symlink() {
+            "a symbolic link"
+        } else if t.is_dir() {
+            "a folder"
+        } else if t.is_file() {
+            "a file"
+        } else {
+            "a device, FIFO or socket"
+        }
+    };
+    for name in INSIDE_FILES {
+        let p = root.join(name);
+        if let Ok(m) = std::fs::symlink_metadata(&p) {
+            if !m.file_type().is_file() {
+                return Err(bad(&p, kind(m.file_type()), "a regular file"));
+            }
+        }
+    }
+    for name in INSIDE_FOLDERS {
+        let p = root.join(name);
+        if let Ok(m) = std::fs::symlink_metadata(&p) {
+            if !m.file_type().is_dir() {
+                return Err(bad(&p, kind(m.file_type()), "a folder"));
+            }
+        }
+    }
+    if let Ok(entries) = std::fs::read_dir(root.join("figures")) {
+        for e in entries.flatten() {
+            if e.file_type().is_ok_and(|t| t.is_symlink()) {
+                return Err(bad(&e.path(), "a symbolic link", "an experiment's figures"));
+            }
+        }
+    }
+    Ok(())
 }
 
 /// The pid of a temporary `.NAME.tmpPID`, if `name` is one.

@@ -128,11 +128,9 @@ pub fn write_atomic_with(path: &Path, fill: impl FnOnce(&mut dyn Write) -> std::
     let Some(name) = name else {
         bail!("{}: not a file path", path.display())
     };
-    if path.is_dir() {
-        bail!("{}: is a folder, not a file", path.display());
-    }
+    regular_or_absent(path)?;
     let tmp = path.with_file_name(format!(".{name}.tmp{}", std::process::id()));
-    let f = std::fs::File::create(&tmp).with_context(|| format!("creating {}", tmp.display()))?;
+    let f = create_new(&tmp)?;
     let mut w = std::io::BufWriter::new(f);
     let written = fill(&mut w).and_then(|_| w.flush());
     if let Err(e) = written {
@@ -146,10 +144,94 @@ pub fn write_atomic_with(path: &Path, fill: impl FnOnce(&mut dyn Write) -> std::
     Ok(())
 }
 
+/// Refuses a destination that exists and is not a regular file: a folder, a symbolic link, a
+/// device, a FIFO or a socket. An atomic write renames its temporary over the destination, so
+/// it would replace the node itself (run as root, `--out /dev/null` replaced the system's
+/// `/dev/null` with a CSV) or the link instead of writing where it points. Read without
+/// following links (`symlink_metadata`).
+pub fn regular_or_absent(path: &Path) -> Result<()> {
+    let Ok(m) = std::fs::symlink_metadata(path) else {
+        return Ok(());
+    };
+    let t = m.file_type();
+    if t.is_file() {
+        return Ok(());
+    }
+    let what = if t.is_dir() {
+        "a folder"
+    } else if t.is_symlink() {
+        "a symbolic link"
+    } else {
+        "a device, FIFO or socket"
+    };
+    bail!(
+        "{}: is {what}, not a regular file: goalrl writes a new file and renames it into place, which would replace \
+         it; fix: give the path of a regular file, or of one that does not exist yet",
+        path.display()
+    )
+}
+
+/// Creates `tmp` for writing, never through what is already there: a stale temporary (or a
+/// link planted in its place) is removed first — the link itself, not what it points to — and
+/// the file is created exclusively (`O_CREAT | O_EXCL`, which follows no link).
+fn create_new(tmp: &Path) -> Result<std::fs::File> {
+    if std::fs::symlink_metadata(tmp).is_ok_and(|m| !m.is_dir()) {
+        std::fs::remove_file(tmp).with_context(|| format!("removing the stale {}", tmp.display()))?;
+    }
+    std::fs::OpenOptions::new()
+        .write(true)
+        .create_new(true)
+        .open(tmp)
+        .with_context(|| format!("creating {}", tmp.display()))
+}
+
 /// Checks a similarity threshold given as a flag.
 pub fn unit_interval(flag: &str, v: f64) -> Result<()> {
     if !(v.is_finite() && (0.0..=1.0).contains(&v)) {
         bail!("{flag} {v}: a vigilance is a similarity threshold in [0, 1]; fix: give e.g. {flag} 0.85 (higher: more clusters)");
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[cfg(unix)]
+    #[test]
+    fn atomic_writes_refuse_links_and_special_files_and_never_write_through_a_planted_temporary() {
+        let d = std::env::temp_dir().join(format!("goalrl-atomic-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&d);
+        std::fs::create_dir_all(&d).unwrap();
+        let elsewhere = d.join("elsewhere.txt");
+        std::fs::write(&elsewhere, "keep").unwrap();
+        // A link as the destination: refused, the link and its target as they were.
+        let link = d.join("link.csv");
+        std::os::unix::fs::symlink(&elsewhere, &link).unwrap();
+        let e = write_atomic(&link, b"new").unwrap_err().to_string();
+        assert!(e.contains("symbolic link") && e.contains("fix"), "{e}");
+        assert!(std::fs::symlink_metadata(&link).unwrap().file_type().is_symlink());
+        // A FIFO as the destination: refused at once (not opened, so no hang), still a FIFO.
+        let fifo = d.join("fifo.csv");
+        assert!(std::process::Command::new("mkfifo")
+            .arg(&fifo)
+            .status()
+            .unwrap()
+            .success());
+        let e = write_atomic(&fifo, b"new").unwrap_err().to_string();
+        assert!(e.contains("FIFO"), "{e}");
+        assert!(!std::fs::symlink_metadata(&fifo).unwrap().file_type().is_file());
+        // A link planted where this process's temporary goes: removed, not written through.
+        let out = d.join("results.json");
+        let tmp = d.join(format!(".results.json.tmp{}", std::process::id()));
+        std::os::unix::fs::symlink(&elsewhere, &tmp).unwrap();
+        write_atomic(&out, b"results").unwrap();
+        assert_eq!(std::fs::read_to_string(&out).unwrap(), "results");
+        assert_eq!(std::fs::read_to_string(&elsewhere).unwrap(), "keep");
+        assert!(std::fs::symlink_metadata(&tmp).is_err());
+        // A regular file is replaced, as always.
+        write_atomic(&out, b"again").unwrap();
+        assert_eq!(std::fs::read_to_string(&out).unwrap(), "again");
+        std::fs::remove_dir_all(&d).unwrap();
+    }
 }

@@ -344,3 +344,120 @@ fn an_edited_journal_line_is_dropped_with_a_warning_and_rerun() {
     assert_eq!(first, second, "the dropped trial reran to the same result");
     assert!(files_under(&out).iter().all(|p| p.starts_with(&out)));
 }
+
+/// `goalrl ARGS…` with a bound; asserts exit 2 within seconds, and the message holding `words`.
+#[cfg(unix)]
+fn refused_args(args: &[&std::ffi::OsStr], words: &[&str]) -> String {
+    let mut c = goalrl();
+    c.args(args);
+    let r = bounded(c, QUICK);
+    let err = r.stderr();
+    assert_eq!(r.code(), Some(2), "{err}");
+    assert!(r.elapsed < Duration::from_secs(5), "took {:?}", r.elapsed);
+    for w in words {
+        assert!(err.contains(w), "`{w}` not in: {err}");
+    }
+    err
+}
+
+#[cfg(unix)]
+#[test]
+fn an_atomic_write_refuses_a_fifo_or_a_link_instead_of_replacing_it() {
+    // Issue 24, item 1: the rename of the temporary replaced a device node or a FIFO (as root,
+    // `--out /dev/null` replaced /dev/null). A FIFO stands in for the device here.
+    let d = fresh("fifo-out");
+    let fifo = d.join("n");
+    assert!(std::process::Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .unwrap()
+        .success());
+    refused_args(
+        &[
+            "sim".as_ref(),
+            "--steps".as_ref(),
+            "10".as_ref(),
+            "--out".as_ref(),
+            fifo.as_os_str(),
+        ],
+        &["FIFO", "not a regular file", "fix"],
+    );
+    assert!(
+        !std::fs::symlink_metadata(&fifo).unwrap().file_type().is_file(),
+        "still a FIFO"
+    );
+    let target = write(&d, "elsewhere.svg", "keep");
+    let link = d.join("arena.svg");
+    std::os::unix::fs::symlink(&target, &link).unwrap();
+    refused_args(
+        &[
+            "arena".as_ref(),
+            "draw".as_ref(),
+            "maze".as_ref(),
+            "--out".as_ref(),
+            link.as_os_str(),
+        ],
+        &["symbolic link"],
+    );
+    assert_eq!(std::fs::read_to_string(&target).unwrap(), "keep");
+    assert!(std::fs::symlink_metadata(&link).unwrap().file_type().is_symlink());
+}
+
+#[cfg(unix)]
+#[test]
+fn links_and_fifos_inside_out_are_refused_before_any_work() {
+    // Issue 24, item 2: a journal, lock or output folder inside --out that links elsewhere was
+    // written through; a FIFO in the journal's place hung the run holding the lock.
+    let d = fresh("inside-out");
+    let exp = write(&d, "e.toml", MINI);
+    let elsewhere = write(&d, "elsewhere.txt", "keep");
+    let elsewhere_dir = d.join("elsewhere-dir");
+    std::fs::create_dir_all(&elsewhere_dir).unwrap();
+    let cases: [(&str, bool); 4] = [
+        ("journal.jsonl", false),
+        (".lock", false),
+        ("tables", true),
+        ("results.json", false),
+    ];
+    for (name, folder) in cases {
+        let out = d.join(format!("out-{}", name.trim_start_matches('.')));
+        std::fs::create_dir_all(&out).unwrap();
+        let target = if folder { &elsewhere_dir } else { &elsewhere };
+        std::os::unix::fs::symlink(target, out.join(name)).unwrap();
+        refused_args(
+            &["run".as_ref(), exp.as_os_str(), "--out".as_ref(), out.as_os_str()],
+            &[name, "symbolic link", "fix"],
+        );
+        assert_eq!(std::fs::read_to_string(&elsewhere).unwrap(), "keep", "{name}");
+        assert!(
+            files_under(&elsewhere_dir).is_empty(),
+            "{name}: nothing written through the link"
+        );
+    }
+    let out = d.join("out-fifo");
+    std::fs::create_dir_all(&out).unwrap();
+    assert!(std::process::Command::new("mkfifo")
+        .arg(out.join("journal.jsonl"))
+        .status()
+        .unwrap()
+        .success());
+    refused_args(
+        &["run".as_ref(), exp.as_os_str(), "--out".as_ref(), out.as_os_str()],
+        &["journal.jsonl", "FIFO"],
+    );
+    // A figures/<experiment> folder linked elsewhere, too.
+    let out = d.join("out-fig");
+    std::fs::create_dir_all(out.join("figures")).unwrap();
+    std::os::unix::fs::symlink(&elsewhere_dir, out.join("figures").join("mini")).unwrap();
+    refused_args(
+        &["run".as_ref(), exp.as_os_str(), "--out".as_ref(), out.as_os_str()],
+        &["symbolic link"],
+    );
+    assert!(files_under(&elsewhere_dir).is_empty());
+    // The same folders, plain, run.
+    let ok = d.join("out-ok");
+    let mut c = goalrl();
+    c.arg("run").arg(&exp).arg("--out").arg(&ok);
+    let r = bounded(c, Duration::from_secs(60));
+    assert_eq!(r.code(), Some(0), "{}", r.stderr());
+}

@@ -333,6 +333,7 @@ pub struct ExperimentSpec {
     #[serde(default, rename = "figure")]
     pub figures: Vec<FigureSpec>,
     /// Run the random-policy baseline beside every row (default true): the test of learning.
+    /// Rows of one environment share its walks (`goalrl::trial::run_walk`, docs/DEFINITIONS.md).
     #[serde(default = "yes")]
     pub baseline: bool,
     /// A sensitivity run, not one of the paper's artifacts: reported, but left out of the

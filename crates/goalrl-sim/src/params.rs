@@ -293,6 +293,34 @@ impl EpuckParams {
                 ),
             ));
         }
+        // Sensors sit on the body: a mount far off it (1e9 m) or NaN would cast rays from
+        // nowhere and defeat the distance cull. Within 10 body radii of the centre.
+        let on_body = |name: String, p: Vec2| {
+            let r = 10.0 * self.body_radius;
+            if p.x.is_finite() && p.y.is_finite() && p.norm() <= r {
+                Ok(())
+            } else {
+                Err((
+                    name,
+                    format!(
+                        "is ({}, {}): a sensor must sit within {r} m (10 body radii) of the centre",
+                        p.x, p.y
+                    ),
+                ))
+            }
+        };
+        for (i, m) in self.ir.mounts.iter().enumerate() {
+            on_body(format!("ir.mounts[{i}].pos"), m.pos)?;
+            if !m.heading.is_finite() {
+                return Err((
+                    format!("ir.mounts[{i}].heading"),
+                    format!("must be a finite angle, got {}", m.heading),
+                ));
+            }
+        }
+        for (i, g) in self.ground_mounts.iter().enumerate() {
+            on_body(format!("ground_mounts[{i}]"), *g)?;
+        }
         for w in self.ir.lookup.windows(2) {
             let increasing = w[0].0 < w[1].0 && w[0].0.is_finite() && w[1].0.is_finite();
             if !increasing || !w[1].1.is_finite() || !w[0].1.is_finite() {
@@ -319,6 +347,24 @@ mod tests {
         assert_eq!(ir.raw_value(0.07), 67.0);
         assert_eq!(ir.raw_value(1.0), 67.0);
         assert!((ir.max_range() - 0.07).abs() < 1e-12);
+    }
+
+    #[test]
+    fn sensors_must_sit_on_the_body() {
+        // Issue 24, item 6: a NaN ground mount and an IR mount at 1e9 m were accepted.
+        let mut p = EpuckParams::default();
+        p.ground_mounts[1] = Vec2::new(f64::NAN, 0.0);
+        assert_eq!(p.check().unwrap_err().0, "ground_mounts[1]");
+        let mut p = EpuckParams::default();
+        p.ir.mounts[3].pos = Vec2::new(1e9, 0.0);
+        let (field, problem) = p.check().unwrap_err();
+        assert!(
+            field == "ir.mounts[3].pos" && problem.contains("10 body radii"),
+            "{field}: {problem}"
+        );
+        let mut p = EpuckParams::default();
+        p.ir.mounts[0].heading = f64::INFINITY;
+        assert_eq!(p.check().unwrap_err().0, "ir.mounts[0].heading");
     }
 
     #[test]

@@ -116,6 +116,15 @@ fn metrics(spec: &ExperimentSpec, origin: &str) -> Result<()> {
                 "use M1 … M7",
             ));
         }
+        // Issue 24, item 6: a metric named twice gave the tables duplicate columns.
+        if let Some(j) = spec.metrics[..i].iter().position(|x| x == m) {
+            return Err(Error::invalid(
+                origin,
+                format!("metrics[{i}]"),
+                format!("`{m}` is listed already, as metrics[{j}]"),
+                "name each metric once",
+            ));
+        }
     }
     Ok(())
 }
@@ -799,6 +808,16 @@ mod tests {
         let rows = "id = \"r\"\narena = \"small-25cm\"\ngoals = \"paper-table1\"\nreward = \"maintenance\"\n[[row]]\ngoal = \"G1\"\nname = \"../up\"\n";
         assert!(err(rows).contains("row[0].name"), "{}", err(rows));
         Experiment::from_toml(&format!("{MINI}{}", figure("fig-2a.v1")), "x.toml", None).unwrap();
+    }
+
+    #[test]
+    fn a_metric_named_twice_is_refused() {
+        let e = err(&format!("{MINI}metrics = [\"M1\", \"M2\", \"M1\"]\n"));
+        assert!(
+            e.contains("metrics[2]") && e.contains("metrics[0]") && e.contains("fix"),
+            "{e}"
+        );
+        Experiment::from_toml(&format!("{MINI}metrics = [\"M1\", \"M2\"]\n"), "x.toml", None).unwrap();
     }
 
     #[test]

@@ -21,6 +21,13 @@ fn write(dir: &Path, name: &str, text: &str) -> std::path::PathBuf {
 fn refused(file: &Path, out: &Path, words: &[&str]) -> String {
     let mut c = goalrl();
     c.arg("run").arg(file).arg("--out").arg(out);
+    let err = refused_cmd(c, words);
+    assert!(!out.exists(), "nothing is written for a refused run");
+    err
+}
+
+/// Runs `c` with a bound; asserts exit 2 within seconds, and the message holding `words`.
+fn refused_cmd(c: std::process::Command, words: &[&str]) -> String {
     let r = bounded(c, QUICK);
     let err = r.stderr();
     assert_eq!(r.code(), Some(2), "{err}");
@@ -28,7 +35,6 @@ fn refused(file: &Path, out: &Path, words: &[&str]) -> String {
     for w in words {
         assert!(err.contains(w), "`{w}` not in: {err}");
     }
-    assert!(!out.exists(), "nothing is written for a refused run");
     err
 }
 
@@ -345,19 +351,12 @@ fn an_edited_journal_line_is_dropped_with_a_warning_and_rerun() {
     assert!(files_under(&out).iter().all(|p| p.starts_with(&out)));
 }
 
-/// `goalrl ARGS…` with a bound; asserts exit 2 within seconds, and the message holding `words`.
+/// `goalrl ARGS…`, refused ([`refused_cmd`]).
 #[cfg(unix)]
 fn refused_args(args: &[&std::ffi::OsStr], words: &[&str]) -> String {
     let mut c = goalrl();
     c.args(args);
-    let r = bounded(c, QUICK);
-    let err = r.stderr();
-    assert_eq!(r.code(), Some(2), "{err}");
-    assert!(r.elapsed < Duration::from_secs(5), "took {:?}", r.elapsed);
-    for w in words {
-        assert!(err.contains(w), "`{w}` not in: {err}");
-    }
-    err
+    refused_cmd(c, words)
 }
 
 #[cfg(unix)]

@@ -204,22 +204,11 @@ fn check_inside(root: &Path) -> Result<()> {
             p.display()
         )
     };
-    let kind = |t: std::fs::FileType| {
-        if t.is_symlink() {
-            "a symbolic link"
-        } else if t.is_dir() {
-            "a folder"
-        } else if t.is_file() {
-            "a file"
-        } else {
-            "a device, FIFO or socket"
-        }
-    };
     for name in INSIDE_FILES {
         let p = root.join(name);
         if let Ok(m) = std::fs::symlink_metadata(&p) {
             if !m.file_type().is_file() {
-                return Err(bad(&p, kind(m.file_type()), "a regular file"));
+                return Err(bad(&p, crate::util::file_kind(m.file_type()), "a regular file"));
             }
         }
     }
@@ -227,7 +216,7 @@ fn check_inside(root: &Path) -> Result<()> {
         let p = root.join(name);
         if let Ok(m) = std::fs::symlink_metadata(&p) {
             if !m.file_type().is_dir() {
-                return Err(bad(&p, kind(m.file_type()), "a folder"));
+                return Err(bad(&p, crate::util::file_kind(m.file_type()), "a folder"));
             }
         }
     }

@@ -153,22 +153,29 @@ pub fn regular_or_absent(path: &Path) -> Result<()> {
     let Ok(m) = std::fs::symlink_metadata(path) else {
         return Ok(());
     };
-    let t = m.file_type();
-    if t.is_file() {
+    if m.file_type().is_file() {
         return Ok(());
     }
-    let what = if t.is_dir() {
-        "a folder"
-    } else if t.is_symlink() {
-        "a symbolic link"
-    } else {
-        "a device, FIFO or socket"
-    };
+    let what = file_kind(m.file_type());
     bail!(
         "{}: is {what}, not a regular file: goalrl writes a new file and renames it into place, which would replace \
          it; fix: give the path of a regular file, or of one that does not exist yet",
         path.display()
     )
+}
+
+/// What a file type is, in words (read without following links): "a symbolic link", "a folder",
+/// "a file", or "a device, FIFO or socket".
+pub fn file_kind(t: std::fs::FileType) -> &'static str {
+    if t.is_symlink() {
+        "a symbolic link"
+    } else if t.is_dir() {
+        "a folder"
+    } else if t.is_file() {
+        "a file"
+    } else {
+        "a device, FIFO or socket"
+    }
 }
 
 /// Creates `tmp` for writing, never through what is already there: a stale temporary (or a

@@ -643,15 +643,6 @@ impl Experiment {
         )
     }
 
-    /// The seed of a trial of `policy`: the learner's is [`Experiment::trial_seed`]; the random
-    /// baseline's is its walk's ([`Experiment::walk_seed`]).
-    pub fn policy_seed(&self, row: usize, trial: TrialId, policy: Policy) -> u64 {
-        match policy {
-            Policy::Learner => self.trial_seed(row, trial),
-            Policy::Random => self.walk_seed(row, trial),
-        }
-    }
-
     /// The seed of trial `trial` of row `row`'s random-policy walk: a function of the row's
     /// walk key ([`Row::walk`]: arena, robot, space, actions, the experiment's seed) and the
     /// trial's number only, so every row (of any experiment) with the same environment walks the

@@ -468,21 +468,18 @@ where
                 None => lacking.push(k),
             }
         }
-        if lacking.is_empty() {
-            start = end;
-            continue;
-        }
-        let (exp0, _) = members[lacking[0]];
-        let steps = exps[exp0].steps(budget);
-        let who: Vec<(&Experiment, usize)> = lacking.iter().map(|&k| (&exps[members[k].0], members[k].1)).collect();
-        let t0 = std::time::Instant::now();
-        let recs = crate::experiment::run_walk_trial(&who, trial, steps, start.as_ref())?;
-        let secs = t0.elapsed().as_secs_f64() / recs.len().max(1) as f64;
-        for (k, t) in lacking.into_iter().zip(recs) {
-            store.put(&t)?;
-            on_trial(&t, false, secs);
-            end = Some(t.end);
-            per_member[k].push(t);
+        if let Some(&first) = lacking.first() {
+            let steps = exps[members[first].0].steps(budget);
+            let who: Vec<(&Experiment, usize)> = lacking.iter().map(|&k| (&exps[members[k].0], members[k].1)).collect();
+            let t0 = std::time::Instant::now();
+            let recs = crate::experiment::run_walk_trial(&who, trial, steps, start.as_ref())?;
+            let secs = t0.elapsed().as_secs_f64() / recs.len().max(1) as f64;
+            for (k, t) in lacking.into_iter().zip(recs) {
+                store.put(&t)?;
+                on_trial(&t, false, secs);
+                end = Some(t.end);
+                per_member[k].push(t);
+            }
         }
         start = end;
     }

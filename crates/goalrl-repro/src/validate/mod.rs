@@ -319,7 +319,7 @@ fn rows(
         // run and its resume must not reuse the old trials; editing its description need not.
         let mut arena_spec = sim.arena().spec.clone();
         arena_spec.description.clear();
-        let fingerprint = fingerprint(&RowKey {
+        let fingerprint = key_hash(&RowKey {
             version: env!("CARGO_PKG_VERSION"),
             experiment: &spec_json,
             row: &name,
@@ -327,17 +327,14 @@ fn rows(
             arena_spec: &arena_spec,
             reward: RewardKey::of(&reward),
         });
-        let walk = hash_str(
-            &serde_json::to_string(&WalkKey {
-                version: env!("CARGO_PKG_VERSION"),
-                arena_spec: &arena_spec,
-                robot: &spec.robot,
-                space,
-                actions,
-                seed: spec.seed,
-            })
-            .expect("keys serialise"),
-        );
+        let walk = key_hash(&WalkKey {
+            version: env!("CARGO_PKG_VERSION"),
+            arena_spec: &arena_spec,
+            robot: &spec.robot,
+            space,
+            actions,
+            seed: spec.seed,
+        });
         rows.push(Row {
             name,
             label,
@@ -649,8 +646,8 @@ impl<'a> RewardKey<'a> {
     }
 }
 
-/// The hash of a row's key.
-fn fingerprint(key: &RowKey) -> u64 {
+/// The hash of a key ([`RowKey`], [`WalkKey`]): of its JSON text.
+fn key_hash(key: &impl serde::Serialize) -> u64 {
     hash_str(&serde_json::to_string(key).expect("keys serialise"))
 }
 

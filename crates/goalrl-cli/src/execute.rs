@@ -224,10 +224,16 @@ fn signature(config: &serde_json::Value, experiments: &[serde_json::Value]) -> S
 /// are never reused, but the tables and figures of experiments not in this run would stay.
 fn check_out(exps: &[Experiment], opts: &Options) -> Result<()> {
     let path = opts.out.join("results.json");
-    let Ok(text) = std::fs::read_to_string(&path) else {
+    if std::fs::symlink_metadata(&path).is_err() {
         return Ok(());
-    };
-    let old: serde_json::Value = serde_json::from_str(&text).unwrap_or_default();
+    }
+    let text = goalrl_repro::files::read_bounded(
+        &path,
+        "results.json",
+        goalrl_repro::files::MAX_RESULTS_BYTES,
+        "remove it (or give another --out): goalrl writes it again",
+    )?;
+    let old: serde_json::Value = serde_json::from_slice(&text).unwrap_or_default();
     let olds = old["experiments"].as_array().cloned().unwrap_or_default();
     let budget = &opts.budget;
     let config = serde_json::json!({

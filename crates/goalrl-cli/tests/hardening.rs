@@ -460,3 +460,90 @@ fn links_and_fifos_inside_out_are_refused_before_any_work() {
     let r = bounded(c, Duration::from_secs(60));
     assert_eq!(r.code(), Some(0), "{}", r.stderr());
 }
+
+#[cfg(unix)]
+fn mkfifo(p: &Path) {
+    assert!(std::process::Command::new("mkfifo").arg(p).status().unwrap().success());
+}
+
+#[cfg(unix)]
+#[test]
+fn reads_inside_out_are_bounded_and_never_block() {
+    // Issue 24, item 3: a journal or results.json of gigabytes (a sparse file) was read whole,
+    // and a shard's files as FIFOs or links to /dev/zero hung `sweep merge` or filled memory.
+    let d = fresh("bounded-reads");
+    let exp = write(&d, "e.toml", MINI);
+    let sparse = |p: &Path, len: u64| std::fs::File::create(p).unwrap().set_len(len).unwrap();
+    fn run<'a>(exp: &'a Path, out: &'a Path) -> [&'a std::ffi::OsStr; 4] {
+        ["run".as_ref(), exp.as_os_str(), "--out".as_ref(), out.as_os_str()]
+    }
+    // A 3 GiB journal: refused by its size, and left as it was (not truncated).
+    let out = d.join("out-huge");
+    std::fs::create_dir_all(&out).unwrap();
+    sparse(&out.join("journal.jsonl"), 3 << 30);
+    refused_args(&run(&exp, &out), &["journal.jsonl", "1024 MiB", "fix"]);
+    assert_eq!(std::fs::metadata(out.join("journal.jsonl")).unwrap().len(), 3 << 30);
+    // 100 MiB of zeros: refused at its first line, not read whole.
+    let out = d.join("out-zeros");
+    std::fs::create_dir_all(&out).unwrap();
+    sparse(&out.join("journal.jsonl"), 100 << 20);
+    refused_args(&run(&exp, &out), &["journal.jsonl", "line 1", "not a journal", "fix"]);
+    // results.json of 300 MiB.
+    let out = d.join("out-results");
+    std::fs::create_dir_all(&out).unwrap();
+    sparse(&out.join("results.json"), 300 << 20);
+    refused_args(&run(&exp, &out), &["results.json", "256 MiB", "fix"]);
+
+    // Shards: two real ones, then their files swapped for a FIFO, a link to /dev/zero, a
+    // sparse journal.
+    let sweep = write(
+        &d,
+        "s.toml",
+        "id = \"tiny\"\nbase = \"table2-approach\"\n[set]\ntrials = 1\nsteps = 100\nonly = [\"G1\"]\n\
+         [grid]\nseed = [1, 2]\n",
+    );
+    let shard = |k: &str| {
+        let dir = d.join(format!("shard{}", &k[..1]));
+        let mut c = goalrl();
+        c.arg("sweep").arg(&sweep).args(["--shard", k, "--out"]).arg(&dir);
+        let r = bounded(c, Duration::from_secs(60));
+        assert_eq!(r.code(), Some(0), "{}", r.stderr());
+        dir
+    };
+    let (s1, s2) = (shard("1/2"), shard("2/2"));
+    let merge = |out: &str| {
+        let mut c = goalrl();
+        c.args(["sweep", "merge"])
+            .arg(&s1)
+            .arg(&s2)
+            .arg("--out")
+            .arg(d.join(out));
+        c
+    };
+    let journal = s2.join("journal.jsonl");
+    let kept = std::fs::read(&journal).unwrap();
+    std::fs::remove_file(&journal).unwrap();
+    mkfifo(&journal);
+    refused_cmd(merge("m1"), &["journal.jsonl", "FIFO", "fix"]);
+    std::fs::remove_file(&journal).unwrap();
+    std::os::unix::fs::symlink("/dev/zero", &journal).unwrap();
+    refused_cmd(merge("m2"), &["journal.jsonl", "not a regular file", "fix"]);
+    std::fs::remove_file(&journal).unwrap();
+    sparse(&journal, 3 << 30);
+    refused_cmd(merge("m3"), &["journal.jsonl", "1024 MiB"]);
+    std::fs::write(&journal, &kept).unwrap();
+    let manifest = s1.join("shard.json");
+    let kept_manifest = std::fs::read(&manifest).unwrap();
+    std::fs::remove_file(&manifest).unwrap();
+    mkfifo(&manifest);
+    refused_cmd(merge("m4"), &["shard.json", "FIFO", "fix"]);
+    std::fs::remove_file(&manifest).unwrap();
+    std::os::unix::fs::symlink("/dev/zero", &manifest).unwrap();
+    refused_cmd(merge("m5"), &["shard.json", "not a regular file"]);
+    std::fs::remove_file(&manifest).unwrap();
+    std::fs::write(&manifest, &kept_manifest).unwrap();
+    // Put back, the shards merge.
+    let r = bounded(merge("m6"), Duration::from_secs(60));
+    assert_eq!(r.code(), Some(0), "{}", r.stderr());
+    let _ = std::fs::remove_dir_all(&d);
+}

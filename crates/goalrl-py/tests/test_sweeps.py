@@ -130,6 +130,21 @@ def test_ray_arguments_and_journal_folders_are_checked_before_any_work(spec, tmp
         goalrl.sweep(spec, journal=tmp_path / "missing" / "j.jsonl")
 
 
+def test_a_journal_that_is_not_a_regular_file_is_refused_before_its_lock(spec, tmp_path):
+    # Issue 24, item 3: journal="/dev/zero" read 4 GB and created /dev/zero.lock.
+    import os
+    with pytest.raises(goalrl.FileError, match="not a regular file"):
+        goalrl.sweep(spec, journal="/dev/zero")
+    assert not os.path.exists("/dev/zero.lock")
+    fifo = tmp_path / "fifo.jsonl"
+    os.mkfifo(fifo)
+    with pytest.raises(goalrl.FileError, match="FIFO"):
+        goalrl.sweep(spec, journal=fifo)
+    with pytest.raises(goalrl.FileError, match="a folder"):
+        goalrl.sweep(spec, journal=tmp_path)
+    assert not (tmp_path / "fifo.jsonl.lock").exists()
+
+
 def test_the_command_line_and_python_do_not_share_a_journal_at_once(spec, tmp_path, cli):
     fcntl = pytest.importorskip("fcntl")
     out = tmp_path / "out"

@@ -15,11 +15,12 @@
 //! (an older version's) are [`Journal::unreadable`] and rerun the same way.
 
 use std::fs::{File, OpenOptions};
-use std::io::{Read, Seek, SeekFrom, Write};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
 use crate::experiment::{Policy, TrialId, TrialRecord};
+use crate::files;
 use crate::runner::{MemoryStore, TrialStore};
 use goalrl::error::{Error, Result};
 
@@ -85,60 +86,68 @@ pub fn decode(line: &[u8]) -> Line {
     }
 }
 
-/// The records of complete lines, with the counts of unreadable and corrupt lines. A line that
-/// does not read back is dropped, not fatal: its trial runs again.
-fn parse(text: &[u8]) -> (Vec<TrialRecord>, usize, usize) {
-    let mut records = Vec::new();
-    let (mut unreadable, mut corrupt) = (0, 0);
-    for line in text.split(|&b| b == b'\n').filter(|l| !l.is_empty()) {
-        match decode(line) {
-            Line::Record(r) => records.push(*r),
-            Line::Unreadable => unreadable += 1,
-            Line::Corrupt => corrupt += 1,
+/// The records of `file`'s complete lines (bounded: [`files::journal_lines`]), the bytes they
+/// take, and the counts of unreadable and corrupt lines. A line that does not read back is
+/// dropped, not fatal: its trial runs again.
+fn parse(file: &File, path: &Path) -> Result<Parsed> {
+    let mut p = Parsed::default();
+    p.complete = files::journal_lines(file, path, |line| {
+        if line.is_empty() {
+            return;
         }
-    }
-    (records, unreadable, corrupt)
+        match decode(line) {
+            Line::Record(r) => p.records.push(*r),
+            Line::Unreadable => p.unreadable += 1,
+            Line::Corrupt => p.corrupt += 1,
+        }
+    })?;
+    Ok(p)
+}
+
+/// What [`parse`] read.
+#[derive(Default)]
+struct Parsed {
+    records: Vec<TrialRecord>,
+    complete: u64,
+    unreadable: usize,
+    corrupt: usize,
 }
 
 impl Journal {
-    /// Opens (or creates) the journal at `path`, reading what it holds.
+    /// Opens (or creates) the journal at `path`, reading what it holds. Refused unless a
+    /// regular file (a FIFO does not block, `/dev/zero` is not read) within the limits of
+    /// [`files`]. Lines are appended (`O_APPEND`): two writers that got past the locks would
+    /// interleave whole lines, which the checksums sort out, instead of writing over each other.
     pub fn open(path: &Path) -> Result<Self> {
-        let mut file = OpenOptions::new()
-            .read(true)
-            .write(true)
-            .create(true)
-            .truncate(false)
-            .open(path)
-            .map_err(|e| Error::io(path, e))?;
-        let mut text = Vec::new();
-        file.read_to_end(&mut text).map_err(|e| Error::io(path, e))?;
-        let complete = text.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
-        if complete < text.len() {
-            file.set_len(complete as u64).map_err(|e| Error::io(path, e))?;
+        let file = files::open_regular(
+            path,
+            OpenOptions::new().read(true).append(true).create(true),
+            "the journal",
+        )?;
+        let parsed = parse(&file, path)?;
+        let len = file.metadata().map_err(|e| Error::io(path, e))?.len();
+        if parsed.complete < len {
+            file.set_len(parsed.complete).map_err(|e| Error::io(path, e))?;
         }
-        file.seek(SeekFrom::Start(complete as u64))
-            .map_err(|e| Error::io(path, e))?;
-        let (records, unreadable, corrupt) = parse(&text[..complete]);
         // A trial journaled twice (by an earlier version) counts once, the later line winning.
-        let entries = MemoryStore::of(records);
+        let entries = MemoryStore::of(parsed.records);
         Ok(Journal {
             path: path.to_path_buf(),
             file: Mutex::new(file),
             opened: entries.len(),
             entries,
-            unreadable,
-            corrupt,
+            unreadable: parsed.unreadable,
+            corrupt: parsed.corrupt,
         })
     }
 
     /// The trials of the journal at `path`, read only (nothing is created, truncated or
     /// locked): a partial last line, as a killed run leaves, is ignored, and lines that fail
     /// their checksum or do not read back are skipped. For merging journals written elsewhere,
-    /// perhaps copied read-only.
+    /// perhaps copied read-only. Bounded as [`Journal::open`] is.
     pub fn read(path: &Path) -> Result<Vec<TrialRecord>> {
-        let text = std::fs::read(path).map_err(|e| Error::io(path, e))?;
-        let complete = text.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
-        Ok(parse(&text[..complete]).0)
+        let file = files::open_regular(path, OpenOptions::new().read(true), "the journal")?;
+        Ok(parse(&file, path)?.records)
     }
 
     /// Lines whose checksum failed (edited or damaged); their trials are run again.

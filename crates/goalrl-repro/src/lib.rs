@@ -19,6 +19,8 @@
 //!   batches in other processes (the Python package's Ray backend), with the same results;
 //! - [`allgoal`] — beyond the paper (its Section 6.2): the comparison of goal-selection
 //!   strategies for all-goal learning against the paper's one-goal-per-trial protocol;
+//! - [`files`] — reading what a run finds in its output folder (the journal, `results.json`,
+//!   a shard's manifest): regular files only, never blocking, bounded in size;
 //! - [`outputs`] — the files a run writes, named before it starts so that two experiments
 //!   cannot clash.
 //!
@@ -32,6 +34,7 @@ pub mod allgoal;
 pub mod builtin;
 pub mod experiment;
 pub mod figures;
+pub mod files;
 pub mod journal;
 pub mod outputs;
 pub mod pipeline;

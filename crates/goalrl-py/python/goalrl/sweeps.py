@@ -27,6 +27,7 @@ import argparse
 import json
 import math
 import os
+import stat
 import sys
 import tempfile
 import time
@@ -55,6 +56,22 @@ def _plan(spec: Spec, journal: Optional[str], trials: Optional[int], steps: Opti
     return _goalrl.SweepPlan(kind, value, b, trials, steps, bool(quick), journal)
 
 
+def _check_journal(journal: str) -> None:
+    """Refuses a journal that exists and is not a regular file (``/dev/zero``, a FIFO, a folder)
+    before anything is created beside it; the Rust side checks the opened file again and bounds
+    what it reads (docs/LIMITS.md)."""
+    try:
+        st = os.stat(journal)
+    except FileNotFoundError:
+        return
+    except OSError as e:
+        raise FileError(f"journal {journal}: cannot read it: {e}; fix: give a journal file that may be read") from None
+    if not stat.S_ISREG(st.st_mode):
+        kind = "a folder" if stat.S_ISDIR(st.st_mode) else "not a regular file (a device, FIFO or socket)"
+        raise FileError(f"journal {journal}: is {kind}; fix: give the path of a journal file (it is created when "
+                        "missing), e.g. journal='sweep/journal.jsonl'")
+
+
 class _JournalLock:
     """One process per journal: an exclusive advisory lock on ``JOURNAL.lock`` (POSIX ``flock``;
     released by the system if the process dies), refused at once when another process holds it.
@@ -64,6 +81,7 @@ class _JournalLock:
 
     def __init__(self, journal: str) -> None:
         self._f = None
+        _check_journal(journal)
         try:
             import fcntl
         except ImportError:  # pragma: no cover - Windows: no lock, as documented

@@ -132,11 +132,16 @@ impl Manifest {
     /// Reads `dir/shard.json`.
     pub fn read(dir: &Path) -> Result<Self> {
         let path = dir.join(MANIFEST);
-        let text = std::fs::read_to_string(&path).map_err(|e| Error::Io {
-            file: path.display().to_string(),
-            message: format!("{e}; fix: give folders written by `goalrl sweep SWEEP.toml --shard K/N --out DIR`"),
-        })?;
-        let m: Manifest = serde_json::from_str(&text).map_err(|e| Error::Parse {
+        let fix = "give folders written by `goalrl sweep SWEEP.toml --shard K/N --out DIR`";
+        let text = crate::files::read_bounded(&path, "a shard manifest", crate::files::MAX_MANIFEST_BYTES, fix)
+            .map_err(|e| match e {
+                Error::Io { file, message } if !message.contains("fix:") => Error::Io {
+                    file,
+                    message: format!("{message}; fix: {fix}"),
+                },
+                e => e,
+            })?;
+        let m: Manifest = serde_json::from_slice(&text).map_err(|e| Error::Parse {
             origin: path.display().to_string(),
             message: format!("{e} (not a shard manifest of this goalrl version?)"),
         })?;

@@ -78,6 +78,19 @@ pub fn thousands(n: u64) -> String {
     s
 }
 
+/// The most characters of one text run drawn into a figure: a figure line holds about 120, so
+/// longer titles and labels are cut (ending in `…`). Rasterising text costs time by its length
+/// (a title of 65,536 characters took 45 s); files keep their words whole elsewhere (the report).
+pub const MAX_LABEL_CHARS: usize = 200;
+
+/// [`esc`] of `t` cut to [`MAX_LABEL_CHARS`]: for text drawn into a figure.
+pub fn label(t: &str) -> String {
+    match t.char_indices().nth(MAX_LABEL_CHARS - 1) {
+        Some((cut, _)) if t[cut..].chars().nth(1).is_some() => esc(&format!("{}…", &t[..cut])),
+        _ => esc(t),
+    }
+}
+
 /// XML-escapes text. Characters XML cannot hold are refused at load (`goalrl_repro::validate`); any
 /// that reach here anyway (from a caller that did not validate) are dropped, so the SVG parses.
 pub fn esc(t: &str) -> String {
@@ -159,7 +172,7 @@ pub fn arena_svg(sim: &Simulator, robot: &RobotState, trajectory: &[(f64, f64)])
         s,
         r##"<text x="20" y="{:.0}" font-size="13" fill="#222">{} — {:.2} m × {:.2} m; IR rays: solid to the binary range ({} m), dotted to {} m; red = obstacle sensed</text>"##,
         h + 50.0,
-        esc(&a.name),
+        label(&a.name),
         hi.x - lo.x,
         hi.y - lo.y,
         p.ir.binary_range,
@@ -298,7 +311,7 @@ pub fn trajectory_svg(
     let _ = writeln!(
         s,
         r##"<text x="20" y="22" font-size="14" fill="#222">{}</text>"##,
-        esc(title)
+        label(title)
     );
     tracks(&mut s, sim, &v);
     path(&mut s, &v, points.iter().map(|p| (p[0] as f64, p[1] as f64)), "#1f6fb2");
@@ -379,7 +392,7 @@ pub fn heatmaps_svg(sim: &Simulator, grid: &Grid, title: &str, panels: [MapPanel
     let _ = writeln!(
         s,
         r##"<text x="20" y="22" font-size="14" fill="#222">{}</text>"##,
-        esc(title)
+        label(title)
     );
     for (k, p) in panels.iter().enumerate() {
         let (mut v, _, _) = View::fit(sim, size, k as f64 * panel_w);
@@ -390,7 +403,7 @@ pub fn heatmaps_svg(sim: &Simulator, grid: &Grid, title: &str, panels: [MapPanel
             r##"<text x="{:.0}" y="{:.0}" font-size="13" fill="#222">{}</text>"##,
             20.0 + v.ox,
             top - 10.0,
-            esc(p.title)
+            label(p.title)
         );
         let (ax, ay) = v.p(sim.arena().bounds.0);
         let _ = writeln!(
@@ -427,7 +440,7 @@ pub fn heatmaps_svg(sim: &Simulator, grid: &Grid, title: &str, panels: [MapPanel
                 my - 18.0,
                 0.9 * w,
                 my + 1.0,
-                esc(p.empty)
+                label(p.empty)
             );
         }
         if max <= 0.0 {
@@ -457,7 +470,7 @@ pub fn heatmaps_svg(sim: &Simulator, grid: &Grid, title: &str, panels: [MapPanel
             top + h,
             bx + 48.0,
             top + h / 2.0,
-            esc(p.unit)
+            label(p.unit)
         );
     }
     s.push_str("</svg>\n");
@@ -506,11 +519,29 @@ fn tick_label(v: f64, step: f64) -> String {
 
 pub use goalrl_repro::figures::CurvePanel;
 
+/// The most rows one sweep chart draws (eight colours, each solid, dashed and dotted).
+pub const MAX_SWEEP_SERIES: usize = 24;
+
+/// The most panels of one learning-curve chart (the paper's largest table has 22 rows): 3,000
+/// rows drew a PNG of 1.9 GB in 155 s.
+pub const MAX_CURVE_PANELS: usize = 64;
+
 /// Learning curves as small multiples: one panel per row (a grid of up to 4 columns), each with
 /// the learner's mean (line), ± one sd over the trials (band) and the random baseline (dashed),
 /// on round ticks. The y-axis is the share of steps rewarded (σ) in each window of `window`
-/// steps; each panel has its own y scale so that rare goals stay readable.
+/// steps; each panel has its own y scale so that rare goals stay readable. At most
+/// [`MAX_CURVE_PANELS`] panels are drawn, the title saying so.
 pub fn curves_svg(title: &str, window: u64, steps: u64, trials: u32, panels: &[CurvePanel]) -> String {
+    let all = panels.len();
+    let panels = &panels[..all.min(MAX_CURVE_PANELS)];
+    let cut = if panels.len() < all {
+        format!(
+            " — the first {} of {all} rows (every row is in the tables)",
+            panels.len()
+        )
+    } else {
+        String::new()
+    };
     let n = panels.len().max(1);
     let cols = n.min(4);
     let rows = n.div_ceil(cols);
@@ -527,8 +558,9 @@ pub fn curves_svg(title: &str, window: u64, steps: u64, trials: u32, panels: &[C
     header(&mut s, width, height);
     let _ = writeln!(
         s,
-        r##"<text x="20" y="22" font-size="14" fill="#222">{}</text>"##,
-        esc(title)
+        r##"<text x="20" y="22" font-size="14" fill="#222">{}{}</text>"##,
+        label(title),
+        esc(&cut)
     );
     let _ = writeln!(
         s,
@@ -576,7 +608,7 @@ pub fn curves_svg(title: &str, window: u64, steps: u64, trials: u32, panels: &[C
             s,
             r##"<text x="{ox:.1}" y="{:.1}" font-size="12" font-weight="bold" fill="#222">{}</text><rect x="{ox:.1}" y="{oy:.1}" width="{pw}" height="{ph}" fill="#fff" stroke="#bbb"/>"##,
             oy - 6.0,
-            esc(&name)
+            label(&name)
         );
         for &t in &yt {
             let py = y(t);
@@ -664,21 +696,32 @@ const PALETTE: [&str; 8] = [
 /// one swept field (x, the values evenly spaced in the sweep's order, so that numbers and names
 /// alike can be swept), a line and dots per row, the rows named in a legend at the right. A
 /// value no point reached leaves a gap in its row's line.
+///
+/// Bounded whatever the sweep: at most [`MAX_SWEEP_SERIES`] rows are drawn (the title says how
+/// many of how many), at most 20 values are labelled (every k-th), and the dots are left out
+/// beyond 50 values.
 pub fn sweep_svg(title: &str, chart: &SweepChart) -> String {
     let (left, top, pw, ph): (f64, f64, f64, f64) = (70.0, 44.0, 520.0, 280.0);
     let legend_w = 150.0;
     let width = left + pw + 24.0 + legend_w;
-    let rows_h = 18.0 * chart.series.len() as f64;
+    let all = chart.series.len();
+    let series = &chart.series[..all.min(MAX_SWEEP_SERIES)];
+    let cut = if series.len() < all {
+        format!(" — the first {} of {all} rows", series.len())
+    } else {
+        String::new()
+    };
+    let rows_h = 18.0 * series.len() as f64;
     let height = (top + ph + 56.0).max(top + rows_h + 20.0);
     let mut s = String::new();
     header(&mut s, width, height);
     let _ = writeln!(
         s,
-        r##"<text x="20" y="24" font-size="14" fill="#222">{}</text>"##,
-        esc(title)
+        r##"<text x="20" y="24" font-size="14" fill="#222">{}{}</text>"##,
+        label(title),
+        esc(&cut)
     );
-    let ymax = chart
-        .series
+    let ymax = series
         .iter()
         .flat_map(|(_, ys)| ys.iter().flatten().copied())
         .fold(0.0_f64, f64::max);
@@ -702,7 +745,8 @@ pub fn sweep_svg(title: &str, chart: &SweepChart) -> String {
             tick_label(t, ystep)
         );
     }
-    for (i, v) in chart.values.iter().enumerate() {
+    let stride = n.div_ceil(20);
+    for (i, v) in chart.values.iter().enumerate().step_by(stride) {
         let _ = writeln!(
             s,
             r##"<line x1="{0:.1}" y1="{1:.1}" x2="{0:.1}" y2="{2:.1}" stroke="#888"/><text x="{0:.1}" y="{3:.1}" font-size="11" text-anchor="middle" fill="#444">{4}</text>"##,
@@ -710,10 +754,11 @@ pub fn sweep_svg(title: &str, chart: &SweepChart) -> String {
             top + ph,
             top + ph + 4.0,
             top + ph + 17.0,
-            esc(v)
+            label(v)
         );
     }
-    for (k, (row, ys)) in chart.series.iter().enumerate() {
+    let dots = n <= 50;
+    for (k, (row, ys)) in series.iter().enumerate() {
         let colour = PALETTE[k % PALETTE.len()];
         // Beyond eight rows the colours repeat, dashed the second time round, dotted the third.
         let dash = ["", r#" stroke-dasharray="6 3""#, r#" stroke-dasharray="2 3""#][(k / PALETTE.len()) % 3];
@@ -723,12 +768,14 @@ pub fn sweep_svg(title: &str, chart: &SweepChart) -> String {
             match v {
                 Some(v) => {
                     let _ = write!(d, "{}{:.1},{:.1} ", if pen_up { "M" } else { "L" }, x(i), y(*v));
-                    let _ = writeln!(
-                        s,
-                        r##"<circle cx="{:.1}" cy="{:.1}" r="3.5" fill="{colour}"/>"##,
-                        x(i),
-                        y(*v)
-                    );
+                    if dots {
+                        let _ = writeln!(
+                            s,
+                            r##"<circle cx="{:.1}" cy="{:.1}" r="3.5" fill="{colour}"/>"##,
+                            x(i),
+                            y(*v)
+                        );
+                    }
                     pen_up = false;
                 }
                 None => pen_up = true,
@@ -747,7 +794,7 @@ pub fn sweep_svg(title: &str, chart: &SweepChart) -> String {
             lx + 11.0,
             lx + 28.0,
             ly + 4.0,
-            esc(row)
+            label(row)
         );
     }
     let _ = writeln!(
@@ -755,9 +802,9 @@ pub fn sweep_svg(title: &str, chart: &SweepChart) -> String {
         r##"<text x="{:.1}" y="{:.1}" font-size="12" text-anchor="middle" fill="#444">{}</text><text transform="translate(18,{:.1}) rotate(-90)" font-size="12" text-anchor="middle" fill="#444">{}, mean over the points</text>"##,
         left + pw / 2.0,
         top + ph + 40.0,
-        esc(&chart.field),
+        label(&chart.field),
         top + ph / 2.0,
-        esc(&chart.metric)
+        label(&chart.metric)
     );
     s.push_str("</svg>\n");
     s
@@ -787,6 +834,54 @@ mod tests {
         assert_eq!(tick_label(0.25, 0.05), "0.25");
         assert_eq!(nice_step(0.9), 1.0);
         assert_eq!(nice_step(0.024), 0.02);
+    }
+
+    #[test]
+    fn long_labels_and_many_panels_are_cut_and_say_so() {
+        let long = "é".repeat(65_536);
+        let l = label(&long);
+        assert_eq!(l.chars().count(), MAX_LABEL_CHARS);
+        assert!(l.ends_with('…'));
+        assert_eq!(label("G1 <x>"), "G1 &lt;x&gt;");
+        assert_eq!(label(&"a".repeat(MAX_LABEL_CHARS)), "a".repeat(MAX_LABEL_CHARS));
+        let panel = |i: usize| CurvePanel {
+            name: format!("G{i}"),
+            label: String::new(),
+            mean: vec![0.5; 4],
+            sd: vec![0.1; 4],
+            baseline: vec![0.2; 4],
+        };
+        let panels: Vec<CurvePanel> = (0..3000).map(panel).collect();
+        let svg = curves_svg(&long, 10, 40, 2, &panels);
+        assert!(
+            svg.contains(&format!("G{}<", MAX_CURVE_PANELS - 1)) && !svg.contains(&format!(">G{}<", MAX_CURVE_PANELS))
+        );
+        assert!(svg.contains("first 64 of 3000 rows"), "the cut is said");
+        assert!(svg.len() < 400_000, "{} bytes", svg.len());
+    }
+
+    #[test]
+    fn a_sweep_chart_stays_bounded() {
+        let values: Vec<String> = (0..100_000).map(|i| i.to_string()).collect();
+        let chart = SweepChart {
+            field: "seed".into(),
+            values,
+            metric: "M2".into(),
+            series: (0..30).map(|r| (format!("G{r}"), vec![Some(1.0); 100_000])).collect(),
+        };
+        let svg = sweep_svg("t", &chart);
+        assert!(svg.contains("the first 24 of 30 rows"));
+        assert_eq!(
+            svg.matches("<circle").count(),
+            24,
+            "the legend's dots only: none beyond 50 values"
+        );
+        assert_eq!(
+            svg.matches("text-anchor=\"middle\" fill=\"#444\">").count(),
+            20 + 2,
+            "20 value labels and the two axes'"
+        );
+        assert!(svg.len() < 40_000_000, "{} bytes", svg.len());
     }
 
     #[test]

@@ -168,6 +168,10 @@ fn default_seed() -> u64 {
 /// Limits that keep a run's time and memory bounded.
 const MAX_STEPS_PER_GOAL: u64 = 10_000_000;
 const MAX_REPEATS: u32 = 100;
+/// Random-policy runs per pose of the baseline.
+const MAX_RANDOM_RUNS: u32 = 1_000;
+/// Simulated steps of one run in all: as an experiment's (`validate::limits::MAX_EXPERIMENT_STEPS`).
+const MAX_RUN_STEPS: u64 = crate::validate::limits::MAX_EXPERIMENT_STEPS;
 
 /// One goal as the results list it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -272,6 +276,38 @@ impl AllGoalConfig {
         self
     }
 
+    /// Refuses a run of more than [`MAX_RUN_STEPS`] simulated steps in all (learning, the
+    /// competence tests and the random baseline), counted for `goals` goals before any runs.
+    fn check_work(&self, origin: &str, goals: u64) -> Result<()> {
+        let c = &self.competence;
+        let runs = (self.strategy.len() as u64).saturating_mul(self.repeats as u64);
+        let budget = self.steps_per_goal.saturating_mul(goals);
+        let learn = budget.saturating_mul(runs);
+        let test = goals.saturating_mul(c.poses as u64).saturating_mul(c.test_steps);
+        let tests = budget
+            .div_ceil(c.every)
+            .saturating_add(1)
+            .saturating_mul(runs)
+            .saturating_mul(test);
+        let random = test.saturating_mul(c.random_runs as u64);
+        let total = learn.saturating_add(tests).saturating_add(random);
+        if total > MAX_RUN_STEPS {
+            return Err(Error::invalid(
+                origin,
+                "competence",
+                format!(
+                    "makes {total} simulated steps in all ({learn} learning, {tests} in competence tests every {} \
+                     steps, {random} for the random baseline), more than the {MAX_RUN_STEPS} a run may take \
+                     (hours of computing)",
+                    c.every
+                ),
+                "test less often (a larger competence.every), with fewer test_steps, poses or random_runs, or run \
+                 fewer strategies or repeats",
+            ));
+        }
+        Ok(())
+    }
+
     /// Checks everything and loads the arena and the goals; `origin` names the file in errors and
     /// `base` is its folder (for relative paths).
     pub fn prepare(self, origin: &str, base: Option<&Path>) -> Result<Prepared> {
@@ -296,6 +332,13 @@ impl AllGoalConfig {
                 "competence",
                 format!("{c:?} has a zero or too large field"),
                 "use test_steps in 1..=100000, every >= 1, poses in 1..=9",
+            ));
+        }
+        if !(2..=MAX_RANDOM_RUNS).contains(&c.random_runs) {
+            return Err(bad(
+                "competence.random_runs",
+                format!("is {}", c.random_runs),
+                &format!("use between 2 and {MAX_RANDOM_RUNS} (the baseline's spread needs two; default 16)"),
             ));
         }
         for ty in [
@@ -408,6 +451,7 @@ impl AllGoalConfig {
                 &format!("use at most {} goals", goalrl::allgoal::learner::MAX_GOALS),
             ));
         }
+        self.check_work(origin, rewards.len() as u64)?;
         let arena_name = goalrl::resolve_path(
             base,
             &self.arena,

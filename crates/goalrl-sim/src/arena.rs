@@ -243,6 +243,15 @@ fn v(p: [f64; 2]) -> Vec2 {
     Vec2::new(p[0], p[1])
 }
 
+/// The most shapes an arena may have ([`Arena::shapes`]). A step costs time by the shapes
+/// (each of the 8 rays and the collision test visits every one), and an opportunity map
+/// (256² cells) more so: at this limit a 25,000-step trial takes seconds and goal screening
+/// under a minute on one core; 50,000 cylinders made screening hang.
+pub const MAX_SHAPES: usize = 1_000;
+
+/// The shapes of the `maze` preset, quoted in the limit's fix (checked by a test).
+const PAPER_MAZE_SHAPES: usize = 7;
+
 /// The field checks every shape shares, with the file's name for the messages.
 struct Check<'a> {
     origin: &'a str,
@@ -536,7 +545,22 @@ impl ArenaSpec {
             ));
         }
         // The compiled geometry answers the remaining questions.
-        self.check_start_pose(&c, &self.compile_unchecked(), body_radius)
+        let arena = self.compile_unchecked();
+        let shapes = arena.shapes();
+        if shapes > MAX_SHAPES {
+            return Err(c.bad(
+                "wall".into(),
+                format!(
+                    "the arena has {shapes} shapes (wall segments, box and rectangle sides, cylinders, enclosures, \
+                     tracks), more than the {MAX_SHAPES} allowed: every sensor ray and collision test visits each"
+                ),
+                &format!(
+                    "use at most {MAX_SHAPES} shapes (the paper's maze has {})",
+                    PAPER_MAZE_SHAPES
+                ),
+            ));
+        }
+        self.check_start_pose(&c, &arena, body_radius)
     }
 
     /// The name is given, and the name and description are printable text.
@@ -624,6 +648,12 @@ impl ArenaSpec {
 }
 
 impl Arena {
+    /// Its shapes: wall segments (rectangle and box sides included), cylinders, enclosures and
+    /// tracks; at most [`MAX_SHAPES`].
+    pub fn shapes(&self) -> usize {
+        self.segments.len() + self.cylinders.len() + self.enclosures.len() + self.tracks.len()
+    }
+
     /// A built-in preset by name.
     pub fn preset(name: &str) -> Result<Arena, SimError> {
         let (_, text) = PRESETS
@@ -712,6 +742,34 @@ mod tests {
             let a = Arena::preset(name).unwrap();
             assert_eq!(a.name, name);
         }
+    }
+
+    /// A 5 m square with `n` small cylinders in a grid away from the start.
+    pub(crate) fn with_cylinders(n: usize) -> String {
+        let mut t =
+            String::from("name = 'many'\n[[rectangle]]\nmin = [0, 0]\nmax = [5, 5]\n[start]\nx = 0.2\ny = 0.2\n");
+        for i in 0..n {
+            let (x, y) = (1.0 + (i % 32) as f64 * 0.12, 1.0 + (i / 32) as f64 * 0.12);
+            t.push_str(&format!("[[cylinder]]\ncenter = [{x:.2}, {y:.2}]\nradius = 0.01\n"));
+        }
+        t
+    }
+
+    #[test]
+    fn shapes_are_bounded() {
+        assert_eq!(Arena::preset("maze").unwrap().shapes(), PAPER_MAZE_SHAPES);
+        let at = |n: usize| {
+            ArenaSpec::from_toml(&with_cylinders(n), "many.toml")
+                .unwrap()
+                .compile("many.toml", 0.037)
+        };
+        // The rectangle's 4 sides and the cylinders: at the limit, accepted; one more, refused.
+        assert_eq!(at(MAX_SHAPES - 4).unwrap().shapes(), MAX_SHAPES);
+        let e = at(MAX_SHAPES - 3).unwrap_err().to_string();
+        assert!(
+            e.contains("many.toml") && e.contains("1001 shapes") && e.contains("at most 1000"),
+            "{e}"
+        );
     }
 
     #[test]

@@ -10,7 +10,8 @@
 //! - a learning curve has at most [`MAX_CURVE_POINTS`] points a trial and an experiment at most
 //!   [`MAX_EXPERIMENT_CURVE_POINTS`] in all: every trial's curve is kept in memory and in the
 //!   journal;
-//! - Dyna-Q plans at most [`MAX_PLANNING_STEPS`] updates a step;
+//! - Dyna-Q plans at most [`MAX_PLANNING_STEPS`] updates a step, and an experiment has at most
+//!   [`MAX_ROWS`] rows;
 //! - σ, φ and the initial Q-value lie within ±[`MAX_REWARD`]: the Q-table holds `f32`
 //!   (±3.4·10³⁸), and one Q-learning update moves a value by at most the largest reward plus the
 //!   largest value, so a trial of [`MAX_STEPS`] × ([`MAX_PLANNING_STEPS`] + 1) ≈ 10¹¹ updates
@@ -35,6 +36,9 @@ pub const MAX_CURVE_POINTS: u64 = 100_000;
 pub const MAX_EXPERIMENT_CURVE_POINTS: u64 = 20_000_000;
 /// Dyna-Q's planning updates per real step.
 pub const MAX_PLANNING_STEPS: u32 = 1_000;
+/// Rows of one experiment: as many as a catalog may hold goals ([`goalrl::goal::MAX_GOALS`]),
+/// so that an experiment can learn every goal of any catalog.
+pub const MAX_ROWS: usize = goalrl::goal::MAX_GOALS;
 
 /// Where a budget number came from: the experiment file's field, or a command-line flag.
 fn source(e: &Experiment, flag: Option<&str>, field: &str, problem: String, fix: &str) -> Error {
@@ -84,6 +88,17 @@ pub fn budget(e: &Experiment, b: &BudgetOverrides) -> Result<()> {
                  the {MAX_CURVE_POINTS} kept in memory and in the journal"
             ),
             &format!("use a curve_window of at least {}", steps.div_ceil(MAX_CURVE_POINTS)),
+        ));
+    }
+    if e.rows.len() > MAX_ROWS {
+        return Err(Error::invalid(
+            &e.origin,
+            "row",
+            format!(
+                "makes {} rows, more than the {MAX_ROWS} an experiment may have",
+                e.rows.len()
+            ),
+            "split the experiment, or pick the rows to run with `only = [...]`",
         ));
     }
     let rows = e.rows.len() as u64;

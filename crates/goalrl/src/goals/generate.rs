@@ -189,7 +189,12 @@ impl EventBounds {
             }
         }
         let p = sim.params();
-        let count = 2.0 * std::f64::consts::PI / p.motor.encoder_steps_per_rev as f64 / p.dt;
+        // One encoder count over the period, rad/s; none when the speed is not quantised
+        // (`encoder_steps_per_rev = 0`), which gave an infinite slack before.
+        let count = match p.motor.encoder_steps_per_rev {
+            0 => 0.0,
+            steps => std::f64::consts::TAU / steps as f64 / p.dt,
+        };
         let max_change = max
             .iter()
             .zip(&space.attributes)
@@ -623,6 +628,11 @@ mod tests {
     }
 
     #[test]
+    fn every_catalog_generated_can_be_loaded() {
+        assert!(MAX_CLUSTERS <= crate::goal::MAX_GOALS);
+    }
+
+    #[test]
     fn event_bounds_follow_the_action_set_and_motor_model() {
         let sim = Simulator::new(Arena::preset("open-5m").unwrap(), EpuckParams::default()).unwrap();
         let s = StateSpace::section4();
@@ -648,6 +658,17 @@ mod tests {
         let why = |id: &str| sc.check(GoalKind::Event, &t4.get(id).unwrap().values, 100);
         assert!(why("aG22").unwrap().contains("wL"), "{:?}", why("aG22"));
         assert_eq!(why("aG5"), None);
+        // Without encoder quantisation (`encoder_steps_per_rev = 0`) the bound has no count of
+        // slack, and stays finite (it was infinite: 2π / 0).
+        let mut p = EpuckParams::default();
+        p.motor.encoder_steps_per_rev = 0;
+        let exact = Simulator::new(Arena::preset("open-5m").unwrap(), p).unwrap();
+        let e = EventBounds::measure(&exact, &s, ActionSet::section4()).unwrap();
+        assert!(e.max_change.iter().all(|m| m.is_finite()), "{e:?}");
+        assert!(
+            e.max_change[0] < b.max_change[0] && e.max_change[0] > 1.0,
+            "{e:?} {b:?}"
+        );
     }
 
     #[test]

@@ -243,6 +243,10 @@ impl Catalog {
     }
 }
 
+/// The most goals a catalog may hold: as many as one `goals generate` clustering can find
+/// (its `MAX_CLUSTERS`, checked by a test there), so that every generated catalog loads.
+pub const MAX_GOALS: usize = 2_000;
+
 /// What a catalog's loader does not see field by field: at least one goal, goal ids that can
 /// name rows (and so files), text that can be drawn.
 fn check_catalog_file(c: &Catalog, origin: &str) -> Result<()> {
@@ -254,6 +258,21 @@ fn check_catalog_file(c: &Catalog, origin: &str) -> Result<()> {
             "goal",
             "is empty: the catalog has no goals",
             "add at least one [[goal]] table with an id and values",
+        ));
+    }
+    if c.goals.len() > MAX_GOALS {
+        return Err(Error::invalid(
+            origin,
+            "goal",
+            format!(
+                "holds {} goals, more than the {MAX_GOALS} a catalog may hold (each goal becomes a row of \
+                 trials, a table line and a panel)",
+                c.goals.len()
+            ),
+            format!(
+                "split the catalog, or keep the goals you want to learn (`only = [...]` in an experiment \
+                 picks some; `goals generate` writes at most {MAX_GOALS})"
+            ),
         ));
     }
     for (i, g) in c.goals.iter().enumerate() {

@@ -250,13 +250,18 @@ pub struct Prepared {
 impl AllGoalConfig {
     /// Reads and checks a config file.
     pub fn load(path: &Path) -> Result<Prepared> {
+        let origin = path.display().to_string();
+        Self::read(path)?.prepare(&origin, path.parent())
+    }
+
+    /// Reads a config file, unchecked ([`AllGoalConfig::prepare`] checks it).
+    pub fn read(path: &Path) -> Result<Self> {
         let text = Error::read_config(path)?;
         let origin = path.display().to_string();
-        let cfg: AllGoalConfig = toml::from_str(&text).map_err(|e| Error::Parse {
-            origin: origin.clone(),
-            message: e.to_string(),
-        })?;
-        cfg.prepare(&origin, path.parent())
+        toml::from_str(&text).map_err(|e| Error::Parse {
+            message: goalrl_sim::input::toml_message(&origin, &text, &e),
+            origin,
+        })
     }
 
     /// The same config with a small budget for tests (`--quick`): 2,000 steps per goal, one

@@ -500,7 +500,7 @@ impl Experiment {
     pub fn from_toml(text: &str, origin: &str, base: Option<&Path>) -> Result<Self> {
         let table: toml::Table = toml::from_str(text).map_err(|e: toml::de::Error| Error::Parse {
             origin: origin.to_string(),
-            message: e.to_string(),
+            message: goalrl_sim::input::toml_message(origin, text, &e),
         })?;
         Self::from_table(table, origin, base, |_| Ok(()))
     }
@@ -521,7 +521,7 @@ impl Experiment {
             .try_into()
             .map_err(|e: toml::de::Error| Error::Parse {
                 origin: origin.to_string(),
-                message: with_field_origin(&e.to_string(), origin, &origins),
+                message: with_field_origin(&goalrl_sim::input::toml_message(origin, "", &e), origin, &origins),
             })?;
         crate::validate::compile(spec, origin, base)
     }
@@ -883,22 +883,50 @@ fn with_parents(
             "extend an experiment that does not extend this one",
         ));
     }
-    let (ptext, porigin) = match crate::builtin::experiment(&name) {
-        Some((t, origin)) => (t.to_string(), origin),
+    let (ptext, porigin, file) = match crate::builtin::experiment(&name) {
+        Some((t, origin)) => (t.to_string(), origin, false),
         None => {
             let path = goalrl::resolve_path(base, &name, false);
             let t = goalrl_sim::input::read_config(Path::new(&path))
                 .map_err(|e| Error::invalid(origin, "extends", format!("`{path}` {e}"), fix))?;
-            (t, path)
+            (t, path, true)
         }
     };
     let ptable: toml::Table = toml::from_str(&ptext).map_err(|e: toml::de::Error| Error::Parse {
+        message: goalrl_sim::input::toml_message(&porigin, &ptext, &e),
         origin: porigin.clone(),
-        message: e.to_string(),
     })?;
-    let mut merged = with_parents(ptable, &porigin, base, depth + 1, origins)?;
+    // The parent's own relative paths (its `extends`, `arena`, `goals`, rows' `arena` and
+    // `rules`) are relative to the parent's folder: resolved there, then written relative to
+    // this file's folder, against which every path of the merged experiment resolves.
+    let pbase = if file { Path::new(&porigin).parent() } else { base };
+    let mut merged = with_parents(ptable, &porigin, pbase, depth + 1, origins)?;
+    if let Some(dir) = Path::new(&name).parent().filter(|d| file && !d.as_os_str().is_empty()) {
+        rebase(&mut merged, dir);
+    }
     merge(&mut merged, table, "", origin, origins);
     Ok(merged)
+}
+
+/// Writes the relative paths of an experiment table (`arena`, `goals`, and each row's `arena`
+/// and `rules`; built-in names are not paths) as relative to the folder that holds `dir`.
+fn rebase(table: &mut toml::Table, dir: &Path) {
+    use goalrl::builtin::Kind;
+    let fix = |t: &mut toml::Table, key: &str, kind: Kind| {
+        if let Some(toml::Value::String(v)) = t.get_mut(key) {
+            if !crate::builtin::is(kind, v) && Path::new(v.as_str()).is_relative() {
+                *v = dir.join(v.as_str()).display().to_string();
+            }
+        }
+    };
+    fix(table, "arena", Kind::Arena);
+    fix(table, "goals", Kind::Catalog);
+    if let Some(toml::Value::Array(rows)) = table.get_mut("row") {
+        for row in rows.iter_mut().filter_map(toml::Value::as_table_mut) {
+            fix(row, "arena", Kind::Arena);
+            fix(row, "rules", Kind::Rules);
+        }
+    }
 }
 
 /// `a.b` under `prefix`.

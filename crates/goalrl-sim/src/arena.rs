@@ -501,7 +501,7 @@ impl ArenaSpec {
     pub fn from_toml(text: &str, origin: &str) -> Result<Self, SimError> {
         toml::from_str(text).map_err(|e| SimError::Parse {
             origin: origin.to_string(),
-            message: e.to_string(),
+            message: crate::input::toml_message(origin, text, &e),
         })
     }
 

@@ -7,7 +7,7 @@ use thiserror::Error;
 #[non_exhaustive]
 pub enum SimError {
     /// The file is not valid TOML or does not match the arena format.
-    #[error("{origin}: {}", crate::input::excerpt(message))]
+    #[error("{origin}: {}", crate::input::shorten(message))]
     Parse {
         /// Where the input came from: a file, a built-in (`built-in catalog paper-table1`)
         /// or another origin (`robot parameters`, a flag).

@@ -169,9 +169,245 @@ pub fn check_text(text: &str) -> Result<(), String> {
 pub const TEXT_FIX: &str = "remove control characters (write plain text; tabs and newlines are fine) \
                             and keep it under 64 Ki characters";
 
+/// Characters of the offending line that a TOML syntax error quotes ([`toml_message`]).
+pub const QUOTE_CHARS: usize = 80;
+
+/// A TOML error in `text` (read from `origin`) as the user should see it: where (line and
+/// column), what, and a fix.
+///
+/// - **Quotes only TOML.** The offending line is quoted (at most [`QUOTE_CHARS`] characters
+///   around the column, control characters escaped) only when `origin` names a `.toml` file.
+///   Anything else named where a TOML file belongs (`/etc/shadow`, `/proc/self/environ`) is not
+///   quoted: its first line may be a secret, and error messages end up in logs.
+/// - **A fix for every kind of mistake.** A wrong type names the field and an example of its
+///   kind ("write `steps` as an integer, e.g. `steps = 10`"); an unknown field or value names
+///   the closest known one ("did you mean `trials`?") and lists them all; a missing field says
+///   to add it; a syntax error points at its line.
+pub fn toml_message(origin: &str, text: &str, e: &toml::de::Error) -> String {
+    let shown = e.to_string();
+    let key = shown
+        .lines()
+        .last()
+        .and_then(|l| l.strip_prefix("in `"))
+        .and_then(|l| l.strip_suffix('`'))
+        .map(str::to_string);
+    let msg = e.message().trim().replace('\n', " ");
+    let is_toml = Path::new(origin)
+        .extension()
+        .is_some_and(|x| x.eq_ignore_ascii_case("toml"));
+    let mut out = String::new();
+    let at = e.span().map(|span| position(text, span.start));
+    // With a position the error does not name its key: take it from the line (`key = value`,
+    // the value at the column), in a TOML file only.
+    let key = key.or_else(|| {
+        let (line, col) = at.filter(|_| is_toml)?;
+        let content = text.split('\n').nth(line - 1)?;
+        let upto: String = content.chars().take(col - 1).collect();
+        let (k, _) = upto.rsplit_once('=')?;
+        let k = k.trim().trim_start_matches('{').trim_start_matches(',').trim();
+        let k = k.rsplit([',', '{']).next()?.trim();
+        let bare = !k.is_empty() && k.chars().all(|c| c.is_ascii_alphanumeric() || "_-.\"".contains(c));
+        bare.then(|| k.replace('"', ""))
+    });
+    if let Some((line, col)) = at {
+        out.push_str(&format!("line {line}, column {col}: "));
+    }
+    if let Some(k) = &key {
+        out.push_str(&format!("`{k}`: "));
+    }
+    let (problem, fix) = explain(&msg, key.as_deref(), at.map(|a| a.0));
+    out.push_str(&problem);
+    match at {
+        Some((line, col)) if is_toml => {
+            let content = text.split('\n').nth(line - 1).unwrap_or("");
+            out.push_str(&format!("\n  {line} | {}", quote(content, col)));
+        }
+        Some(_) => out.push_str(
+            " (the file's text is not quoted: its name does not end in .toml, so it may not be a configuration file)",
+        ),
+        None => {}
+    }
+    let fix = if is_toml || at.is_none() {
+        fix
+    } else {
+        "name a TOML file (is this the file you meant?)".to_string()
+    };
+    out.push_str(&format!("\nfix: {fix}"));
+    out
+}
+
+/// 1-based line and column (in characters) of byte `at` in `text`.
+fn position(text: &str, at: usize) -> (usize, usize) {
+    let mut at = at.min(text.len());
+    while !text.is_char_boundary(at) {
+        at -= 1;
+    }
+    let before = &text[..at];
+    let line = before.matches('\n').count() + 1;
+    let start = before.rfind('\n').map_or(0, |i| i + 1);
+    (line, before[start..].chars().count() + 1)
+}
+
+/// `line` cut to [`QUOTE_CHARS`] characters around `col`, control characters escaped.
+fn quote(line: &str, col: usize) -> String {
+    let chars: Vec<char> = line.trim_end_matches('\r').chars().collect();
+    let from = col
+        .saturating_sub(QUOTE_CHARS / 2)
+        .min(chars.len().saturating_sub(QUOTE_CHARS));
+    let to = (from + QUOTE_CHARS).min(chars.len());
+    let mut s: String = if from > 0 { "…".into() } else { String::new() };
+    for c in &chars[from..to] {
+        if c.is_control() {
+            s.extend(c.escape_debug());
+        } else {
+            s.push(*c);
+        }
+    }
+    if to < chars.len() {
+        s.push('…');
+    }
+    s
+}
+
+/// The problem (reworded where serde's words are terse) and its fix.
+fn explain(msg: &str, key: Option<&str>, line: Option<usize>) -> (String, String) {
+    let field = key.map(|k| k.rsplit('.').next().unwrap_or(k)).unwrap_or("the value");
+    if let Some(rest) = msg.strip_prefix("invalid type: ") {
+        let expected = rest.split(", expected ").nth(1).unwrap_or("");
+        let (kind, example) = kind_of(expected);
+        let fix = match key {
+            Some(_) => format!("write `{field}` as {kind}, e.g. `{field} = {example}`"),
+            None => format!("write it as {kind}, e.g. {example}"),
+        };
+        return (msg.to_string(), fix);
+    }
+    for (what, noun) in [("unknown field `", "fields"), ("unknown variant `", "values")] {
+        if let Some(rest) = msg.strip_prefix(what) {
+            let (name, tail) = rest.split_once('`').unwrap_or((rest, ""));
+            let known: Vec<&str> = tail.split('`').skip(1).step_by(2).collect();
+            let close = closest(name, &known);
+            let kind = if noun == "fields" { "field" } else { "value" };
+            let problem = format!("unknown {kind} `{name}`");
+            let list = known.join(", ");
+            let fix = match close {
+                Some(c) => format!("did you mean `{c}`? (the {noun} here: {list})"),
+                None if known.is_empty() => "remove it".to_string(),
+                None => format!("use one of the {noun} here: {list}"),
+            };
+            return (problem, fix);
+        }
+    }
+    if let Some(rest) = msg.strip_prefix("missing field `") {
+        let name = rest.split('`').next().unwrap_or(rest);
+        return (
+            msg.to_string(),
+            format!("add `{name} = …` (docs/ describe each file's fields)"),
+        );
+    }
+    let fix = match line {
+        Some(l) => format!("correct the TOML at line {l} (the quoted line, at the column given)"),
+        None => "correct the value (docs/ describe each file's fields)".to_string(),
+    };
+    (msg.to_string(), fix)
+}
+
+/// Serde's name of an expected type, in words, with an example value.
+fn kind_of(expected: &str) -> (&'static str, &'static str) {
+    let e = expected.to_ascii_lowercase();
+    if ["u8", "u16", "u32", "u64", "usize", "i32", "i64", "integer"]
+        .iter()
+        .any(|t| e.contains(t))
+    {
+        ("an integer", "10")
+    } else if ["f32", "f64", "float"].iter().any(|t| e.contains(t)) {
+        ("a number", "0.5")
+    } else if e.contains("bool") {
+        ("true or false", "true")
+    } else if e.contains("string") || e.contains("char") || e.contains("path") {
+        ("text in quotes", "\"…\"")
+    } else if e.contains("sequence") || e.contains("array") || e.contains("tuple") {
+        ("a list in brackets", "[…]")
+    } else if e.contains("map") || e.contains("struct") || e.contains("table") {
+        ("a table", "{ … }")
+    } else {
+        ("the kind the field takes", "…")
+    }
+}
+
+/// The closest of `candidates` to `name`, when it is close enough to be a misspelling.
+pub fn closest<'a>(name: &str, candidates: &[&'a str]) -> Option<&'a str> {
+    let limit = (name.chars().count() / 3).max(2);
+    candidates
+        .iter()
+        .map(|c| (strsim::levenshtein(&name.to_lowercase(), &c.to_lowercase()), *c))
+        .filter(|(d, _)| *d <= limit)
+        .min()
+        .map(|(_, c)| c)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[derive(Debug, serde::Deserialize)]
+    #[serde(deny_unknown_fields)]
+    #[allow(dead_code)]
+    struct Spec {
+        trials: u32,
+        steps: u64,
+        #[serde(default)]
+        title: String,
+    }
+
+    fn err(text: &str, origin: &str) -> String {
+        let e = toml::from_str::<Spec>(text).unwrap_err();
+        toml_message(origin, text, &e)
+    }
+
+    #[test]
+    fn toml_errors_say_where_what_and_the_fix() {
+        let m = err("trials = 1.5\nsteps = 10\n", "e.toml");
+        assert!(
+            m.contains("line 1") && m.contains("write `trials` as an integer, e.g. `trials = 10`"),
+            "{m}"
+        );
+        let m = err("trails = 3\nsteps = 10\n", "e.toml");
+        assert!(
+            m.contains("unknown field `trails`") && m.contains("did you mean `trials`?"),
+            "{m}"
+        );
+        assert!(m.contains("trials, steps, title"), "the whole list: {m}");
+        let m = err("steps = 10\n", "e.toml");
+        assert!(
+            m.contains("missing field `trials`") && m.contains("add `trials = …`"),
+            "{m}"
+        );
+        let m = err("trials = [1\n", "e.toml");
+        assert!(
+            m.contains("line 1") && m.contains("| trials = [1") && m.contains("fix: correct the TOML"),
+            "{m}"
+        );
+    }
+
+    #[test]
+    fn a_file_that_is_not_toml_is_not_quoted() {
+        let secret = "root:$6$secret-hash:20228:0:99999:7:::\nSECRET=s3cr3t\n";
+        for origin in ["/etc/shadow", "/proc/self/environ"] {
+            let m = err(secret, origin);
+            assert!(
+                !m.contains("secret-hash") && !m.contains("s3cr3t") && !m.contains("root"),
+                "{m}"
+            );
+            assert!(
+                m.contains("line 1") && m.contains("not quoted") && m.contains("fix: name a TOML file"),
+                "{m}"
+            );
+        }
+        // A TOML file's line is quoted, escaped and cut.
+        let long = format!("trials = \u{7}{}\n", "x".repeat(500));
+        let m = err(&long, "e.toml");
+        assert!(m.contains("\\u{7}") && m.chars().count() < 400, "{m}");
+    }
 
     #[test]
     fn ids_are_plain_file_names() {

@@ -7,7 +7,7 @@ use thiserror::Error;
 #[non_exhaustive]
 pub enum Error {
     /// A file is not valid TOML or does not match its format.
-    #[error("{origin}: {}", goalrl_sim::input::excerpt(message))]
+    #[error("{origin}: {}", goalrl_sim::input::shorten(message))]
     Parse {
         /// Where the input came from: a file, a built-in (`built-in catalog paper-table1`)
         /// or another origin (`robot parameters`, a flag).
@@ -72,6 +72,37 @@ impl Error {
             problem: problem.into(),
             fix: fix.into(),
         }
+    }
+
+    /// `self`, an error loading the file that `origin`'s `field` names (`what`: "cannot load
+    /// `x.toml`"), as an error of that field. When the file's own error carries a fix (a field
+    /// of that file is wrong), the fix is that one, said once; otherwise `fix`.
+    pub fn within(self, origin: &str, field: impl Into<String>, what: &str, fix: &str) -> Self {
+        let inner = |o: &str, f: &str, p: &str| format!("{what}: {o}: field `{f}` {}", goalrl_sim::input::shorten(p));
+        let (problem, fix) = match &self {
+            Error::Invalid {
+                origin: o,
+                field: f,
+                problem: p,
+                fix: x,
+            }
+            | Error::Sim(goalrl_sim::SimError::Invalid {
+                origin: o,
+                field: f,
+                problem: p,
+                fix: x,
+            }) => (inner(o, f, p), x.clone()),
+            // A parse error's message ends in its own fix (`goalrl_sim::input::toml_message`).
+            Error::Parse { origin: o, message: m }
+            | Error::Sim(goalrl_sim::SimError::Parse { origin: o, message: m })
+                if m.contains("\nfix: ") =>
+            {
+                let (p, x) = m.rsplit_once("\nfix: ").expect("checked");
+                (format!("{what}: {o}: {}", goalrl_sim::input::shorten(p)), x.to_string())
+            }
+            e => (format!("{what}: {e}"), fix.to_string()),
+        };
+        Error::invalid(origin, field, problem, fix)
     }
 
     /// Shorthand for [`Error::Flag`].

@@ -47,12 +47,8 @@ pub fn execute(args: &AllGoalArgs) -> Result<()> {
             bail!("--threads {n}: at most {max} on this machine ({cores} cores); results do not depend on it; fix: omit --threads or give at most {max}");
         }
     }
-    let text = goalrl::Error::read_config(&args.config)?;
     let origin = args.config.display().to_string();
-    let cfg: AllGoalConfig = toml::from_str(&text).map_err(|e| goalrl::Error::Parse {
-        origin: origin.clone(),
-        message: e.to_string(),
-    })?;
+    let cfg = AllGoalConfig::read(&args.config)?;
     let cfg = if args.quick { cfg.quick() } else { cfg };
     let prepared = cfg.prepare(&origin, args.config.parent())?;
     let pool = rayon::ThreadPoolBuilder::new()

@@ -183,7 +183,7 @@ impl Sweep {
     pub fn from_toml(text: &str, origin: &str, base: Option<&Path>) -> Result<Self> {
         let spec: SweepSpec = toml::from_str(text).map_err(|e: toml::de::Error| Error::Parse {
             origin: origin.to_string(),
-            message: e.to_string(),
+            message: goalrl_sim::input::toml_message(origin, text, &e),
         })?;
         let o = origin;
         if !goalrl::input::is_file_name(&spec.id) {

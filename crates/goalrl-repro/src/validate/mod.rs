@@ -186,10 +186,10 @@ fn catalog(spec: &ExperimentSpec, origin: &str, base: Option<&Path>, space: &Sta
     };
     let builtin = is(Kind::Catalog, g);
     let c = Catalog::load(&goalrl::resolve_path(base, g, builtin)).map_err(|e| {
-        Error::invalid(
+        e.within(
             origin,
             "goals",
-            format!("cannot load `{g}`: {e}"),
+            &format!("cannot load `{g}`"),
             "name a built-in catalog or a catalog file",
         )
     })?;
@@ -245,10 +245,10 @@ fn row_specs(spec: &ExperimentSpec, origin: &str, catalog: Option<&Catalog>) -> 
 fn load_arena(base: Option<&Path>, name: &str, origin: &str, field: &str, body: f64) -> Result<Arena> {
     let builtin = is(Kind::Arena, name);
     Arena::load(&goalrl::resolve_path(base, name, builtin), body).map_err(|e| {
-        Error::invalid(
+        Error::Sim(e).within(
             origin,
             field,
-            format!("cannot load arena `{name}`: {e}"),
+            &format!("cannot load arena `{name}`"),
             "name a preset (`goalrl arena list`) or an arena TOML file",
         )
     })

@@ -129,7 +129,7 @@ impl Catalog {
     pub fn from_toml(text: &str, origin: &str) -> Result<Self> {
         let c: Catalog = toml::from_str(text).map_err(|e| Error::Parse {
             origin: origin.to_string(),
-            message: e.to_string(),
+            message: goalrl_sim::input::toml_message(origin, text, &e),
         })?;
         c.validate(origin)?;
         Ok(c)

@@ -236,10 +236,10 @@ impl Compound {
         for (i, g) in spec.goals.iter().enumerate() {
             let path = crate::resolve_path(base, g, builtin::is(Kind::Catalog, g));
             let c = Catalog::load(&path).map_err(|e| {
-                Error::invalid(
+                e.within(
                     origin,
                     format!("goals[{i}]"),
-                    format!("cannot load `{g}`: {e}"),
+                    &format!("cannot load `{g}`"),
                     "name a built-in catalog or a catalog file",
                 )
             })?;
@@ -400,7 +400,7 @@ impl Compound {
 pub fn parse_rules(text: &str, origin: &str) -> Result<RulesSpec> {
     toml::from_str(text).map_err(|e| Error::Parse {
         origin: origin.to_string(),
-        message: e.to_string(),
+        message: goalrl_sim::input::toml_message(origin, text, &e),
     })
 }
 

@@ -135,6 +135,9 @@ pub fn write_atomic_with(path: &Path, fill: impl FnOnce(&mut dyn Write) -> std::
     let written = fill(&mut w).and_then(|_| w.flush());
     if let Err(e) = written {
         let _ = std::fs::remove_file(&tmp);
+        if let Some(fix) = goalrl::error::disk_full_fix(&e) {
+            bail!("writing {}: {e}; fix: {fix}", path.display());
+        }
         return Err(anyhow::Error::new(e).context(format!("writing {}", tmp.display())));
     }
     let f = w.into_inner().map_err(|e| e.into_error())?;

@@ -547,3 +547,299 @@ fn reads_inside_out_are_bounded_and_never_block() {
     assert_eq!(r.code(), Some(0), "{}", r.stderr());
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// One case of issue 24's corpus: files written into a fresh folder, a command line (`{d}`
+/// stands for the folder), the exit code wanted and words the message must (and must not) hold.
+struct Case {
+    name: &'static str,
+    files: Vec<(&'static str, String)>,
+    args: &'static str,
+    code: i32,
+    words: &'static [&'static str],
+    never: &'static [&'static str],
+}
+
+fn catalog(n: usize) -> String {
+    let mut s = String::from("name = 'many'\nkind = 'state'\nspace = 'section4'\n");
+    for i in 0..n {
+        s.push_str(&format!(
+            "[[goal]]\nid = 'g{i}'\nvalues = [0.0, 0.0, {}.0, 0, 0, 0, 0, 0, 0]\n",
+            i % 3
+        ));
+    }
+    s
+}
+
+fn arena(cylinders: usize) -> String {
+    let mut t = String::from("name = 'many'\n[[rectangle]]\nmin = [0, 0]\nmax = [5, 5]\n[start]\nx = 0.2\ny = 0.2\n");
+    for i in 0..cylinders {
+        let (x, y) = (1.0 + (i % 32) as f64 * 0.12, 1.0 + (i / 32) as f64 * 0.12);
+        t.push_str(&format!("[[cylinder]]\ncenter = [{x:.2}, {y:.2}]\nradius = 0.01\n"));
+    }
+    t
+}
+
+/// The shipped all-goal config with `line` added at the top level (before its first table).
+fn allgoal(line: &str) -> String {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../experiments/extensions/all-goal.toml"
+    ))
+    .unwrap();
+    let (head, tail) = text.split_once("\n[[goals]]").unwrap();
+    let head: String = head
+        .lines()
+        .filter(|l| line.is_empty() || !l.starts_with(line.split('=').next().unwrap().trim()))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    format!("{head}{line}\n[[goals]]{tail}")
+}
+
+#[test]
+fn second_pass_corpus() {
+    // Issue 24, items 4 to 7: small inputs that asked for unbounded work, failures found only
+    // after the work, inputs accepted without complaint, and errors that said too much or too
+    // little. Each failed on the code before the fix (ran for minutes, exited 0, or quoted the
+    // file).
+    let exp = |extra: &str| format!("{MINI}{extra}");
+    let cases = vec![
+        Case {
+            name: "a catalog of 2,001 goals",
+            files: vec![
+                ("c.toml", catalog(2001)),
+                (
+                    "e.toml",
+                    MINI.replace("paper-table1", "c.toml")
+                        .replace("only = [\"G1\", \"G2\"]\n", ""),
+                ),
+            ],
+            args: "run {d}/e.toml --out {d}/out",
+            code: 2,
+            words: &["c.toml", "2001 goals", "at most 2000", "fix"],
+            never: &[],
+        },
+        Case {
+            name: "an arena of 1,001 shapes",
+            files: vec![("a.toml", arena(997))],
+            args: "arena draw {d}/a.toml --out {d}/a.svg",
+            code: 2,
+            words: &["a.toml", "1001 shapes", "at most 1000"],
+            never: &[],
+        },
+        Case {
+            name: "an arena at the limit",
+            files: vec![("a.toml", arena(996))],
+            args: "arena draw {d}/a.toml --out {d}/a.svg",
+            code: 0,
+            words: &[],
+            never: &[],
+        },
+        Case {
+            name: "all-goal random_runs = 2^32 - 1",
+            files: vec![(
+                "g.toml",
+                allgoal("").replace("random_runs = 16", "random_runs = 4294967295"),
+            )],
+            args: "allgoal {d}/g.toml --out {d}/out",
+            code: 2,
+            words: &["competence.random_runs", "between 2 and 1000"],
+            never: &[],
+        },
+        Case {
+            name: "all-goal tests every step",
+            files: vec![("g.toml", allgoal("").replace("every = 25000", "every = 1"))],
+            args: "allgoal {d}/g.toml --out {d}/out",
+            code: 2,
+            words: &["competence", "simulated steps in all", "competence.every"],
+            never: &[],
+        },
+        Case {
+            name: "an all-goal id that is a path",
+            files: vec![("g.toml", allgoal("id = \"../../x\""))],
+            args: "allgoal {d}/g.toml --out {d}/out",
+            code: 2,
+            words: &["field `id`", "fix"],
+            never: &[],
+        },
+        Case {
+            name: "an all-goal title with a NUL",
+            files: vec![("g.toml", allgoal("title = \"a\\u0000b\""))],
+            args: "allgoal {d}/g.toml --out {d}/out",
+            code: 2,
+            words: &["field `title`", "control character"],
+            never: &[],
+        },
+        Case {
+            name: "a swept field that is a path",
+            files: vec![(
+                "s.toml",
+                "id = \"s\"\nbase = \"table2-approach\"\n[set]\ntrials = 1\nsteps = 100\nonly = [\"G1\"]\n\
+                 [grid]\n\"explain.G1/../../../x\" = [\"a\", \"b\"]\n"
+                    .into(),
+            )],
+            args: "sweep {d}/s.toml --out {d}/out",
+            code: 2,
+            words: &["grid.explain.G1/../../../x", "not a field", "fix"],
+            never: &[],
+        },
+        Case {
+            name: "an arena that is not TOML (a secret)",
+            files: vec![
+                ("secret", "root:$6$hash-of-the-password:20228:0:99999:7:::\n".into()),
+                ("e.toml", MINI.replace("small-25cm", "secret")),
+            ],
+            args: "run {d}/e.toml --out {d}/out",
+            code: 2,
+            words: &["line 1", "not quoted", "fix: name a TOML file"],
+            never: &["hash-of-the-password", "root:"],
+        },
+        Case {
+            name: "a type error",
+            files: vec![("e.toml", MINI.replace("steps = 100", "steps = \"many\""))],
+            args: "run {d}/e.toml --out {d}/out",
+            code: 2,
+            words: &["`steps`", "write `steps` as an integer, e.g. `steps = 10`"],
+            never: &[],
+        },
+        Case {
+            name: "a misspelt field",
+            files: vec![("e.toml", MINI.replace("trials = 1", "trails = 1"))],
+            args: "run {d}/e.toml --out {d}/out",
+            code: 2,
+            words: &["unknown field `trails`", "did you mean `trials`?", "seeds_from"],
+            never: &[],
+        },
+        Case {
+            name: "a syntax error quotes its line",
+            files: vec![("e.toml", exp("learner = [1\n"))],
+            args: "run {d}/e.toml --out {d}/out",
+            code: 2,
+            words: &["line 8", "| learner = [1", "fix: correct the TOML at line 8"],
+            never: &[],
+        },
+        Case {
+            name: "a parent's relative arena through extends",
+            files: vec![
+                ("p/parent.toml", MINI.replace("small-25cm", "mine.toml")),
+                ("p/mine.toml", arena(0)),
+                (
+                    "c/child.toml",
+                    "extends = \"../p/parent.toml\"\nid = \"child\"\n".into(),
+                ),
+            ],
+            args: "run {d}/c/child.toml --out {d}/out",
+            code: 0,
+            words: &[],
+            never: &[],
+        },
+        Case {
+            name: "a title of 65,536 emoji",
+            files: vec![("e.toml", exp(&format!("title = \"{}\"\n", "🤖".repeat(65_536))))],
+            args: "run {d}/e.toml --out {d}/out",
+            code: 0,
+            words: &[],
+            never: &[],
+        },
+    ];
+    for case in cases {
+        let d = fresh(&format!("corpus-{}", case.name.replace([' ', ',', '\'', '^'], "-")));
+        for (name, text) in &case.files {
+            let p = d.join(name);
+            std::fs::create_dir_all(p.parent().unwrap()).unwrap();
+            std::fs::write(p, text).unwrap();
+        }
+        let mut c = goalrl();
+        let dir = d.display().to_string();
+        c.args(case.args.split(' ').map(|a| a.replace("{d}", &dir)));
+        let r = bounded(c, Duration::from_secs(60));
+        let err = r.stderr();
+        assert_eq!(r.code(), Some(case.code), "{}: {err}", case.name);
+        if case.code == 2 {
+            assert!(
+                r.elapsed < Duration::from_secs(5),
+                "{}: refused at once, not after {:?}",
+                case.name,
+                r.elapsed
+            );
+            assert!(
+                !d.join("out").join("journal.jsonl").exists(),
+                "{}: nothing ran",
+                case.name
+            );
+        } else {
+            assert!(
+                r.elapsed < Duration::from_secs(30),
+                "{}: took {:?}",
+                case.name,
+                r.elapsed
+            );
+        }
+        for w in case.words {
+            assert!(err.contains(w), "{}: `{w}` not in: {err}", case.name);
+        }
+        for w in case.never {
+            assert!(!err.contains(w), "{}: `{w}` leaked into: {err}", case.name);
+        }
+    }
+}
+
+#[test]
+fn at_the_row_limit_a_run_finishes_and_its_chart_stays_small() {
+    // Issue 24, item 4: 3,000 rows drew a curves chart of 1.9 GB in 155 s. An experiment may
+    // have 2,000 rows (a catalog's most goals); the chart draws the first 64 and says so.
+    let d = fresh("rows");
+    write(&d, "c.toml", &catalog(2000));
+    let f = write(
+        &d,
+        "e.toml",
+        "id = \"many\"\narena = \"open-5m\"\ngoals = \"c.toml\"\nreward = \"maintenance\"\ntrials = 1\nsteps = 20\n",
+    );
+    let out = d.join("out");
+    let mut c = goalrl();
+    c.arg("run").arg(&f).arg("--out").arg(&out);
+    let r = bounded(c, Duration::from_secs(120));
+    assert_eq!(r.code(), Some(0), "{}", r.stderr());
+    let svg = std::fs::read_to_string(out.join("figures/many/curves.svg")).unwrap();
+    assert!(svg.contains("the first 64 of 2000 rows"), "the cut is said");
+    let png = std::fs::metadata(out.join("figures/many/curves.png")).unwrap().len();
+    assert!(png < 5 << 20, "{png} bytes");
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn goals_generate_and_merge_keep_to_their_folders() {
+    // Issue 24, item 6: two `goals generate` on one --out both wrote; `sweep merge --out` into
+    // one of its own shard folders modified it.
+    let d = fresh("gen-lock");
+    let out = d.join("out");
+    std::fs::create_dir_all(&out).unwrap();
+    let lock = std::fs::OpenOptions::new()
+        .create(true)
+        .truncate(false)
+        .write(true)
+        .open(out.join(".lock"))
+        .unwrap();
+    fs4::FileExt::try_lock(&lock).unwrap();
+    let mut c = goalrl();
+    c.args(["goals", "generate", "--steps", "2000", "--out"]).arg(&out);
+    refused_cmd(c, &["in use", "fix"]);
+    assert!(!out.join("maintenance.toml").exists());
+    drop(lock);
+    let shard = d.join("shard1");
+    let sweep = write(
+        &d,
+        "s.toml",
+        "id = \"tiny\"\nbase = \"table2-approach\"\n[set]\ntrials = 1\nsteps = 100\nonly = [\"G1\"]\n[grid]\nseed = [1, 2]\n",
+    );
+    let mut c = goalrl();
+    c.arg("sweep").arg(&sweep).args(["--shard", "1/1", "--out"]).arg(&shard);
+    let r = bounded(c, Duration::from_secs(60));
+    assert_eq!(r.code(), Some(0), "{}", r.stderr());
+    let before = files_under(&shard);
+    for out in [shard.clone(), shard.join("merged")] {
+        let mut c = goalrl();
+        c.args(["sweep", "merge"]).arg(&shard).arg("--out").arg(&out);
+        refused_cmd(c, &["shard folder", "fix"]);
+    }
+    assert_eq!(files_under(&shard), before, "the shard is left as it was");
+}

@@ -317,6 +317,9 @@ impl AllGoalConfig {
     /// `base` is its folder (for relative paths).
     pub fn prepare(self, origin: &str, base: Option<&Path>) -> Result<Prepared> {
         let bad = |field: &str, problem: String, fix: &str| Error::invalid(origin, field, problem, fix);
+        // The id and the title go into the report (Markdown, HTML and its chart's SVG).
+        goalrl::input::name(origin, "id", &self.id)?;
+        goalrl::input::text(origin, "title", &self.title)?;
         if self.steps_per_goal == 0 || self.steps_per_goal > MAX_STEPS_PER_GOAL {
             return Err(bad(
                 "steps_per_goal",

@@ -124,13 +124,29 @@ impl Error {
         })
     }
 
-    /// Wraps an I/O error with the file it concerns.
+    /// Wraps an I/O error with the file it concerns (and the fix, for a full disk).
     pub fn io(file: impl AsRef<std::path::Path>, e: std::io::Error) -> Self {
+        let message = match disk_full_fix(&e) {
+            Some(fix) => format!("{e}; fix: {fix}"),
+            None => e.to_string(),
+        };
         Error::Io {
             file: file.as_ref().display().to_string(),
-            message: e.to_string(),
+            message,
         }
     }
+}
+
+/// The fix for an I/O error that says the disk (or the user's quota) is full, if it says so.
+pub fn disk_full_fix(e: &std::io::Error) -> Option<&'static str> {
+    matches!(
+        e.kind(),
+        std::io::ErrorKind::StorageFull | std::io::ErrorKind::QuotaExceeded
+    )
+    .then_some(
+        "free space on that disk (or give another --out, on a disk with room) and run again: every finished \
+         trial is in the journal, so the run resumes where it stopped",
+    )
 }
 
 /// A result with the library's [`Error`](enum@Error).

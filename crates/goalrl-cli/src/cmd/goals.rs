@@ -127,12 +127,8 @@ fn generate(a: GenerateArgs) -> Result<()> {
             one_of(Kind::ActionSet)
         )
     })?;
-    if out.exists() && !out.is_dir() {
-        bail!(
-            "--out {}: is a file, not a folder; fix: give a folder (it is created)",
-            out.display()
-        );
-    }
+    // One generation per folder at a time, as for runs: a second is refused at once.
+    let dir = crate::outdir::OutDir::lock(&out)?;
     let p = goalrl::generate::GenerateParams {
         steps,
         seed,
@@ -148,7 +144,7 @@ fn generate(a: GenerateArgs) -> Result<()> {
     let t0 = Instant::now();
     let (states, events) = goalrl::generate::generate(&sim, &space, actions, &p)?;
     for (c, f) in [(&states, "maintenance.toml"), (&events, "achievement.toml")] {
-        write_atomic(&out.join(f), c.to_toml().as_bytes()).map_err(|e| flagged("--out", e))?;
+        write_atomic(&dir.path(f)?, c.to_toml().as_bytes()).map_err(|e| flagged("--out", e))?;
         let valid = c.goals.iter().filter(|g| g.valid == Some(true)).count();
         eprintln!(
             "wrote {} ({} goals, {} valid)",

@@ -241,9 +241,39 @@ fn bar(len: u64) -> ProgressBar {
     bar
 }
 
+/// `path` made absolute through its nearest existing ancestor (links resolved), the rest of
+/// it, which does not exist yet, appended.
+fn absolute(path: &Path) -> Option<PathBuf> {
+    let mut rest = Vec::new();
+    let mut p = path;
+    loop {
+        if let Ok(c) = std::fs::canonicalize(p) {
+            return Some(rest.iter().rev().fold(c, |c, r| c.join(r)));
+        }
+        rest.push(p.file_name()?.to_os_string());
+        p = p
+            .parent()
+            .filter(|q| !q.as_os_str().is_empty())
+            .unwrap_or(Path::new("."));
+    }
+}
+
 /// `goalrl sweep merge`: checks the shards, reads their journals, and writes the sweep's results
 /// into `out` exactly as one unsharded run would.
 fn merge(dirs: &[PathBuf], out: &Path, spec: Option<&Path>, force: bool) -> Result<()> {
+    // The shards are read only: the merged folder may not be one of them, or inside one.
+    if let Some(o) = absolute(out) {
+        for d in dirs {
+            if std::fs::canonicalize(d).is_ok_and(|d| o.starts_with(&d)) {
+                bail!(
+                    "--out {}: is the shard folder {} (or inside it), which the merge only reads; fix: give the \
+                     merged results a folder of their own, e.g. --out merged",
+                    out.display(),
+                    d.display()
+                );
+            }
+        }
+    }
     let set: Vec<(PathBuf, Manifest)> = dirs
         .iter()
         .map(|d| Ok((d.clone(), Manifest::read(d)?)))

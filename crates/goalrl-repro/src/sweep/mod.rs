@@ -416,6 +416,16 @@ fn grid_axes(
     let mut axes = Vec::new();
     for (path, v) in fields {
         let field = format!("grid.{path}");
+        // The field names its chart, figures/sweep/<field>.svg: a plain file name (a dotted
+        // path of the experiment's fields is one), checked before any work.
+        if goalrl_sim::input::check_id(&path).is_err() || !goalrl::input::is_file_name(&path) {
+            return Err(Error::invalid(
+                origin,
+                field,
+                format!("`{path}` is not a field of an experiment (a swept field names its chart, figures/sweep/<field>.svg)"),
+                "sweep a field by its dotted name, e.g. `learner.alpha = [0.1, 0.5]`",
+            ));
+        }
         reserved(origin, &field, &path)?;
         clash(origin, &field, &path, set, "[set]")?;
         for (i, p) in listed.iter().enumerate() {

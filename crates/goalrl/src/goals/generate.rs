@@ -43,6 +43,8 @@ use crate::space::{Binning, StateSpace};
 
 /// The most clusters one clustering of [`generate`] may make.
 pub const MAX_CLUSTERS: usize = 2_000;
+// Every catalog generated can be loaded (catalogs hold at most `goal::MAX_GOALS` goals).
+const _: () = assert!(MAX_CLUSTERS <= crate::goal::MAX_GOALS);
 
 /// Goal generation's parameters.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -625,11 +627,6 @@ mod tests {
             e(&[0.0, 0.5, 0.2, 0., 0., 1., 0., 0., 0.]),
             "turn right, detect an obstacle in front on the left"
         );
-    }
-
-    #[test]
-    fn every_catalog_generated_can_be_loaded() {
-        assert!(MAX_CLUSTERS <= crate::goal::MAX_GOALS);
     }
 
     #[test]

@@ -244,7 +244,7 @@ impl Catalog {
 }
 
 /// The most goals a catalog may hold: as many as one `goals generate` clustering can find
-/// (its `MAX_CLUSTERS`, checked by a test there), so that every generated catalog loads.
+/// (its `MAX_CLUSTERS`, checked at compile time there), so that every generated catalog loads.
 pub const MAX_GOALS: usize = 2_000;
 
 /// What a catalog's loader does not see field by field: at least one goal, goal ids that can

@@ -212,7 +212,8 @@ impl Strategy {
                 "pursue a goal for at least one step, e.g. 1000",
             );
         }
-        Ok(())
+        // The name heads a table column and a chart's legend.
+        crate::input::text(origin, format!("{field}.name"), &self.name())
     }
 
     /// The selector for `goals` goals (`None` for [`Strategy::Paper`], which the driver runs

@@ -79,6 +79,19 @@ fn execute_with(
     // another configuration's results is refused (or, with --force, emptied) under the lock.
     let dir = OutDir::lock(out)?;
     check_out(exps, opts)?;
+    // Every file the run will write, checked before the work (a folder where a file goes, a
+    // FIFO, a name too long would otherwise fail after every trial).
+    let mut planned: Vec<String> = ["results.json", "report.md", "report.html", "timing.json"]
+        .map(String::from)
+        .to_vec();
+    planned.extend(exps.iter().flat_map(goalrl_repro::outputs::files));
+    if let Some(s) = sweep {
+        planned.extend(["sweep.csv".to_string(), "summary.csv".to_string()]);
+        for a in &s.axes {
+            planned.extend(["svg", "png"].map(|x| goalrl_repro::sweep::chart_file(&a.field, x)));
+        }
+    }
+    dir.check_planned(planned.iter().map(String::as_str))?;
     before(&dir)?;
     // The journal's own lock, which a Python sweep (`goalrl.sweep(…, journal=…)`, the Ray
     // driver) takes too: taken after `before`, in which the Ray driver holds it.

@@ -21,6 +21,10 @@ use anyhow::{bail, Result};
 use std::io::{Read, Seek, Write};
 use std::path::{Component, Path, PathBuf};
 
+/// The longest file name (bytes of one component) and path (`NAME_MAX`, `PATH_MAX` on Linux).
+const MAX_NAME_BYTES: usize = 255;
+const MAX_PATH_BYTES: usize = 4095;
+
 /// The lock file's name inside the output folder.
 pub const LOCK: &str = ".lock";
 
@@ -127,6 +131,53 @@ impl OutDir {
     /// `root/rel`, refused unless every component of `rel` is a plain name.
     pub fn path(&self, rel: impl AsRef<Path>) -> Result<PathBuf> {
         under(&self.root, rel.as_ref())
+    }
+
+    /// Checks, before any work, that every file of `rels` (relative to the folder) can be
+    /// written where it belongs: each folder on its way a folder (or absent), the file a
+    /// regular file (or absent), no link anywhere ([`under`]), and no name longer than file
+    /// systems take. Otherwise the run would fail after its trials, at the first write.
+    pub fn check_planned<'a>(&self, rels: impl IntoIterator<Item = &'a str>) -> Result<()> {
+        for rel in rels {
+            let path = self.path(rel)?;
+            let mut at = self.root.clone();
+            let parts: Vec<_> = Path::new(rel).components().collect();
+            for (i, c) in parts.iter().enumerate() {
+                at.push(c);
+                // The temporary beside it is `.NAME.tmpPID`: 16 bytes more than the name.
+                if c.as_os_str().len() + 16 > MAX_NAME_BYTES {
+                    bail!(
+                        "--out {}: the output {rel} has a name of {} bytes, more than the {} a file system takes \
+                         (with goalrl's temporary); fix: use shorter ids",
+                        self.root.display(),
+                        c.as_os_str().len(),
+                        MAX_NAME_BYTES - 16
+                    );
+                }
+                let Ok(m) = std::fs::symlink_metadata(&at) else { break };
+                let last = i + 1 == parts.len();
+                if !last && !m.is_dir() {
+                    bail!(
+                        "--out {}: {} is {}, where goalrl writes the folder of {rel}; fix: remove it (goalrl makes \
+                         it again), or give another --out",
+                        self.root.display(),
+                        at.display(),
+                        crate::util::file_kind(m.file_type())
+                    );
+                }
+            }
+            crate::util::regular_or_absent(&path)?;
+            let full = std::path::absolute(&path).unwrap_or(path);
+            if full.as_os_str().len() + 16 > MAX_PATH_BYTES {
+                bail!(
+                    "--out {}: the output {rel} would have a path of {} bytes, more than the {MAX_PATH_BYTES} a file \
+                     system takes; fix: give a shorter --out",
+                    self.root.display(),
+                    full.as_os_str().len()
+                );
+            }
+        }
+        Ok(())
     }
 
     /// Removes the temporaries of atomic writes whose process is gone (`.NAME.tmpPID`).

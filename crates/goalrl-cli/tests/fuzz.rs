@@ -277,18 +277,56 @@ static CLI_RUNS: AtomicU64 = AtomicU64::new(0);
 static CLI_OK: AtomicU64 = AtomicU64::new(0);
 static CLI_REFUSED: AtomicU64 = AtomicU64::new(0);
 
+/// What [`plant_in`] can leave inside `--out` before a run (issue 24): links to a file and a
+/// folder outside it, a FIFO, a folder where a file belongs and a file where a folder does, a
+/// sparse journal of 2 GiB.
+const PLANTS: usize = 7;
+
+#[cfg(unix)]
+fn plant_in(out: &Path, which: usize, file: &Path, dir: &Path) {
+    use std::os::unix::fs::symlink;
+    std::fs::create_dir_all(out).unwrap();
+    match which {
+        0 => symlink(file, out.join("journal.jsonl")).unwrap(),
+        1 => symlink(dir, out.join("tables")).unwrap(),
+        2 => symlink(file, out.join(".lock")).unwrap(),
+        3 => {
+            let ok = std::process::Command::new("mkfifo")
+                .arg(out.join("journal.jsonl"))
+                .status();
+            assert!(ok.unwrap().success());
+        }
+        4 => std::fs::create_dir_all(out.join("results.json")).unwrap(),
+        5 => std::fs::write(out.join("figures"), "a file").unwrap(),
+        _ => std::fs::File::create(out.join("journal.jsonl"))
+            .unwrap()
+            .set_len(2 << 30)
+            .unwrap(),
+    }
+}
+
+#[cfg(not(unix))]
+fn plant_in(_: &Path, _: usize, _: &Path, _: &Path) {}
+
 #[test]
 fn the_binary_exits_0_or_2_in_time_and_writes_only_under_out() {
     let mut runner = runner(cases(300));
-    let strategy = (prop::sample::select(KINDS.to_vec()), content(), command());
+    let plant = prop_oneof![3 => Just(None), 1 => (0..PLANTS).prop_map(Some)];
+    let strategy = (prop::sample::select(KINDS.to_vec()), content(), command(), plant);
     let escape = escape_dir();
     runner
-        .run(&strategy, |(kind, c, args)| {
+        .run(&strategy, |(kind, c, args, plant)| {
             let n = 1_000_000 + CLI_RUNS.fetch_add(1, Ordering::Relaxed);
             let d = case_dir(n);
             std::fs::write(d.join("in").join(kind.file()), bytes_of(kind, &c)).unwrap();
-            let before = files_under(&d);
             let out = d.join("out");
+            let kept = d.join("kept.txt");
+            std::fs::write(&kept, "keep").unwrap();
+            std::fs::create_dir_all(d.join("kept-dir")).unwrap();
+            if let Some(p) = plant {
+                plant_in(&out, p, &kept, &d.join("kept-dir"));
+            }
+            let before = files_under(&d);
             let mut cmd = goalrl();
             cmd.current_dir(d.join("in"));
             for a in &args {
@@ -331,6 +369,12 @@ fn the_binary_exits_0_or_2_in_time_and_writes_only_under_out() {
             prop_assert!(
                 !escape.exists(),
                 "a file was written at an absolute path the input named"
+            );
+            prop_assert_eq!(
+                std::fs::read_to_string(&kept).unwrap(),
+                "keep",
+                "written through a link planted in --out ({:?})",
+                plant
             );
             let _ = std::fs::remove_dir_all(&d);
             Ok(())

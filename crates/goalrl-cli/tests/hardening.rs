@@ -619,16 +619,16 @@ fn second_pass_corpus() {
             never: &[],
         },
         Case {
-            name: "an arena of 1,001 shapes",
-            files: vec![("a.toml", arena(997))],
+            name: "an arena of 201 shapes",
+            files: vec![("a.toml", arena(197))],
             args: "arena draw {d}/a.toml --out {d}/a.svg",
             code: 2,
-            words: &["a.toml", "1001 shapes", "at most 1000"],
+            words: &["a.toml", "201 shapes", "at most 200"],
             never: &[],
         },
         Case {
             name: "an arena at the limit",
-            files: vec![("a.toml", arena(996))],
+            files: vec![("a.toml", arena(196))],
             args: "arena draw {d}/a.toml --out {d}/a.svg",
             code: 0,
             words: &[],
@@ -842,4 +842,52 @@ fn goals_generate_and_merge_keep_to_their_folders() {
         refused_cmd(c, &["shard folder", "fix"]);
     }
     assert_eq!(files_under(&shard), before, "the shard is left as it was");
+}
+
+#[cfg(unix)]
+#[test]
+fn what_a_run_will_write_is_checked_before_it() {
+    // Issue 24, items 4 and 5: entries one level down inside --out (a figures/<experiment>
+    // that is a file, a table that is a FIFO, a chart that is a link) and names too long for
+    // the file system failed after every trial; a journal hard-linked to a file elsewhere got
+    // the trials appended to that file too.
+    let d = fresh("planned");
+    let exp = write(&d, "e.toml", MINI);
+    let kept = write(&d, "kept.txt", "keep");
+    let plants: [(&str, &dyn Fn(&Path)); 4] = [
+        ("figures/mini", &|p: &Path| std::fs::write(p, "a file").unwrap()),
+        ("tables/mini.csv", &|p: &Path| mkfifo(p)),
+        ("figures/mini/curves.svg", &|p: &Path| {
+            std::os::unix::fs::symlink(&kept, p).unwrap()
+        }),
+        ("journal.jsonl", &|p: &Path| std::fs::hard_link(&kept, p).unwrap()),
+    ];
+    for (i, (rel, plant)) in plants.iter().enumerate() {
+        let out = d.join(format!("out{i}"));
+        let p = out.join(rel);
+        std::fs::create_dir_all(p.parent().unwrap()).unwrap();
+        plant(&p);
+        let err = refused_args(
+            &["run".as_ref(), exp.as_os_str(), "--out".as_ref(), out.as_os_str()],
+            &["fix"],
+        );
+        assert!(err.contains(rel.rsplit('/').next().unwrap()), "{rel}: {err}");
+        let lines = std::fs::read_to_string(out.join("journal.jsonl")).unwrap_or_default();
+        assert!(lines.is_empty() || lines == "keep", "{rel}: no trial ran");
+        assert_eq!(std::fs::read_to_string(&kept).unwrap(), "keep", "{rel}");
+    }
+    // An --out so deep that the figures' paths pass 4,095 bytes.
+    let mut deep = d.join("deep");
+    while deep.as_os_str().len() < 3_860 {
+        deep.push("d".repeat(200));
+    }
+    let room = 4_065 - deep.as_os_str().len();
+    deep.push("d".repeat(room));
+    std::fs::create_dir_all(&deep).unwrap();
+    refused_args(
+        &["run".as_ref(), exp.as_os_str(), "--out".as_ref(), deep.as_os_str()],
+        &["a shorter --out"],
+    );
+    assert!(!deep.join("journal.jsonl").exists());
+    let _ = std::fs::remove_dir_all(&d);
 }

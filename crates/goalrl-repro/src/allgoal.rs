@@ -168,6 +168,8 @@ fn default_seed() -> u64 {
 /// Limits that keep a run's time and memory bounded.
 const MAX_STEPS_PER_GOAL: u64 = 10_000_000;
 const MAX_REPEATS: u32 = 100;
+/// Strategies of one comparison (5,000 took 47 s and 800 MB at the quick budget).
+const MAX_STRATEGIES: usize = 32;
 /// Random-policy runs per pose of the baseline.
 const MAX_RANDOM_RUNS: u32 = 1_000;
 /// Simulated steps of one run in all: as an experiment's (`validate::limits::MAX_EXPERIMENT_STEPS`).
@@ -376,6 +378,15 @@ impl AllGoalConfig {
                 "strategy",
                 "is empty".into(),
                 "add at least one [[strategy]] table",
+            ));
+        }
+        if self.strategy.len() > MAX_STRATEGIES {
+            return Err(bad(
+                "strategy",
+                format!("lists {} strategies", self.strategy.len()),
+                &format!(
+                    "compare at most {MAX_STRATEGIES} (each runs `repeats` times, and the report charts them all)"
+                ),
             ));
         }
         let mut names = std::collections::BTreeSet::new();

@@ -857,7 +857,9 @@ type Origins = BTreeMap<String, String>;
 /// A table that names a different `kind` than its parent's (ε from `linear` to `constant`)
 /// replaces the parent's table whole, since the old kind's fields mean nothing to the new one.
 /// A sensitivity run is then a few lines: `extends = "table2-approach"`, a new `id`, and the
-/// changed fields. Relative paths resolve against the extending file. `origins` records which
+/// changed fields. Relative paths resolve against the file that wrote them: a parent's
+/// `arena`, `goals`, rows' `arena` and `rules` and its own `extends` against the parent's folder
+/// ([`rebase`]), the extending file's against its own. `origins` records which
 /// file each field came from, so that an error in a merged field names the file to fix.
 fn with_parents(
     mut table: toml::Table,

@@ -124,6 +124,23 @@ impl Journal {
             OpenOptions::new().read(true).append(true).create(true),
             "the journal",
         )?;
+        // Appended in place, the journal must be no other file's name too: a hard link to a
+        // file elsewhere would get the trials (an atomic write, renamed into place, never does).
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::MetadataExt;
+            let links = file.metadata().map_err(|e| Error::io(path, e))?.nlink();
+            if links > 1 {
+                return Err(Error::Io {
+                    file: path.display().to_string(),
+                    message: format!(
+                        "has {links} hard links: the trials appended to it would reach the other names too; fix: \
+                         make it a file of its own (`cp {p} {p}.copy && mv {p}.copy {p}`), or give another --out",
+                        p = path.display()
+                    ),
+                });
+            }
+        }
         let parsed = parse(&file, path)?;
         let len = file.metadata().map_err(|e| Error::io(path, e))?.len();
         if parsed.complete < len {

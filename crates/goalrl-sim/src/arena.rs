@@ -244,10 +244,11 @@ fn v(p: [f64; 2]) -> Vec2 {
 }
 
 /// The most shapes an arena may have ([`Arena::shapes`]). A step costs time by the shapes
-/// (each of the 8 rays and the collision test visits every one), and an opportunity map
-/// (256² cells) more so: at this limit a 25,000-step trial takes seconds and goal screening
-/// under a minute on one core; 50,000 cylinders made screening hang.
-pub const MAX_SHAPES: usize = 1_000;
+/// (each of the 8 rays and the collision test visits every one), and goal screening's
+/// opportunity maps more so. Measured on an AMD EPYC core with 1,000 shapes: a 25,000-step trial
+/// took 3.8 s and `goals generate` 504 s; this limit is a fifth of that. 50,000 cylinders made
+/// screening hang.
+pub const MAX_SHAPES: usize = 200;
 
 /// The shapes of the `maze` preset, quoted in the limit's fix (checked by a test).
 const PAPER_MAZE_SHAPES: usize = 7;
@@ -767,7 +768,7 @@ mod tests {
         assert_eq!(at(MAX_SHAPES - 4).unwrap().shapes(), MAX_SHAPES);
         let e = at(MAX_SHAPES - 3).unwrap_err().to_string();
         assert!(
-            e.contains("many.toml") && e.contains("1001 shapes") && e.contains("at most 1000"),
+            e.contains("many.toml") && e.contains("201 shapes") && e.contains("at most 200"),
             "{e}"
         );
     }

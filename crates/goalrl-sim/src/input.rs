@@ -212,10 +212,12 @@ pub fn toml_message(origin: &str, text: &str, e: &toml::de::Error) -> String {
     if let Some((line, col)) = at {
         out.push_str(&format!("line {line}, column {col}: "));
     }
-    if let Some(k) = &key {
+    if let Some(k) = key.as_ref().filter(|_| is_toml) {
         out.push_str(&format!("`{k}`: "));
     }
     let (problem, fix) = explain(&msg, key.as_deref(), at.map(|a| a.0));
+    // Not a TOML file: nothing of its text is repeated, neither a value nor a key.
+    let problem = if is_toml { problem } else { unquoted(&msg) };
     out.push_str(&problem);
     match at {
         Some((line, col)) if is_toml => {
@@ -234,6 +236,21 @@ pub fn toml_message(origin: &str, text: &str, e: &toml::de::Error) -> String {
     };
     out.push_str(&format!("\nfix: {fix}"));
     out
+}
+
+/// A parser's message without the file's words: serde quotes the value it found and the key it
+/// did not know.
+fn unquoted(msg: &str) -> String {
+    if msg.starts_with("invalid type") || msg.starts_with("invalid value") || msg.starts_with("invalid length") {
+        let expected = msg.split(", expected ").nth(1).unwrap_or("another kind");
+        format!("a value of the wrong kind (expected {expected})")
+    } else if msg.starts_with("unknown field") {
+        "a field this kind of file does not have".to_string()
+    } else if msg.starts_with("unknown variant") {
+        "a value the field does not take".to_string()
+    } else {
+        msg.to_string()
+    }
 }
 
 /// 1-based line and column (in characters) of byte `at` in `text`.
@@ -403,6 +420,11 @@ mod tests {
                 "{m}"
             );
         }
+        // Nor are its values or keys, when it parses.
+        let m = err("trials = \"hunter2\"\nsteps = 1\n", "/etc/secret");
+        assert!(!m.contains("hunter2") && m.contains("wrong kind (expected u32)"), "{m}");
+        let m = err("password = 1\n", "/etc/secret");
+        assert!(!m.contains("password") && m.contains("does not have"), "{m}");
         // A TOML file's line is quoted, escaped and cut.
         let long = format!("trials = \u{7}{}\n", "x".repeat(500));
         let m = err(&long, "e.toml");

@@ -6,6 +6,19 @@
 //! drawn here, with `draw`'s tick and escaping helpers, because the learning-curve chart of
 //! `draw::curves_svg` shows one learner per panel and these compare several.
 
+/// What `goalrl allgoal` writes into its `--out`.
+const ALLGOAL_FILES: [&str; 9] = [
+    "results.json",
+    "report.md",
+    "report.html",
+    "figures/mastered.svg",
+    "figures/mastered.png",
+    "figures/competence.svg",
+    "figures/competence.png",
+    "figures/pursuit.svg",
+    "figures/pursuit.png",
+];
+
 use anyhow::{bail, Result};
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -57,6 +70,7 @@ pub fn execute(args: &AllGoalArgs) -> Result<()> {
     // Checked config first, then the folder: locked for this run (one run per folder, as for
     // `run` and `reproduce`).
     let dir = crate::outdir::OutDir::lock(&args.out)?;
+    dir.check_planned(ALLGOAL_FILES)?;
     let runs = prepared.config.strategy.len() * prepared.config.repeats as usize;
     eprintln!(
         "allgoal: {} goals, {} real steps per run, {} runs",
@@ -72,6 +86,7 @@ pub fn execute(args: &AllGoalArgs) -> Result<()> {
         .map_err(|e| crate::outdir::out_error(&args.out, "create its figures folder", &e))?;
     let json = serde_json::to_string_pretty(&result)?;
     crate::write_atomic(&dir.path("results.json")?, json.as_bytes())?;
+    // The files are those of ALLGOAL_FILES, checked before the runs.
     let figures = [
         ("mastered.svg", mastered_svg(&result)),
         ("competence.svg", competence_svg(&result)),

@@ -129,6 +129,19 @@ fn generate(a: GenerateArgs) -> Result<()> {
     })?;
     // One generation per folder at a time, as for runs: a second is refused at once.
     let dir = crate::outdir::OutDir::lock(&out)?;
+    let files = ["maintenance.toml", "achievement.toml"];
+    dir.check_planned(files)?;
+    // The arena file read is not one of the files written.
+    if let Ok(input) = std::fs::canonicalize(&arena) {
+        for f in files {
+            if std::fs::canonicalize(dir.path(f)?).is_ok_and(|o| o == input) {
+                bail!(
+                    "--out {}: would write {f} over the arena file it reads (--arena {arena}); fix: give another --out",
+                    out.display()
+                );
+            }
+        }
+    }
     let p = goalrl::generate::GenerateParams {
         steps,
         seed,

@@ -71,8 +71,13 @@ use crate::pipeline::{RunOutput, RunParams};
 use crate::results::Results;
 use crate::runner::TrialStore;
 
-/// At most this many points per sweep (each point is a whole experiment, compiled up front).
-pub const MAX_POINTS: usize = 100_000;
+/// At most this many points per sweep. Each point is a whole experiment, compiled up front and
+/// held in memory: about 13 KB a point and 4 KB a row (measured: 20,000 one-row points compile
+/// in 9 s to 340 MB; 2,000 points of 12 rows in 2.5 s to 110 MB). 100,000 points took 1.7 GB.
+pub const MAX_POINTS: usize = 20_000;
+
+/// At most this many rows in all the points of a sweep (with [`MAX_POINTS`], under 1 GB).
+pub const MAX_SWEEP_ROWS: usize = 100_000;
 
 /// How the points' trial seeds are chosen (see the module docs).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -254,8 +259,9 @@ impl Sweep {
         };
         let points = expand(&listed, &grid, count);
         let mut axes: Vec<Axis> = Vec::new();
-        for p in &listed {
+        for (i, p) in listed.iter().enumerate() {
             for (k, v) in p {
+                chart_name(o, &format!("point[{i}].{k}"), k)?;
                 match axes.iter_mut().find(|a| a.field == *k) {
                     Some(a) if !a.values.contains(v) => a.values.push(v.clone()),
                     Some(_) => {}
@@ -267,10 +273,27 @@ impl Sweep {
             }
         }
         axes.extend(grid);
+        let mut rows = 0;
         let experiments = points
             .iter()
             .enumerate()
-            .map(|(i, p)| compile_point(&spec, o, base, i, p))
+            .map(|(i, p)| {
+                let e = compile_point(&spec, o, base, i, p)?;
+                rows += e.rows.len();
+                if rows > MAX_SWEEP_ROWS {
+                    return Err(Error::invalid(
+                        o,
+                        "grid",
+                        format!(
+                            "makes more than {MAX_SWEEP_ROWS} rows in all (point {i} of {} reaches it), which are \
+                             compiled and held in memory before any work",
+                            points.len()
+                        ),
+                        "sweep fewer values or rows (`only = [...]` in `[set]`), or split the sweep into several files",
+                    ));
+                }
+                Ok(e)
+            })
             .collect::<Result<Vec<_>>>()?;
         Ok(Sweep {
             spec,
@@ -402,6 +425,20 @@ fn clash(origin: &str, field: &str, path: &str, others: &[(String, toml::Value)]
 
 /// The grid's axes, in the order of their paths, each a non-empty list of values, none set
 /// elsewhere in the file.
+/// A swept field names its chart, `figures/sweep/<field>.svg`: it must be a plain file name (a
+/// dotted path of an experiment's fields is one), checked before any work.
+fn chart_name(origin: &str, field: &str, path: &str) -> Result<()> {
+    if goalrl_sim::input::check_id(path).is_ok() && goalrl::input::is_file_name(path) {
+        return Ok(());
+    }
+    Err(Error::invalid(
+        origin,
+        field,
+        format!("`{path}` is not a field of an experiment (a swept field names its chart, figures/sweep/<field>.svg)"),
+        "sweep a field by its dotted name, e.g. `learner.alpha = [0.1, 0.5]`",
+    ))
+}
+
 fn grid_axes(
     origin: &str,
     grid: &toml::Table,
@@ -416,16 +453,7 @@ fn grid_axes(
     let mut axes = Vec::new();
     for (path, v) in fields {
         let field = format!("grid.{path}");
-        // The field names its chart, figures/sweep/<field>.svg: a plain file name (a dotted
-        // path of the experiment's fields is one), checked before any work.
-        if goalrl_sim::input::check_id(&path).is_err() || !goalrl::input::is_file_name(&path) {
-            return Err(Error::invalid(
-                origin,
-                field,
-                format!("`{path}` is not a field of an experiment (a swept field names its chart, figures/sweep/<field>.svg)"),
-                "sweep a field by its dotted name, e.g. `learner.alpha = [0.1, 0.5]`",
-            ));
-        }
+        chart_name(origin, &field, &path)?;
         reserved(origin, &field, &path)?;
         clash(origin, &field, &path, set, "[set]")?;
         for (i, p) in listed.iter().enumerate() {
@@ -849,7 +877,17 @@ reward_params.rho = [0.1, 0.2]
             "id = \"s\"\nbase = \"table1-maintenance\"\n[grid]\nseed = [{0}]\nsteps = [{0}]\n",
             big.join(",")
         ));
-        assert!(e.contains("more than 100000 points"), "{e}");
+        assert!(e.contains("more than 20000 points"), "{e}");
+        // 10,000 points of table1's 12 rows: refused as the rows reach 100,000 (point 8,333).
+        let big: Vec<String> = (0..10_000).map(|i| i.to_string()).collect();
+        let e = err(&format!(
+            "id = \"s\"\nbase = \"table1-maintenance\"\n[grid]\nseed = [{}]\n",
+            big.join(",")
+        ));
+        assert!(
+            e.contains("more than 100000 rows in all") && e.contains("point 8333"),
+            "{e}"
+        );
         let e = err("id = \"s\"\nbase = \"table1-maintenance\"\n[grid]\nsteps = [100, 0]\n");
         assert!(e.contains("point 2: steps = 0"), "{e}");
     }

@@ -32,6 +32,8 @@ pub const LOCK: &str = ".lock";
 pub struct OutDir {
     root: PathBuf,
     _lock: std::fs::File,
+    /// Whether this run created the folder.
+    created: bool,
 }
 
 /// The error for an OS failure on `--out`: the flag, the folder, the OS's words and a fix.
@@ -55,6 +57,7 @@ impl OutDir {
                 root.display()
             );
         }
+        let created = std::fs::symlink_metadata(root).is_err();
         std::fs::create_dir_all(root).map_err(|e| out_error(root, "create the folder", &e))?;
         check_inside(root)?;
         let path = root.join(LOCK);
@@ -101,6 +104,7 @@ impl OutDir {
         let dir = OutDir {
             root: root.to_path_buf(),
             _lock: file,
+            created,
         };
         dir.remove_stale_temporaries();
         Ok(dir)
@@ -125,6 +129,18 @@ impl OutDir {
                 self.root.display()
             ),
             Err(fs4::TryLockError::Error(e)) => Err(out_error(&self.root, "lock the journal", &e)),
+        }
+    }
+
+    /// Gives the folder up after a failure that wrote nothing: the lock file goes, and the
+    /// folder too if this run created it and it is empty (a run refused mid-work leaves no
+    /// trace).
+    pub fn abandon(self) {
+        let OutDir { root, _lock, created } = self;
+        drop(_lock);
+        let _ = std::fs::remove_file(root.join(LOCK));
+        if created {
+            let _ = std::fs::remove_dir(&root);
         }
     }
 

@@ -246,8 +246,8 @@ fn v(p: [f64; 2]) -> Vec2 {
 /// The most shapes an arena may have ([`Arena::shapes`]). A step costs time by the shapes
 /// (each of the 8 rays and the collision test visits every one), and goal screening's
 /// opportunity maps more so. Measured on an AMD EPYC core with 1,000 shapes: a 25,000-step trial
-/// took 3.8 s and `goals generate` 504 s; this limit is a fifth of that. 50,000 cylinders made
-/// screening hang.
+/// took 3.8 s and `goals generate` 504 s; at this limit `goals generate` took 59 s (beside a
+/// build). 50,000 cylinders made screening hang.
 pub const MAX_SHAPES: usize = 200;
 
 /// The shapes of the `maze` preset, quoted in the limit's fix (checked by a test).

@@ -155,7 +155,14 @@ fn generate(a: GenerateArgs) -> Result<()> {
     };
     p.sart.validate("--vigilance")?;
     let t0 = Instant::now();
-    let (states, events) = goalrl::generate::generate(&sim, &space, actions, &p)?;
+    let (states, events) = match goalrl::generate::generate(&sim, &space, actions, &p) {
+        Ok(g) => g,
+        Err(e) => {
+            // Stopped before writing (a clustering that would not finish): leave no folder.
+            dir.abandon();
+            return Err(e.into());
+        }
+    };
     for (c, f) in [(&states, "maintenance.toml"), (&events, "achievement.toml")] {
         write_atomic(&dir.path(f)?, c.to_toml().as_bytes()).map_err(|e| flagged("--out", e))?;
         let valid = c.goals.iter().filter(|g| g.valid == Some(true)).count();

@@ -333,6 +333,9 @@ fn episode_seed(base: u64, k: u64) -> u64 {
     }
 }
 
+/// The most environments of one [`VecCore`] (about 90 MB of simulators).
+const MAX_ENVS: usize = 65_536;
+
 #[pymethods]
 impl VecCore {
     /// `n` environments of one kind (as [`EpuckCore`]); `threads`: step them on rayon's threads
@@ -352,6 +355,12 @@ impl VecCore {
     ) -> PyResult<Self> {
         if n == 0 {
             return Err(config("num_envs: is 0; fix: give at least 1"));
+        }
+        if n > MAX_ENVS {
+            return Err(config(format!(
+                "num_envs: is {n}, more than the {MAX_ENVS} one vector env may hold (each holds a simulator, \
+                 about 1.4 KB: 10**7 asked for 14 GB); fix: give at most {MAX_ENVS}, or use several vector envs"
+            )));
         }
         let setup = Setup::new(arena, space, actions, motor, reward.as_deref(), max_steps)?;
         let eps = (0..n).map(|_| setup.episode(0)).collect();

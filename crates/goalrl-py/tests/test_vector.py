@@ -1,6 +1,7 @@
 """The native vector environment: the same numbers as single environments, next-step autoreset."""
 
 import numpy as np
+import pytest
 
 import goalrl
 from gymnasium.vector import AutoresetMode
@@ -50,3 +51,9 @@ def test_spaces_are_batched():
     assert v.action_space.shape == (8,)
     obs, _ = v.reset(seed=0)
     assert v.observation_space.contains(obs)
+
+
+def test_too_many_envs_are_refused_before_any_allocation():
+    # Issue 24, item 4: VecCore(10**7, ...) tried to allocate 14 GB and the interpreter died.
+    with pytest.raises(goalrl.ConfigError, match="at most 65536"):
+        goalrl.EpuckVectorEnv(num_envs=10**7)

@@ -3,6 +3,9 @@
 //!
 //! Design decisions (docs/LIMITS.md, "What may be inside --out"):
 //!
+//! - **No links.** The file itself may not be a symbolic link (`O_NOFOLLOW`): inside an output
+//!   folder a link would read or append elsewhere. (A journal the user names from Python may
+//!   be one: the package passes the path it points to.)
 //! - **Opened without blocking, then checked by the handle.** A FIFO opened for reading blocks
 //!   until a writer comes, so checking its kind first and opening after would still hang if the
 //!   file were swapped in between. Files are opened with `O_NONBLOCK` (Unix; it does nothing to
@@ -43,9 +46,21 @@ pub fn open_regular(path: &Path, options: &mut OpenOptions, what: &str) -> Resul
     #[cfg(unix)]
     {
         use std::os::unix::fs::OpenOptionsExt;
-        options.custom_flags(libc::O_NONBLOCK);
+        options.custom_flags(libc::O_NONBLOCK | libc::O_NOFOLLOW);
     }
-    let file = options.open(path).map_err(|e| Error::io(path, e))?;
+    let file = options.open(path).map_err(|e| {
+        #[cfg(unix)]
+        if e.raw_os_error() == Some(libc::ELOOP) {
+            return Error::Io {
+                file: path.display().to_string(),
+                message: format!(
+                    "is a symbolic link, where {what} should be a file of its own (links are not followed); fix: put \
+                     the file itself there"
+                ),
+            };
+        }
+        Error::io(path, e)
+    })?;
     let meta = file.metadata().map_err(|e| Error::io(path, e))?;
     if !meta.is_file() {
         let kind = if meta.is_dir() {
@@ -163,6 +178,18 @@ mod tests {
                 .to_string();
             assert!(e.contains("not a regular file"), "{e}");
         }
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn links_are_not_followed() {
+        let d = dir("link");
+        let target = d.join("target.json");
+        std::fs::write(&target, b"{}").unwrap();
+        let link = d.join("results.json");
+        std::os::unix::fs::symlink(&target, &link).unwrap();
+        let e = read_bounded(&link, "results.json", 10, "x").unwrap_err().to_string();
+        assert!(e.contains("symbolic link") && e.contains("fix"), "{e}");
     }
 
     #[cfg(target_os = "linux")]

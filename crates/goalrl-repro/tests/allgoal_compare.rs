@@ -52,3 +52,42 @@ fn a_bad_config_is_refused_naming_the_field() {
     let e = cfg.prepare("all-goal.toml", None).err().unwrap().to_string();
     assert!(e.contains("competence.metrics.maintenance"), "{e}");
 }
+
+#[test]
+fn random_runs_and_strategies_are_bounded_at_their_limits() {
+    // Issue 24, item 4: `random_runs = 4294967295` was accepted and never finished.
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../experiments/extensions/all-goal.toml"
+    );
+    let base = std::path::Path::new(path).parent();
+    let with_runs = |n: u32| {
+        let mut cfg = quick_config();
+        cfg.competence.random_runs = n;
+        cfg.prepare(path, base).map(|_| ()).map_err(|e| e.to_string())
+    };
+    assert!(with_runs(1000).is_ok());
+    assert!(with_runs(2).is_ok());
+    for n in [0, 1, 1001, u32::MAX] {
+        let e = with_runs(n).unwrap_err();
+        assert!(
+            e.contains("competence.random_runs") && e.contains("between 2 and 1000"),
+            "{e}"
+        );
+    }
+    let with_strategies = |n: usize| {
+        let mut cfg = quick_config();
+        let s = cfg.strategy[0].clone();
+        cfg.strategy = (0..n)
+            .map(|i| {
+                let mut t: toml::Table = toml::Table::try_from(&s).unwrap();
+                t.insert("name".into(), format!("s{i}").into());
+                t.try_into().unwrap()
+            })
+            .collect();
+        cfg.prepare(path, base).map(|_| ()).map_err(|e| e.to_string())
+    };
+    assert!(with_strategies(32).is_ok());
+    let e = with_strategies(33).unwrap_err();
+    assert!(e.contains("33 strategies") && e.contains("at most 32"), "{e}");
+}

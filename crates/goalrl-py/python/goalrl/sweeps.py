@@ -248,7 +248,8 @@ def sweep(spec: Spec, *, backend: str = "local", journal: Union[None, str, "os.P
     try:
         if path is not None:
             lock = _JournalLock(path)
-        plan = _plan(spec, path, trials, steps, quick, base)
+        # A journal named through a link: the file it points to (Rust opens journals O_NOFOLLOW).
+        plan = _plan(spec, os.path.realpath(path) if path is not None else None, trials, steps, quick, base)
         if backend == "ray":
             run_on_ray(plan, address=address, batch=batch, max_retries=max_retries, quiet=quiet)
             text = plan.finish(threads, False)
@@ -289,7 +290,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
                               f"{a.expect_build}: they may compute other trials; fix: install the wheel built with the "
                               "command line (pip install ./crates/goalrl-py), or set GOALRL_PYTHON to a Python that "
                               "has it")
-        plan = _plan(a.spec, a.journal, a.trials, a.steps, a.quick, None)
+        plan = _plan(a.spec, os.path.realpath(a.journal), a.trials, a.steps, a.quick, None)
         if a.expect_fingerprint and plan.fingerprint != a.expect_fingerprint:
             raise ConfigError(f"this Python's goalrl compiles the sweep to fingerprint {plan.fingerprint}, the "
                               f"command line to {a.expect_fingerprint}: it read other files; fix: run both from the "

@@ -527,7 +527,8 @@ fn reads_inside_out_are_bounded_and_never_block() {
     refused_cmd(merge("m1"), &["journal.jsonl", "FIFO", "fix"]);
     std::fs::remove_file(&journal).unwrap();
     std::os::unix::fs::symlink("/dev/zero", &journal).unwrap();
-    refused_cmd(merge("m2"), &["journal.jsonl", "not a regular file", "fix"]);
+    // Links are not followed inside a shard folder (O_NOFOLLOW), to /dev/zero or anywhere.
+    refused_cmd(merge("m2"), &["journal.jsonl", "symbolic link", "fix"]);
     std::fs::remove_file(&journal).unwrap();
     sparse(&journal, 3 << 30);
     refused_cmd(merge("m3"), &["journal.jsonl", "1024 MiB"]);
@@ -539,7 +540,7 @@ fn reads_inside_out_are_bounded_and_never_block() {
     refused_cmd(merge("m4"), &["shard.json", "FIFO", "fix"]);
     std::fs::remove_file(&manifest).unwrap();
     std::os::unix::fs::symlink("/dev/zero", &manifest).unwrap();
-    refused_cmd(merge("m5"), &["shard.json", "not a regular file"]);
+    refused_cmd(merge("m5"), &["shard.json", "symbolic link"]);
     std::fs::remove_file(&manifest).unwrap();
     std::fs::write(&manifest, &kept_manifest).unwrap();
     // Put back, the shards merge.
@@ -854,7 +855,8 @@ fn what_a_run_will_write_is_checked_before_it() {
     let d = fresh("planned");
     let exp = write(&d, "e.toml", MINI);
     let kept = write(&d, "kept.txt", "keep");
-    let plants: [(&str, &dyn Fn(&Path)); 4] = [
+    type Plant<'a> = (&'a str, &'a dyn Fn(&Path));
+    let plants: [Plant; 4] = [
         ("figures/mini", &|p: &Path| std::fs::write(p, "a file").unwrap()),
         ("tables/mini.csv", &|p: &Path| mkfifo(p)),
         ("figures/mini/curves.svg", &|p: &Path| {

@@ -12,16 +12,7 @@ use goalrl_sim::{Arena, EpuckParams};
 use crate::draw;
 pub use goalrl_draw::thousands;
 
-/// The closest of `candidates` to `name`, when it is close enough to be a misspelling.
-pub fn closest<'a>(name: &str, candidates: &[&'a str]) -> Option<&'a str> {
-    let limit = (name.chars().count() / 3).max(2);
-    candidates
-        .iter()
-        .map(|c| (strsim::levenshtein(&name.to_lowercase(), &c.to_lowercase()), *c))
-        .filter(|(d, _)| *d <= limit)
-        .min()
-        .map(|(_, c)| c)
-}
+pub use goalrl_sim::input::closest;
 
 /// Refuses a name of `kind` that is neither a built-in ([`goalrl_repro::builtin`]) nor (when
 /// `files`) an existing file, suggesting the closest built-in. Anything else is left to the

@@ -176,9 +176,10 @@ pub const QUOTE_CHARS: usize = 80;
 /// column), what, and a fix.
 ///
 /// - **Quotes only TOML.** The offending line is quoted (at most [`QUOTE_CHARS`] characters
-///   around the column, control characters escaped) only when `origin` names a `.toml` file.
-///   Anything else named where a TOML file belongs (`/etc/shadow`, `/proc/self/environ`) is not
-///   quoted: its first line may be a secret, and error messages end up in logs.
+///   around the column, control characters escaped) when `origin` is a `.toml` file or no file
+///   at all (a built-in, a Python dict). A file of another name where a TOML file belongs
+///   (`/etc/shadow`, `/proc/self/environ`) is not quoted, nor are its values or keys: its first
+///   line may be a secret, and error messages end up in logs.
 /// - **A fix for every kind of mistake.** A wrong type names the field and an example of its
 ///   kind ("write `steps` as an integer, e.g. `steps = 10`"); an unknown field or value names
 ///   the closest known one ("did you mean `trials`?") and lists them all; a missing field says
@@ -192,9 +193,9 @@ pub fn toml_message(origin: &str, text: &str, e: &toml::de::Error) -> String {
         .and_then(|l| l.strip_suffix('`'))
         .map(str::to_string);
     let msg = e.message().trim().replace('\n', " ");
-    let is_toml = Path::new(origin)
-        .extension()
-        .is_some_and(|x| x.eq_ignore_ascii_case("toml"));
+    // Text that is not a file the user named (a built-in, a Python dict) is quoted as well.
+    let path = Path::new(origin);
+    let is_toml = !path.is_file() || path.extension().is_some_and(|x| x.eq_ignore_ascii_case("toml"));
     let mut out = String::new();
     let at = e.span().map(|span| position(text, span.start));
     // With a position the error does not name its key: take it from the line (`key = value`,
@@ -409,7 +410,12 @@ mod tests {
     #[test]
     fn a_file_that_is_not_toml_is_not_quoted() {
         let secret = "root:$6$secret-hash:20228:0:99999:7:::\nSECRET=s3cr3t\n";
-        for origin in ["/etc/shadow", "/proc/self/environ"] {
+        let d = std::env::temp_dir().join(format!("goalrl-quote-{}", std::process::id()));
+        std::fs::create_dir_all(&d).unwrap();
+        let named = d.join("secret");
+        std::fs::write(&named, "x").unwrap();
+        let named = named.display().to_string();
+        for origin in [named.as_str(), "/proc/self/environ"] {
             let m = err(secret, origin);
             assert!(
                 !m.contains("secret-hash") && !m.contains("s3cr3t") && !m.contains("root"),
@@ -421,10 +427,13 @@ mod tests {
             );
         }
         // Nor are its values or keys, when it parses.
-        let m = err("trials = \"hunter2\"\nsteps = 1\n", "/etc/secret");
+        let m = err("trials = \"hunter2\"\nsteps = 1\n", &named);
         assert!(!m.contains("hunter2") && m.contains("wrong kind (expected u32)"), "{m}");
-        let m = err("password = 1\n", "/etc/secret");
+        let m = err("password = 1\n", &named);
         assert!(!m.contains("password") && m.contains("does not have"), "{m}");
+        // Text of no file (a Python dict) names its keys.
+        let m = err("trails = 1\nsteps = 1\n", "<dict>");
+        assert!(m.contains("did you mean `trials`"), "{m}");
         // A TOML file's line is quoted, escaped and cut.
         let long = format!("trials = \u{7}{}\n", "x".repeat(500));
         let m = err(&long, "e.toml");

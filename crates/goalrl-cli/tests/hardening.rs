@@ -620,6 +620,22 @@ fn second_pass_corpus() {
             never: &[],
         },
         Case {
+            name: "an experiment of 2,001 rows",
+            files: vec![(
+                "e.toml",
+                (0..2001).fold(
+                    "id = \"rows\"\narena = \"small-25cm\"\ngoals = \"paper-table1\"\nreward = \"maintenance\"\n\
+                     trials = 1\nsteps = 20\n"
+                        .to_string(),
+                    |t, i| t + &format!("[[row]]\nname = \"r{i}\"\ngoal = \"G1\"\n"),
+                ),
+            )],
+            args: "run {d}/e.toml --out {d}/out",
+            code: 2,
+            words: &["e.toml", "2001 rows", "fix"],
+            never: &[],
+        },
+        Case {
             name: "an arena of 201 shapes",
             files: vec![("a.toml", arena(197))],
             args: "arena draw {d}/a.toml --out {d}/a.svg",
@@ -643,7 +659,7 @@ fn second_pass_corpus() {
             )],
             args: "allgoal {d}/g.toml --out {d}/out",
             code: 2,
-            words: &["competence.random_runs", "between 2 and 1000"],
+            words: &["competence.random_runs", "between 1 and 1000"],
             never: &[],
         },
         Case {

@@ -344,11 +344,15 @@ impl AllGoalConfig {
                 "use test_steps in 1..=100000, every >= 1, poses in 1..=9",
             ));
         }
-        if !(2..=MAX_RANDOM_RUNS).contains(&c.random_runs) {
+        // The baseline's spread needs two runs in all (random_runs from each of the poses).
+        if !(1..=MAX_RANDOM_RUNS).contains(&c.random_runs) || c.random_runs as usize * c.poses < 2 {
             return Err(bad(
                 "competence.random_runs",
-                format!("is {}", c.random_runs),
-                &format!("use between 2 and {MAX_RANDOM_RUNS} (the baseline's spread needs two; default 16)"),
+                format!("is {} (from each of {} poses)", c.random_runs, c.poses),
+                &format!(
+                    "use between 1 and {MAX_RANDOM_RUNS}, at least two runs in all (the baseline's spread needs \
+                     two; default 16)"
+                ),
             ));
         }
         for ty in [

@@ -67,11 +67,11 @@ fn random_runs_and_strategies_are_bounded_at_their_limits() {
         cfg.prepare(path, base).map(|_| ()).map_err(|e| e.to_string())
     };
     assert!(with_runs(1000).is_ok());
-    assert!(with_runs(2).is_ok());
-    for n in [0, 1, 1001, u32::MAX] {
+    assert!(with_runs(1).is_ok(), "one run from each of several poses");
+    for n in [0, 1001, u32::MAX] {
         let e = with_runs(n).unwrap_err();
         assert!(
-            e.contains("competence.random_runs") && e.contains("between 2 and 1000"),
+            e.contains("competence.random_runs") && e.contains("between 1 and 1000"),
             "{e}"
         );
     }

@@ -51,7 +51,7 @@ const COLOURS: [&str; 8] = [
 /// Runs the comparison and writes its outputs.
 pub fn execute(args: &AllGoalArgs) -> Result<()> {
     if args.threads == Some(0) {
-        bail!("--threads 0: use at least one thread, or omit it for one per core");
+        bail!("--threads 0: no thread to run on; fix: give at least one thread, or omit --threads for one per core");
     }
     if let Some(n) = args.threads {
         let cores = std::thread::available_parallelism().map_or(1, |c| c.get());

@@ -104,7 +104,7 @@ fn generate(a: GenerateArgs) -> Result<()> {
         out,
     } = a;
     if steps == 0 {
-        bail!("--steps 0: gather at least one step of experience");
+        bail!("--steps 0: no experience to gather; fix: gather at least one step, e.g. --steps 100000");
     }
     steps_flag(
         "--steps",

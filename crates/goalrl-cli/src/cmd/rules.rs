@@ -123,7 +123,7 @@ struct Experience {
 
 fn experience(e: &ExperienceArgs) -> Result<Experience> {
     if e.steps == 0 {
-        bail!("--steps 0: gather at least one step of experience");
+        bail!("--steps 0: no experience to gather; fix: gather at least one step, e.g. --steps 100000");
     }
     steps_flag(
         "--steps",

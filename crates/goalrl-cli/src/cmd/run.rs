@@ -45,13 +45,15 @@ impl RunArgs {
 
     pub fn options(&self) -> Result<execute::Options> {
         if self.trials == Some(0) {
-            bail!("--trials 0: run at least one trial");
+            bail!("--trials 0: no trial to run; fix: run at least one trial, e.g. --trials 10 (the paper's)");
         }
         if self.steps == Some(0) {
-            bail!("--steps 0: run at least one step");
+            bail!("--steps 0: no step to run; fix: run at least one step, e.g. --steps 25000 (the paper's)");
         }
         if self.threads == Some(0) {
-            bail!("--threads 0: use at least one thread, or omit it for one per core");
+            bail!(
+                "--threads 0: no thread to run on; fix: give at least one thread, or omit --threads for one per core"
+            );
         }
         if let Some(n) = self.threads {
             let cores = std::thread::available_parallelism().map_or(1, |c| c.get());

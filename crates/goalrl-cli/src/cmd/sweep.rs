@@ -301,7 +301,15 @@ fn merge(dirs: &[PathBuf], out: &Path, spec: Option<&Path>, force: bool) -> Resu
     let mut records = Vec::new();
     for (d, _) in &set {
         // Read only: the shards' folders may be copies, read-only, and are left as they are.
-        records.extend(Journal::read(&d.join("journal.jsonl"))?);
+        let path = d.join("journal.jsonl");
+        if std::fs::symlink_metadata(&path).is_err() {
+            bail!(
+                "{}: is missing from the shard folder; fix: run that shard again with the same command (it resumes), \
+                 then merge",
+                path.display()
+            );
+        }
+        records.extend(Journal::read(&path)?);
     }
     let store = MemoryStore::of(records.iter().cloned());
     let lacking = missing(&sweep.experiments, &first.budget, &store);

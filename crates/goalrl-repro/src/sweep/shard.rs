@@ -143,7 +143,10 @@ impl Manifest {
             })?;
         let m: Manifest = serde_json::from_slice(&text).map_err(|e| Error::Parse {
             origin: path.display().to_string(),
-            message: format!("{e} (not a shard manifest of this goalrl version?)"),
+            message: format!(
+                "{e} (not a shard manifest of this goalrl version?)\nfix: give the folder as `goalrl sweep --shard K/N` \
+                 wrote it, or run that shard again"
+            ),
         })?;
         if m.shard.n == 0 || m.shard.k == 0 || m.shard.k > m.shard.n {
             return Err(Error::invalid(

@@ -88,6 +88,19 @@ fn header(spec: &ExperimentSpec, origin: &str) -> Result<()> {
     for (key, value) in &spec.explain {
         text(origin, format!("explain.{key}"), value)?;
     }
+    // Counted before any row is compiled (20,000 rows took more than a minute to compile).
+    if spec.rows.len() > limits::MAX_ROWS {
+        return Err(Error::invalid(
+            origin,
+            "row",
+            format!(
+                "lists {} rows, more than the {} an experiment may have",
+                spec.rows.len(),
+                limits::MAX_ROWS
+            ),
+            "split the experiment into several files",
+        ));
+    }
     if spec.trials == 0 {
         return Err(Error::invalid(origin, "trials", "is 0", "run at least one trial"));
     }

@@ -636,6 +636,17 @@ fn second_pass_corpus() {
             never: &[],
         },
         Case {
+            name: "an experiment of 2 x 10^9 steps",
+            files: vec![(
+                "e.toml",
+                MINI.replace("trials = 1\nsteps = 100", "trials = 10\nsteps = 100000000"),
+            )],
+            args: "run {d}/e.toml --out {d}/out",
+            code: 2,
+            words: &["2000000000 steps in all", "more than the 1000000000", "fix"],
+            never: &[],
+        },
+        Case {
             name: "an arena of 201 shapes",
             files: vec![("a.toml", arena(197))],
             args: "arena draw {d}/a.toml --out {d}/a.svg",

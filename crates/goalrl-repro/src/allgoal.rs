@@ -305,7 +305,7 @@ impl AllGoalConfig {
                 format!(
                     "makes {total} simulated steps in all ({learn} learning, {tests} in competence tests every {} \
                      steps, {random} for the random baseline), more than the {MAX_RUN_STEPS} a run may take \
-                     (hours of computing)",
+                     (about ten minutes on 2 cores)",
                     c.every
                 ),
                 "test less often (a larger competence.every), with fewer test_steps, poses or random_runs, or run \

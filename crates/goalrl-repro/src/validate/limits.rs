@@ -28,8 +28,10 @@ pub use goalrl::input::{reward_number, MAX_GENERATE_STEPS, MAX_REWARD, MAX_SIM_S
 pub const MAX_STEPS: u64 = 100_000_000;
 /// Trials of one row.
 pub const MAX_TRIALS: u32 = 10_000;
-/// Steps of one experiment: rows × trials × steps plus the long runs.
-pub const MAX_EXPERIMENT_STEPS: u64 = 10_000_000_000;
+/// Steps of one experiment: rows × trials × steps plus the long runs. At about 1.5 M learner
+/// steps a second a core (docs/PERFORMANCE.md), with the random baselines beside them, about ten
+/// minutes on 2 cores: 200 times the paper's largest table. (It was 10¹⁰, hours.)
+pub const MAX_EXPERIMENT_STEPS: u64 = 1_000_000_000;
 /// Points of one trial's learning curve (`steps / curve_window`).
 pub const MAX_CURVE_POINTS: u64 = 100_000;
 /// Curve points of all the trials of one experiment (kept in memory: 8 bytes each).
@@ -125,7 +127,7 @@ pub fn budget(e: &Experiment, b: &BudgetOverrides) -> Result<()> {
             "steps",
             format!(
                 "makes {total} steps in all ({rows} rows × {trials} trials × {steps} steps, plus long runs), \
-                 more than the {MAX_EXPERIMENT_STEPS} an experiment may run (hours of computing)"
+                 more than the {MAX_EXPERIMENT_STEPS} an experiment may run (about ten minutes on 2 cores)"
             ),
             "run fewer trials or steps, or split the experiment",
         ));

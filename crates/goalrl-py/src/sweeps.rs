@@ -38,7 +38,7 @@ fn source(kind: &str, value: &str, base: Option<&str>) -> PyResult<Source> {
         "path" => {
             let path = Path::new(value);
             let text = goalrl_sim::input::read_config(path)
-                .map_err(|e| raise("FileError", format!("{value}: {e}; give a sweep TOML file")))?;
+                .map_err(|e| raise("FileError", format!("{value}: {e}; fix: give a sweep TOML file")))?;
             let dir = path
                 .parent()
                 .filter(|p| !p.as_os_str().is_empty())

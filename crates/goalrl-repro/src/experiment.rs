@@ -534,7 +534,7 @@ impl Experiment {
         let text = goalrl_sim::input::read_config(Path::new(name_or_path)).map_err(|e| Error::Io {
             file: goalrl_sim::input::excerpt(name_or_path),
             message: format!(
-                "{e}; give an experiment TOML file or a built-in id ({})",
+                "{e}; fix: give an experiment TOML file or a built-in id ({})",
                 crate::builtin::experiment_ids().join(", ")
             ),
         })?;

@@ -349,6 +349,30 @@ mod tests {
     }
 
     #[test]
+    fn two_writers_append_and_lose_nothing() {
+        // Issue 24, item 6: with both locks gone, two runs wrote over each other's journal
+        // lines (each wrote at its own offset). Appended, every line of both is kept.
+        let e = Experiment::load("small-arena").unwrap();
+        let run = |n| {
+            e.run_row_trial(0, TrialId::Chain(n), 100, None, Recording::default(), Policy::Learner)
+                .unwrap()
+        };
+        let path = std::env::temp_dir().join(format!("goalrl-journal-two-{}.jsonl", std::process::id()));
+        let _ = std::fs::remove_file(&path);
+        let (a, b) = (Journal::open(&path).unwrap(), Journal::open(&path).unwrap());
+        let trials: Vec<TrialRecord> = (0..4).map(run).collect();
+        a.put(&trials[0]).unwrap();
+        b.put(&trials[1]).unwrap();
+        a.put(&trials[2]).unwrap();
+        b.put(&trials[3]).unwrap();
+        drop((a, b));
+        let mut read = Journal::read(&path).unwrap();
+        read.sort_by_key(|r| format!("{:?}", r.trial));
+        assert_eq!(read, trials);
+        let _ = std::fs::remove_file(&path);
+    }
+
+    #[test]
     fn a_trial_of_another_budget_is_another_trial_and_reading_changes_nothing() {
         let e = Experiment::load("small-arena").unwrap();
         let run = |steps| {

@@ -170,12 +170,17 @@ pub fn run(cmd: RulesCmd) -> Result<()> {
             let stem = out.file_stem().and_then(|s| s.to_str()).unwrap_or_default().to_string();
             if out.extension().and_then(|e| e.to_str()) != Some("toml") || stem.is_empty() {
                 bail!(
-                    "--out {}: give a rules file name ending in .toml, e.g. --out maze.toml",
+                    "--out {}: not a rules file name; fix: give a name ending in .toml, e.g. --out maze.toml",
                     out.display()
                 );
             }
-            goalrl_sim::input::check_id(&stem)
-                .map_err(|e| anyhow::anyhow!("--out {}: the file name names the rule set: {e}", out.display()))?;
+            goalrl_sim::input::check_id(&stem).map_err(|e| {
+                anyhow::anyhow!(
+                    "--out {}: the file name names the rule set: {e}; fix: {}",
+                    out.display(),
+                    goalrl_sim::input::ID_FIX
+                )
+            })?;
             let e = experience(&exp)?;
             let files = [format!("{stem}-states.toml"), format!("{stem}-events.toml")];
             let p = RuleGenParams {
@@ -340,7 +345,7 @@ fn read_states(path: &str, space: &StateSpace) -> Result<Vec<f64>> {
                 .filter(|v: &f64| v.is_finite())
                 .ok_or_else(|| {
                     anyhow::anyhow!(
-                        "--experience {path}: line {}: column {} is not a finite number",
+                        "--experience {path}: line {}: column {} is not a finite number; fix: write the experience CSV as goalrl writes it (finite numbers only)",
                         i + 2,
                         c + 1
                     )

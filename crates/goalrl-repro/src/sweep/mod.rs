@@ -178,7 +178,7 @@ impl Sweep {
     pub fn load(path: &Path) -> Result<Self> {
         let text = goalrl_sim::input::read_config(path).map_err(|e| Error::Io {
             file: path.display().to_string(),
-            message: format!("{e}; give a sweep TOML file"),
+            message: format!("{e}; fix: give a sweep TOML file"),
         })?;
         Self::from_toml(&text, &path.display().to_string(), path.parent())
     }

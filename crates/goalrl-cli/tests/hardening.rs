@@ -1,6 +1,9 @@
-//! Issue 10's cases, end to end: each input that used to write outside `--out`, panic, abort,
-//! hang or fail after the work is refused at once with exit code 2 (or now works), and
-//! concurrent or edited runs are caught. Every test here failed on the code before the fix.
+//! The hardening passes' cases, end to end (issue 10's, then issue 24's: what sits inside
+//! `--out`, work that grows without bound, failures after the work, errors that said too much):
+//! each input that used to write outside `--out`, panic, abort, hang, fill memory or fail after
+//! the work is refused at once with exit code 2 (or now works), and concurrent or edited runs
+//! are caught. Every test here failed on the code before its fix. The policy they check is
+//! docs/LIMITS.md.
 
 mod common;
 

@@ -290,12 +290,7 @@ fn plant_in(out: &Path, which: usize, file: &Path, dir: &Path) {
         0 => symlink(file, out.join("journal.jsonl")).unwrap(),
         1 => symlink(dir, out.join("tables")).unwrap(),
         2 => symlink(file, out.join(".lock")).unwrap(),
-        3 => {
-            let ok = std::process::Command::new("mkfifo")
-                .arg(out.join("journal.jsonl"))
-                .status();
-            assert!(ok.unwrap().success());
-        }
+        3 => common::mkfifo(&out.join("journal.jsonl")),
         4 => std::fs::create_dir_all(out.join("results.json")).unwrap(),
         5 => std::fs::write(out.join("figures"), "a file").unwrap(),
         _ => std::fs::File::create(out.join("journal.jsonl"))

@@ -7,7 +7,7 @@
 
 mod common;
 
-use common::{bounded, files_under, fresh, goalrl, MINI};
+use common::{bounded, files_under, fresh, goalrl, mkfifo, MINI};
 use std::path::Path;
 use std::time::Duration;
 
@@ -164,11 +164,7 @@ fn endless_and_huge_inputs_are_refused_quickly() {
     let f = write(&d, "e.toml", &MINI.replace("\"paper-table1\"", "\"/dev/zero\""));
     refused(&f, &d.join("out"), &["goals", "not a regular file"]);
     let fifo = d.join("fifo.toml");
-    assert!(std::process::Command::new("mkfifo")
-        .arg(&fifo)
-        .status()
-        .unwrap()
-        .success());
+    mkfifo(&fifo);
     for target in [Path::new("/dev/zero"), fifo.as_path()] {
         let mut c = goalrl();
         c.args(["goals", "show"]).arg(target);
@@ -369,11 +365,7 @@ fn an_atomic_write_refuses_a_fifo_or_a_link_instead_of_replacing_it() {
     // `--out /dev/null` replaced /dev/null). A FIFO stands in for the device here.
     let d = fresh("fifo-out");
     let fifo = d.join("n");
-    assert!(std::process::Command::new("mkfifo")
-        .arg(&fifo)
-        .status()
-        .unwrap()
-        .success());
+    mkfifo(&fifo);
     refused_args(
         &[
             "sim".as_ref(),
@@ -438,11 +430,7 @@ fn links_and_fifos_inside_out_are_refused_before_any_work() {
     }
     let out = d.join("out-fifo");
     std::fs::create_dir_all(&out).unwrap();
-    assert!(std::process::Command::new("mkfifo")
-        .arg(out.join("journal.jsonl"))
-        .status()
-        .unwrap()
-        .success());
+    mkfifo(&out.join("journal.jsonl"));
     refused_args(
         &["run".as_ref(), exp.as_os_str(), "--out".as_ref(), out.as_os_str()],
         &["journal.jsonl", "FIFO"],
@@ -462,11 +450,6 @@ fn links_and_fifos_inside_out_are_refused_before_any_work() {
     c.arg("run").arg(&exp).arg("--out").arg(&ok);
     let r = bounded(c, Duration::from_secs(60));
     assert_eq!(r.code(), Some(0), "{}", r.stderr());
-}
-
-#[cfg(unix)]
-fn mkfifo(p: &Path) {
-    assert!(std::process::Command::new("mkfifo").arg(p).status().unwrap().success());
 }
 
 #[cfg(unix)]

@@ -12,6 +12,15 @@ pub fn goalrl() -> Command {
     Command::new(env!("CARGO_BIN_EXE_goalrl"))
 }
 
+/// Makes a FIFO at `p` (the `mkfifo` command), for tests of what must not block on one.
+pub fn mkfifo(p: &Path) {
+    assert!(
+        Command::new("mkfifo").arg(p).status().unwrap().success(),
+        "mkfifo {}",
+        p.display()
+    );
+}
+
 /// A fresh folder for one test.
 pub fn fresh(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("goalrl-hard-{}-{name}", std::process::id()));

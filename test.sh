@@ -6,7 +6,8 @@
 # loopback for the purpose and stopped whatever happens (.ci/with-ray-cluster). Needs a Rust
 # toolchain and Python 3.9 or newer (python3, or $PYTHON); the Python packages (Ray among them)
 # come from PyPI into target/venv, at the versions pinned in crates/goalrl-py/constraints.txt
-# (how to refresh it: its first lines). GOALRL_SKIP_RAY=1 leaves the Ray part out.
+# (how to refresh it: its first lines). GOALRL_SKIP_RAY=1 leaves the Ray part out. Between the
+# wheel and pytest, mypy's stubtest checks the native module's stub against the module.
 #
 # One build serves everything: the workspace-hack crate (crates/goalrl-hack) gives the main
 # command, the tests and the wheel one feature set, so after `cargo run --release -p goalrl-cli`
@@ -20,7 +21,7 @@ mkdir -p target
 python=${PYTHON:-python3}
 venv=target/venv
 constraints=crates/goalrl-py/constraints.txt
-packages=(maturin gymnasium numpy pytest pandas)
+packages=(maturin gymnasium numpy pytest pandas mypy)
 if [ "${GOALRL_SKIP_RAY:-0}" != 1 ]; then packages+=(ray); fi
 pip_install() { "$venv/bin/python" -m pip install --quiet --disable-pip-version-check "$@"; }
 # The Python packages download and install while cargo compiles and runs the Rust tests.
@@ -44,6 +45,10 @@ rm -rf target/wheels
 "$venv/bin/maturin" build --release -i "$venv/bin/python" --manifest-path crates/goalrl-py/Cargo.toml \
   --out target/wheels
 "$venv/bin/python" -m pip install --quiet --disable-pip-version-check --force-reinstall --no-deps target/wheels/goalrl-*.whl
+# The native module's hand-written stub (_goalrl.pyi) against the module itself: a Rust signature
+# changed without the stub fails here (mypy's stubtest; run outside the source tree so that it
+# imports the installed wheel).
+(cd target && "$PWD/venv/bin/python" -m mypy.stubtest goalrl._goalrl)
 # The experiment test compares goalrl.run with this binary's results.json (built by cargo test).
 export GOALRL_CLI="$PWD/target/release/goalrl"
 "$venv/bin/python" -m pytest -q -m "not ray" crates/goalrl-py/tests

@@ -21,8 +21,8 @@ pub fn known(kind: Kind, name: &str, files: bool) -> Result<()> {
     known_among(kind.noun(), name, &names(kind), files)
 }
 
-/// [`known`] over any list of names.
-pub fn known_among(kind: &str, name: &str, candidates: &[&str], files: bool) -> Result<()> {
+/// [`known`] over a list of names.
+fn known_among(kind: &str, name: &str, candidates: &[&str], files: bool) -> Result<()> {
     if candidates.contains(&name) || (files && Path::new(name).exists()) {
         return Ok(());
     }
@@ -35,15 +35,13 @@ pub fn known_among(kind: &str, name: &str, candidates: &[&str], files: bool) -> 
     Ok(())
 }
 
-/// An arena preset or file, with a "did you mean" for a misspelt preset.
+/// An arena preset or file (a misspelt preset gets the library's "did you mean").
 pub fn load_arena(name: &str) -> Result<Arena> {
-    known(Kind::Arena, name, true)?;
     Ok(Arena::load(name, EpuckParams::default().body_radius)?)
 }
 
-/// A built-in catalog or a catalog file, with a "did you mean" for a misspelt name.
+/// A built-in catalog or a catalog file (a misspelt name gets the library's "did you mean").
 pub fn load_catalog(name: &str) -> Result<Catalog> {
-    known(Kind::Catalog, name, true)?;
     Ok(Catalog::load(name)?)
 }
 

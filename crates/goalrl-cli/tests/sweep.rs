@@ -61,6 +61,16 @@ fn read(p: PathBuf) -> String {
     std::fs::read_to_string(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
 }
 
+/// The first `name` on `PATH` that is not a virtual environment's (a system Python has no
+/// goalrl installed; the test's own venv, when active, would).
+fn which(name: &str) -> Result<std::path::PathBuf, ()> {
+    let path = std::env::var_os("PATH").ok_or(())?;
+    std::env::split_paths(&path)
+        .map(|p| p.join(name))
+        .find(|p| p.is_file() && !p.ancestors().any(|a| a.join("pyvenv.cfg").is_file()))
+        .ok_or(())
+}
+
 #[test]
 fn local_threads_resume_shards_and_merge_give_the_same_bytes() {
     let d = fresh("sweep-same");
@@ -201,6 +211,26 @@ fn bad_sweeps_and_flags_are_refused_before_any_work() {
         "{}",
         r.stderr()
     );
+    // A Python that starts but has no goalrl (a system python3 outside the venv) is refused
+    // before anything is written, naming it, what it lacks and the venv.
+    if let Ok(py) = which("python3") {
+        let mut c = goalrl();
+        c.args(["sweep"]).arg(&s).args(["--backend", "ray", "--out"]).arg(&out);
+        c.env("GOALRL_PYTHON", &py)
+            .env("PYTHONPATH", d.join("empty"))
+            .env("PYTHONNOUSERSITE", "1");
+        let r = bounded(c, LIMIT);
+        assert_eq!(r.code(), Some(2), "{}", r.stderr());
+        let e = r.stderr();
+        assert!(
+            e.contains("cannot import goalrl")
+                && e.contains("No module named")
+                && e.contains("GOALRL_PYTHON=")
+                && e.contains("virtual environment"),
+            "{e}"
+        );
+        assert!(!out.exists(), "nothing written when the Python lacks the package");
+    }
     // A shard folder of another sweep is not reused.
     let shard = d.join("shard");
     ok(&[&s, &"--shard", &"1/2", &"--out", &shard]);

@@ -62,7 +62,7 @@ def main() -> None:
     args = ap.parse_args()
     n, r = args.steps, args.repeats
     out = {"cpu": cpu(), "python": platform.python_version(), "gymnasium": gym.__version__, "steps": n}
-    epuck = goalrl.EpuckEnv(max_episode_steps=10**9)
+    epuck = goalrl.EpuckEnv()
     out["epuck_step_per_s"] = best_rate(single(epuck, n, 5), n, r)
     made = gym.make("goalrl/Epuck-v0", max_episode_steps=10**9)
     out["epuck_make_step_per_s"] = best_rate(single(made, n, 5), n, r)

@@ -73,14 +73,14 @@ def ray_run(spec, address, batch):
 
 def accept_cost(spec, repeat: int) -> float:
     """Seconds the driver spends taking one trial back into the journal (serial, on the driver)."""
-    plan = _goalrl.SweepPlan("json", json.dumps(spec), os.getcwd(), None, None, False, None)
+    plan = _goalrl.SweepPlan(spec, os.getcwd(), None, None, False, None)
     args = plan.worker_args()
     lines = _goalrl.run_sweep_batch(*args, list(range(plan.jobs)))
     n = len(lines.splitlines())
     out = []
     for _ in range(repeat):
         with tempfile.TemporaryDirectory() as d:
-            p = _goalrl.SweepPlan("json", json.dumps(spec), os.getcwd(), None, None, False, os.path.join(d, "j.jsonl"))
+            p = _goalrl.SweepPlan(spec, os.getcwd(), None, None, False, os.path.join(d, "j.jsonl"))
             t0 = time.perf_counter()
             p.accept(lines)
             out.append((time.perf_counter() - t0) / n)
@@ -99,7 +99,7 @@ def main() -> None:
     ray.init(address=address, log_to_driver=False, logging_level="error")
     cpus = int(ray.cluster_resources().get("CPU", 1))
     n_short = trials_of(SHORT)
-    jobs_short = _goalrl.SweepPlan("json", json.dumps(SHORT), os.getcwd()).jobs
+    jobs_short = _goalrl.SweepPlan(SHORT, os.getcwd()).jobs
     local2 = best(lambda: goalrl.sweep(SHORT, threads=2), a.repeat)
     ray_times = {}
     for batch in (1, 10, 100):
@@ -112,7 +112,7 @@ def main() -> None:
     n_learner = trials_of(LEARNER)
     local1_learner = best(lambda: goalrl.sweep(LEARNER, threads=1), a.repeat)
     accept = accept_cost(SHORT, a.repeat)
-    compile_many = best(lambda: _goalrl.SweepPlan("json", json.dumps(MANY), os.getcwd()), a.repeat)
+    compile_many = best(lambda: _goalrl.SweepPlan(MANY, os.getcwd()), a.repeat)
     ray.shutdown()
     out = {
         "cpu": cpu_model(),

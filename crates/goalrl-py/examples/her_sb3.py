@@ -10,12 +10,14 @@ the previous achieved goal from the stored ``info`` (approach judges a transitio
 Afterwards the learned policy is compared with a random one on the same seeded episodes.
 """
 
+import gymnasium as gym
 import numpy as np
 from stable_baselines3 import DQN, HerReplayBuffer
 
 import goalrl
 
-env = goalrl.EpuckGoalEnv(goal_type="approach", arena="open-5m", max_episode_steps=200)
+# gym.make adds Gymnasium's TimeLimit: episodes of 200 steps.
+env = gym.make("goalrl/EpuckGoal-v0", goal_type="approach", arena="open-5m", max_episode_steps=200)
 model = DQN(
     "MultiInputPolicy",
     env,

@@ -19,28 +19,39 @@ use goalrl::Environment;
 use goalrl_sim::{Arena, EpuckParams, MotorModel, Simulator};
 use rayon::prelude::*;
 
-use crate::errors::{config, json, raise, OrPy};
+use crate::convert::{from_py, preset_or};
+use crate::errors::{config, raise, OrPy};
 use crate::rewards::{event_rows, space_from, Kind, Reward};
 
-/// An action set given as a preset name or as the JSON of an `ActionSet`.
-fn actions_from(text: &str) -> PyResult<ActionSet> {
-    let a = if text.trim_start().starts_with('{') {
-        json("actions", text)?
-    } else {
-        ActionSet::preset(text).py()?
-    };
+/// An action set given as a preset name or as a dict of an `ActionSet`.
+pub fn actions_from(obj: &Bound<'_, PyAny>) -> PyResult<ActionSet> {
+    let a: ActionSet = preset_or("actions", obj, ActionSet::preset)?;
     a.validate("actions").py()?;
     Ok(a)
 }
 
-/// The simulator for an arena (preset or file) and a motor model (`None`: the default; else the
-/// JSON of a `MotorModel`).
-fn simulator(arena: &str, motor: Option<&str>) -> PyResult<Simulator> {
-    let mut params = EpuckParams::default();
+/// The robot's parameters: `robot` (a dict of `EpuckParams`, as an experiment file's `[robot]`
+/// table; `None`: Webots' e-puck) with the motor model `motor` (a dict of a `MotorModel`) when
+/// given.
+pub fn robot(robot: Option<&Bound<'_, PyAny>>, motor: Option<&Bound<'_, PyAny>>) -> PyResult<EpuckParams> {
+    let mut params: EpuckParams = match robot {
+        Some(r) => from_py("robot", r)?,
+        None => EpuckParams::default(),
+    };
     if let Some(m) = motor {
-        let model: MotorModel = json("motor", m)?;
+        let model: MotorModel = from_py("motor", m)?;
         params.motor.model = model;
     }
+    Ok(params)
+}
+
+/// The simulator for an arena (preset or file) and the robot (as [`robot`]).
+fn simulator(
+    arena: &str,
+    robot_params: Option<&Bound<'_, PyAny>>,
+    motor: Option<&Bound<'_, PyAny>>,
+) -> PyResult<Simulator> {
+    let params = robot(robot_params, motor)?;
     let arena = Arena::load(arena, params.body_radius).py()?;
     Simulator::new(arena, params).py()
 }
@@ -60,19 +71,22 @@ struct Setup {
     space: goalrl::space::StateSpace,
     actions: ActionSet,
     reward: Option<Kind>,
-    max_steps: u64,
+    /// Steps until `truncated`; `None`: never (the single environment leaves truncation to
+    /// Gymnasium's `TimeLimit`).
+    max_steps: Option<u64>,
 }
 
 impl Setup {
     fn new(
         arena: &str,
-        space: &str,
-        actions: &str,
-        motor: Option<&str>,
+        space: &Bound<'_, PyAny>,
+        actions: &Bound<'_, PyAny>,
+        motor: Option<&Bound<'_, PyAny>>,
+        robot: Option<&Bound<'_, PyAny>>,
         reward: Option<&Reward>,
-        max_steps: u64,
+        max_steps: Option<u64>,
     ) -> PyResult<Self> {
-        let sim = simulator(arena, motor)?;
+        let sim = simulator(arena, robot, motor)?;
         let space = space_from(space)?;
         let actions = actions_from(actions)?;
         if let Some(r) = reward {
@@ -84,7 +98,7 @@ impl Setup {
                 )));
             }
         }
-        if max_steps == 0 {
+        if max_steps == Some(0) {
             return Err(config("max_episode_steps: is 0; fix: give at least 1"));
         }
         // Checks that every attribute is something the robot observes.
@@ -122,7 +136,7 @@ impl Setup {
             }
             None => (0.0, false, false),
         };
-        (r, s, w, ep.steps >= self.max_steps)
+        (r, s, w, self.max_steps.is_some_and(|m| ep.steps >= m))
     }
 }
 
@@ -140,6 +154,8 @@ fn check_action(a: i64, n: usize) -> PyResult<usize> {
 pub struct EpuckCore {
     setup: Setup,
     ep: Episode,
+    /// Whether `reset` has been called: stepping before it is refused.
+    started: bool,
     trail: Option<Vec<(f64, f64)>>,
 }
 
@@ -149,24 +165,28 @@ const TRAIL: usize = 4_000;
 #[pymethods]
 impl EpuckCore {
     /// An environment: arena (preset or file), state space and action set (preset names or
-    /// JSON), motor model (JSON or `None`), the reward (or `None`: reward 0), the episode length
-    /// and whether to record a trail for rendering.
+    /// dicts), motor model (a dict or `None`), the reward (or `None`: reward 0), the episode
+    /// length (`None`: no limit; Gymnasium's `TimeLimit` truncates), whether to record a trail
+    /// for rendering, and the robot's parameters (a dict of `EpuckParams`, or `None`).
     #[new]
-    #[pyo3(signature = (arena, space, actions, motor=None, reward=None, max_steps=1000, trail=false))]
+    #[pyo3(signature = (arena, space, actions, motor=None, reward=None, max_steps=None, trail=false, robot=None))]
+    #[allow(clippy::too_many_arguments)]
     fn new(
         arena: &str,
-        space: &str,
-        actions: &str,
-        motor: Option<&str>,
+        space: &Bound<'_, PyAny>,
+        actions: &Bound<'_, PyAny>,
+        motor: Option<&Bound<'_, PyAny>>,
         reward: Option<PyRef<'_, Reward>>,
-        max_steps: u64,
+        max_steps: Option<u64>,
         trail: bool,
+        robot: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
-        let setup = Setup::new(arena, space, actions, motor, reward.as_deref(), max_steps)?;
+        let setup = Setup::new(arena, space, actions, motor, robot, reward.as_deref(), max_steps)?;
         let ep = setup.episode(0);
         Ok(Self {
             setup,
             ep,
+            started: false,
             trail: trail.then(Vec::new),
         })
     }
@@ -174,6 +194,7 @@ impl EpuckCore {
     /// Starts a new episode with the simulator seeded by `seed`; returns the first observation.
     fn reset<'py>(&mut self, py: Python<'py>, seed: u64) -> Bound<'py, PyArray1<f64>> {
         self.ep = self.setup.episode(seed);
+        self.started = true;
         if let Some(t) = &mut self.trail {
             t.clear();
             let r = self.ep.env.robot();
@@ -189,6 +210,12 @@ impl EpuckCore {
         py: Python<'py>,
         action: i64,
     ) -> PyResult<(Bound<'py, PyArray1<f64>>, f64, bool, bool, bool, u64)> {
+        if !self.started {
+            return Err(raise(
+                "ResetNeeded",
+                "step: called before reset(); fix: call env.reset() (or env.reset(seed=...)) first",
+            ));
+        }
         let a = check_action(action, self.setup.actions.len())?;
         let (r, s, w, t) = self.setup.step(&mut self.ep, a);
         if let Some(tr) = &mut self.trail {
@@ -322,7 +349,64 @@ pub struct VecCore {
     /// Per environment: the base seed of the current `reset`, and the episodes started since.
     seeds: Vec<(u64, u64)>,
     done: Vec<bool>,
-    threads: bool,
+}
+
+/// From this many environments a vector step runs on rayon's threads, one contiguous slice per
+/// thread; below it, on the calling thread. Measured on 2 cores of an AMD EPYC (docs/PYTHON.md,
+/// "Vector environments"): with 64 environments a step takes about 24 µs of Rust, as long as
+/// waking the pool, and the pool's spinning workers then slow the Python around the call, so
+/// threads ran at 0.72× (0.42× with a task per environment); at 1,024 environments they ran
+/// at 1.11×, at 4,096 at 1.65×. Results do not depend on it (each environment has its own
+/// random stream).
+pub const PARALLEL_FROM: usize = 1024;
+
+/// One vector step's outcome for one environment.
+#[derive(Debug, Clone, Copy, Default)]
+struct StepOut {
+    reward: f64,
+    success: bool,
+    within: bool,
+    truncated: bool,
+    /// The environment was reset instead of stepped (next-step autoreset).
+    reset: bool,
+}
+
+impl Setup {
+    /// Steps environments `eps` (or resets those whose episode ended: next-step autoreset),
+    /// writing their observations (`d` values each) and outcomes.
+    fn step_all(
+        &self,
+        eps: &mut [Episode],
+        seeds: &mut [(u64, u64)],
+        done: &mut [bool],
+        acts: &[usize],
+        obs: &mut [f64],
+        out: &mut [StepOut],
+    ) {
+        let d = self.space.len();
+        for (i, ep) in eps.iter_mut().enumerate() {
+            if done[i] {
+                seeds[i].1 += 1;
+                *ep = self.episode(episode_seed(seeds[i].0, seeds[i].1));
+                done[i] = false;
+                out[i] = StepOut {
+                    reset: true,
+                    ..StepOut::default()
+                };
+            } else {
+                let (reward, success, within, truncated) = self.step(ep, acts[i]);
+                done[i] = truncated;
+                out[i] = StepOut {
+                    reward,
+                    success,
+                    within,
+                    truncated,
+                    reset: false,
+                };
+            }
+            obs[i * d..(i + 1) * d].copy_from_slice(ep.env.observation());
+        }
+    }
 }
 
 fn episode_seed(base: u64, k: u64) -> u64 {
@@ -338,20 +422,20 @@ const MAX_ENVS: usize = 65_536;
 
 #[pymethods]
 impl VecCore {
-    /// `n` environments of one kind (as [`EpuckCore`]); `threads`: step them on rayon's threads
-    /// (results do not depend on it).
+    /// `n` environments of one kind (as [`EpuckCore`]), stepped on rayon's threads from
+    /// [`PARALLEL_FROM`] environments (results do not depend on it).
     #[new]
-    #[pyo3(signature = (n, arena, space, actions, motor=None, reward=None, max_steps=1000, threads=false))]
+    #[pyo3(signature = (n, arena, space, actions, motor=None, reward=None, max_steps=1000, robot=None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         n: usize,
         arena: &str,
-        space: &str,
-        actions: &str,
-        motor: Option<&str>,
+        space: &Bound<'_, PyAny>,
+        actions: &Bound<'_, PyAny>,
+        motor: Option<&Bound<'_, PyAny>>,
         reward: Option<PyRef<'_, Reward>>,
         max_steps: u64,
-        threads: bool,
+        robot: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
         if n == 0 {
             return Err(config("num_envs: is 0; fix: give at least 1"));
@@ -362,14 +446,13 @@ impl VecCore {
                  about 1.4 KB: 10**7 asked for 14 GB); fix: give at most {MAX_ENVS}, or use several vector envs"
             )));
         }
-        let setup = Setup::new(arena, space, actions, motor, reward.as_deref(), max_steps)?;
+        let setup = Setup::new(arena, space, actions, motor, robot, reward.as_deref(), Some(max_steps))?;
         let eps = (0..n).map(|_| setup.episode(0)).collect();
         Ok(Self {
             setup,
             eps,
             seeds: vec![(0, 0); n],
             done: vec![false; n],
-            threads,
         })
     }
 
@@ -414,52 +497,50 @@ impl VecCore {
             return Err(config(format!("actions: {} for {n} environments", acts.len())));
         }
         let na = self.setup.actions.len();
-        let acts: Vec<usize> = acts.iter().map(|&a| check_action(a, na)).collect::<PyResult<_>>()?;
+        let acts: Vec<usize> = acts
+            .iter()
+            .enumerate()
+            .map(|(i, &a)| {
+                check_action(a, na).map_err(|_| {
+                    let bad = acts.iter().filter(|&&b| b < 0 || b as usize >= na).count();
+                    config(format!(
+                        "actions[{i}]: {a} is out of range ({bad} of {n} are); fix: give integers in 0..{}",
+                        na - 1
+                    ))
+                })
+            })
+            .collect::<PyResult<_>>()?;
         let d = self.setup.space.len();
         let mut obs = vec![0.0; n * d];
-        let mut out = vec![(0.0, false, false, false, false); n];
+        let mut out = vec![StepOut::default(); n];
         let setup = &self.setup;
-        let work = |(((ep, seed), done), (a, (o, res))): (
-            ((&mut Episode, &mut (u64, u64)), &mut bool),
-            (&usize, (&mut [f64], &mut (f64, bool, bool, bool, bool))),
-        )| {
-            if *done {
-                seed.1 += 1;
-                *ep = setup.episode(episode_seed(seed.0, seed.1));
-                *done = false;
-                *res = (0.0, false, false, false, true);
-            } else {
-                let (r, s, w, t) = setup.step(ep, *a);
-                *done = t;
-                *res = (r, s, w, t, false);
-            }
-            o.copy_from_slice(ep.env.observation());
-        };
-        let threads = self.threads;
-        let (eps, seeds, done) = (&mut self.eps, &mut self.seeds, &mut self.done);
+        let (eps, seeds, done) = (&mut self.eps[..], &mut self.seeds[..], &mut self.done[..]);
         py.detach(|| {
-            let it = eps.iter_mut().zip(seeds.iter_mut()).zip(done.iter_mut());
-            if threads {
-                it.collect::<Vec<_>>()
-                    .into_par_iter()
-                    .zip(acts.par_iter().zip(obs.par_chunks_mut(d).zip(out.par_iter_mut())))
-                    .for_each(work);
+            if n >= PARALLEL_FROM {
+                // One contiguous slice per thread: a task per environment costs more in
+                // scheduling than its step takes.
+                let chunk = n.div_ceil(rayon::current_num_threads()).max(1);
+                eps.par_chunks_mut(chunk)
+                    .zip(seeds.par_chunks_mut(chunk))
+                    .zip(done.par_chunks_mut(chunk))
+                    .zip(acts.par_chunks(chunk))
+                    .zip(obs.par_chunks_mut(chunk * d))
+                    .zip(out.par_chunks_mut(chunk))
+                    .for_each(|(((((e, s), k), a), o), r)| setup.step_all(e, s, k, a, o, r));
             } else {
-                it.zip(acts.iter().zip(obs.chunks_mut(d).zip(out.iter_mut())))
-                    .for_each(work);
+                setup.step_all(eps, seeds, done, &acts, &mut obs, &mut out);
             }
         });
         let obs = numpy::ndarray::Array2::from_shape_vec((n, d), obs).expect("n × d");
-        let col =
-            |f: fn(&(f64, bool, bool, bool, bool)) -> bool| out.iter().map(f).collect::<Vec<bool>>().into_pyarray(py);
+        let col = |f: fn(&StepOut) -> bool| out.iter().map(f).collect::<Vec<bool>>().into_pyarray(py);
         Ok((
             obs.into_pyarray(py),
-            out.iter().map(|o| o.0).collect::<Vec<f64>>().into_pyarray(py),
+            out.iter().map(|o| o.reward).collect::<Vec<f64>>().into_pyarray(py),
             vec![false; n].into_pyarray(py),
-            col(|o| o.3),
-            col(|o| o.1),
-            col(|o| o.2),
-            col(|o| o.4),
+            col(|o| o.truncated),
+            col(|o| o.success),
+            col(|o| o.within),
+            col(|o| o.reset),
         ))
     }
 

@@ -63,9 +63,3 @@ impl<T> OrPy<T> for Result<T, goalrl_sim::SimError> {
         self.map_err(from_sim)
     }
 }
-
-/// Parses JSON handed over from Python (the package's own serialisation of a dict), naming what
-/// it was for.
-pub fn json<T: serde::de::DeserializeOwned>(what: &str, text: &str) -> PyResult<T> {
-    serde_json::from_str(text).map_err(|e| config(format!("{what}: {e}")))
-}

@@ -4,58 +4,52 @@
 //! `run` does what `goalrl run` does up to `results.json` — load and validate every experiment,
 //! then the library's pipeline ([`goalrl_repro::pipeline::run`]: budgets and output clashes
 //! checked, every trial run in a rayon pool of the given size without the GIL, results
-//! assembled) — and returns that file's JSON text. The
+//! assembled) — and returns that file's content, as Python objects and as its text. The
 //! same configuration and seed give the same text as the command line, whatever the thread
 //! count. Nothing is written: no journal, tables, figures or report.
 
 use pyo3::prelude::*;
+use pyo3::types::PyString;
 use std::path::Path;
 
 use goalrl_repro::experiment::{BudgetOverrides, Experiment};
 use goalrl_repro::pipeline::{self, RunParams};
 use goalrl_repro::runner::NoStore;
 
+use crate::convert::{to_py, toml_text};
 use crate::errors::{config, OrPy};
 
-/// Runs experiments and returns `results.json`'s text. Each source is `("path", path)` (a file
-/// or a built-in id), `("toml", text)` or `("json", text)` (a dict from Python: the fields of an
-/// experiment file), relative paths in the latter two starting from `base`.
+/// Runs experiments and returns `(results, text)`: `results.json` as dicts and lists, and its
+/// text byte for byte. Each source is a path (a file or a built-in id) or a dict (the fields of
+/// an experiment file), relative paths in a dict starting from `base`.
 #[pyfunction]
 #[pyo3(signature = (sources, trials=None, steps=None, quick=false, threads=None, base=None))]
-pub fn run(
-    py: Python<'_>,
-    sources: Vec<(String, String)>,
+pub fn run<'py>(
+    py: Python<'py>,
+    sources: Vec<Bound<'py, PyAny>>,
     trials: Option<u32>,
     steps: Option<u64>,
     quick: bool,
     threads: Option<usize>,
     base: Option<String>,
-) -> PyResult<String> {
+) -> PyResult<(Bound<'py, PyAny>, String)> {
     if sources.is_empty() {
         return Err(config(
             "config: no experiment given; fix: give a file, a built-in id or a dict",
         ));
     }
     let mut exps = Vec::new();
-    for (i, (kind, value)) in sources.iter().enumerate() {
-        exps.push(match kind.as_str() {
-            "path" => Experiment::load(value).py()?,
-            "json" => {
+    for (i, source) in sources.iter().enumerate() {
+        exps.push(match source.cast::<PyString>() {
+            Ok(path) => Experiment::load(&path.to_cow()?).py()?,
+            Err(_) => {
                 let origin = if sources.len() == 1 {
                     "<dict>".to_string()
                 } else {
                     format!("<dict {i}>")
                 };
-                let text = dict_toml(&origin, value)?;
+                let text = toml_text(&origin, source)?;
                 Experiment::from_toml(&text, &origin, base.as_deref().map(Path::new)).py()?
-            }
-            _ => {
-                let origin = if sources.len() == 1 {
-                    "<dict>".to_string()
-                } else {
-                    format!("<dict {i}>")
-                };
-                Experiment::from_toml(value, &origin, base.as_deref().map(Path::new)).py()?
             }
         });
     }
@@ -68,11 +62,9 @@ pub fn run(
     };
     pipeline::check(&exps, &params).py()?;
     check_threads(threads)?;
-    let results = py.detach(|| -> goalrl::Result<String> {
-        let out = pipeline::run(&exps, &params, &NoStore, |_, _| {})?;
-        Ok(serde_json::to_string_pretty(&out.results).expect("results serialise") + "\n")
-    });
-    results.py()
+    let results = py.detach(|| pipeline::run(&exps, &params, &NoStore, |_, _| {})).py()?;
+    let text = serde_json::to_string_pretty(&results.results).expect("results serialise") + "\n";
+    Ok((to_py(py, &results.results)?, text))
 }
 
 /// The budget overrides of `trials`, `steps` and `quick`, as the command line's flags.
@@ -105,17 +97,6 @@ pub(crate) fn check_threads(threads: Option<usize>) -> PyResult<()> {
         ))),
         _ => Ok(()),
     }
-}
-
-/// A dict from Python (its JSON) as the text of a TOML file, for `origin`'s messages.
-pub(crate) fn dict_toml(origin: &str, value: &str) -> PyResult<String> {
-    let v: toml::Value = serde_json::from_str(value)
-        .map_err(|e| config(format!("{origin}: cannot be written as an experiment file: {e}")))?;
-    toml::to_string(&v).map_err(|e| {
-        config(format!(
-            "{origin}: cannot be written as a TOML file (TOML has no null; leave such keys out): {e}"
-        ))
-    })
 }
 
 /// The built-in experiment ids.

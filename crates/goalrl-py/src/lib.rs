@@ -1,8 +1,9 @@
 //! The `goalrl` Python package's native module, `goalrl._goalrl`.
 //!
 //! The module is small and typed: each class holds a core-library object (an environment, a
-//! reward, a SART clustering) and exchanges numpy arrays; configuration crosses as JSON of the
-//! core's own serde types, so a Python dict means what the TOML files mean. The Gymnasium
+//! reward, a SART clustering) and exchanges numpy arrays; configuration crosses as dicts read
+//! straight into the core's own serde types (module `convert`), so a Python dict means what the
+//! TOML files mean, and results come back as dicts and lists. The Gymnasium
 //! classes, the wrapper and the friendly constructors are Python (`python/goalrl/`), over this
 //! module. Long Rust work (batches, vector steps, SART, experiments, goal generation, rendering)
 //! releases the GIL. Errors become the package's exception classes (module `errors`).
@@ -11,6 +12,7 @@
 
 use pyo3::prelude::*;
 
+mod convert;
 mod env;
 mod errors;
 mod experiments;
@@ -28,6 +30,7 @@ fn _goalrl(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<sart::SartCore>()?;
     m.add_function(wrap_pyfunction!(rewards::metrics, m)?)?;
     m.add_function(wrap_pyfunction!(rewards::summary, m)?)?;
+    m.add_function(wrap_pyfunction!(rewards::state_space, m)?)?;
     m.add_function(wrap_pyfunction!(goals::load_catalog, m)?)?;
     m.add_function(wrap_pyfunction!(goals::generate_goals, m)?)?;
     m.add_function(wrap_pyfunction!(experiments::run, m)?)?;

@@ -16,7 +16,8 @@ use goalrl::metrics::{Metrics, MetricsAccumulator};
 use goalrl::reward::{AvoidanceMode, GoalType, Outcome, Primitive, RewardFunction, RewardOn, RewardParams};
 use goalrl::space::StateSpace;
 
-use crate::errors::{config, json, OrPy};
+use crate::convert::{from_py, preset_or, to_py};
+use crate::errors::{config, OrPy};
 
 /// A primitive or a compound reward.
 #[derive(Debug, Clone)]
@@ -50,27 +51,30 @@ pub struct Reward {
     pub space: StateSpace,
 }
 
-/// A state space given as a preset name or as the JSON of a `StateSpace`.
-pub fn space_from(text: &str) -> PyResult<StateSpace> {
-    if text.trim_start().starts_with('{') {
-        let s: StateSpace = json("space", text)?;
-        if s.attributes.is_empty() {
-            return Err(config("space: has no attributes; fix: give at least one attribute"));
-        }
-        for (i, a) in s.attributes.iter().enumerate() {
-            if let goalrl::space::Binning::Uniform { min, max, bins } = a.binning {
-                if !(min.is_finite() && max.is_finite() && max > min && bins > 0) {
-                    return Err(config(format!(
-                        "space: attribute {i} (`{}`) has bins ({min}, {max}, {bins}); fix: give finite min < max and at least one bin",
-                        a.name
-                    )));
-                }
+/// A state space given as a preset name or as a dict of a `StateSpace` (`name`, `attributes`).
+pub fn space_from(obj: &Bound<'_, PyAny>) -> PyResult<StateSpace> {
+    let s: StateSpace = preset_or("space", obj, StateSpace::preset)?;
+    if s.attributes.is_empty() {
+        return Err(config("space: has no attributes; fix: give at least one attribute"));
+    }
+    for (i, a) in s.attributes.iter().enumerate() {
+        if let goalrl::space::Binning::Uniform { min, max, bins } = a.binning {
+            if !(min.is_finite() && max.is_finite() && max > min && bins > 0) {
+                return Err(config(format!(
+                    "space: attribute {i} (`{}`) has bins ({min}, {max}, {bins}); fix: give finite min < max and at least one bin",
+                    a.name
+                )));
             }
         }
-        Ok(s)
-    } else {
-        StateSpace::preset(text).py()
     }
+    Ok(s)
+}
+
+/// A state space (a preset name or a dict), checked and resolved: a dict of its `name` and
+/// `attributes`.
+#[pyfunction]
+pub fn state_space<'py>(py: Python<'py>, space: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    to_py(py, &space_from(space)?)
 }
 
 fn rows<'a>(a: &'a PyReadonlyArray2<'a, f64>, dim: usize, name: &str) -> PyResult<&'a [f64]> {
@@ -130,15 +134,15 @@ fn outcomes<'py>(py: Python<'py>, out: Vec<Outcome>) -> Batch<'py> {
 #[pymethods]
 impl Reward {
     /// A primitive reward: `goal_type` (`maintenance`, `approach`, `avoidance`, `achievement`),
-    /// the goal, the parameters (JSON of `RewardParams`), the state space (a preset name or
-    /// JSON), the free attributes and the avoidance mode.
+    /// the goal, the parameters (a dict of `RewardParams`), the state space (a preset name or a
+    /// dict), the free attributes and the avoidance mode.
     #[staticmethod]
     #[pyo3(signature = (goal_type, goal, params, space, free=None, avoidance_mode="combined"))]
     fn primitive(
         goal_type: &str,
         goal: Vec<f64>,
-        params: &str,
-        space: &str,
+        params: &Bound<'_, PyAny>,
+        space: &Bound<'_, PyAny>,
         free: Option<Vec<bool>>,
         avoidance_mode: &str,
     ) -> PyResult<Self> {
@@ -147,7 +151,7 @@ impl Reward {
                 "goal_type: `{goal_type}` is not a goal type; fix: use `maintenance`, `approach`, `avoidance` or `achievement`"
             ))
         })?;
-        let params: RewardParams = json("reward parameters", params)?;
+        let params: RewardParams = from_py("reward parameters", params)?;
         let space = space_from(space)?;
         if let Some(i) = goal.iter().position(|v| !v.is_finite()) {
             return Err(config(format!(
@@ -175,10 +179,11 @@ impl Reward {
         })
     }
 
-    /// A built-in rule set (`wall-following`, …) or a rules file, with `params` (JSON).
+    /// A built-in rule set (`wall-following`, …) or a rules file, with `params` (a dict of
+    /// `RewardParams`).
     #[staticmethod]
-    fn compound_file(name_or_path: &str, params: &str) -> PyResult<Self> {
-        let params: RewardParams = json("reward parameters", params)?;
+    fn compound_file(name_or_path: &str, params: &Bound<'_, PyAny>) -> PyResult<Self> {
+        let params: RewardParams = from_py("reward parameters", params)?;
         let c = Compound::load(name_or_path, &params).py()?;
         // The rules' own state space (the file was read and checked by `load` above).
         let text = match goalrl::builtin::text(goalrl::builtin::Kind::Rules, name_or_path) {
@@ -197,7 +202,13 @@ impl Reward {
     /// Rules of one's own: `(condition, reward)` pairs, the first whose condition holds gives
     /// the reward, φ (`phi`) when none does; conditions name the attributes of `space`.
     #[staticmethod]
-    fn compound_rules(name: &str, rules: Vec<(String, Reward)>, phi: f64, on: &str, space: &str) -> PyResult<Self> {
+    fn compound_rules(
+        name: &str,
+        rules: Vec<(String, Reward)>,
+        phi: f64,
+        on: &str,
+        space: &Bound<'_, PyAny>,
+    ) -> PyResult<Self> {
         let space = space_from(space)?;
         let on = match on {
             "state-vector" => RewardOn::StateVector,
@@ -402,8 +413,7 @@ impl Reward {
     /// ρ, σ, φ, the distance and where rewards are computed, as a dict (primitive rewards).
     #[getter]
     fn params<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let text = serde_json::to_string(&self.prim()?.params).expect("params serialise");
-        py.import("json")?.call_method1("loads", (text,))
+        to_py(py, &self.prim()?.params)
     }
 
     /// `repr()`.

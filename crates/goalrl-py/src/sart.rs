@@ -5,7 +5,8 @@ use pyo3::prelude::*;
 
 use goalrl::sart::{Sart, SartParams};
 
-use crate::errors::{config, json, OrPy};
+use crate::convert::from_py;
+use crate::errors::{config, OrPy};
 
 /// An online SART clustering (Section 4.4's goal generation).
 #[pyclass(module = "goalrl._goalrl")]
@@ -16,11 +17,11 @@ pub struct SartCore {
 
 #[pymethods]
 impl SartCore {
-    /// A clustering with `params` (the JSON of `SartParams`) over inputs whose attribute `i`
+    /// A clustering with `params` (a dict of `SartParams`) over inputs whose attribute `i`
     /// ranges over `ranges[i]` (used to normalise them to `[0, 1]`).
     #[new]
-    fn new(params: &str, ranges: Vec<(f64, f64)>) -> PyResult<Self> {
-        let p: SartParams = json("SART parameters", params)?;
+    fn new(params: &Bound<'_, PyAny>, ranges: Vec<(f64, f64)>) -> PyResult<Self> {
+        let p: SartParams = from_py("SART parameters", params)?;
         if ranges.is_empty() {
             return Err(config("ranges: none given; fix: one (min, max) per attribute"));
         }

@@ -10,7 +10,7 @@
 //! Ray's scheduler, not rayon, decides how many cores work.
 
 use pyo3::prelude::*;
-use pyo3::types::PyBytes;
+use pyo3::types::{PyBytes, PyString};
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 
@@ -21,8 +21,9 @@ use goalrl_repro::pipeline::RunParams;
 use goalrl_repro::runner::{jobs, NoStore, TrialStore};
 use goalrl_repro::sweep::{remote, Sweep};
 
+use crate::convert::toml_text;
 use crate::errors::{config, raise, OrPy};
-use crate::experiments::{budget, check_threads, dict_toml};
+use crate::experiments::{budget, check_threads};
 
 /// What a worker needs to compile the driver's sweep: its text, origin (for messages) and the
 /// absolute folder its relative paths start from.
@@ -32,10 +33,13 @@ struct Source {
     base: PathBuf,
 }
 
-fn source(kind: &str, value: &str, base: Option<&str>) -> PyResult<Source> {
+/// A sweep file's path (`str`) or a dict of its fields (relative paths from `base`).
+fn source(spec: &Bound<'_, PyAny>, base: Option<&str>) -> PyResult<Source> {
     let absolute = |p: &Path| std::fs::canonicalize(p).unwrap_or_else(|_| p.to_path_buf());
-    match kind {
-        "path" => {
+    match spec.cast::<PyString>() {
+        Ok(value) => {
+            let value = value.to_cow()?;
+            let value: &str = &value;
             let path = Path::new(value);
             let text = goalrl_sim::input::read_config(path)
                 .map_err(|e| raise("FileError", format!("{value}: {e}; fix: give a sweep TOML file")))?;
@@ -49,19 +53,11 @@ fn source(kind: &str, value: &str, base: Option<&str>) -> PyResult<Source> {
                 base: absolute(dir),
             })
         }
-        "json" | "toml" => {
-            let text = if kind == "json" {
-                dict_toml("<dict>", value)?
-            } else {
-                value.to_string()
-            };
-            Ok(Source {
-                text,
-                origin: "<dict>".to_string(),
-                base: absolute(Path::new(base.unwrap_or("."))),
-            })
-        }
-        _ => Err(config(format!("sweep source kind `{kind}`: give path, toml or json"))),
+        Err(_) => Ok(Source {
+            text: toml_text("<dict>", spec)?,
+            origin: "<dict>".to_string(),
+            base: absolute(Path::new(base.unwrap_or("."))),
+        }),
     }
 }
 
@@ -94,19 +90,17 @@ impl SweepPlan {
     /// Compiles (validates) the sweep and opens its journal (`journal`: a file, created when
     /// missing; `None`: none, so nothing is resumed or kept).
     #[new]
-    #[pyo3(signature = (kind, value, base=None, trials=None, steps=None, quick=false, journal=None))]
-    #[allow(clippy::too_many_arguments)]
+    #[pyo3(signature = (spec, base=None, trials=None, steps=None, quick=false, journal=None))]
     fn new(
         py: Python<'_>,
-        kind: &str,
-        value: &str,
+        spec: &Bound<'_, PyAny>,
         base: Option<String>,
         trials: Option<u32>,
         steps: Option<u64>,
         quick: bool,
         journal: Option<String>,
     ) -> PyResult<Self> {
-        let source = source(kind, value, base.as_deref())?;
+        let source = source(spec, base.as_deref())?;
         let sweep = py.detach(|| compile(&source))?;
         let budget = budget(trials, steps, quick);
         let params = RunParams {
@@ -185,10 +179,15 @@ impl SweepPlan {
         Ok((a.new, a.repeated))
     }
 
-    /// `results.json`'s text: the trials from the journal, the rest run here on `threads`
+    /// `results.json` as `(dicts, text)`: the trials from the journal, the rest run here on `threads`
     /// threads, unless `compute` is false, when a missing trial is an error.
     #[pyo3(signature = (threads=None, compute=true))]
-    fn finish(&self, py: Python<'_>, threads: Option<usize>, compute: bool) -> PyResult<String> {
+    fn finish<'py>(
+        &self,
+        py: Python<'py>,
+        threads: Option<usize>,
+        compute: bool,
+    ) -> PyResult<(Bound<'py, PyAny>, String)> {
         check_threads(threads)?;
         let left = self.pending();
         if !compute && !left.is_empty() {
@@ -212,11 +211,11 @@ impl SweepPlan {
             Some(j) => j,
             None => &NoStore,
         };
-        py.detach(|| -> goalrl::Result<String> {
-            let out = goalrl_repro::sweep::run(&sweep, &params, store, |_, _| {})?;
-            Ok(serde_json::to_string_pretty(&out.results).expect("results serialise") + "\n")
-        })
-        .py()
+        let out = py
+            .detach(|| goalrl_repro::sweep::run(&sweep, &params, store, |_, _| {}))
+            .py()?;
+        let text = serde_json::to_string_pretty(&out.results).expect("results serialise") + "\n";
+        Ok((crate::convert::to_py(py, &out.results)?, text))
     }
 }
 

@@ -59,9 +59,9 @@ def test_same_seed_same_episode_and_the_robot_moves():
 
 def test_the_reward_is_the_goal_types_and_truncation_comes_at_the_limit():
     # Both wheels at full speed, whatever the heading and sensors: drive both wheels up
-    # (actions 0 and 1).
+    # (actions 0 and 1). Gymnasium's TimeLimit truncates, the env never does.
     full = Maintenance([np.pi, np.pi] + [0.0] * 7, space="section4", free=[False, False] + [True] * 7)
-    env = goalrl.EpuckEnv(reward=full, max_episode_steps=40)
+    env = gym.wrappers.TimeLimit(goalrl.EpuckEnv(reward=full), 40)
     env.reset(seed=0)
     rewards = []
     for t in range(40):

@@ -34,6 +34,9 @@ def test_vectorised_compute_reward_equals_the_scalar_reward_on_random_batches(go
         pick = rng.integers(3, size=(n, 1))
         goals = np.where(pick == 0, cur, np.where(pick == 1, prev, random_states(rng, n)))
         goals = goals + rng.normal(0, 0.3, size=(n, 9))
+    # Within the goal space: compute_reward refuses goals outside it.
+    space = env.observation_space["desired_goal"]
+    goals = np.clip(goals, space.low, space.high)
     scalar = np.array([make(goal_type, goals[i], space="section4").reward(prev[i], cur[i]) for i in range(n)])
     if goal_type == "achievement":
         achieved = env.reward_function.events(prev, cur)

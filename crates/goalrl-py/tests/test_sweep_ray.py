@@ -162,7 +162,7 @@ def test_a_worker_whose_sweep_differs_refuses_and_the_driver_says_why(tmp_path, 
     from goalrl.sweeps import run_on_ray
 
     spec = write(tmp_path, SMALL)
-    plan = goalrl._goalrl.SweepPlan("path", str(spec), None, None, None, False, str(tmp_path / "j.jsonl"))
+    plan = goalrl._goalrl.SweepPlan(str(spec), None, None, None, False, str(tmp_path / "j.jsonl"))
     with pytest.raises(goalrl.ConfigError, match="fingerprint .* the driver's 0000000000000000"):
         run_on_ray(OtherFingerprint(plan), address=ray_address, batch=4, quiet=True)
     assert plan.pending() == list(range(plan.jobs)), "nothing was journaled"

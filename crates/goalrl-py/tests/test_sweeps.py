@@ -59,7 +59,7 @@ def test_a_journal_keeps_the_trials_and_a_second_call_resumes(spec, tmp_path):
     first = goalrl.sweep(spec, journal=journal)
     lines = journal.read_text().splitlines()
     assert len(lines) == 4 * 2 * 2 * 2, "points x rows x (learner, baseline) x trials"
-    plan = goalrl._goalrl.SweepPlan("path", str(spec), None, None, None, False, str(journal))
+    plan = goalrl._goalrl.SweepPlan(str(spec), None, None, None, False, str(journal))
     # 4 points x 2 rows of learner chains, and one shared baseline walk per seed (2).
     assert plan.pending() == [] and plan.jobs == 10
     again = goalrl.sweep(spec, journal=journal)
@@ -83,7 +83,7 @@ def test_bad_sweeps_are_refused_before_any_work(spec, tmp_path):
 
 
 def test_a_worker_refuses_a_sweep_other_than_the_drivers(spec):
-    plan = goalrl._goalrl.SweepPlan("path", str(spec), None, None, None, False, None)
+    plan = goalrl._goalrl.SweepPlan(str(spec), None, None, None, False, None)
     text, origin, base, trials, steps, quick, fingerprint, build = plan.worker_args()
     assert build == goalrl._goalrl.build_id()
     lines = goalrl._goalrl.run_sweep_batch(text, origin, base, trials, steps, quick, fingerprint, build, [0, 5])

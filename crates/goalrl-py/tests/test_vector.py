@@ -12,7 +12,7 @@ def test_the_vector_env_steps_like_single_envs_and_autoresets_on_the_next_step()
     venv = goalrl.EpuckVectorEnv(n, arena="obstacles", max_episode_steps=limit)
     assert venv.metadata["autoreset_mode"] == AutoresetMode.NEXT_STEP
     obs, _ = venv.reset(seed=3)
-    singles = [goalrl.EpuckEnv(arena="obstacles", max_episode_steps=limit) for _ in range(n)]
+    singles = [goalrl.EpuckEnv(arena="obstacles") for _ in range(n)]
     s_obs = np.array([e.reset(seed=0)[0] for e in singles])
     assert np.array_equal(obs, s_obs), "every episode starts at the start pose"
     rng = np.random.default_rng(0)
@@ -29,20 +29,9 @@ def test_the_vector_env_steps_like_single_envs_and_autoresets_on_the_next_step()
         expect = [e.step(int(ai)) for e, ai in zip(singles, a)]
         assert np.array_equal(obs, np.array([x[0] for x in expect]))
         assert np.array_equal(r, np.array([x[1] for x in expect]))
-        assert np.array_equal(trunc, np.array([x[3] for x in expect]))
+        assert not any(x[3] for x in expect), "a single env never truncates: TimeLimit does"
         assert (trunc == (t % (limit + 1) == limit - 1)).all()
         assert not term.any()
-
-
-def test_threads_do_not_change_the_results():
-    runs = []
-    for threads in (False, True):
-        v = goalrl.EpuckVectorEnv(16, arena="maze", threads=threads, max_episode_steps=30)
-        v.reset(seed=9)
-        rng = np.random.default_rng(9)
-        out = [v.step(rng.integers(5, size=16))[:2] for _ in range(100)]
-        runs.append(np.concatenate([np.concatenate([o.ravel(), r]) for o, r in out]))
-    assert np.array_equal(runs[0], runs[1])
 
 
 def test_spaces_are_batched():

@@ -531,6 +531,10 @@ impl Experiment {
         if let Some((text, origin)) = crate::builtin::experiment(name_or_path) {
             return Self::from_toml(text, &origin, None);
         }
+        let ids = crate::builtin::experiment_ids();
+        if let Some(e) = goalrl::builtin::misspelt_among("experiment", name_or_path, &ids) {
+            return Err(e);
+        }
         let text = goalrl_sim::input::read_config(Path::new(name_or_path)).map_err(|e| Error::Io {
             file: goalrl_sim::input::excerpt(name_or_path),
             message: format!(
@@ -1077,6 +1081,17 @@ mod tests {
     use super::*;
 
     const MINI: &str = "id = \"mini\"\narena = \"small-25cm\"\ngoals = \"paper-table1\"\nonly = [\"G1\", \"G2\"]\nreward = \"maintenance\"\ntrials = 3\nsteps = 200\n";
+
+    #[test]
+    fn a_misspelt_experiment_id_gets_a_suggestion_not_a_missing_file() {
+        let e = Experiment::load("table1-maintanence").unwrap_err().to_string();
+        assert!(
+            e.starts_with("unknown experiment `table1-maintanence`: did you mean `table1-maintenance`?"),
+            "{e}"
+        );
+        let e = Experiment::load("no/such/file.toml").unwrap_err().to_string();
+        assert!(e.contains("cannot read") || e.contains("No such file"), "{e}");
+    }
 
     #[test]
     fn seeds_differ_by_row_and_trial_and_do_not_depend_on_order() {

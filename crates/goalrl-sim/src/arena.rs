@@ -648,6 +648,16 @@ impl ArenaSpec {
     }
 }
 
+/// The error for `name`, neither a preset nor a file; with the preset it misspells, if any.
+fn unknown_preset(name: &str) -> SimError {
+    let presets: Vec<&str> = PRESETS.iter().map(|p| p.0).collect();
+    SimError::UnknownPreset {
+        name: name.to_string(),
+        suggestion: crate::input::misspelt(name, &presets).map(str::to_string),
+        known: presets.join(", "),
+    }
+}
+
 impl Arena {
     /// Its shapes: wall segments (rectangle and box sides included), cylinders, enclosures and
     /// tracks; at most [`MAX_SHAPES`].
@@ -660,10 +670,7 @@ impl Arena {
         let (_, text) = PRESETS
             .iter()
             .find(|(n, _)| *n == name)
-            .ok_or_else(|| SimError::UnknownPreset {
-                name: name.to_string(),
-                known: PRESETS.iter().map(|p| p.0).collect::<Vec<_>>().join(", "),
-            })?;
+            .ok_or_else(|| unknown_preset(name))?;
         let origin = format!("preset {name}");
         ArenaSpec::from_toml(text, &origin)?.compile(&origin, crate::EpuckParams::default().body_radius)
     }
@@ -675,10 +682,7 @@ impl Arena {
         }
         let path = Path::new(name_or_path);
         if !path.exists() {
-            return Err(SimError::UnknownPreset {
-                name: name_or_path.to_string(),
-                known: PRESETS.iter().map(|p| p.0).collect::<Vec<_>>().join(", "),
-            });
+            return Err(unknown_preset(name_or_path));
         }
         let text = crate::input::read_config(path).map_err(|message| SimError::Io {
             file: name_or_path.to_string(),
@@ -777,6 +781,10 @@ mod tests {
     fn unknown_preset_lists_the_known_ones() {
         let e = Arena::preset("moon").unwrap_err().to_string();
         assert!(e.contains("moon") && e.contains("open-5m"), "{e}");
+        assert!(!e.contains("did you mean"), "nothing is close to `moon`: {e}");
+        // A misspelt preset names the one it misspells, whoever called the loader.
+        let e = Arena::load("open5m", 0.037).unwrap_err().to_string();
+        assert!(e.contains("unknown arena `open5m`: did you mean `open-5m`?"), "{e}");
     }
 
     #[test]

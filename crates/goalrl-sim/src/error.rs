@@ -29,10 +29,12 @@ pub enum SimError {
         fix: String,
     },
     /// Neither a preset nor an existing file.
-    #[error("unknown arena `{}`: not a preset ({known}) and no such file; fix: use a preset name or a path to an arena TOML file", crate::input::shorten(name))]
+    #[error("unknown arena `{}`: {}not a preset ({known}) and no such file; fix: use a preset name or a path to an arena TOML file", crate::input::shorten(name), suggestion.as_ref().map(|s| format!("did you mean `{s}`? ")).unwrap_or_default())]
     UnknownPreset {
         /// The name given.
         name: String,
+        /// The preset it is a misspelling of, if any ([`crate::input::misspelt`]).
+        suggestion: Option<String>,
         /// The presets, comma-separated.
         known: String,
     },

@@ -239,6 +239,14 @@ pub fn toml_message(origin: &str, text: &str, e: &toml::de::Error) -> String {
     out
 }
 
+/// A serde error's message for a value that is no text (a Python dict, a list): the problem and
+/// its fix, worded as [`toml_message`] words them (an unknown field names the closest known one
+/// and lists them all; a wrong type gives an example of the kind wanted).
+pub fn value_message(msg: &str) -> String {
+    let (problem, fix) = explain(msg.trim(), None, None);
+    format!("{problem}; fix: {fix}")
+}
+
 /// A parser's message without the file's words: serde quotes the value it found and the key it
 /// did not know.
 fn unquoted(msg: &str) -> String {
@@ -352,6 +360,17 @@ fn kind_of(expected: &str) -> (&'static str, &'static str) {
     }
 }
 
+/// The built-in `name` was probably meant to be: `name` is no existing file and is within a few
+/// letters of one of `builtins`. Loaders that take "a built-in name or a path" report such a
+/// name as a misspelling ("did you mean `open-5m`?") rather than as a missing file, whichever
+/// front end called them.
+pub fn misspelt<'a>(name: &str, builtins: &[&'a str]) -> Option<&'a str> {
+    if std::path::Path::new(name).exists() {
+        return None;
+    }
+    closest(name, builtins)
+}
+
 /// The closest of `candidates` to `name`, when it is close enough to be a misspelling.
 pub fn closest<'a>(name: &str, candidates: &[&'a str]) -> Option<&'a str> {
     let limit = (name.chars().count() / 3).max(2);
@@ -366,6 +385,36 @@ pub fn closest<'a>(name: &str, candidates: &[&'a str]) -> Option<&'a str> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_misspelt_name_is_told_from_a_missing_file() {
+        assert_eq!(misspelt("open5m", &["open-5m", "maze"]), Some("open-5m"));
+        assert_eq!(misspelt("moon", &["open-5m", "maze"]), None);
+        // An existing file is never a misspelling, however close its name.
+        let d = std::env::temp_dir().join(format!("goalrl-misspelt-{}", std::process::id()));
+        std::fs::create_dir_all(&d).unwrap();
+        let f = d.join("maze");
+        std::fs::write(&f, "").unwrap();
+        let close = f.display().to_string();
+        assert_eq!(misspelt(&close, &[close.trim_end_matches('e')]), None);
+        let _ = std::fs::remove_dir_all(&d);
+    }
+
+    #[test]
+    fn a_value_message_gives_the_closest_field_and_all_of_them() {
+        let m = value_message("unknown field `tua`, expected `tau`");
+        assert_eq!(
+            m,
+            "unknown field `tua`; fix: did you mean `tau`? (the fields here: tau)"
+        );
+        let m = value_message("unknown variant `first-ordr`, expected one of `instantaneous`, `first-order`");
+        assert!(
+            m.contains("did you mean `first-order`?") && m.contains("instantaneous, first-order"),
+            "{m}"
+        );
+        let m = value_message("invalid type: string \"x\", expected f64");
+        assert!(m.contains("fix: write it as a number"), "{m}");
+    }
 
     #[derive(Debug, serde::Deserialize)]
     #[serde(deny_unknown_fields)]

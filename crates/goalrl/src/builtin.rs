@@ -76,12 +76,17 @@ pub const RULES: [(&str, &str); 3] = [
 pub(crate) fn make<T>(table: &[Named<T>], kind: Kind, field: &str, name: &str, alternative: &str) -> crate::Result<T> {
     match table.iter().find(|(n, _)| *n == name) {
         Some((_, make)) => Ok(make()),
-        None => Err(crate::Error::invalid(
-            kind.noun(),
-            field,
-            format!("`{name}` is not a known {}", kind.noun()),
-            format!("use {}{alternative}", one_of(kind)),
-        )),
+        None => {
+            let guess = goalrl_sim::input::closest(name, &names(kind))
+                .map(|c| format!(" (did you mean `{c}`?)"))
+                .unwrap_or_default();
+            Err(crate::Error::invalid(
+                kind.noun(),
+                field,
+                format!("`{name}` is not a known {}{guess}", kind.noun()),
+                format!("use {}{alternative}", one_of(kind)),
+            ))
+        }
     }
 }
 
@@ -94,6 +99,23 @@ pub fn names(kind: Kind) -> Vec<&'static str> {
         Kind::Catalog => CATALOGS.iter().map(|(n, _)| *n).collect(),
         Kind::Rules => RULES.iter().map(|(n, _)| *n).collect(),
     }
+}
+
+/// The error for `name`, given where a built-in of `kind` or a file is expected, when it is no
+/// file and misspells a built-in ([`goalrl_sim::input::misspelt`]); `None` otherwise, and the
+/// loader goes on to read the file (whose error then names it).
+pub fn misspelt(kind: Kind, name: &str) -> Option<crate::Error> {
+    misspelt_among(kind.noun(), name, &names(kind))
+}
+
+/// [`misspelt`] over any list of built-in names (the reproduction's experiment ids).
+pub fn misspelt_among(noun: &str, name: &str, builtins: &[&str]) -> Option<crate::Error> {
+    goalrl_sim::input::misspelt(name, builtins).map(|s| crate::Error::Misspelt {
+        kind: noun.to_string(),
+        name: name.to_string(),
+        suggestion: s.to_string(),
+        known: builtins.join(", "),
+    })
 }
 
 /// Whether `name` is a built-in of `kind`.
@@ -152,6 +174,25 @@ mod tests {
         for name in names(Kind::Arena) {
             goalrl_sim::Arena::preset(name).unwrap();
         }
+    }
+
+    #[test]
+    fn a_misspelt_built_in_is_an_error_of_its_own() {
+        let e = misspelt(Kind::Catalog, "paper-tabel1")
+            .expect("close to paper-table1")
+            .to_string();
+        assert!(
+            e.starts_with("unknown catalog `paper-tabel1`: did you mean `paper-table1`? (built-in: paper-table1,"),
+            "{e}"
+        );
+        assert!(
+            misspelt(Kind::Rules, "my-rules.toml").is_none(),
+            "far from every built-in: a file"
+        );
+        let e = crate::space::StateSpace::preset("section44").unwrap_err().to_string();
+        assert!(e.contains("(did you mean `section4`?)"), "{e}");
+        let e = crate::goal::Catalog::load("paper-tabel4").unwrap_err().to_string();
+        assert!(e.contains("did you mean `paper-table4`?"), "{e}");
     }
 
     #[test]

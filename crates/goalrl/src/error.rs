@@ -28,6 +28,19 @@ pub enum Error {
         /// How to fix it.
         fix: String,
     },
+    /// A name that is neither a built-in nor an existing file, but a few letters from a
+    /// built-in: a misspelling ([`crate::builtin::misspelt`]).
+    #[error("unknown {kind} `{}`: did you mean `{suggestion}`? (built-in: {known}); fix: use `{suggestion}`, another built-in, or the path of a TOML file", goalrl_sim::input::shorten(name))]
+    Misspelt {
+        /// What kind of built-in: `catalog`, `rule set`, `experiment`, ….
+        kind: String,
+        /// The name given.
+        name: String,
+        /// The built-in it is closest to.
+        suggestion: String,
+        /// Every built-in of the kind, comma-separated.
+        known: String,
+    },
     /// Two experiments of one run would write the same output file (see `goalrl_repro::outputs`).
     #[error("{second} would write `{file}`, as {first} does; fix: {fix}")]
     Clash {

@@ -5,7 +5,6 @@ use anyhow::{bail, Result};
 use std::path::PathBuf;
 
 use crate::execute;
-use crate::util::known_among;
 
 #[derive(clap::Args)]
 pub struct RunArgs {
@@ -103,12 +102,9 @@ pub fn reproduce(run: RunArgs) -> Result<()> {
 /// `goalrl run`: experiment files or built-in ids.
 pub fn run(experiments: Vec<String>, run: RunArgs) -> Result<()> {
     let opts = run.options()?;
-    // Validate every file before any work starts; `execute` then refuses experiments that
-    // would write the same output file (two with one id), before anything is written.
-    let ids = goalrl_repro::builtin::experiment_ids();
-    for e in &experiments {
-        known_among("experiment", e, &ids, true)?;
-    }
+    // Validate every file before any work starts (a misspelt built-in id gets the library's
+    // "did you mean"); `execute` then refuses experiments that would write the same output
+    // file (two with one id), before anything is written.
     let exps = experiments
         .iter()
         .map(|p| goalrl_repro::experiment::Experiment::load(p))

@@ -101,6 +101,8 @@ pub fn run(args: SweepArgs) -> Result<()> {
         (Some(k), Backend::Local) => run_shard(&sweep, &path, k, &opts),
         (None, Backend::Local) => execute::execute_sweep(&sweep, &opts, |_| Ok(())),
         (None, Backend::Ray) => {
+            // Before the output folder is made: a Python without the package is refused first.
+            check_python(&python())?;
             let opts = Options {
                 journal_only: true,
                 ..opts
@@ -110,9 +112,45 @@ pub fn run(args: SweepArgs) -> Result<()> {
     }
 }
 
-/// The Python that runs the Ray driver: `$GOALRL_PYTHON`, else `python3`.
+/// The Python that runs the Ray driver: `$GOALRL_PYTHON`, else the active virtual
+/// environment's (`$VIRTUAL_ENV/bin/python`), else `python3`.
 fn python() -> String {
-    std::env::var("GOALRL_PYTHON").unwrap_or_else(|_| "python3".to_string())
+    if let Ok(p) = std::env::var("GOALRL_PYTHON") {
+        return p;
+    }
+    match std::env::var_os("VIRTUAL_ENV") {
+        Some(v) if Path::new(&v).join("bin/python").exists() => Path::new(&v).join("bin/python").display().to_string(),
+        _ => "python3".to_string(),
+    }
+}
+
+/// Refuses to start the Ray driver with a Python that lacks the package or Ray, saying which
+/// Python was tried and how to point the command at the right one.
+fn check_python(py: &str) -> Result<()> {
+    let fix = "fix: the Ray backend runs through the Python package: activate the virtual environment that has \
+               goalrl and Ray (after ./test.sh: `. target/venv/bin/activate`), or set GOALRL_PYTHON to its python \
+               (`GOALRL_PYTHON=target/venv/bin/python goalrl sweep …`), or install both into this Python \
+               (`pip install ./crates/goalrl-py ray`)";
+    let out = std::process::Command::new(py)
+        .args(["-c", "import goalrl, ray"])
+        .stdin(std::process::Stdio::null())
+        .output()
+        .map_err(|e| anyhow::anyhow!("--backend ray: cannot start `{py}`: {e}; {fix}"))?;
+    if !out.status.success() {
+        let err = String::from_utf8_lossy(&out.stderr);
+        let why = err
+            .lines()
+            .rev()
+            .find(|l| !l.trim().is_empty())
+            .unwrap_or("it failed")
+            .trim();
+        bail!(
+            "--backend ray: `{py}` (GOALRL_PYTHON, else the active virtual environment's python, else python3) cannot \
+             import goalrl and ray ({}); {fix}",
+            goalrl_sim::input::excerpt(why)
+        );
+    }
+    Ok(())
 }
 
 /// Fills `dir/journal.jsonl` with every trial of the sweep through the Python package's Ray

@@ -1,25 +1,27 @@
-"""Turning Python arguments into the JSON the Rust side reads (the core's serde types)."""
+"""Checking Python arguments and shaping them as the Rust side reads them: preset names, or dicts
+with the fields of the core's serde types (the same fields as the TOML files)."""
 
 from __future__ import annotations
 
-import json
 import math
 import os
 from typing import Any, Mapping, Optional, Sequence, Union
+
+import numpy as np
 
 from .errors import ConfigError
 
 SpaceLike = Union[str, Mapping[str, Any]]
 
 
-def space_json(space: SpaceLike) -> str:
+def space_arg(space: SpaceLike) -> Union[str, dict]:
     """A state space: a preset name (``section4``, ``section4-lr``, ``section5``) or a dict of
     the ``StateSpace`` format (``name``, ``attributes``)."""
     if isinstance(space, str):
         return space
     if isinstance(space, Mapping):
-        return json.dumps(dict(space))
-    raise ConfigError(f"space: {space!r} is neither a preset name nor a dict; fix: give e.g. 'section4'")
+        return dict(space)
+    raise ConfigError(f"space: {plain(space)} is neither a preset name nor a dict; fix: give e.g. 'section4'")
 
 
 def generic_space(dim: int, bins: Optional[Sequence[Any]] = None, angles: Optional[Sequence[bool]] = None,
@@ -50,7 +52,7 @@ def generic_space(dim: int, bins: Optional[Sequence[Any]] = None, angles: Option
                 lo, hi, n = b
                 lo, hi, n = float(lo), float(hi), int(n)
             except (TypeError, ValueError):
-                raise ConfigError(f"bins[{i}]: {b!r} is not (low, high, n) or 'binary'") from None
+                raise ConfigError(f"bins[{i}]: {plain(b)} is not (low, high, n) or 'binary'") from None
             if not (math.isfinite(lo) and math.isfinite(hi) and hi > lo and n >= 1):
                 raise ConfigError(f"bins[{i}]: ({lo}, {hi}, {n}); fix: give finite low < high and n >= 1")
             binning = {"kind": "uniform", "min": lo, "max": hi, "bins": n}
@@ -62,12 +64,12 @@ def generic_space(dim: int, bins: Optional[Sequence[Any]] = None, angles: Option
     return {"name": "custom", "attributes": attrs}
 
 
-def distance_json(distance: Union[str, Mapping[str, Any]], weights: Optional[Sequence[float]]) -> dict:
+def distance_arg(distance: Union[str, Mapping[str, Any]], weights: Optional[Sequence[float]]) -> dict:
     if isinstance(distance, Mapping):
         return dict(distance)
     kinds = ("euclidean", "manhattan", "angle-aware", "weighted")
     if distance not in kinds:
-        raise ConfigError(f"distance: {distance!r} is not a distance; fix: use one of {', '.join(kinds)}")
+        raise ConfigError(f"distance: {plain(distance)} is not a distance; fix: use one of {', '.join(kinds)}")
     if distance == "weighted":
         if weights is None:
             raise ConfigError("distance: 'weighted' needs weights; fix: pass weights=[w0, w1, ...]")
@@ -77,42 +79,79 @@ def distance_json(distance: Union[str, Mapping[str, Any]], weights: Optional[Seq
     return {"kind": distance}
 
 
-def params_json(rho: float, sigma: float, phi: float, distance: Any, weights: Any, on: str, events: str) -> str:
+def params_arg(rho: float, sigma: float, phi: float, distance: Any, weights: Any, on: str, events: str) -> dict:
     if on not in ("state-vector", "learning-state"):
-        raise ConfigError(f"on: {on!r}; fix: use 'state-vector' or 'learning-state'")
+        raise ConfigError(f"on: {plain(on)}; fix: use 'state-vector' or 'learning-state'")
     if events not in ("every", "on-change"):
-        raise ConfigError(f"events: {events!r}; fix: use 'every' or 'on-change'")
-    return json.dumps({
-        "rho": float(rho),
-        "sigma": float(sigma),
-        "phi": float(phi),
-        "distance": distance_json(distance, weights),
+        raise ConfigError(f"events: {plain(events)}; fix: use 'every' or 'on-change'")
+    return {
+        "rho": number("rho", rho),
+        "sigma": number("sigma", sigma),
+        "phi": number("phi", phi),
+        "distance": distance_arg(distance, weights),
         "on": on,
         "events": events,
-    })
+    }
 
 
-def motor_json(motor: Union[None, str, Mapping[str, Any]]) -> Optional[str]:
+def motor_arg(motor: Union[None, str, Mapping[str, Any]]) -> Optional[dict]:
     """A motor model: ``None`` (the default, first-order lag with tau = 0.1 s),
     ``"instantaneous"``, or a dict such as ``{"kind": "first-order", "tau": 0.05}`` or
     ``{"kind": "accel-limited", "max_accel": 30.0}``."""
     if motor is None:
         return None
     if isinstance(motor, str):
-        return json.dumps({"kind": motor})
+        return {"kind": motor}
     if isinstance(motor, Mapping):
-        return json.dumps(dict(motor))
-    raise ConfigError(f"motor: {motor!r}; fix: give None, 'instantaneous' or a dict with 'kind'")
+        return dict(motor)
+    raise ConfigError(f"motor: {plain(motor)}; fix: give None, 'instantaneous' or a dict with 'kind'")
 
 
-def actions_json(actions: Union[str, Mapping[str, Any]]) -> str:
+def robot_arg(robot: Optional[Mapping[str, Any]]) -> Optional[dict]:
+    """The e-puck's parameters: ``None`` (Webots' e-puck) or a dict with the fields of an
+    experiment file's ``[robot]`` table."""
+    if robot is None:
+        return None
+    if isinstance(robot, Mapping):
+        return dict(robot)
+    raise ConfigError(f"robot: {plain(robot)}; fix: give None or a dict such as {{'motor': {{'speed_noise_sd': 0.05}}}}")
+
+
+def actions_arg(actions: Union[str, Mapping[str, Any]]) -> Union[str, dict]:
     """An action set: ``"section4"`` (wheel increments), ``"section5"`` (steering) or a dict
     such as ``{"kind": "wheel-increments", "delta": 1.0, "limit": 3.0}``."""
     if isinstance(actions, str):
         return actions
     if isinstance(actions, Mapping):
-        return json.dumps(dict(actions))
-    raise ConfigError(f"actions: {actions!r}; fix: give 'section4', 'section5' or a dict with 'kind'")
+        return dict(actions)
+    raise ConfigError(f"actions: {plain(actions)}; fix: give 'section4', 'section5' or a dict with 'kind'")
+
+
+def number(name: str, x: Any) -> float:
+    """``x`` as a float, or a :class:`ConfigError` naming ``name`` (not numpy's or Python's own
+    conversion error)."""
+    if isinstance(x, (bool, np.bool_)) or not isinstance(x, (int, float, np.integer, np.floating)):
+        raise ConfigError(f"{name}: {plain(x)} is not a number; fix: give a number such as 0.9")
+    return float(x)
+
+
+def plain(x: Any) -> str:
+    """``x`` as a message shows it: numpy scalars and arrays as plain numbers and lists (``7``,
+    ``[1.5, 2.0]``), not as their reprs (``np.int64(7)``)."""
+    if isinstance(x, np.ndarray):
+        return plain(x.tolist()) if x.ndim else plain(x.item())
+    if isinstance(x, np.generic):
+        return plain(x.item())
+    if isinstance(x, float) and not math.isfinite(x):
+        # As the Rust side writes them.
+        return "NaN" if math.isnan(x) else ("inf" if x > 0 else "-inf")
+    if isinstance(x, (list, tuple)):
+        inner = ", ".join(plain(v) for v in x)
+        return f"[{inner}]" if isinstance(x, list) else f"({inner}{',' if len(x) == 1 else ''})"
+    if isinstance(x, str):
+        return repr(x)
+    text = repr(x)
+    return text if len(text) <= 80 else text[:77] + "..."
 
 
 def path_or_name(x: Union[str, "os.PathLike[str]"]) -> str:

@@ -11,11 +11,15 @@ well as ``except goalrl.ConfigError`` does.
   shape, an experiment file that does not validate.
 - :class:`FileError` (also an ``OSError``) — a file that cannot be read.
 - :class:`RenderError` (also a ``RuntimeError``) — a picture that cannot be rasterised.
+- :class:`ResetNeeded` (also Gymnasium's ``gymnasium.error.ResetNeeded``) — an environment
+  stepped before its first ``reset``.
 """
 
 from __future__ import annotations
 
-__all__ = ["GoalrlError", "ConfigError", "FileError", "RenderError"]
+from gymnasium.error import ResetNeeded as _GymResetNeeded
+
+__all__ = ["GoalrlError", "ConfigError", "FileError", "RenderError", "ResetNeeded"]
 
 
 class GoalrlError(Exception):
@@ -32,3 +36,8 @@ class FileError(GoalrlError, OSError):
 
 class RenderError(GoalrlError, RuntimeError):
     """A frame could not be drawn."""
+
+
+class ResetNeeded(GoalrlError, _GymResetNeeded):
+    """``step`` before the first ``reset`` (Gymnasium's ``OrderEnforcing`` refuses the same
+    under ``gym.make``; this refuses it for environments made directly)."""

@@ -8,11 +8,12 @@ the same results as the command line, whatever ``threads``. Nothing is written t
 
 from __future__ import annotations
 
-import json
+import copy
 import os
 from typing import Any, Dict, Iterator, List, Mapping, Optional, Sequence, Union
 
 from . import _goalrl
+from ._config import plain
 from .errors import ConfigError
 
 __all__ = ["run", "Results", "builtin_experiments"]
@@ -39,7 +40,7 @@ class Results(Mapping[str, Any]):
 
     def to_dict(self) -> Dict[str, Any]:
         """The results as plain dicts and lists (a fresh copy)."""
-        return json.loads(self._text)
+        return copy.deepcopy(self._data)
 
     def to_json(self) -> str:
         """The text of ``results.json``, byte for byte as the command line writes it."""
@@ -77,12 +78,12 @@ class Results(Mapping[str, Any]):
         return f"Results({ids})"
 
 
-def _source(c: Any) -> tuple:
+def _source(c: Any) -> Union[str, Dict[str, Any]]:
     if isinstance(c, Mapping):
-        return ("json", json.dumps(dict(c)))
+        return dict(c)
     if isinstance(c, (str, os.PathLike)):
-        return ("path", os.fspath(c))
-    raise ConfigError(f"config: {c!r}; fix: give a path, a built-in id or a dict")
+        return os.fspath(c)
+    raise ConfigError(f"config: {plain(c)}; fix: give a path, a built-in id or a dict")
 
 
 def run(config: Union[Config, Sequence[Config]], *, trials: Optional[int] = None, steps: Optional[int] = None,
@@ -98,8 +99,9 @@ def run(config: Union[Config, Sequence[Config]], *, trials: Optional[int] = None
     """
     configs = list(config) if isinstance(config, (list, tuple)) else [config]
     sources = [_source(c) for c in configs]
-    text = _goalrl.run(sources, trials, steps, bool(quick), threads, os.fspath(base) if base is not None else os.getcwd())
-    return Results(json.loads(text), text)
+    data, text = _goalrl.run(sources, trials, steps, bool(quick), threads,
+                             os.fspath(base) if base is not None else os.getcwd())
+    return Results(data, text)
 
 
 def builtin_experiments() -> List[str]:

@@ -7,14 +7,13 @@ TOML files in ``catalog/`` hold it.
 
 from __future__ import annotations
 
-import json
 import os
 from typing import Any, Dict, Mapping, Optional, Tuple, Union
 
 import numpy as np
 
 from . import _goalrl
-from ._config import actions_json, motor_json, space_json
+from ._config import actions_arg, motor_arg, space_arg
 
 __all__ = ["load_catalog", "goal_vector", "generate"]
 
@@ -23,9 +22,8 @@ def load_catalog(name_or_path: Union[str, "os.PathLike[str]"]) -> Dict[str, Any]
     """A built-in catalog (``paper-table1``, ``paper-table4``, ``section5-goals``,
     ``section5-events``) or a catalog file, as a dict; ``catalog["space"]`` is the resolved state
     space (a dict with ``name`` and ``attributes``)."""
-    cat, space = _goalrl.load_catalog(os.fspath(name_or_path))
-    out = json.loads(cat)
-    out["space"] = json.loads(space)
+    out, space = _goalrl.load_catalog(os.fspath(name_or_path))
+    out["space"] = space
     return out
 
 
@@ -50,12 +48,11 @@ def generate(arena: str = "open-5m", *, space: Any = "section4", actions: Any = 
     """Random-policy experience clustered with SART into a catalog of state goals (maintenance)
     and one of event goals (achievement), screened and described: what ``goalrl goals
     generate`` writes, as two dicts."""
-    params = json.dumps({
+    params: Dict[str, Any] = {
         "steps": int(steps), "seed": int(seed),
         "sart": {"vigilance": float(vigilance)},
-        "event_vigilance": None if event_vigilance is None else float(event_vigilance),
         "min_cluster": int(min_cluster), "geometry_samples": int(geometry_samples),
-    })
-    s, e = _goalrl.generate_goals(os.fspath(arena), space_json(space), actions_json(actions), params,
-                                  motor_json(motor))
-    return json.loads(s), json.loads(e)
+    }
+    if event_vigilance is not None:
+        params["event_vigilance"] = float(event_vigilance)
+    return _goalrl.generate_goals(os.fspath(arena), space_arg(space), actions_arg(actions), params, motor_arg(motor))

@@ -30,8 +30,8 @@ from typing import Any, List, Mapping, NamedTuple, Optional, Sequence, Tuple, Un
 
 import numpy as np
 
-from . import _goalrl
-from ._config import SpaceLike, generic_space, params_json, space_json
+from . import _checks, _goalrl
+from ._config import SpaceLike, generic_space, params_arg, plain, space_arg
 from .errors import ConfigError
 
 __all__ = [
@@ -56,27 +56,29 @@ class Outcome(NamedTuple):
     within: bool
 
 
-def _vec(x: Any, name: str) -> np.ndarray:
-    a = np.ascontiguousarray(x, dtype=np.float64)
-    if a.ndim != 1:
-        raise ConfigError(f"{name}: has shape {a.shape}; fix: give a vector")
+def _vec(x: Any, name: str, dim: Optional[int] = None) -> np.ndarray:
+    try:
+        a = np.ascontiguousarray(x, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise ConfigError(f"{name}: {plain(x)} is not a vector of numbers; fix: give a list or array of numbers") from None
+    if a.ndim != 1 or (dim is not None and a.shape[0] != dim):
+        want = f"({dim},)" if dim is not None else "a vector"
+        raise ConfigError(f"{name}: has shape {a.shape}; fix: give {want}")
     return a
 
 
-def _mat(x: Any, name: str, dim: int) -> np.ndarray:
-    a = np.ascontiguousarray(x, dtype=np.float64)
-    if a.ndim == 1:
-        a = a.reshape(1, -1)
-    if a.ndim != 2 or a.shape[1] != dim:
-        raise ConfigError(f"{name}: has shape {a.shape}; fix: give an array of shape (B, {dim})")
-    return a
+_mat = _checks.batch
+
+
+def _rows(**arrays: Any) -> None:
+    _checks.same_rows(**arrays)
 
 
 class RewardFunction:
     """A reward over vectors of length :attr:`dim`; see the module's documentation."""
 
     _core: Any
-    _space: str
+    _space: Any
 
     @property
     def dim(self) -> int:
@@ -95,7 +97,7 @@ class RewardFunction:
 
     def outcome(self, prev: Any, cur: Any) -> Outcome:
         """The :class:`Outcome` of the transition ``prev -> cur``."""
-        r, s, w = self._core.evaluate(_vec(prev, "prev"), _vec(cur, "cur"))
+        r, s, w = self._core.evaluate(_vec(prev, "prev", self.dim), _vec(cur, "cur", self.dim))
         return Outcome(r, s, w)
 
     def reward(self, prev: Any, cur: Any) -> float:
@@ -110,7 +112,9 @@ class RewardFunction:
 
     def batch_outcomes(self, prev: Any, cur: Any) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
         """``(rewards, successes, within)`` of ``B`` transitions, each ``(B,)``."""
-        return self._core.evaluate_batch(_mat(prev, "prev", self.dim), _mat(cur, "cur", self.dim))
+        p, c = _mat(prev, "prev", self.dim), _mat(cur, "cur", self.dim)
+        _rows(prev=p, cur=c)
+        return self._core.evaluate_batch(p, c)
 
     def __repr__(self) -> str:
         return repr(self._core)
@@ -163,10 +167,10 @@ class Primitive(RewardFunction):
                 raise ConfigError("bins, angles, names: come from the state space when space= is given; fix: give one or the other")
             sp = space if isinstance(space, str) else dict(space)
             default_on = "learning-state"
-        self._space = space_json(sp)
+        self._space = space_arg(sp)
         self._core = _goalrl.Reward.primitive(
             goal_type, [float(v) for v in g],
-            params_json(rho, sigma, phi, distance, weights, on or default_on, events),
+            params_arg(rho, sigma, phi, distance, weights, on or default_on, events),
             self._space, None if free is None else [bool(f) for f in free], avoidance)
 
     @property
@@ -186,13 +190,20 @@ class Primitive(RewardFunction):
     def events(self, prev: Any, cur: Any) -> np.ndarray:
         """The events ``E = S_t - S_{t-1}`` of ``B`` transitions as the reward reads them (on its
         learning state or state vector), ``(B, d)``: achievement's achieved goals."""
-        return self._core.events(_mat(prev, "prev", self.dim), _mat(cur, "cur", self.dim))
+        p, c = _mat(prev, "prev", self.dim), _mat(cur, "cur", self.dim)
+        _rows(prev=p, cur=c)
+        return self._core.events(p, c)
 
     def relabelled(self, prev: Any, cur: Any, goals: Any) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
         """``(rewards, successes, within)`` of ``B`` transitions, row ``i`` judged against
         ``goals[i]`` instead of :attr:`goal` (hindsight relabelling)."""
         d = self.dim
-        return self._core.evaluate_goals(_mat(prev, "prev", d), _mat(cur, "cur", d), _mat(goals, "goals", d))
+        p, c, g = _mat(prev, "prev", d), _mat(cur, "cur", d), _mat(goals, "goals", d)
+        _rows(prev=p, cur=c, goals=g)
+        if not np.isfinite(g).all():
+            r, col = (int(x) for x in np.argwhere(~np.isfinite(g))[0])
+            raise ConfigError(f"goals[{r}]: value {col} is {plain(g[r, col])}; fix: give finite numbers")
+        return self._core.evaluate_goals(p, c, g)
 
 
 class _Typed(Primitive):
@@ -236,7 +247,11 @@ _TYPES = {"maintenance": Maintenance, "approach": Approach, "avoidance": Avoidan
 def make(goal_type: str, goal: Sequence[float], **kwargs: Any) -> Primitive:
     """The primitive reward of ``goal_type`` for ``goal`` (keywords as :class:`Primitive`)."""
     if goal_type not in _TYPES:
-        raise ConfigError(f"goal_type: {goal_type!r} is not a goal type; fix: use one of {', '.join(_TYPES)}")
+        import difflib
+
+        close = difflib.get_close_matches(str(goal_type), list(_TYPES), n=1)
+        hint = f"did you mean '{close[0]}'? " if close else ""
+        raise ConfigError(f"goal_type: {plain(goal_type)} is not a goal type; fix: {hint}use one of {', '.join(_TYPES)}")
     return _TYPES[goal_type](goal, **kwargs)
 
 
@@ -258,16 +273,17 @@ class Compound(RewardFunction):
                  distance: Union[str, Mapping[str, Any]] = "euclidean") -> None:
         if isinstance(rules, str):
             self._core = _goalrl.Reward.compound_file(
-                rules, params_json(rho, sigma, phi, distance, None, on or "learning-state", "every"))
-            self._space = json.dumps({"name": "rules"})
+                rules, params_arg(rho, sigma, phi, distance, None, on or "learning-state", "every"))
+            self._space = {"name": "rules"}
             return
         pairs = list(rules)
         if not pairs:
             raise ConfigError("rules: none given; fix: give at least one (condition, reward) pair")
-        spaces = {r._space for _, r in pairs if isinstance(r, Primitive)}
+        # A key per space, to compare them (dicts are not hashable).
+        spaces = {json.dumps(r._space, sort_keys=True) for _, r in pairs if isinstance(r, Primitive)}
         if len(spaces) != 1 or not all(isinstance(r, Primitive) for _, r in pairs):
             raise ConfigError("rules: every rule's reward must be a Primitive over the same space")
-        self._space = spaces.pop()
+        self._space = pairs[0][1]._space
         first = pairs[0][1]
         self._core = _goalrl.Reward.compound_rules(
             name, [(str(c), r._core) for c, r in pairs], float(phi),

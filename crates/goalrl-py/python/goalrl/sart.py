@@ -9,12 +9,12 @@ default: the columns' own ranges in ``X``) unless ``normalisation="none"``.
 
 from __future__ import annotations
 
-import json
 from typing import Any, Optional, Sequence, Tuple
 
 import numpy as np
 
 from . import _goalrl
+from ._config import plain
 from .errors import ConfigError
 
 __all__ = ["SART"]
@@ -50,17 +50,17 @@ class SART:
                 raise ConfigError("width: the gaussian similarity needs a width > 0")
             sim["width"] = float(width)
         elif similarity not in ("euclidean", "manhattan"):
-            raise ConfigError(f"similarity: {similarity!r}; fix: use 'euclidean', 'manhattan' or 'gaussian'")
+            raise ConfigError(f"similarity: {plain(similarity)}; fix: use 'euclidean', 'manhattan' or 'gaussian'")
         if update == "running-mean":
             upd: dict = {"kind": "running-mean"}
         elif isinstance(update, (int, float)) and not isinstance(update, bool):
             upd = {"kind": "fixed-rate", "rate": float(update)}
         else:
-            raise ConfigError(f"update: {update!r}; fix: use 'running-mean' or a rate in (0, 1]")
+            raise ConfigError(f"update: {plain(update)}; fix: use 'running-mean' or a rate in (0, 1]")
         if normalisation not in ("range", "none"):
-            raise ConfigError(f"normalisation: {normalisation!r}; fix: use 'range' or 'none'")
-        self._params = json.dumps({"vigilance": float(vigilance), "similarity": sim, "update": upd,
-                                   "normalisation": {"kind": normalisation}})
+            raise ConfigError(f"normalisation: {plain(normalisation)}; fix: use 'range' or 'none'")
+        self._params = {"vigilance": float(vigilance), "similarity": sim, "update": upd,
+                        "normalisation": {"kind": normalisation}}
         self.vigilance = float(vigilance)
         self.max_clusters = int(max_clusters)
         self._ranges = None if ranges is None else [(float(a), float(b)) for a, b in ranges]

@@ -24,16 +24,16 @@ then assembles them from the journal).
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import os
 import stat
 import sys
 import tempfile
 import time
-from typing import Any, Mapping, Optional, Sequence, Tuple, Union
+from typing import Any, Dict, Mapping, Optional, Sequence, Tuple, Union
 
 from . import _goalrl
+from ._config import plain
 from .errors import ConfigError, FileError, GoalrlError
 from .experiments import Results
 
@@ -46,14 +46,15 @@ Spec = Union[str, "os.PathLike[str]", Mapping[str, Any]]
 
 def _plan(spec: Spec, journal: Optional[str], trials: Optional[int], steps: Optional[int], quick: bool,
           base: Union[None, str, "os.PathLike[str]"]) -> Any:
+    value: Union[str, Dict[str, Any]]
     if isinstance(spec, Mapping):
-        kind, value = "json", json.dumps(dict(spec))
+        value = dict(spec)
     elif isinstance(spec, (str, os.PathLike)):
-        kind, value = "path", os.fspath(spec)
+        value = os.fspath(spec)
     else:
-        raise ConfigError(f"spec: {spec!r}; fix: give a sweep file's path or a dict")
+        raise ConfigError(f"spec: {plain(spec)}; fix: give a sweep file's path or a dict")
     b = os.fspath(base) if base is not None else os.getcwd()
-    return _goalrl.SweepPlan(kind, value, b, trials, steps, bool(quick), journal)
+    return _goalrl.SweepPlan(value, b, trials, steps, bool(quick), journal)
 
 
 def _check_journal(journal: str) -> None:
@@ -235,7 +236,7 @@ def sweep(spec: Spec, *, backend: str = "local", journal: Union[None, str, "os.P
     any work.
     """
     if backend not in BACKENDS:
-        raise ConfigError(f"backend: {backend!r}; fix: give one of {', '.join(BACKENDS)}")
+        raise ConfigError(f"backend: {plain(backend)}; fix: give one of {', '.join(BACKENDS)}")
     if backend == "local" and (address is not None or batch is not None):
         raise ConfigError("address and batch are for backend='ray'; fix: add backend='ray', or leave them out")
     _check_ray_args(batch, max_retries)
@@ -252,15 +253,15 @@ def sweep(spec: Spec, *, backend: str = "local", journal: Union[None, str, "os.P
         plan = _plan(spec, os.path.realpath(path) if path is not None else None, trials, steps, quick, base)
         if backend == "ray":
             run_on_ray(plan, address=address, batch=batch, max_retries=max_retries, quiet=quiet)
-            text = plan.finish(threads, False)
+            data, text = plan.finish(threads, False)
         else:
-            text = plan.finish(threads, True)
+            data, text = plan.finish(threads, True)
     finally:
         if lock is not None:
             lock.release()
         if tmp is not None:
             tmp.cleanup()
-    return Results(json.loads(text), text)
+    return Results(data, text)
 
 
 def main(argv: Optional[Sequence[str]] = None) -> int:

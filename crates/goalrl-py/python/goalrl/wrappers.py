@@ -22,6 +22,7 @@ from typing import Any, Dict, List, Optional, Sequence, SupportsFloat, Tuple, Un
 import gymnasium as gym
 import numpy as np
 
+from ._config import plain
 from .errors import ConfigError
 from .metrics import Accumulator
 from .rewards import Compound, Primitive, RewardFunction, make
@@ -61,7 +62,7 @@ class GoalTypeReward(gym.Wrapper):
                  mode: str = "replace", period: Optional[int] = None, **reward_kwargs: Any) -> None:
         super().__init__(env)
         if mode not in ("replace", "info"):
-            raise ConfigError(f"mode: {mode!r}; fix: use 'replace' or 'info'")
+            raise ConfigError(f"mode: {plain(mode)}; fix: use 'replace' or 'info'")
         if period is not None and int(period) < 1:
             raise ConfigError(f"period: {period}; fix: give at least 1 step, or None for episodes")
         size = int(np.prod(env.observation_space.shape)) if env.observation_space.shape else None
@@ -73,7 +74,9 @@ class GoalTypeReward(gym.Wrapper):
         if idx.ndim != 1 or len(idx) == 0:
             raise ConfigError("components: give at least one index")
         if size is not None and ((idx < 0) | (idx >= size)).any():
-            raise ConfigError(f"components: {list(idx)} outside the observation's {size} values")
+            bad = [int(i) for i in idx if not 0 <= i < size]
+            raise ConfigError(f"components: {plain(bad)} outside the observation's {size} values; fix: give indices in "
+                              f"0..{size - 1}")
         if isinstance(reward, str):
             if goal is None:
                 raise ConfigError(f"goal: a {reward} reward needs a goal, one value per component")
@@ -81,7 +84,7 @@ class GoalTypeReward(gym.Wrapper):
         elif goal is not None or bins is not None or reward_kwargs:
             raise ConfigError("goal, bins, reward parameters: given with a reward object; fix: set them on the reward")
         if not isinstance(reward, RewardFunction):
-            raise ConfigError(f"reward: {reward!r}; fix: give a goal type or a goalrl.rewards reward")
+            raise ConfigError(f"reward: {plain(reward)}; fix: give a goal type or a goalrl.rewards reward")
         if reward.dim != len(idx):
             raise ConfigError(f"reward: reads {reward.dim} values but components selects {len(idx)}")
         self.goal_reward = reward

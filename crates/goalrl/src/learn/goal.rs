@@ -141,6 +141,9 @@ impl Catalog {
         if let Some((text, origin)) = builtin::text(Kind::Catalog, name_or_path) {
             return Self::from_toml(text, &origin);
         }
+        if let Some(e) = builtin::misspelt(Kind::Catalog, name_or_path) {
+            return Err(e);
+        }
         let text = Error::read_config(Path::new(name_or_path))?;
         Self::from_toml(&text, name_or_path)
     }

@@ -350,6 +350,9 @@ impl Compound {
             let spec = parse_rules(text, &origin)?;
             return Self::from_spec(&spec, &origin, None, params);
         }
+        if let Some(e) = builtin::misspelt(Kind::Rules, name_or_path) {
+            return Err(e);
+        }
         let text = Error::read_config(name_or_path)?;
         let spec = parse_rules(&text, name_or_path)?;
         Self::from_spec(&spec, name_or_path, Path::new(name_or_path).parent(), params)

@@ -535,7 +535,7 @@ impl DynaQ {
         // during planning and the updates draw no random numbers, so this is the same sequence
         // of updates as drawing one and updating one — but the loads of independent samples can
         // overlap in the processor instead of waiting for each other (measured: ~1.6× faster).
-        // `tests/planner_oracle.rs` checks the claim against a planner that draws one sample and
+        // `tests/integration/planner_oracle.rs` checks the claim against a planner that draws one sample and
         // updates one, Q-table bit for bit.
         let n = self.params.planning_steps as usize;
         // The paper's action sets get loops compiled for their size (row strides and `max`

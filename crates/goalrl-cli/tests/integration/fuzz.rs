@@ -13,13 +13,11 @@
 //! small so that a run that is accepted also finishes quickly.
 //!
 //! CI runs the default number of cases (about a minute in all on 2 cores); a longer campaign:
-//! `GOALRL_FUZZ_CASES=5000 GOALRL_FUZZ_SEED=7 cargo test --release -p goalrl-cli --test fuzz --
-//! --nocapture` (the counts are printed at the end of each property; CI uses seed 1).
+//! `GOALRL_FUZZ_CASES=5000 GOALRL_FUZZ_SEED=7 cargo test --release -p goalrl-cli --test
+//! integration fuzz:: -- --nocapture` (the counts are printed at the end of each property; CI uses seed 1).
 
-mod common;
-
-use common::fuzzgen::{self, build, byte_edit, edit, escape_dir, mutate, ByteEdit, Edit, Kind, KINDS};
-use common::{bounded, files_under, goalrl};
+use crate::common::fuzzgen::{self, build, byte_edit, edit, escape_dir, mutate, ByteEdit, Edit, Kind, KINDS};
+use crate::common::{bounded, files_under, goalrl};
 use goalrl_repro::experiment::{Policy, TrialId};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
@@ -290,7 +288,7 @@ fn plant_in(out: &Path, which: usize, file: &Path, dir: &Path) {
         0 => symlink(file, out.join("journal.jsonl")).unwrap(),
         1 => symlink(dir, out.join("tables")).unwrap(),
         2 => symlink(file, out.join(".lock")).unwrap(),
-        3 => common::mkfifo(&out.join("journal.jsonl")),
+        3 => crate::common::mkfifo(&out.join("journal.jsonl")),
         4 => std::fs::create_dir_all(out.join("results.json")).unwrap(),
         5 => std::fs::write(out.join("figures"), "a file").unwrap(),
         _ => std::fs::File::create(out.join("journal.jsonl"))

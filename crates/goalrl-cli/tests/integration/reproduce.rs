@@ -3,8 +3,9 @@
 //!
 //! The golden files hold the quick run's numbers and file names: `results.json` without its
 //! prose, and the tables. Regenerate them after an intended change of results with
-//! `GOALRL_BLESS=1 cargo test --release -p goalrl-cli --test reproduce`, and say why in the
-//! commit; blessing rewrites the folder, and a golden file the run no longer writes fails the test.
+//! `GOALRL_BLESS=1 cargo test --release -p goalrl-cli --test integration reproduce::`, and say
+//! why in the commit; blessing rewrites the folder, and a golden file the run no longer writes
+//! fails the test.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};

@@ -5,9 +5,7 @@
 //! are caught. Every test here failed on the code before its fix. The policy they check is
 //! docs/LIMITS.md.
 
-mod common;
-
-use common::{bounded, files_under, fresh, goalrl, mkfifo, MINI};
+use crate::common::{bounded, files_under, fresh, goalrl, mkfifo, MINI};
 use std::path::Path;
 use std::time::Duration;
 

@@ -3,9 +3,7 @@
 //! before any work. (The Ray backend is tested from Python against a real cluster:
 //! crates/goalrl-py/tests/test_sweep_ray.py.)
 
-mod common;
-
-use common::{bounded, fresh, goalrl};
+use crate::common::{bounded, fresh, goalrl};
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 

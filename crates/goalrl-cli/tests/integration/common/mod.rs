@@ -1,6 +1,5 @@
 //! Helpers shared by the binary's hardening tests and its fuzz harness.
 
-#![allow(dead_code)]
 
 pub mod fuzzgen;
 

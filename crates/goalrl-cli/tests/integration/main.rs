@@ -1,0 +1,13 @@
+//! The command line's integration tests, one binary (one link of the library and the binary's
+//! dependencies instead of one per file): each module is one area, run alone with
+//! `cargo test --release -p goalrl-cli --test integration <module>::`.
+
+mod common;
+
+mod allgoal_cli;
+mod cli;
+mod fuzz;
+mod hardening;
+mod reproduce;
+mod rules;
+mod sweep;

@@ -1,6 +1,5 @@
 //! Helpers shared by the binary's hardening tests and its fuzz harness.
 
-
 pub mod fuzzgen;
 
 use std::path::{Path, PathBuf};

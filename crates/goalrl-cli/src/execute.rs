@@ -18,10 +18,10 @@ use goalrl_repro::pipeline::{RunOutput, RunParams};
 use goalrl_repro::runner::count_trials;
 use goalrl_repro::sweep::Sweep;
 
-use crate::draw;
 use crate::outdir::OutDir;
 use crate::report;
-use crate::write_atomic;
+use crate::util::write_atomic;
+use goalrl_draw as draw;
 
 /// How `run` and `reproduce` were asked to run.
 pub struct Options {
@@ -299,7 +299,7 @@ fn describe(exps: &[serde_json::Value], config: &serde_json::Value) -> String {
         .map(|e| {
             let steps = e["steps"]
                 .as_u64()
-                .map(crate::thousands)
+                .map(goalrl_draw::thousands)
                 .unwrap_or_else(|| e["steps"].to_string());
             format!("{} trials x {steps} steps", e["trials"])
         })
@@ -426,8 +426,8 @@ fn draw_figure(exps: &[Experiment], f: &Figure) -> Drawn {
                 "One panel per row: the share of steps on which the row's reward was σ, in windows of {} steps; \
                  line and band: mean ± sd over {trials} trials of {} steps; dashed: the random policy. \
                  Each panel has its own y scale.",
-                crate::thousands(window),
-                crate::thousands(steps)
+                goalrl_draw::thousands(window),
+                goalrl_draw::thousands(steps)
             );
             (svg, facts)
         }
@@ -436,7 +436,7 @@ fn draw_figure(exps: &[Experiment], f: &Figure) -> Drawn {
             let facts = format!(
                 "Share of steps on which the reward was σ, in windows of {} steps; mean ± sd over {trials} \
                  trials; dashed: the random policy.",
-                crate::thousands(window)
+                goalrl_draw::thousands(window)
             );
             (svg, facts)
         }
@@ -456,7 +456,7 @@ fn draw_figure(exps: &[Experiment], f: &Figure) -> Drawn {
             let facts = format!(
                 "Drawn: {which} of row {}, {} steps ({:.0} s of robot time) in `{}`.",
                 row.name,
-                crate::thousands(*steps),
+                goalrl_draw::thousands(*steps),
                 *steps as f64 * row.sim.params().dt,
                 row.arena
             );
@@ -502,8 +502,8 @@ fn draw_figure(exps: &[Experiment], f: &Figure) -> Drawn {
                  (the reward's threshold ρ accepts states near the goal, Equation 4).",
                 100.0 * geometric.coverage,
                 100.0 * geometric.state_probability,
-                crate::thousands(received as u64),
-                crate::thousands(steps)
+                goalrl_draw::thousands(received as u64),
+                goalrl_draw::thousands(steps)
             );
             (svg, facts)
         }

@@ -9,10 +9,6 @@ mod report;
 mod util;
 
 use clap::{Parser, Subcommand};
-use goalrl_draw as draw;
-
-pub use goalrl_draw::thousands;
-pub use util::write_atomic;
 
 #[derive(Parser)]
 #[command(
@@ -93,7 +89,7 @@ fn main() {
         Cmd::Bench { cmd } => cmd::bench::run(cmd),
     };
     if let Err(e) = done {
-        eprintln!("error: {e:#}");
+        eprintln!("error: {}", util::worded(&e));
         std::process::exit(2);
     }
 }

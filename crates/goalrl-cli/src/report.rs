@@ -24,7 +24,7 @@
 use std::collections::BTreeMap;
 use std::fmt::Write;
 
-use goalrl_repro::agreement::{matches, Agreement, Welch, READING, REL_TOLERANCE, SPREADS};
+use goalrl_repro::agreement::{matches, Agreement, Welch, ALPHA, READING, REL_TOLERANCE, SPREADS};
 use goalrl_repro::experiment::{FigureKind, Spread};
 use goalrl_repro::outputs::FigureFile;
 use goalrl_repro::results::{ExperimentResult, Results, RowResult};
@@ -203,9 +203,10 @@ fn verdict_rules() -> String {
         "\"learned\" (paper / ours) applies the paper's own reading of each table ({READING}) to the paper's \
          numbers and to ours; the pattern agrees when both say the same. \"vs random\" is the test of learning: the \
          learner's trials against a random policy's (every action uniformly at random, no planning; same arena, start, \
-         steps and reward), one-sided Welch's t-test at 5% on the goal type's metric (maintenance M1, achievement M2, \
-         approach and avoidance M5, compound rows their behaviour measure). A printed number is matched when ours is \
-         within the larger of {:.0}% of it and {SPREADS} of its printed spread.",
+         steps and reward), one-sided Welch's t-test at {:.0}% on the goal type's metric (maintenance M1, achievement \
+         M2, approach and avoidance M5, compound rows their behaviour measure). A printed number is matched when ours \
+         is within the larger of {:.0}% of it and {SPREADS} of its printed spread.",
+        100.0 * ALPHA,
         100.0 * REL_TOLERANCE
     )
 }
@@ -308,12 +309,13 @@ fn own_only(r: &Results) -> bool {
 
 /// How the verdicts of a run without paper values are reached.
 fn own_rules() -> String {
-    "\"learned\" applies the paper's reading of its tables to ours (maintenance M1 ≥ 5 periods; achievement M2 ≥ 1% \
-     of the steps; approach and avoidance M5 ≥ 10%; compound M2 ≥ 25% of the steps). \"vs random\" is the test of \
-     learning: the learner's trials against a random policy's (every action uniformly at random, no learning; same \
-     arena, start, steps and reward), one-sided Welch's t-test at 5% on the goal type's metric (maintenance M1, \
-     achievement M2, approach and avoidance M5)."
-        .to_string()
+    format!(
+        "\"learned\" applies the paper's reading of its tables to ours ({READING}). \"vs random\" is the test of \
+         learning: the learner's trials against a random policy's (every action uniformly at random, no learning; same \
+         arena, start, steps and reward), one-sided Welch's t-test at {:.0}% on the goal type's metric (maintenance M1, \
+         achievement M2, approach and avoidance M5).",
+        100.0 * ALPHA
+    )
 }
 
 /// The summary at the top: one row per table and the whole run.
@@ -627,7 +629,7 @@ fn budget_line(e: &ExperimentResult) -> String {
         e.reward,
         e.reward_on.replace('-', " "),
         e.trials,
-        crate::thousands(e.steps),
+        goalrl_draw::thousands(e.steps),
         e.table
     )
 }
@@ -750,7 +752,7 @@ fn run_rows(r: &Results, run: Option<&RunDetails>) -> Vec<(String, String)> {
                 r.experiments.iter().map(|e| (e.trials, e.steps)).collect();
             let words: Vec<String> = sizes
                 .iter()
-                .map(|(t, st)| format!("{t} trials × {} steps", crate::thousands(*st)))
+                .map(|(t, st)| format!("{t} trials × {} steps", goalrl_draw::thousands(*st)))
                 .collect();
             if sizes.iter().all(|&s| s == (10, 25_000)) {
                 "the experiment files' (the paper's: 10 trials × 25,000 steps per row)".to_string()
@@ -761,7 +763,7 @@ fn run_rows(r: &Results, run: Option<&RunDetails>) -> Vec<(String, String)> {
         (t, st) => format!(
             "{} trials × {} steps per row (overriding the experiment files)",
             t.map(|t| t.to_string()).unwrap_or_else(|| "the files'".into()),
-            st.map(crate::thousands).unwrap_or_else(|| "the files'".into())
+            st.map(goalrl_draw::thousands).unwrap_or_else(|| "the files'".into())
         ),
     };
     let mut rows = vec![
@@ -796,8 +798,8 @@ fn run_rows(r: &Results, run: Option<&RunDetails>) -> Vec<(String, String)> {
                 format!(
                     "{:.1} s for {} trials ({} from the journal) on {} threads",
                     d.wall_seconds,
-                    crate::thousands(d.trials),
-                    crate::thousands(d.resumed),
+                    goalrl_draw::thousands(d.trials),
+                    goalrl_draw::thousands(d.resumed),
                     d.threads
                 ),
             ),
@@ -837,7 +839,7 @@ fn sweep_section(sw: &goalrl_repro::sweep::SweepInfo) -> (String, Table) {
     let mut header: Vec<String> = ["field", "value", "row", "points", "learned"]
         .map(String::from)
         .to_vec();
-    header.extend(goalrl::metrics::NAMES.iter().map(|m| m.to_string()));
+    header.extend(goalrl::learn::metrics::NAMES.iter().map(|m| m.to_string()));
     let rows = sw
         .summary
         .iter()
@@ -850,7 +852,7 @@ fn sweep_section(sw: &goalrl_repro::sweep::SweepInfo) -> (String, Table) {
                 format!("{}/{}", l.learned[0], l.learned[1]),
             ];
             row.extend(
-                goalrl::metrics::NAMES
+                goalrl::learn::metrics::NAMES
                     .iter()
                     .map(|m| l.mean.get(*m).copied().flatten().map(num).unwrap_or_default()),
             );
@@ -1014,7 +1016,7 @@ fn intro(r: &Results) -> String {
 }
 
 fn h(t: &str) -> String {
-    crate::draw::esc(t)
+    goalrl_draw::esc(t)
 }
 
 /// Inline markdown (`**bold**` and `code`) to HTML, for the texts of the experiment files.

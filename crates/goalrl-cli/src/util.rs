@@ -5,14 +5,51 @@ use anyhow::{bail, Context, Result};
 use std::io::Write;
 use std::path::Path;
 
-use goalrl::goal::Catalog;
+use goalrl::learn::goal::Catalog;
 use goalrl_repro::builtin::{names, Kind};
 use goalrl_sim::{Arena, EpuckParams};
 
-use crate::draw;
+use goalrl_draw as draw;
 pub use goalrl_draw::thousands;
 
 pub use goalrl_sim::input::closest;
+
+/// The parameters the libraries name that are this command line's flags (`steps` is
+/// `--steps`); other names in their errors (a worker's `jobs`, a merge's `shards`) are not flags
+/// and read as the library wrote them.
+const FLAGS: [&str; 8] = [
+    "steps",
+    "trials",
+    "threads",
+    "vigilance",
+    "event_vigilance",
+    "region_vigilance",
+    "target",
+    "shard",
+];
+
+/// An error as the command line prints it: the chain of contexts (`{e:#}`), with a library
+/// error about a parameter (`goalrl::Error::Parameter`) worded as the flag that set it
+/// (`--steps 10: …` where the library says `steps = 10: …`).
+pub fn worded(e: &anyhow::Error) -> String {
+    let text = format!("{e:#}");
+    let Some(lib) = e.chain().find_map(|c| c.downcast_ref::<goalrl::Error>()) else {
+        return text;
+    };
+    let flag = |name: &str, value: Option<&str>| {
+        let head = if FLAGS.contains(&name) {
+            format!("--{}", name.replace('_', "-"))
+        } else {
+            name.to_string()
+        };
+        match value {
+            Some(v) if FLAGS.contains(&name) => format!("{head} {v}"),
+            Some(v) => format!("{head} = {v}"),
+            None => head,
+        }
+    };
+    text.replace(&lib.to_string(), &lib.worded(flag))
+}
 
 /// Refuses a name of `kind` that is neither a built-in ([`goalrl_repro::builtin`]) nor (when
 /// `files`) an existing file, suggesting the closest built-in. Anything else is left to the

@@ -13,9 +13,19 @@
 #![warn(missing_docs)]
 
 mod raster;
-pub use raster::{fonts, rgb, scene_rgb, Error};
+pub use raster::{fonts, rgb, Error};
 
-use goalrl::opportunity::Grid;
+/// The arena with the robot at `robot` (its outline, IR rays and ground sensors, as
+/// [`arena_svg`] draws them) and an optional trail of positions, as RGB pixels ([`rgb`]).
+pub fn scene_rgb(
+    sim: &goalrl_sim::Simulator,
+    robot: &goalrl_sim::RobotState,
+    trail: &[(f64, f64)],
+) -> Result<(usize, usize, Vec<u8>), Error> {
+    rgb(&arena_svg(sim, robot, trail))
+}
+
+use goalrl::goals::opportunity::Grid;
 use goalrl_sim::{RobotState, Simulator, Track, Vec2};
 use std::fmt::Write;
 

@@ -8,8 +8,6 @@
 use resvg::{tiny_skia, usvg};
 use std::sync::{Arc, OnceLock};
 
-use goalrl_sim::{RobotState, Simulator};
-
 /// Why a drawing could not be rasterised.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
@@ -75,16 +73,11 @@ pub fn rgb(svg: &str) -> Result<(usize, usize, Vec<u8>), Error> {
     Ok((h, w, out))
 }
 
-/// The arena with the robot at `robot` (its outline, IR rays and ground sensors, as
-/// [`crate::arena_svg`] draws them) and an optional trail of positions, as RGB pixels ([`rgb`]).
-pub fn scene_rgb(sim: &Simulator, robot: &RobotState, trail: &[(f64, f64)]) -> Result<(usize, usize, Vec<u8>), Error> {
-    rgb(&crate::arena_svg(sim, robot, trail))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-    use goalrl_sim::{Arena, EpuckParams};
+    use crate::scene_rgb;
+    use goalrl_sim::{Arena, EpuckParams, Simulator};
 
     #[test]
     fn a_scene_is_an_opaque_picture_with_the_robot_on_it() {

@@ -3,7 +3,7 @@
 //! and add the spaces, seeding and rendering protocol.
 //!
 //! Rewards are computed here from the transition, as in the core library's trial loop (the
-//! environment itself knows no reward: `goalrl::env`). The Rust seed of each episode comes from
+//! environment itself knows no reward: `goalrl::learn::env`). The Rust seed of each episode comes from
 //! the Python side (drawn from the env's `np_random`), so Gymnasium's seeding decides every
 //! episode.
 //!
@@ -14,7 +14,7 @@
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyArray3, PyReadonlyArray1};
 use pyo3::prelude::*;
 
-use goalrl::env::{ActionSet, EpuckEnv};
+use goalrl::learn::env::{ActionSet, EpuckEnv};
 use goalrl::Environment;
 use goalrl_sim::{Arena, EpuckParams, MotorModel, Simulator};
 use rayon::prelude::*;
@@ -68,7 +68,7 @@ struct Episode {
 #[derive(Debug, Clone)]
 struct Setup {
     sim: Simulator,
-    space: goalrl::space::StateSpace,
+    space: goalrl::learn::space::StateSpace,
     actions: ActionSet,
     reward: Option<Kind>,
     /// Steps until `truncated`; `None`: never (the single environment leaves truncation to
@@ -321,7 +321,7 @@ impl EpuckCore {
 /// Observation bounds: binary attributes `[0, 1]`, θ `[-π, π]`, wheel speeds `±max_speed`,
 /// positions the arena's bounds.
 fn bounds(setup: &Setup) -> (Vec<f64>, Vec<f64>) {
-    use goalrl::env::Observable;
+    use goalrl::learn::env::Observable;
     use std::f64::consts::PI;
     let (lo_a, hi_a) = setup.sim.arena().bounds;
     let vmax = setup.sim.params().motor.max_speed;

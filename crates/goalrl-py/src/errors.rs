@@ -31,14 +31,15 @@ pub fn config(msg: impl Into<String>) -> PyErr {
     raise("ConfigError", msg)
 }
 
-/// The library's error as the matching Python exception.
+/// The library's error as the matching Python exception; a parameter is named as Python passes
+/// it (`steps=10: …`, where the command line says `--steps 10: …`).
 pub fn from_lib(e: goalrl::Error) -> PyErr {
     let name = match &e {
         goalrl::Error::Io { .. } => "FileError",
         goalrl::Error::Sim(goalrl_sim::SimError::Io { .. }) => "FileError",
         _ => "ConfigError",
     };
-    raise(name, e.to_string())
+    raise(name, e.worded(|name, value| format!("{name}={}", value.unwrap_or(""))))
 }
 
 /// A simulator error as the matching Python exception.

@@ -1,10 +1,10 @@
-//! Goal catalogs and goal generation (`goalrl::goal`, `goalrl::generate`) from Python: catalogs
+//! Goal catalogs and goal generation (`goalrl::learn::goal`, `goalrl::goals::generate`) from Python: catalogs
 //! cross as dicts of the core's `Catalog` (the same fields as the TOML files).
 
 use pyo3::prelude::*;
 
-use goalrl::generate::{generate, GenerateParams};
-use goalrl::goal::Catalog;
+use goalrl::goals::generate::{generate, GenerateParams};
+use goalrl::learn::goal::Catalog;
 
 use crate::convert::{from_py, to_py};
 use crate::errors::OrPy;

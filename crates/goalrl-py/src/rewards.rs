@@ -11,10 +11,10 @@ use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2,
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use goalrl::compound::{Compound, Condition, Rule};
-use goalrl::metrics::{Metrics, MetricsAccumulator};
-use goalrl::reward::{AvoidanceMode, GoalType, Outcome, Primitive, RewardFunction, RewardOn, RewardParams};
-use goalrl::space::StateSpace;
+use goalrl::learn::metrics::{Metrics, MetricsAccumulator};
+use goalrl::learn::reward::compound::{Compound, Condition, Rule};
+use goalrl::learn::reward::{AvoidanceMode, GoalType, Outcome, Primitive, RewardFunction, RewardOn, RewardParams};
+use goalrl::learn::space::StateSpace;
 
 use crate::convert::{from_py, preset_or, to_py};
 use crate::errors::{config, OrPy};
@@ -58,7 +58,7 @@ pub fn space_from(obj: &Bound<'_, PyAny>) -> PyResult<StateSpace> {
         return Err(config("space: has no attributes; fix: give at least one attribute"));
     }
     for (i, a) in s.attributes.iter().enumerate() {
-        if let goalrl::space::Binning::Uniform { min, max, bins } = a.binning {
+        if let goalrl::learn::space::Binning::Uniform { min, max, bins } = a.binning {
             if !(min.is_finite() && max.is_finite() && max > min && bins > 0) {
                 return Err(config(format!(
                     "space: attribute {i} (`{}`) has bins ({min}, {max}, {bins}); fix: give finite min < max and at least one bin",
@@ -190,7 +190,7 @@ impl Reward {
             Some((t, _)) => t.to_string(),
             None => goalrl::Error::read_config(name_or_path).py()?,
         };
-        let spec = goalrl::compound::parse_rules(&text, name_or_path).py()?;
+        let spec = goalrl::learn::reward::compound::parse_rules(&text, name_or_path).py()?;
         let space = StateSpace::preset(&spec.space).py()?;
         Ok(Reward {
             dim: space.len(),
@@ -450,7 +450,7 @@ impl Reward {
 /// the vectors as `p` reads them, angles wrapped as its distance wraps them.
 pub fn event_rows(p: &Primitive, prev: &[f64], cur: &[f64], out: &mut [f64]) {
     let d = p.goal.len();
-    let angle_aware = matches!(p.params.distance, goalrl::reward::Distance::AngleAware);
+    let angle_aware = matches!(p.params.distance, goalrl::learn::reward::Distance::AngleAware);
     for ((a, b), e) in prev
         .chunks_exact(d)
         .zip(cur.chunks_exact(d))
@@ -470,7 +470,7 @@ pub fn event_rows(p: &Primitive, prev: &[f64], cur: &[f64], out: &mut [f64]) {
 /// Metrics M1–M7 as a dict.
 pub fn metrics_dict<'py>(py: Python<'py>, m: &Metrics, steps: u64) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
-    for name in goalrl::metrics::NAMES {
+    for name in goalrl::learn::metrics::NAMES {
         d.set_item(name, m.get(name).expect("known metric"))?;
     }
     d.set_item("consecutive_steps", m.consecutive_steps)?;
@@ -547,7 +547,7 @@ pub fn metrics<'py>(
 /// Mean, sample standard deviation and 95% confidence half-width of values (the report's).
 #[pyfunction]
 pub fn summary<'py>(py: Python<'py>, values: Vec<f64>) -> PyResult<Bound<'py, PyDict>> {
-    let s = goalrl::metrics::Summary::of(&values);
+    let s = goalrl::learn::metrics::Summary::of(&values);
     let d = PyDict::new(py);
     d.set_item("mean", s.mean)?;
     d.set_item("sd", s.sd)?;

@@ -1,9 +1,9 @@
-//! SART (the core library's `goalrl::sart`) over numpy arrays.
+//! SART (the core library's `goalrl::goals::sart`) over numpy arrays.
 
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 
-use goalrl::sart::{Sart, SartParams};
+use goalrl::goals::sart::{Sart, SartParams};
 
 use crate::convert::from_py;
 use crate::errors::{config, OrPy};

@@ -361,3 +361,17 @@ def test_results_are_python_objects_equal_to_the_json_text():
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         assert res.rows()[0]["experiment"] == "table1-maintenance"
+
+
+# --- Parameters named as Python passes them ---------------------------------------------------
+
+
+def test_a_parameter_error_names_the_keyword_not_a_flag():
+    # The library names the parameter; the command line says `--steps`, Python `steps=`.
+    with pytest.raises(goalrl.ConfigError) as e:
+        goalrl.run("table1-maintenance", steps=10**15)
+    assert str(e.value).startswith("steps=: is 1000000000000000, more than") and "--" not in str(e.value)
+    with pytest.raises(goalrl.ConfigError) as e:
+        goalrl.goals.generate(steps=20_000, vigilance=1.0)
+    m = str(e.value)
+    assert m.startswith("vigilance=1: the maintenance clustering made more than 2000 clusters") and "--" not in m, m

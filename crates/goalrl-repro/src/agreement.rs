@@ -20,8 +20,8 @@
 //!    the median ratio ours/paper per metric are the *paper-agreement score*.
 
 use crate::experiment::RewardKind;
-use goalrl::metrics::Metric;
-use goalrl::reward::GoalType;
+use goalrl::learn::metrics::Metric;
+use goalrl::learn::reward::GoalType;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 

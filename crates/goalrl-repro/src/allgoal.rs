@@ -9,11 +9,11 @@
 //! - `paper` — the paper's protocol: goal after goal, a fresh learner for each, which learns
 //!   only its own goal, the robot back at the start pose, ε decaying over the goal's trial;
 //! - every other strategy — one life of the whole budget, one [`AllGoal`] learner updating every
-//!   goal from every step; the [`GoalSelector`](goalrl::allgoal::select::GoalSelector) picks which goal's
+//!   goal from every step; the [`GoalSelector`](goalrl::learn::allgoal::select::GoalSelector) picks which goal's
 //!   ε-greedy policy drives each attempt (ε follows the learner's schedule over each attempt).
 //!
 //! Every `competence.every` steps (and at the end) every goal's competence is tested
-//! ([`competence`](goalrl::allgoal::competence)). A goal is **mastered** when its mean competence over the
+//! ([`competence`](goalrl::learn::allgoal::competence)). A goal is **mastered** when its mean competence over the
 //! repeats reaches [`MasteryParams`]' level against the random policy's; "how soon" is the first
 //! test from which it stays mastered to the end.
 //!
@@ -25,16 +25,16 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
-use goalrl::allgoal::competence::{greedy_competence, random_competence, start_poses, CompetenceParams};
-use goalrl::allgoal::learner::{AllGoal, AllGoalParams, GoalSet, PlanFor};
-use goalrl::allgoal::select::{Situation, Strategy};
-use goalrl::dynaq::DynaQParams;
-use goalrl::env::{ActionSet, Environment, EpuckEnv};
 use goalrl::error::{Error, Result};
-use goalrl::goal::Catalog;
-use goalrl::reward::{GoalType, Primitive, RewardParams};
+use goalrl::learn::allgoal::competence::{greedy_competence, random_competence, start_poses, CompetenceParams};
+use goalrl::learn::allgoal::learner::{AllGoal, AllGoalParams, GoalSet, PlanFor};
+use goalrl::learn::allgoal::select::{Situation, Strategy};
+use goalrl::learn::dynaq::DynaQParams;
+use goalrl::learn::env::{ActionSet, Environment, EpuckEnv};
+use goalrl::learn::goal::Catalog;
+use goalrl::learn::reward::{GoalType, Primitive, RewardParams};
+use goalrl::learn::space::StateSpace;
 use goalrl::rng::{derive_seed, hash_str, rng};
-use goalrl::space::StateSpace;
 use goalrl_sim::{Arena, EpuckParams, Simulator};
 
 /// A catalog and the goal type its goals are learned as.
@@ -362,7 +362,7 @@ impl AllGoalConfig {
             GoalType::Achievement,
         ] {
             let name = c.metrics.of(ty);
-            if !goalrl::metrics::NAMES.contains(&name) {
+            if !goalrl::learn::metrics::NAMES.contains(&name) {
                 return Err(bad(
                     &format!("competence.metrics.{}", ty.as_str()),
                     format!("is `{name}`"),
@@ -405,7 +405,7 @@ impl AllGoalConfig {
             }
         }
         self.learner.validate(origin)?;
-        if self.learner.planning != goalrl::dynaq::Planning::Book {
+        if self.learner.planning != goalrl::learn::dynaq::Planning::Book {
             return Err(bad(
                 "learner.planning",
                 "is uniform-pairs".into(),
@@ -467,11 +467,11 @@ impl AllGoalConfig {
             space = Some(sp);
         }
         let space = space.expect("at least one catalog");
-        if rewards.len() > goalrl::allgoal::learner::MAX_GOALS {
+        if rewards.len() > goalrl::learn::allgoal::learner::MAX_GOALS {
             return Err(bad(
                 "goals",
                 format!("holds {} goals", rewards.len()),
-                &format!("use at most {} goals", goalrl::allgoal::learner::MAX_GOALS),
+                &format!("use at most {} goals", goalrl::learn::allgoal::learner::MAX_GOALS),
             ));
         }
         self.check_work(origin, rewards.len() as u64)?;

@@ -9,14 +9,14 @@
 //! - **trajectories** — the recorded path of trial 1 (or of the long run when the figure asks
 //!   for more steps), with the robot at the start and at the end;
 //! - **opportunity maps** — the geometric map of where the goal's sensor pattern can be read
-//!   ([`goalrl::opportunity::geometric_map`]), beside where the learner received σ.
+//!   ([`goalrl::goals::opportunity::geometric_map`]), beside where the learner received σ.
 //!
 //! Design decision: shares rather than reward sums, so that rows with different σ and φ share
 //! one axis meaning; with σ > φ a window of `n` steps summing to `r` rewarded
 //! `(r − nφ) / (n(σ − φ))` of its steps (compound rows give φ when no rule holds, so the same
 //! holds for them).
 
-use goalrl::opportunity::{geometric_map, GeometricMap, Grid};
+use goalrl::goals::opportunity::{geometric_map, GeometricMap, Grid};
 use goalrl_sim::RobotState;
 use rayon::prelude::*;
 

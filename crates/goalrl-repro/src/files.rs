@@ -108,8 +108,8 @@ pub fn read_from(file: File, path: &Path, what: &str, limit: u64, fix: &str) -> 
 }
 
 /// What to do with a journal over a limit.
-const JOURNAL_FIX: &str = "give another --out (or journal) for this run; a sweep this large runs in shards \
-                           (`goalrl sweep … --shard K/N`), each with a journal of its own";
+const JOURNAL_FIX: &str = "give another output folder (or journal) for this run; a sweep this large runs in \
+                           shards (a shard K/N of the sweep per run), each with a journal of its own";
 
 /// Reads a journal's complete lines from `file` (at `path`), calling `line` on each without its
 /// newline; returns the number of bytes they take (where a partial last line, as a killed run
@@ -138,7 +138,7 @@ pub fn journal_lines(file: &File, path: &Path, mut line: impl FnMut(&[u8])) -> R
                     file: path.display().to_string(),
                     message: format!(
                         "line {number} is longer than {} MiB: this is not a journal goalrl wrote (a line holds one \
-                         trial, a few kB); fix: remove the file (its trials run again), or give another --out",
+                         trial, a few kB); fix: remove the file (its trials run again), or give another output folder",
                         MAX_JOURNAL_LINE >> 20
                     ),
                 });
@@ -211,10 +211,10 @@ mod tests {
         let p = d.join("results.json");
         std::fs::write(&p, b"0123456789ab").unwrap();
         assert!(read_bounded(&p, "results.json", 12, "x").is_ok());
-        let e = read_bounded(&p, "results.json", 11, "give another --out")
+        let e = read_bounded(&p, "results.json", 11, "give another output folder")
             .unwrap_err()
             .to_string();
-        assert!(e.contains("limit") && e.contains("give another --out"), "{e}");
+        assert!(e.contains("limit") && e.contains("give another output folder"), "{e}");
     }
 
     #[test]
@@ -240,7 +240,7 @@ mod tests {
         f.set_len(MAX_JOURNAL_BYTES + 1).unwrap();
         let f = File::open(&p).unwrap();
         let e = journal_lines(&f, &p, |_| panic!("not read")).unwrap_err().to_string();
-        assert!(e.contains("1024 MiB") && e.contains("--shard"), "{e}");
+        assert!(e.contains("1024 MiB") && e.contains("shard K/N"), "{e}");
         std::fs::remove_file(&p).unwrap();
     }
 }

@@ -19,9 +19,9 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
-use crate::experiment::{Policy, TrialId, TrialRecord};
+use crate::experiment::TrialRecord;
 use crate::files;
-use crate::runner::{MemoryStore, TrialStore};
+use crate::runner::{MemoryStore, TrialKey, TrialStore};
 use goalrl::error::{Error, Result};
 
 /// A journal file.
@@ -135,7 +135,7 @@ impl Journal {
                     file: path.display().to_string(),
                     message: format!(
                         "has {links} hard links: the trials appended to it would reach the other names too; fix: \
-                         make it a file of its own (`cp {p} {p}.copy && mv {p}.copy {p}`), or give another --out",
+                         make it a file of its own (`cp {p} {p}.copy && mv {p}.copy {p}`), or give another output folder",
                         p = path.display()
                     ),
                 });
@@ -199,11 +199,8 @@ impl Journal {
     /// copy is refused: the same trial with the same settings must give the same bytes
     /// everywhere, and a difference means two builds of goalrl disagree.
     pub fn put_new(&self, record: &TrialRecord) -> Result<bool> {
-        let (e, r) = (&record.experiment, &record.row);
         // A copy of another budget (other steps) is another trial: the runner does not reuse it.
-        let old = self
-            .entries
-            .finished(e, r, record.trial, record.policy, record.fingerprint, record.steps);
+        let old = self.entries.finished(&record.key(), record.fingerprint, record.steps);
         if let Some(old) = old {
             if &old != record {
                 return Err(Error::invalid(
@@ -225,15 +222,8 @@ impl Journal {
 }
 
 impl TrialStore for Journal {
-    fn get(
-        &self,
-        experiment: &str,
-        row: &str,
-        trial: TrialId,
-        policy: Policy,
-        fingerprint: u64,
-    ) -> Option<TrialRecord> {
-        self.entries.get(experiment, row, trial, policy, fingerprint)
+    fn get(&self, key: &TrialKey, fingerprint: u64) -> Option<TrialRecord> {
+        self.entries.get(key, fingerprint)
     }
 
     fn put(&self, record: &TrialRecord) -> Result<()> {
@@ -250,7 +240,7 @@ impl TrialStore for Journal {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::experiment::{Experiment, Recording};
+    use crate::experiment::{Experiment, Policy, Recording, TrialId};
 
     #[test]
     fn trials_come_back_exactly_and_a_partial_last_line_is_dropped() {
@@ -270,26 +260,20 @@ mod tests {
         drop(f);
         let j = Journal::open(&path).unwrap();
         assert_eq!((j.len(), j.unreadable()), (1, 0));
+        let key = |policy| TrialKey {
+            experiment: "small-arena".into(),
+            row: t.row.clone(),
+            trial: TrialId::Chain(0),
+            policy,
+        };
+        assert_eq!(t.key(), key(Policy::Learner));
+        assert_eq!(j.get(&key(Policy::Learner), t.fingerprint), Some(t.clone()));
         assert_eq!(
-            j.get("small-arena", &t.row, TrialId::Chain(0), Policy::Learner, t.fingerprint),
-            Some(t.clone())
-        );
-        assert_eq!(
-            j.get("small-arena", &t.row, TrialId::Chain(0), Policy::Random, t.fingerprint),
+            j.get(&key(Policy::Random), t.fingerprint),
             None,
             "the baseline's trial 0 is another trial"
         );
-        assert_eq!(
-            j.get(
-                "small-arena",
-                &t.row,
-                TrialId::Chain(0),
-                Policy::Learner,
-                t.fingerprint ^ 1
-            ),
-            None,
-            "other settings"
-        );
+        assert_eq!(j.get(&key(Policy::Learner), t.fingerprint ^ 1), None, "other settings");
         j.put(&t).unwrap();
         drop(j);
         let j = Journal::open(&path).unwrap();
@@ -332,15 +316,8 @@ mod tests {
         std::fs::write(&path, edited).unwrap();
         let j = Journal::open(&path).unwrap();
         assert_eq!((j.len(), j.corrupt(), j.unreadable()), (1, 1, 0));
-        assert_eq!(
-            j.get("small-arena", &t.row, TrialId::Chain(0), Policy::Learner, t.fingerprint),
-            None,
-            "not reused"
-        );
-        assert_eq!(
-            j.get("small-arena", &u.row, TrialId::Chain(1), Policy::Learner, u.fingerprint),
-            Some(u.clone())
-        );
+        assert_eq!(j.get(&t.key(), t.fingerprint), None, "not reused");
+        assert_eq!(j.get(&u.key(), u.fingerprint), Some(u.clone()));
         // A line of the format before checksums is unreadable, not trusted.
         std::fs::write(&path, [serde_json::to_vec(&t).unwrap(), b"\n".to_vec()].concat()).unwrap();
         let j = Journal::open(&path).unwrap();

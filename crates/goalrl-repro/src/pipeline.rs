@@ -136,8 +136,8 @@ pub fn pool(threads: Option<usize>) -> Result<rayon::ThreadPool> {
         .num_threads(threads.unwrap_or(0))
         .build()
         .map_err(|e| {
-            Error::flag(
-                "--threads",
+            Error::parameter(
+                "threads",
                 format!("cannot start the thread pool: {e}"),
                 "give fewer threads",
             )

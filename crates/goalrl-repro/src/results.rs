@@ -71,7 +71,7 @@ use crate::agreement::{judged_metric, learned_by_reading, welch, Agreement, Welc
 use crate::experiment::{BehaviourMeasure, BudgetOverrides, Experiment, Spread, TrialRecord};
 use crate::outputs::FigureFile;
 use crate::runner::RowRun;
-use goalrl::metrics::{Summary, NAMES};
+use goalrl::learn::metrics::{Summary, NAMES};
 
 /// Schema version of `results.json`.
 pub const VERSION: u32 = 1;
@@ -185,7 +185,7 @@ pub struct RowResult {
     /// The goal catalog's validity column (the paper's "Is Goal Valid?" for its catalogs).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub catalog_valid: Option<bool>,
-    /// Our screening of the goal in the row's arena ([`goalrl::generate::Screen`], without the
+    /// Our screening of the goal in the row's arena ([`goalrl::goals::generate::Screen`], without the
     /// cluster-size test): absent for compound rows.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub screening: Option<Verdict>,
@@ -270,7 +270,7 @@ fn behaviour_summaries(trials: &[TrialRecord]) -> BTreeMap<String, Summary> {
     out
 }
 
-fn rule_shares(c: &goalrl::compound::Compound, run: &RowRun) -> Vec<RuleShare> {
+fn rule_shares(c: &goalrl::learn::reward::compound::Compound, run: &RowRun) -> Vec<RuleShare> {
     let mean = |trials: &[TrialRecord], i: usize, k: usize| {
         let v: Vec<f64> = trials
             .iter()
@@ -308,7 +308,7 @@ const SCREEN_SAMPLES: u32 = 16;
 
 /// Screens every goal row of every experiment, each distinct check once, in parallel.
 fn screen_rows(exps: &[Experiment]) -> Vec<Vec<Option<Verdict>>> {
-    use goalrl::generate::{EventBounds, Screen};
+    use goalrl::goals::generate::{EventBounds, Screen};
     use rayon::prelude::*;
     use std::collections::BTreeSet;
     // A verdict depends on the arena, the robot, the space, the action set and the goal: rows

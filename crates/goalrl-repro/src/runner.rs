@@ -9,7 +9,7 @@
 
 use crate::experiment::{BudgetOverrides, Experiment, Policy, Recording, TrialId, TrialRecord};
 use goalrl::error::Result;
-use goalrl::metrics::Summary;
+use goalrl::learn::metrics::Summary;
 
 /// The finished trials of one row, in order.
 #[derive(Debug, Clone, PartialEq)]
@@ -202,28 +202,57 @@ pub fn longest_first(costs: &[f64]) -> Vec<usize> {
     order
 }
 
+/// Which trial: of which experiment and row, which trial of the row, and who acted. A store
+/// holds one record per key; the record's fingerprint (of everything the trial depends on) and
+/// steps say whether it is the trial a run asks for.
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+pub struct TrialKey {
+    /// The experiment's id.
+    pub experiment: String,
+    /// The row's name.
+    pub row: String,
+    /// Which trial of the row.
+    pub trial: TrialId,
+    /// Who acted.
+    pub policy: Policy,
+}
+
+impl TrialKey {
+    /// The key of trial `trial` of row `r` of `e`, run by `policy`.
+    pub fn of(e: &Experiment, r: &crate::experiment::Row, trial: TrialId, policy: Policy) -> Self {
+        TrialKey {
+            experiment: e.spec.id.clone(),
+            row: r.name.clone(),
+            trial,
+            policy,
+        }
+    }
+}
+
+impl TrialRecord {
+    /// The record's key.
+    pub fn key(&self) -> TrialKey {
+        TrialKey {
+            experiment: self.experiment.clone(),
+            row: self.row.clone(),
+            trial: self.trial,
+            policy: self.policy,
+        }
+    }
+}
+
 /// Where finished trials are kept and looked up (the journal; in memory for tests).
 pub trait TrialStore: Sync {
-    /// A finished trial with this fingerprint, if stored.
-    fn get(&self, experiment: &str, row: &str, trial: TrialId, policy: Policy, fingerprint: u64)
-        -> Option<TrialRecord>;
+    /// The stored trial `key` with this fingerprint, if any.
+    fn get(&self, key: &TrialKey, fingerprint: u64) -> Option<TrialRecord>;
     /// Stores a finished trial. Called from worker threads.
     fn put(&self, record: &TrialRecord) -> Result<()>;
 
     /// The stored trial that counts as finished for a run of `steps` steps: this fingerprint and
     /// these steps (a trial of another budget is another trial). Every lookup of the runner
     /// goes through it.
-    fn finished(
-        &self,
-        experiment: &str,
-        row: &str,
-        trial: TrialId,
-        policy: Policy,
-        fingerprint: u64,
-        steps: u64,
-    ) -> Option<TrialRecord> {
-        self.get(experiment, row, trial, policy, fingerprint)
-            .filter(|t| t.steps == steps)
+    fn finished(&self, key: &TrialKey, fingerprint: u64, steps: u64) -> Option<TrialRecord> {
+        self.get(key, fingerprint).filter(|t| t.steps == steps)
     }
 }
 
@@ -231,7 +260,7 @@ pub trait TrialStore: Sync {
 pub struct NoStore;
 
 impl TrialStore for NoStore {
-    fn get(&self, _: &str, _: &str, _: TrialId, _: Policy, _: u64) -> Option<TrialRecord> {
+    fn get(&self, _: &TrialKey, _: u64) -> Option<TrialRecord> {
         None
     }
     fn put(&self, _: &TrialRecord) -> Result<()> {
@@ -242,7 +271,7 @@ impl TrialStore for NoStore {
 /// A store in memory, filled from finished trials (a merge of shards' journals, or trials
 /// gathered from remote workers); what is put later is kept too.
 #[derive(Default)]
-pub struct MemoryStore(std::sync::Mutex<std::collections::HashMap<(String, String, TrialId, Policy), TrialRecord>>);
+pub struct MemoryStore(std::sync::Mutex<std::collections::HashMap<TrialKey, TrialRecord>>);
 
 impl MemoryStore {
     /// A store holding `records` (a later record of the same trial replaces an earlier one).
@@ -255,8 +284,7 @@ impl MemoryStore {
     }
 
     fn insert(&self, r: TrialRecord) {
-        let key = (r.experiment.clone(), r.row.clone(), r.trial, r.policy);
-        self.0.lock().expect("store lock").insert(key, r);
+        self.0.lock().expect("store lock").insert(r.key(), r);
     }
 
     /// Trials held.
@@ -276,18 +304,11 @@ impl MemoryStore {
 }
 
 impl TrialStore for MemoryStore {
-    fn get(
-        &self,
-        experiment: &str,
-        row: &str,
-        trial: TrialId,
-        policy: Policy,
-        fingerprint: u64,
-    ) -> Option<TrialRecord> {
+    fn get(&self, key: &TrialKey, fingerprint: u64) -> Option<TrialRecord> {
         self.0
             .lock()
             .expect("store lock")
-            .get(&(experiment.to_string(), row.to_string(), trial, policy))
+            .get(key)
             .filter(|r| r.fingerprint == fingerprint)
             .cloned()
     }
@@ -403,7 +424,7 @@ where
     for (exp, row, trial, steps, policy) in job.expected(exps, budget) {
         let e = &exps[exp];
         let r = &e.rows[row];
-        if let Some(t) = store.finished(&e.spec.id, &r.name, trial, policy, r.fingerprint, steps) {
+        if let Some(t) = store.finished(&TrialKey::of(e, r, trial, policy), r.fingerprint, steps) {
             on_trial(&t, true, 0.0);
             out.push(t);
             continue;
@@ -453,10 +474,7 @@ where
             }
             let r = &e.rows[row];
             match store.finished(
-                &e.spec.id,
-                &r.name,
-                trial,
-                Policy::Random,
+                &TrialKey::of(e, r, trial, Policy::Random),
                 r.fingerprint,
                 e.steps(budget),
             ) {
@@ -500,7 +518,7 @@ pub fn missing(exps: &[Experiment], budget: &BudgetOverrides, store: &dyn TrialS
                     let e = &exps[exp];
                     let r = &e.rows[row];
                     store
-                        .finished(&e.spec.id, &r.name, trial, policy, r.fingerprint, steps)
+                        .finished(&TrialKey::of(e, r, trial, policy), r.fingerprint, steps)
                         .is_none()
                 })
         })

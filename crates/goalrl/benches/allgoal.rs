@@ -8,12 +8,12 @@
 //! step (`AllGoal::recall`), as the comparison does; one case judges every step instead.
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
-use goalrl::allgoal::{AllGoal, AllGoalParams, GoalSet, PlanFor};
-use goalrl::dynaq::DynaQParams;
-use goalrl::env::{ActionSet, Environment, EpuckEnv};
-use goalrl::goal::Catalog;
-use goalrl::reward::{GoalType, Primitive, RewardParams};
-use goalrl::space::StateSpace;
+use goalrl::learn::allgoal::{AllGoal, AllGoalParams, GoalSet, PlanFor};
+use goalrl::learn::dynaq::DynaQParams;
+use goalrl::learn::env::{ActionSet, Environment, EpuckEnv};
+use goalrl::learn::goal::Catalog;
+use goalrl::learn::reward::{GoalType, Primitive, RewardParams};
+use goalrl::learn::space::StateSpace;
 use goalrl_sim::{Arena, EpuckParams, Simulator};
 
 const T: u64 = 25_000;

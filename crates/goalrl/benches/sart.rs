@@ -2,10 +2,10 @@
 //! random policy in `open-5m` (the goal-generation workload), at two vigilances.
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
-use goalrl::env::{ActionSet, EpuckEnv};
-use goalrl::generate::gather;
-use goalrl::sart::{Sart, SartParams};
-use goalrl::space::StateSpace;
+use goalrl::goals::generate::gather;
+use goalrl::goals::sart::{Sart, SartParams};
+use goalrl::learn::env::{ActionSet, EpuckEnv};
+use goalrl::learn::space::StateSpace;
 use goalrl_sim::{Arena, EpuckParams, Simulator};
 
 fn sart(c: &mut Criterion) {

@@ -5,8 +5,8 @@
 //!
 //! `cargo run --release -p goalrl --example motor_evidence`
 
-use goalrl::env::{ActionSet, Environment, EpuckEnv};
-use goalrl::space::StateSpace;
+use goalrl::learn::env::{ActionSet, Environment, EpuckEnv};
+use goalrl::learn::space::StateSpace;
 use goalrl_sim::{Arena, EpuckParams, MotorModel, MotorParams, Simulator};
 use rand::RngExt;
 

@@ -4,11 +4,11 @@
 //! the nearest centre of the original order. `cargo run --release -p goalrl --example
 //! order_robustness`; the figures are in docs/REPRODUCTION.md.
 
-use goalrl::env::{ActionSet, EpuckEnv};
-use goalrl::generate::gather;
+use goalrl::goals::generate::gather;
+use goalrl::goals::sart::{Sart, SartParams};
+use goalrl::learn::env::{ActionSet, EpuckEnv};
+use goalrl::learn::space::StateSpace;
 use goalrl::rng::{below, rng};
-use goalrl::sart::{Sart, SartParams};
-use goalrl::space::StateSpace;
 use goalrl_sim::{Arena, EpuckParams, Simulator};
 
 fn main() -> Result<(), goalrl::Error> {

@@ -4,13 +4,13 @@
 //! Run it with `cargo run --release -p goalrl --example own_agent`; `cargo test` compiles it, so
 //! it stays in step with the library.
 
-use goalrl::dynaq::{DynaQ, DynaQParams};
-use goalrl::env::{ActionSet, EpuckEnv};
-use goalrl::goal::Catalog;
+use goalrl::learn::dynaq::{DynaQ, DynaQParams};
+use goalrl::learn::env::{ActionSet, EpuckEnv};
+use goalrl::learn::goal::Catalog;
+use goalrl::learn::reward::{GoalType, Primitive, RewardParams};
+use goalrl::learn::space::StateSpace;
+use goalrl::learn::trial::run_trial;
 use goalrl::rand::RngExt;
-use goalrl::reward::{GoalType, Primitive, RewardParams};
-use goalrl::space::StateSpace;
-use goalrl::trial::run_trial;
 use goalrl::{Agent, Environment, RandomAgent, Rng};
 use goalrl_sim::{Arena, EpuckParams, Simulator};
 use std::collections::HashMap;

@@ -2,120 +2,39 @@
 //! rule sets (the reproduction's experiments are `goalrl_repro::builtin`'s, which extends this
 //! one).
 //!
-//! Every loader resolves built-in names here before trying a path, and every error's "fix",
-//! the CLI's "did you mean" and its help list the names from here, so that a new built-in is
-//! added in one place and no list drifts from another.
+//! Each table lives beside the type it makes, where its loader reads it (`learn::space::SPACES`,
+//! `learn::env::ACTION_SETS`, `learn::goal::CATALOGS`, `learn::reward::compound::RULES`,
+//! `goalrl_sim::PRESETS`), and every loader resolves names through [`crate::names`] (the base
+//! layer), so no loader imports this module: it sits above them, for the front ends' "did you
+//! mean", help lists and fixes, which read the names from here. A new built-in is added in its
+//! table and appears everywhere.
 //!
 //! The data files live inside this crate (`catalog/`, `rules/`; the arenas inside
 //! `goalrl-sim`) and are compiled in, so that the library works (and `cargo package` packs it)
 //! without the repository around it.
 
-use crate::env::ActionSet;
-use crate::space::StateSpace;
+use crate::learn::env::ActionSet;
+pub use crate::learn::goal::CATALOGS;
+pub use crate::learn::reward::compound::RULES;
+use crate::learn::space::StateSpace;
+use crate::names::keys;
+pub use crate::names::{one_of_names, Kind, Named};
 
-/// A kind of built-in.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Kind {
-    /// Arena presets (`goalrl_sim::PRESETS`).
-    Arena,
-    /// State spaces ([`SPACES`]).
-    Space,
-    /// Action sets ([`ACTION_SETS`]).
-    ActionSet,
-    /// Goal catalogs ([`CATALOGS`]).
-    Catalog,
-    /// Compound rule sets ([`RULES`]).
-    Rules,
-}
+/// The state spaces (`learn::space::SPACES`, where their loader reads them).
+pub const SPACES: [Named<StateSpace>; 3] = crate::learn::space::SPACES;
 
-impl Kind {
-    /// The kind in words, for messages: `arena`, `state space`, ….
-    pub fn noun(self) -> &'static str {
-        match self {
-            Kind::Arena => "arena",
-            Kind::Space => "state space",
-            Kind::ActionSet => "action set",
-            Kind::Catalog => "catalog",
-            Kind::Rules => "rule set",
-        }
-    }
-}
-
-/// A named built-in made by a function: `(name, constructor)`.
-pub type Named<T> = (&'static str, fn() -> T);
-
-/// The state spaces: Section 4's `[ωR, ωL, θ, six IR]`, the same with the wheels swapped (a
-/// sensitivity reading, docs/REPRODUCTION.md), and Section 5's binary space.
-pub const SPACES: [Named<StateSpace>; 3] = [
-    ("section4", StateSpace::section4),
-    ("section4-lr", StateSpace::section4_lr),
-    ("section5", StateSpace::section5),
-];
-
-/// The action sets: Section 4's wheel increments and Section 5's steering.
-pub const ACTION_SETS: [Named<ActionSet>; 2] = [("section4", ActionSet::section4), ("section5", ActionSet::section5)];
-
-/// The goal catalogs, as TOML: the paper's Tables 1 and 4, and the goals and events the
-/// Section 5 rule sets name.
-pub const CATALOGS: [(&str, &str); 4] = [
-    ("paper-table1", include_str!("../catalog/paper-table1.toml")),
-    ("paper-table4", include_str!("../catalog/paper-table4.toml")),
-    ("section5-goals", include_str!("../catalog/section5-goals.toml")),
-    ("section5-events", include_str!("../catalog/section5-events.toml")),
-];
-
-/// The paper's three compound rule sets (Section 5, Functions 1–3), as TOML.
-pub const RULES: [(&str, &str); 3] = [
-    ("wall-following", include_str!("../rules/wall-following.toml")),
-    ("obstacle-avoidance", include_str!("../rules/obstacle-avoidance.toml")),
-    ("track-following", include_str!("../rules/track-following.toml")),
-];
-
-/// The built-in of `table` named `name`, made; otherwise the error a loader gives for `field`,
-/// listing the names (and `alternative`, when there is one besides them).
-pub(crate) fn make<T>(table: &[Named<T>], kind: Kind, field: &str, name: &str, alternative: &str) -> crate::Result<T> {
-    match table.iter().find(|(n, _)| *n == name) {
-        Some((_, make)) => Ok(make()),
-        None => {
-            let guess = goalrl_sim::input::closest(name, &names(kind))
-                .map(|c| format!(" (did you mean `{c}`?)"))
-                .unwrap_or_default();
-            Err(crate::Error::invalid(
-                kind.noun(),
-                field,
-                format!("`{name}` is not a known {}{guess}", kind.noun()),
-                format!("use {}{alternative}", one_of(kind)),
-            ))
-        }
-    }
-}
+/// The action sets (`learn::env::ACTION_SETS`).
+pub const ACTION_SETS: [Named<ActionSet>; 2] = crate::learn::env::ACTION_SETS;
 
 /// The built-in names of a kind, in order.
 pub fn names(kind: Kind) -> Vec<&'static str> {
     match kind {
-        Kind::Arena => goalrl_sim::PRESETS.iter().map(|(n, _)| *n).collect(),
-        Kind::Space => SPACES.iter().map(|(n, _)| *n).collect(),
-        Kind::ActionSet => ACTION_SETS.iter().map(|(n, _)| *n).collect(),
-        Kind::Catalog => CATALOGS.iter().map(|(n, _)| *n).collect(),
-        Kind::Rules => RULES.iter().map(|(n, _)| *n).collect(),
+        Kind::Arena => keys(&goalrl_sim::PRESETS),
+        Kind::Space => keys(&SPACES),
+        Kind::ActionSet => keys(&ACTION_SETS),
+        Kind::Catalog => keys(&CATALOGS),
+        Kind::Rules => keys(&RULES),
     }
-}
-
-/// The error for `name`, given where a built-in of `kind` or a file is expected, when it is no
-/// file and misspells a built-in ([`goalrl_sim::input::misspelt`]); `None` otherwise, and the
-/// loader goes on to read the file (whose error then names it).
-pub fn misspelt(kind: Kind, name: &str) -> Option<crate::Error> {
-    misspelt_among(kind.noun(), name, &names(kind))
-}
-
-/// [`misspelt`] over any list of built-in names (the reproduction's experiment ids).
-pub fn misspelt_among(noun: &str, name: &str, builtins: &[&str]) -> Option<crate::Error> {
-    goalrl_sim::input::misspelt(name, builtins).map(|s| crate::Error::Misspelt {
-        kind: noun.to_string(),
-        name: name.to_string(),
-        suggestion: s.to_string(),
-        known: builtins.join(", "),
-    })
 }
 
 /// Whether `name` is a built-in of `kind`.
@@ -126,15 +45,11 @@ pub fn is(kind: Kind, name: &str) -> bool {
 /// The TOML text of a built-in catalog or rule set, with the origin its errors name
 /// (`built-in catalog paper-table1`).
 pub fn text(kind: Kind, name: &str) -> Option<(&'static str, String)> {
-    let table: &[(&str, &str)] = match kind {
-        Kind::Catalog => &CATALOGS,
-        Kind::Rules => &RULES,
-        _ => return None,
-    };
-    table
-        .iter()
-        .find(|(n, _)| *n == name)
-        .map(|(n, t)| (*t, format!("built-in {} {n}", kind.noun())))
+    match kind {
+        Kind::Catalog => crate::names::text(&CATALOGS, kind, name),
+        Kind::Rules => crate::names::text(&RULES, kind, name),
+        _ => None,
+    }
 }
 
 /// The names as a fix lists them: `` `a`, `b` or `c` ``.
@@ -142,14 +57,15 @@ pub fn one_of(kind: Kind) -> String {
     one_of_names(&names(kind))
 }
 
-/// `` `a`, `b` or `c` `` for any names.
-pub fn one_of_names(names: &[&str]) -> String {
-    let quoted: Vec<String> = names.iter().map(|n| format!("`{n}`")).collect();
-    match quoted.split_last() {
-        None => String::new(),
-        Some((last, [])) => last.clone(),
-        Some((last, rest)) => format!("{} or {last}", rest.join(", ")),
-    }
+/// The error for `name`, given where a built-in of `kind` or a file is expected, when it is no
+/// file and misspells a built-in ([`crate::names::misspelt`]).
+pub fn misspelt(kind: Kind, name: &str) -> Option<crate::Error> {
+    crate::names::misspelt(kind.noun(), name, &names(kind))
+}
+
+/// [`misspelt`] over any list of built-in names (the reproduction's experiment ids).
+pub fn misspelt_among(noun: &str, name: &str, builtins: &[&str]) -> Option<crate::Error> {
+    crate::names::misspelt(noun, name, builtins)
 }
 
 #[cfg(test)]
@@ -166,10 +82,10 @@ mod tests {
             assert_eq!(ActionSet::preset(name).unwrap(), make());
         }
         for name in names(Kind::Catalog) {
-            crate::goal::Catalog::load(name).unwrap();
+            crate::learn::goal::Catalog::load(name).unwrap();
         }
         for name in names(Kind::Rules) {
-            crate::compound::Compound::load(name, &Default::default()).unwrap();
+            crate::learn::reward::compound::Compound::load(name, &Default::default()).unwrap();
         }
         for name in names(Kind::Arena) {
             goalrl_sim::Arena::preset(name).unwrap();
@@ -189,9 +105,11 @@ mod tests {
             misspelt(Kind::Rules, "my-rules.toml").is_none(),
             "far from every built-in: a file"
         );
-        let e = crate::space::StateSpace::preset("section44").unwrap_err().to_string();
+        let e = StateSpace::preset("section44").unwrap_err().to_string();
         assert!(e.contains("(did you mean `section4`?)"), "{e}");
-        let e = crate::goal::Catalog::load("paper-tabel4").unwrap_err().to_string();
+        let e = crate::learn::goal::Catalog::load("paper-tabel4")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("did you mean `paper-table4`?"), "{e}");
     }
 
@@ -199,7 +117,6 @@ mod tests {
     fn fixes_list_every_name() {
         assert_eq!(one_of(Kind::Space), "`section4`, `section4-lr` or `section5`");
         assert_eq!(one_of(Kind::ActionSet), "`section4` or `section5`");
-        assert_eq!(one_of_names(&["x"]), "`x`");
         assert!(text(Kind::Catalog, "paper-table1").is_some() && text(Kind::Space, "section4").is_none());
     }
 }

@@ -61,19 +61,32 @@ pub enum Error {
         /// The system's message.
         message: String,
     },
-    /// A command-line flag has a value that cannot be used.
-    #[error("{flag}: {problem}; fix: {fix}")]
-    Flag {
-        /// The flag, e.g. `--steps`.
-        flag: String,
+    /// A parameter of a call (a budget override, a clustering's vigilance, a thread count) has
+    /// a value that cannot be used. The library names the parameter (`steps`, `vigilance`);
+    /// each front end words it its own way ([`Error::worded`]: the command line's `--steps`,
+    /// Python's `steps=`).
+    #[error("{}: {problem}; fix: {fix}", parameter_head(name, value.as_deref()))]
+    Parameter {
+        /// The parameter's name, as the library's types spell it (`steps`, `event_vigilance`).
+        name: String,
+        /// The value given, as text, when the message shows it.
+        value: Option<String>,
         /// What is wrong with its value.
         problem: String,
-        /// What to give instead.
+        /// What to give instead, in words that name no front end.
         fix: String,
     },
     /// An error from the simulator (arena files, robot parameters).
     #[error(transparent)]
     Sim(#[from] goalrl_sim::SimError),
+}
+
+/// `name` or `name = value`: how the library's own message names a parameter.
+fn parameter_head(name: &str, value: Option<&str>) -> String {
+    match value {
+        Some(v) => format!("{name} = {v}"),
+        None => name.to_string(),
+    }
 }
 
 impl Error {
@@ -118,12 +131,43 @@ impl Error {
         Error::invalid(origin, field, problem, fix)
     }
 
-    /// Shorthand for [`Error::Flag`].
-    pub fn flag(flag: impl Into<String>, problem: impl Into<String>, fix: impl Into<String>) -> Self {
-        Error::Flag {
-            flag: flag.into(),
+    /// Shorthand for [`Error::Parameter`] without a value.
+    pub fn parameter(name: impl Into<String>, problem: impl Into<String>, fix: impl Into<String>) -> Self {
+        Error::Parameter {
+            name: name.into(),
+            value: None,
             problem: problem.into(),
             fix: fix.into(),
+        }
+    }
+
+    /// [`Error::parameter`] showing the value given.
+    pub fn parameter_value(
+        name: impl Into<String>,
+        value: impl ToString,
+        problem: impl Into<String>,
+        fix: impl Into<String>,
+    ) -> Self {
+        Error::Parameter {
+            name: name.into(),
+            value: Some(value.to_string()),
+            problem: problem.into(),
+            fix: fix.into(),
+        }
+    }
+
+    /// The message with a parameter's name worded by a front end: `spell(name, value)` gives the
+    /// head (`--steps 10` for the command line, `steps=10` for Python); any other error reads as
+    /// its `Display`.
+    pub fn worded(&self, spell: impl Fn(&str, Option<&str>) -> String) -> String {
+        match self {
+            Error::Parameter {
+                name,
+                value,
+                problem,
+                fix,
+            } => format!("{}: {problem}; fix: {fix}", spell(name, value.as_deref())),
+            e => e.to_string(),
         }
     }
 
@@ -157,7 +201,7 @@ pub fn disk_full_fix(e: &std::io::Error) -> Option<&'static str> {
         std::io::ErrorKind::StorageFull | std::io::ErrorKind::QuotaExceeded
     )
     .then_some(
-        "free space on that disk (or give another --out, on a disk with room) and run again: every finished \
+        "free space on that disk (or give another output folder, on a disk with room) and run again: every finished \
          trial is in the journal, so the run resumes where it stopped",
     )
 }

@@ -25,7 +25,7 @@ use std::path::PathBuf;
 
 use goalrl_repro::allgoal::{AllGoalConfig, Comparison};
 
-use crate::draw::{esc, ticks};
+use goalrl_draw::{esc, ticks};
 
 /// The `allgoal` subcommand's flags.
 #[derive(clap::Args)]
@@ -75,7 +75,7 @@ pub fn execute(args: &AllGoalArgs) -> Result<()> {
     eprintln!(
         "allgoal: {} goals, {} real steps per run, {} runs",
         prepared.total_steps() / prepared.config.steps_per_goal,
-        crate::thousands(prepared.total_steps()),
+        goalrl_draw::thousands(prepared.total_steps()),
         runs
     );
     let start = std::time::Instant::now();
@@ -85,7 +85,7 @@ pub fn execute(args: &AllGoalArgs) -> Result<()> {
     std::fs::create_dir_all(&figures_dir)
         .map_err(|e| crate::outdir::out_error(&args.out, "create its figures folder", &e))?;
     let json = serde_json::to_string_pretty(&result)?;
-    crate::write_atomic(&dir.path("results.json")?, json.as_bytes())?;
+    crate::util::write_atomic(&dir.path("results.json")?, json.as_bytes())?;
     // The files are those of ALLGOAL_FILES, checked before the runs.
     let figures = [
         ("mastered.svg", mastered_svg(&result)),
@@ -94,12 +94,12 @@ pub fn execute(args: &AllGoalArgs) -> Result<()> {
     ];
     for (name, svg) in &figures {
         let path = figures_dir.join(name);
-        crate::write_atomic(&path, svg.as_bytes())?;
-        crate::write_atomic(&path.with_extension("png"), &crate::draw::png(svg)?)?;
+        crate::util::write_atomic(&path, svg.as_bytes())?;
+        crate::util::write_atomic(&path.with_extension("png"), &goalrl_draw::png(svg)?)?;
     }
     let md = report_md(&result);
-    crate::write_atomic(&dir.path("report.md")?, md.as_bytes())?;
-    crate::write_atomic(
+    crate::util::write_atomic(&dir.path("report.md")?, md.as_bytes())?;
+    crate::util::write_atomic(
         &dir.path("report.html")?,
         report_html(&result, &md, &figures).as_bytes(),
     )?;
@@ -115,7 +115,7 @@ fn k(steps: u64) -> String {
     if steps >= 1000 && steps % 1000 == 0 {
         format!("{}k", steps / 1000)
     } else {
-        crate::thousands(steps)
+        goalrl_draw::thousands(steps)
     }
 }
 
@@ -158,13 +158,13 @@ fn report_md(c: &Comparison) -> String {
          policy's by a one-sided Welch's t-test (p < 0.05) and their mean exceeds the random policy's by at least M1 {}, M5 {}, M2 {}; \
          \"mastered at\" is the first test from which it stays mastered to the end (on all the repeats' runs). Planning: {:?}, n = {}.\n",
         c.goals.len(),
-        crate::thousands(c.total_steps),
-        crate::thousands(cfg.steps_per_goal),
+        goalrl_draw::thousands(c.total_steps),
+        goalrl_draw::thousands(cfg.steps_per_goal),
         cfg.repeats,
         cfg.seed,
         cfg.competence.test_steps,
         c.poses.len(),
-        crate::thousands(cfg.competence.every),
+        goalrl_draw::thousands(cfg.competence.every),
         cfg.competence.metrics.maintenance,
         cfg.competence.metrics.approach,
         cfg.competence.metrics.avoidance,

@@ -6,8 +6,8 @@ use std::path::PathBuf;
 
 use goalrl_sim::{Arena, EpuckParams, Simulator, PRESETS};
 
-use crate::draw;
 use crate::util::{flagged, load_arena, write_figure};
+use goalrl_draw as draw;
 
 #[derive(Subcommand)]
 pub enum ArenaCmd {

@@ -6,9 +6,9 @@ use clap::Subcommand;
 use std::path::PathBuf;
 use std::time::Instant;
 
-use goalrl::env::ActionSet;
-use goalrl::goal::Catalog;
-use goalrl::space::StateSpace;
+use goalrl::learn::env::ActionSet;
+use goalrl::learn::goal::Catalog;
+use goalrl::learn::space::StateSpace;
 use goalrl_repro::builtin::{names, one_of, Kind};
 use goalrl_sim::{EpuckParams, Simulator};
 
@@ -142,10 +142,10 @@ fn generate(a: GenerateArgs) -> Result<()> {
             }
         }
     }
-    let p = goalrl::generate::GenerateParams {
+    let p = goalrl::goals::generate::GenerateParams {
         steps,
         seed,
-        sart: goalrl::sart::SartParams {
+        sart: goalrl::goals::sart::SartParams {
             vigilance,
             ..Default::default()
         },
@@ -155,7 +155,7 @@ fn generate(a: GenerateArgs) -> Result<()> {
     };
     p.sart.validate("--vigilance")?;
     let t0 = Instant::now();
-    let (states, events) = match goalrl::generate::generate(&sim, &space, actions, &p) {
+    let (states, events) = match goalrl::goals::generate::generate(&sim, &space, actions, &p) {
         Ok(g) => g,
         Err(e) => {
             // Stopped before writing (a clustering that would not finish): leave no folder.
@@ -178,7 +178,7 @@ fn generate(a: GenerateArgs) -> Result<()> {
 }
 
 /// `(0, 1.5, 1)`, with `*` for the attributes the goal leaves free (`free` in its catalog).
-fn attributes(g: &goalrl::goal::Goal, space: &StateSpace) -> String {
+fn attributes(g: &goalrl::learn::goal::Goal, space: &StateSpace) -> String {
     let v: Vec<String> = g
         .values
         .iter()
@@ -195,7 +195,7 @@ fn attributes(g: &goalrl::goal::Goal, space: &StateSpace) -> String {
 }
 
 /// `yes`, `no: why`, `no` or `?`.
-fn validity(g: &goalrl::goal::Goal) -> String {
+fn validity(g: &goalrl::learn::goal::Goal) -> String {
     match g.valid {
         Some(true) => "yes".to_string(),
         Some(false) if !g.note.is_empty() => format!("no: {}", g.note),
@@ -225,7 +225,7 @@ fn list_catalogs() -> Result<String> {
 /// For each goal of `r`, the nearest valid goal of `c`: the same columns as `goals show`, the
 /// reference's goal and its match side by side.
 fn match_table(r: &Catalog, c: &Catalog) -> Result<String> {
-    let m = goalrl::generate::match_goals(r, c)?;
+    let m = goalrl::goals::generate::match_goals(r, c)?;
     let rows: Vec<Vec<String>> = m
         .into_iter()
         .map(|(rid, best)| {

@@ -1,25 +1,32 @@
 //! `goalrl rules generate | regions` and `goalrl goals relate`: compound rules the robot
 //! generates for itself (the paper's Section 6.1). Glue only: the work is in
-//! `goalrl::regions`, `goalrl::relate` and `goalrl::rulegen`.
+//! `goalrl::goals::regions`, `goalrl::goals::relate` and `goalrl::goals::rulegen`.
 
 use anyhow::{bail, Result};
 use clap::{Args, Subcommand};
 use std::path::{Path, PathBuf};
 
-use goalrl::env::{ActionSet, EpuckEnv};
-use goalrl::goal::Catalog;
-use goalrl::regions::RegionParams;
-use goalrl::relate::{RelateParams, Verdict};
-use goalrl::reward::RewardParams;
-use goalrl::rulegen::RuleGenParams;
-use goalrl::sart::SartParams;
-use goalrl::space::StateSpace;
+use goalrl::goals::regions::RegionParams;
+use goalrl::goals::relate::{RelateParams, Verdict};
+use goalrl::goals::rulegen::RuleGenParams;
+use goalrl::goals::sart::SartParams;
+use goalrl::learn::env::{ActionSet, EpuckEnv};
+use goalrl::learn::goal::Catalog;
+use goalrl::learn::reward::RewardParams;
+use goalrl::learn::space::StateSpace;
 use goalrl_sim::{EpuckParams, Simulator};
 
 use crate::util::{
     flagged, known, load_arena, load_catalog, steps_flag, text_table, thousands, unit_interval, write_atomic,
 };
 use goalrl_repro::builtin::Kind;
+
+/// The flags' defaults are the library's (a recorded command line leaves them out).
+const DEFAULT_VIGILANCE: f64 = goalrl::goals::sart::DEFAULT_VIGILANCE;
+/// Region SART's vigilance ([`goalrl::goals::regions::RegionParams`]'s default).
+const DEFAULT_REGION_VIGILANCE: f64 = goalrl::goals::regions::DEFAULT_REGION_VIGILANCE;
+/// The relations' horizon ([`goalrl::goals::relate::RelateParams`]'s default).
+const DEFAULT_K: u64 = goalrl::goals::relate::DEFAULT_K;
 
 /// `goalrl rules …`.
 #[derive(Subcommand)]
@@ -45,7 +52,7 @@ pub enum RulesCmd {
         #[command(flatten)]
         exp: ExperienceArgs,
         /// Region SART vigilance (coarse: default 0.6).
-        #[arg(long, default_value_t = 0.6)]
+        #[arg(long, default_value_t = DEFAULT_REGION_VIGILANCE)]
         region_vigilance: f64,
     },
 }
@@ -74,13 +81,13 @@ pub struct ExperienceArgs {
 #[derive(Args)]
 pub struct GenArgs {
     /// Goal SART vigilance.
-    #[arg(long, default_value_t = 0.85)]
+    #[arg(long, default_value_t = DEFAULT_VIGILANCE)]
     vigilance: f64,
     /// Region SART vigilance (coarse).
-    #[arg(long, default_value_t = 0.6)]
+    #[arg(long, default_value_t = DEFAULT_REGION_VIGILANCE)]
     region_vigilance: f64,
     /// Horizon k of the relations, steps.
-    #[arg(long, default_value_t = 8)]
+    #[arg(long, default_value_t = DEFAULT_K)]
     k: u64,
 }
 
@@ -105,7 +112,7 @@ pub struct RelateArgs {
     #[arg(long, default_value = "section5")]
     actions: String,
     /// Horizon k, steps.
-    #[arg(long, default_value_t = 8)]
+    #[arg(long, default_value_t = DEFAULT_K)]
     k: u64,
     /// Lift λ > 1 of a complementary (≥ λ) or conflicting (≤ 1/λ) relation.
     #[arg(long, default_value_t = 1.5)]
@@ -184,7 +191,7 @@ pub fn run(cmd: RulesCmd) -> Result<()> {
             let e = experience(&exp)?;
             let files = [format!("{stem}-states.toml"), format!("{stem}-events.toml")];
             let p = RuleGenParams {
-                goals: goalrl::generate::GenerateParams {
+                goals: goalrl::goals::generate::GenerateParams {
                     steps: exp.steps,
                     seed: exp.seed,
                     sart: SartParams {
@@ -207,7 +214,7 @@ pub fn run(cmd: RulesCmd) -> Result<()> {
                 target: target.clone(),
                 ..RuleGenParams::default()
             };
-            let g = goalrl::rulegen::generate(&e.sim, &e.space, e.actions, &stem, [&files[0], &files[1]], &p)?;
+            let g = goalrl::goals::rulegen::generate(&e.sim, &e.space, e.actions, &stem, [&files[0], &files[1]], &p)?;
             // The output as given, unless absolute (no path of this machine goes into the file).
             let shown = if out.is_absolute() {
                 PathBuf::from(out.file_name().unwrap_or_default())
@@ -225,13 +232,13 @@ pub fn run(cmd: RulesCmd) -> Result<()> {
             if exp.actions != "section5" {
                 args.push(("actions", exp.actions.clone()));
             }
-            if gen.vigilance != 0.85 {
+            if gen.vigilance != DEFAULT_VIGILANCE {
                 args.push(("vigilance", gen.vigilance.to_string()));
             }
-            if gen.region_vigilance != 0.6 {
+            if gen.region_vigilance != DEFAULT_REGION_VIGILANCE {
                 args.push(("region-vigilance", gen.region_vigilance.to_string()));
             }
-            if gen.k != 8 {
+            if gen.k != DEFAULT_K {
                 args.push(("k", gen.k.to_string()));
             }
             if let Some(t) = &target {
@@ -287,7 +294,7 @@ pub fn run(cmd: RulesCmd) -> Result<()> {
             unit_interval("--region-vigilance", region_vigilance)?;
             let e = experience(&exp)?;
             let mut env = EpuckEnv::new(e.sim.clone(), e.space.clone(), e.actions, exp.seed)?;
-            let x = goalrl::generate::gather(&mut env, exp.steps, exp.seed);
+            let x = goalrl::goals::generate::gather(&mut env, exp.steps, exp.seed);
             let p = RegionParams {
                 sart: SartParams {
                     vigilance: region_vigilance,
@@ -295,7 +302,7 @@ pub fn run(cmd: RulesCmd) -> Result<()> {
                 },
                 ..RegionParams::default()
             };
-            let regions = goalrl::regions::find(&x.states, &e.space, &p)?;
+            let regions = goalrl::goals::regions::find(&x.states, &e.space, &p)?;
             let rows: Vec<Vec<String>> = regions
                 .iter()
                 .map(|r| {
@@ -395,11 +402,11 @@ pub fn relate(a: RelateArgs) -> Result<()> {
             actions: a.actions.clone(),
         })?;
         let mut env = EpuckEnv::new(e.sim, space.clone(), e.actions, a.seed)?;
-        goalrl::generate::gather(&mut env, a.steps, a.seed).states
+        goalrl::goals::generate::gather(&mut env, a.steps, a.seed).states
     };
-    let cands = goalrl::relate::candidates(&cats, &RewardParams::default())?;
-    let bits = goalrl::relate::rewarded(&cands, &states, &space);
-    let rel = goalrl::relate::relate(&bits, &p)?;
+    let cands = goalrl::goals::relate::candidates(&cats, &RewardParams::default())?;
+    let bits = goalrl::goals::relate::rewarded(&cands, &states, &space);
+    let rel = goalrl::goals::relate::relate(&bits, &p)?;
     let rows: Vec<Vec<String>> = rel
         .iter()
         .filter(|r| only.is_none_or(|v| v == r.verdict))

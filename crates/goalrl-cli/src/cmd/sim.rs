@@ -7,8 +7,8 @@ use std::path::PathBuf;
 
 use goalrl_sim::{EpuckParams, SimRng, Simulator};
 
-use crate::draw;
 use crate::util::{flagged, load_arena, steps_flag, thousands, write_atomic_with, write_figure};
+use goalrl_draw as draw;
 
 /// `goalrl sim`'s flags: at least one of `--out` and `--draw`.
 #[derive(clap::Args)]

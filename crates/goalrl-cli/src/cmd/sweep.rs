@@ -16,7 +16,7 @@ use goalrl_repro::sweep::Sweep;
 use crate::cmd::run::RunArgs;
 use crate::execute::{self, Options};
 use crate::outdir::OutDir;
-use crate::write_atomic;
+use crate::util::write_atomic;
 
 /// Where a sweep's jobs run.
 #[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]

@@ -132,7 +132,7 @@ fn exercise(kind: Kind, path: &Path) -> Result<(), String> {
         Kind::Arena => {
             let params = goalrl_sim::EpuckParams::default();
             let a = goalrl_sim::Arena::load(p, params.body_radius).map_err(|e| e.to_string())?;
-            let grid = goalrl::opportunity::Grid::of(&a);
+            let grid = goalrl::goals::opportunity::Grid::of(&a);
             assert!(grid.len() <= 256 * 256, "{grid:?}");
             let sim = goalrl_sim::Simulator::new(a, params).map_err(|e| e.to_string())?;
             let mut rng = <goalrl_sim::SimRng as rand::SeedableRng>::seed_from_u64(1);
@@ -143,16 +143,17 @@ fn exercise(kind: Kind, path: &Path) -> Result<(), String> {
             }
         }
         Kind::Catalog => {
-            goalrl::goal::Catalog::load(p).map_err(|e| e.to_string())?;
+            goalrl::learn::goal::Catalog::load(p).map_err(|e| e.to_string())?;
         }
         Kind::Rules => {
-            let c = goalrl::compound::Compound::load(p, &Default::default()).map_err(|e| e.to_string())?;
+            let c =
+                goalrl::learn::reward::compound::Compound::load(p, &Default::default()).map_err(|e| e.to_string())?;
             let mut v = vec![0.0; 11];
             for bits in 0..64u32 {
                 for (i, x) in v.iter_mut().enumerate() {
                     *x = (bits >> (i % 6) & 1) as f64;
                 }
-                let _ = goalrl::reward::RewardFunction::evaluate(&c, &v, &v);
+                let _ = goalrl::learn::reward::RewardFunction::evaluate(&c, &v, &v);
             }
         }
     }

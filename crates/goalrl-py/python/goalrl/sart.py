@@ -1,5 +1,5 @@
 """SART, the clustering behind goal generation (the paper's Section 4.4; the core's
-``goalrl::sart``).
+``goalrl::goals::sart``).
 
 ``SART(vigilance=0.85).fit(X)`` presents the rows of ``X`` in order; afterwards
 ``centres`` (``(k, d)``), ``counts`` (``(k,)``) and ``assignments`` (each row's cluster,

@@ -54,14 +54,19 @@
 //! work, the trials are the same, and the results are assembled from the journal in one fixed
 //! order, so `results.json` is the same bytes.
 
+mod info;
 pub mod remote;
 pub mod shard;
 mod summary;
 
-pub use summary::{chart_file, label, AxisInfo, PointInfo, SummaryLine, SweepChart, SweepInfo};
+pub use info::{AxisInfo, PointInfo, SeedMode, SummaryLine, SweepInfo};
+pub use summary::{chart_file, label, SweepChart};
 
 use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
 use std::path::Path;
+
+use goalrl::learn::metrics::NAMES;
 
 use goalrl::error::{Error, Result};
 use goalrl::rng::hash_str;
@@ -78,17 +83,6 @@ pub const MAX_POINTS: usize = 20_000;
 
 /// At most this many rows in all the points of a sweep (with [`MAX_POINTS`], under 1 GB).
 pub const MAX_SWEEP_ROWS: usize = 100_000;
-
-/// How the points' trial seeds are chosen (see the module docs).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "kebab-case")]
-pub enum SeedMode {
-    /// From the sweep's id and the point's coordinates (the default).
-    #[default]
-    PerPoint,
-    /// The base experiment's seeds for every point (common random numbers).
-    Base,
-}
 
 /// A sweep file as written.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -332,7 +326,7 @@ impl Sweep {
 
     /// The sweep's section of `results.json`, from the assembled results of its points.
     pub fn info(&self, results: &Results) -> SweepInfo {
-        summary::info(self, results)
+        summary_info(self, results)
     }
 
     /// Adds the sweep's section to `results` (assembled from this sweep's points), and, when the
@@ -630,6 +624,92 @@ fn compile_point(spec: &SweepSpec, origin: &str, base: Option<&Path>, i: usize, 
     })
 }
 
+/// A swept value as JSON (`null` if it has none).
+fn json(v: &toml::Value) -> serde_json::Value {
+    serde_json::to_value(v).unwrap_or(serde_json::Value::Null)
+}
+
+/// The sweep's section of `results.json` for `results`, the results of `sweep`'s points.
+fn summary_info(sweep: &Sweep, results: &Results) -> SweepInfo {
+    let points: Vec<PointInfo> = sweep
+        .points
+        .iter()
+        .zip(&sweep.experiments)
+        .map(|(p, e)| PointInfo {
+            experiment: e.spec.id.clone(),
+            coords: p.coords.iter().map(|(k, v)| (k.clone(), json(v))).collect(),
+        })
+        .collect();
+    let by_id: BTreeMap<&str, &crate::results::ExperimentResult> =
+        results.experiments.iter().map(|e| (e.id.as_str(), e)).collect();
+    let mut summary = Vec::new();
+    for axis in &sweep.axes {
+        for value in &axis.values {
+            let chosen: Vec<&crate::results::ExperimentResult> = sweep
+                .points
+                .iter()
+                .zip(&sweep.experiments)
+                .filter(|(p, _)| p.get(&axis.field) == Some(value))
+                .filter_map(|(_, e)| by_id.get(e.spec.id.as_str()).copied())
+                .collect();
+            let mut rows: Vec<&str> = Vec::new();
+            for e in &chosen {
+                for g in &e.goals {
+                    if !rows.contains(&g.goal.as_str()) {
+                        rows.push(&g.goal);
+                    }
+                }
+            }
+            for row in rows {
+                let goals: Vec<&crate::results::RowResult> = chosen
+                    .iter()
+                    .filter_map(|e| e.goals.iter().find(|g| g.goal == row))
+                    .collect();
+                let verdicts: Vec<bool> = goals.iter().filter_map(|g| g.learned.learned).collect();
+                let mean = NAMES
+                    .iter()
+                    .map(|m| {
+                        let v: Vec<f64> = goals
+                            .iter()
+                            .filter_map(|g| g.metrics.get(*m).map(|s| s.mean))
+                            .filter(|x| x.is_finite())
+                            .collect();
+                        let mean = (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64);
+                        (m.to_string(), mean)
+                    })
+                    .collect();
+                summary.push(SummaryLine {
+                    field: axis.field.clone(),
+                    value: json(value),
+                    row: row.to_string(),
+                    points: goals.len(),
+                    learned: [verdicts.iter().filter(|&&b| b).count(), verdicts.len()],
+                    mean,
+                });
+            }
+        }
+    }
+    SweepInfo {
+        id: sweep.spec.id.clone(),
+        title: if sweep.spec.title.is_empty() {
+            sweep.spec.id.clone()
+        } else {
+            sweep.spec.title.clone()
+        },
+        seeds: sweep.spec.seeds,
+        axes: sweep
+            .axes
+            .iter()
+            .map(|a| AxisInfo {
+                field: a.field.clone(),
+                values: a.values.iter().map(json).collect(),
+            })
+            .collect(),
+        points,
+        summary,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -775,7 +855,10 @@ reward_params.rho = [0.1, 0.2]
         let s = Sweep::from_toml(text, "mix.toml", None).unwrap();
         assert_eq!(s.points.len(), 4);
         assert_eq!(s.axes.len(), 3, "{:?}", s.axes);
-        assert_eq!(s.experiments[2].spec.reward, Some(goalrl::reward::GoalType::Avoidance));
+        assert_eq!(
+            s.experiments[2].spec.reward,
+            Some(goalrl::learn::reward::GoalType::Avoidance)
+        );
         assert_eq!(s.experiments[3].spec.reward_params.rho, 0.2);
     }
 
@@ -811,7 +894,7 @@ reward_params.rho = [0.1, 0.2]
         let text = "id = \"ex\"\nseeds = \"base\"\n[set]\ntrials = 1\nsteps = 100\nonly = [\"G1\"]\n[grid]\nextends = [\"table1-maintenance\", \"table3-avoidance\"]\n";
         let s = Sweep::from_toml(text, "ex.toml", None).unwrap();
         let types: Vec<_> = s.experiments.iter().map(|e| e.spec.reward).collect();
-        use goalrl::reward::GoalType::*;
+        use goalrl::learn::reward::GoalType::*;
         assert_eq!(types, [Some(Maintenance), Some(Avoidance)]);
         // Each point takes its own parent's seeds.
         let from: Vec<_> = s.experiments.iter().map(|e| e.spec.seeds_from.clone()).collect();

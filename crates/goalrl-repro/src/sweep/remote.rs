@@ -41,7 +41,7 @@ pub fn run_batch(sweep: &Sweep, budget: &BudgetOverrides, batch: &[usize]) -> Re
     let mut out = Vec::new();
     for &i in batch {
         let job = all.get(i).ok_or_else(|| {
-            Error::flag(
+            Error::parameter(
                 "jobs",
                 format!("job {i} does not exist: the sweep has {} jobs", all.len()),
                 "send the worker the driver's sweep",
@@ -70,7 +70,7 @@ pub fn accept(sweep: &Sweep, journal: &Journal, lines: &[u8]) -> Result<Accepted
         let record = match decode(line) {
             Line::Record(r) => r,
             Line::Corrupt | Line::Unreadable => {
-                return Err(Error::flag(
+                return Err(Error::parameter(
                     "worker",
                     "a batch's trial came back damaged (its checksum or format does not hold)",
                     "run the sweep again: it resumes, and the batch is run again",
@@ -78,7 +78,7 @@ pub fn accept(sweep: &Sweep, journal: &Journal, lines: &[u8]) -> Result<Accepted
             }
         };
         if !sweep.owns(&record) {
-            return Err(Error::flag(
+            return Err(Error::parameter(
                 "worker",
                 format!(
                     "a worker returned trial {:?} of row {} of {} with settings this sweep does not have",

@@ -36,10 +36,10 @@ impl Shard {
     /// `--array=1-N`).
     pub fn parse(text: &str) -> Result<Self> {
         let bad = |problem: String| {
-            Error::flag(
-                "--shard",
+            Error::parameter(
+                "shard",
                 problem,
-                "give K/N with 1 <= K <= N, e.g. --shard 2/8 for the second of eight shards",
+                "give K/N with 1 <= K <= N, e.g. 2/8 for the second of eight shards",
             )
         };
         let (k, n) = text
@@ -132,7 +132,7 @@ impl Manifest {
     /// Reads `dir/shard.json`.
     pub fn read(dir: &Path) -> Result<Self> {
         let path = dir.join(MANIFEST);
-        let fix = "give folders written by `goalrl sweep SWEEP.toml --shard K/N --out DIR`";
+        let fix = "give folders written by shard runs of the sweep (each run with a shard K/N)";
         let text = crate::files::read_bounded(&path, "a shard manifest", crate::files::MAX_MANIFEST_BYTES, fix)
             .map_err(|e| match e {
                 Error::Io { file, message } if !message.contains("fix:") => Error::Io {
@@ -144,8 +144,8 @@ impl Manifest {
         let m: Manifest = serde_json::from_slice(&text).map_err(|e| Error::Parse {
             origin: path.display().to_string(),
             message: format!(
-                "{e} (not a shard manifest of this goalrl version?)\nfix: give the folder as `goalrl sweep --shard K/N` \
-                 wrote it, or run that shard again"
+                "{e} (not a shard manifest of this goalrl version?)\nfix: give the folder as its shard run wrote it, \
+                 or run that shard again"
             ),
         })?;
         if m.shard.n == 0 || m.shard.k == 0 || m.shard.k > m.shard.n {
@@ -153,7 +153,7 @@ impl Manifest {
                 &path.display().to_string(),
                 "shard",
                 format!("{} is not a shard of {}", m.shard, m.shard.n),
-                "give the folder as `goalrl sweep --shard K/N` wrote it (the file was edited)",
+                "give the folder as its shard run wrote it (the file was edited)",
             ));
         }
         Ok(m)
@@ -163,8 +163,8 @@ impl Manifest {
 /// Checks that `set` (folder, manifest) is one sweep's shards `1..N`, each once, all finished.
 pub fn check_set(set: &[(PathBuf, Manifest)]) -> Result<()> {
     let Some((d0, first)) = set.first() else {
-        return Err(Error::flag(
-            "merge",
+        return Err(Error::parameter(
+            "shards",
             "no shard folders given",
             "give the folders of every shard",
         ));
@@ -176,8 +176,8 @@ pub fn check_set(set: &[(PathBuf, Manifest)]) -> Result<()> {
         if (&m.sweep, &m.fingerprint, m.budget, m.quick)
             != (&first.sweep, &first.fingerprint, first.budget, first.quick)
         {
-            return Err(Error::flag(
-                "merge",
+            return Err(Error::parameter(
+                "shards",
                 format!(
                     "{} holds sweep `{}` ({} {:?}) but {} holds sweep `{}` ({} {:?})",
                     here(),
@@ -193,8 +193,8 @@ pub fn check_set(set: &[(PathBuf, Manifest)]) -> Result<()> {
             ));
         }
         if m.shard.n != n {
-            return Err(Error::flag(
-                "merge",
+            return Err(Error::parameter(
+                "shards",
                 format!(
                     "{} is shard {} but {} is shard {}",
                     here(),
@@ -206,18 +206,18 @@ pub fn check_set(set: &[(PathBuf, Manifest)]) -> Result<()> {
             ));
         }
         if let Some(other) = seen[(m.shard.k - 1) as usize].replace(dir) {
-            return Err(Error::flag(
-                "merge",
+            return Err(Error::parameter(
+                "shards",
                 format!("shard {} is given twice: {} and {}", m.shard, other.display(), here()),
                 "give each shard's folder once",
             ));
         }
         if !m.complete {
-            return Err(Error::flag(
-                "merge",
+            return Err(Error::parameter(
+                "shards",
                 format!("shard {} in {} did not finish", m.shard, here()),
                 format!(
-                    "run the same `goalrl sweep … --shard {} --out {}` again (it resumes), then merge",
+                    "run shard {} of the sweep again into {} (it resumes), then merge",
                     m.shard,
                     here()
                 ),
@@ -231,8 +231,8 @@ pub fn check_set(set: &[(PathBuf, Manifest)]) -> Result<()> {
         .map(|(k, _)| format!("{}/{n}", k + 1))
         .collect();
     if !missing.is_empty() {
-        return Err(Error::flag(
-            "merge",
+        return Err(Error::parameter(
+            "shards",
             format!("shards {} are missing", missing.join(", ")),
             "give the folder of every shard 1..N",
         ));
@@ -248,7 +248,8 @@ mod tests {
     fn shards_parse_and_partition_the_jobs() {
         assert_eq!(Shard::parse("2/3").unwrap(), Shard { k: 2, n: 3 });
         for bad in ["0/3", "4/3", "1/0", "3", "a/b", "-1/3"] {
-            assert!(Shard::parse(bad).unwrap_err().to_string().contains("--shard"), "{bad}");
+            let e = Shard::parse(bad).unwrap_err().to_string();
+            assert!(e.starts_with("shard") && !e.contains("--"), "{bad}: {e}");
         }
         // Every job in exactly one shard, and the loads balanced: 50 jobs of costs 1..=50
         // (1,275 in all) over 4 shards by longest-first greedy.

@@ -20,71 +20,12 @@
 //! chart per swept field: the rows' mean of the metric that judges learning, against the
 //! field's values.
 
-use serde::{Deserialize, Serialize};
-use std::collections::BTreeMap;
 use std::fmt::Write as _;
 
-use goalrl::metrics::NAMES;
+use goalrl::learn::metrics::NAMES;
 
-use super::{SeedMode, Sweep};
+use super::info::SweepInfo;
 use crate::results::Results;
-
-/// The sweep's section of `results.json` (the module docs give the schema).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct SweepInfo {
-    /// The sweep's id.
-    pub id: String,
-    /// The sweep's title (its id when it has none).
-    pub title: String,
-    /// How the points' seeds were chosen.
-    pub seeds: SeedMode,
-    /// The swept fields and their values.
-    pub axes: Vec<AxisInfo>,
-    /// Each point: its experiment's id and its coordinates.
-    pub points: Vec<PointInfo>,
-    /// Per swept value and row: the marginal means.
-    pub summary: Vec<SummaryLine>,
-}
-
-/// A swept field and its values.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct AxisInfo {
-    /// The field's dotted path.
-    pub field: String,
-    /// Its values, in the order points take them.
-    pub values: Vec<serde_json::Value>,
-}
-
-/// One point of the sweep.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct PointInfo {
-    /// The id of the point's experiment (its entry in `experiments`).
-    pub experiment: String,
-    /// The values it gives the swept fields.
-    pub coords: BTreeMap<String, serde_json::Value>,
-}
-
-/// One swept value of one field, for one row (see the module docs).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct SummaryLine {
-    /// The field.
-    pub field: String,
-    /// The value.
-    pub value: serde_json::Value,
-    /// The row's name.
-    pub row: String,
-    /// Points with this value that have this row.
-    pub points: usize,
-    /// `[learned, judged]`: of those points, how many learned the row against the random
-    /// baseline, and how many could be judged.
-    pub learned: [usize; 2],
-    /// Per metric, the mean over the points of its mean over trials.
-    pub mean: BTreeMap<String, Option<f64>>,
-}
-
-fn json(v: &toml::Value) -> serde_json::Value {
-    serde_json::to_value(v).unwrap_or(serde_json::Value::Null)
-}
 
 /// A value as a CSV cell: strings bare, anything else as JSON writes it, quoted when needed.
 fn cell(v: &serde_json::Value) -> String {
@@ -98,86 +39,6 @@ fn cell(v: &serde_json::Value) -> String {
 
 fn number(x: Option<f64>) -> String {
     x.map(|x| x.to_string()).unwrap_or_default()
-}
-
-pub(super) fn info(sweep: &Sweep, results: &Results) -> SweepInfo {
-    let points: Vec<PointInfo> = sweep
-        .points
-        .iter()
-        .zip(&sweep.experiments)
-        .map(|(p, e)| PointInfo {
-            experiment: e.spec.id.clone(),
-            coords: p.coords.iter().map(|(k, v)| (k.clone(), json(v))).collect(),
-        })
-        .collect();
-    let by_id: BTreeMap<&str, &crate::results::ExperimentResult> =
-        results.experiments.iter().map(|e| (e.id.as_str(), e)).collect();
-    let mut summary = Vec::new();
-    for axis in &sweep.axes {
-        for value in &axis.values {
-            let chosen: Vec<&crate::results::ExperimentResult> = sweep
-                .points
-                .iter()
-                .zip(&sweep.experiments)
-                .filter(|(p, _)| p.get(&axis.field) == Some(value))
-                .filter_map(|(_, e)| by_id.get(e.spec.id.as_str()).copied())
-                .collect();
-            let mut rows: Vec<&str> = Vec::new();
-            for e in &chosen {
-                for g in &e.goals {
-                    if !rows.contains(&g.goal.as_str()) {
-                        rows.push(&g.goal);
-                    }
-                }
-            }
-            for row in rows {
-                let goals: Vec<&crate::results::RowResult> = chosen
-                    .iter()
-                    .filter_map(|e| e.goals.iter().find(|g| g.goal == row))
-                    .collect();
-                let verdicts: Vec<bool> = goals.iter().filter_map(|g| g.learned.learned).collect();
-                let mean = NAMES
-                    .iter()
-                    .map(|m| {
-                        let v: Vec<f64> = goals
-                            .iter()
-                            .filter_map(|g| g.metrics.get(*m).map(|s| s.mean))
-                            .filter(|x| x.is_finite())
-                            .collect();
-                        let mean = (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64);
-                        (m.to_string(), mean)
-                    })
-                    .collect();
-                summary.push(SummaryLine {
-                    field: axis.field.clone(),
-                    value: json(value),
-                    row: row.to_string(),
-                    points: goals.len(),
-                    learned: [verdicts.iter().filter(|&&b| b).count(), verdicts.len()],
-                    mean,
-                });
-            }
-        }
-    }
-    SweepInfo {
-        id: sweep.spec.id.clone(),
-        title: if sweep.spec.title.is_empty() {
-            sweep.spec.id.clone()
-        } else {
-            sweep.spec.title.clone()
-        },
-        seeds: sweep.spec.seeds,
-        axes: sweep
-            .axes
-            .iter()
-            .map(|a| AxisInfo {
-                field: a.field.clone(),
-                values: a.values.iter().map(json).collect(),
-            })
-            .collect(),
-        points,
-        summary,
-    }
 }
 
 /// One swept field's chart ([`SweepInfo::charts`]): per row, the mean over points of `metric`
@@ -211,7 +72,7 @@ pub fn label(v: &serde_json::Value) -> String {
 /// share one; else M2, the steps rewarded, which every goal type has.
 fn shared_metric<'a>(rewards: impl Iterator<Item = &'a str>) -> String {
     use crate::experiment::RewardKind;
-    let kind = |r: &str| match goalrl::reward::GoalType::parse(r) {
+    let kind = |r: &str| match goalrl::learn::reward::GoalType::parse(r) {
         Some(t) => RewardKind::Goal(t),
         None => RewardKind::Compound,
     };

@@ -38,29 +38,30 @@ pub const MAX_CURVE_POINTS: u64 = 100_000;
 pub const MAX_EXPERIMENT_CURVE_POINTS: u64 = 20_000_000;
 /// Dyna-Q's planning updates per real step.
 pub const MAX_PLANNING_STEPS: u32 = 1_000;
-/// Rows of one experiment: as many as a catalog may hold goals ([`goalrl::goal::MAX_GOALS`]),
+/// Rows of one experiment: as many as a catalog may hold goals ([`goalrl::learn::goal::MAX_GOALS`]),
 /// so that an experiment can learn every goal of any catalog.
-pub const MAX_ROWS: usize = goalrl::goal::MAX_GOALS;
+pub const MAX_ROWS: usize = goalrl::learn::goal::MAX_GOALS;
 
-/// Where a budget number came from: the experiment file's field, or a command-line flag.
-fn source(e: &Experiment, flag: Option<&str>, field: &str, problem: String, fix: &str) -> Error {
-    match flag {
-        Some(f) => Error::flag(f, problem, fix),
+/// Where a budget number came from: the experiment file's field, or an override (a parameter of
+/// the run: the command line's `--steps`, Python's `steps=`).
+fn source(e: &Experiment, param: Option<&str>, field: &str, problem: String, fix: &str) -> Error {
+    match param {
+        Some(p) => Error::parameter(p, problem, fix),
         None => Error::invalid(&e.origin, field, problem, fix),
     }
 }
 
 /// Checks `e`'s budget after the overrides of `b` (the file's own when `b` is the default).
-/// Errors name the flag when the number came from one (`--trials`, `--steps`).
+/// Errors name the parameter when the number came from an override (`trials`, `steps`).
 pub fn budget(e: &Experiment, b: &BudgetOverrides) -> Result<()> {
     let trials = e.trials(b);
     let steps = e.steps(b);
-    let tflag = b.trials.map(|_| "--trials");
-    let sflag = b.steps.map(|_| "--steps");
+    let tparam = b.trials.map(|_| "trials");
+    let sparam = b.steps.map(|_| "steps");
     if trials > MAX_TRIALS {
         return Err(source(
             e,
-            tflag,
+            tparam,
             "trials",
             format!("is {trials}, more than the {MAX_TRIALS} trials a row may have"),
             "run fewer trials (the paper runs 10)",
@@ -69,7 +70,7 @@ pub fn budget(e: &Experiment, b: &BudgetOverrides) -> Result<()> {
     if steps > MAX_STEPS {
         return Err(source(
             e,
-            sflag,
+            sparam,
             "steps",
             format!(
                 "is {steps}, more than the {MAX_STEPS} steps a trial may have (about a minute of \
@@ -83,7 +84,7 @@ pub fn budget(e: &Experiment, b: &BudgetOverrides) -> Result<()> {
     if points > MAX_CURVE_POINTS {
         return Err(source(
             e,
-            sflag,
+            sparam,
             "curve_window",
             format!(
                 "gives {points} learning-curve points a trial ({steps} steps / {window}), more than \
@@ -123,7 +124,7 @@ pub fn budget(e: &Experiment, b: &BudgetOverrides) -> Result<()> {
     if total > MAX_EXPERIMENT_STEPS {
         return Err(source(
             e,
-            sflag.or(tflag),
+            sparam.or(tparam),
             "steps",
             format!(
                 "makes {total} steps in all ({rows} rows × {trials} trials × {steps} steps, plus long runs), \
@@ -136,7 +137,7 @@ pub fn budget(e: &Experiment, b: &BudgetOverrides) -> Result<()> {
     if curve_total > MAX_EXPERIMENT_CURVE_POINTS {
         return Err(source(
             e,
-            sflag.or(tflag),
+            sparam.or(tparam),
             "curve_window",
             format!(
                 "gives {curve_total} learning-curve points in all ({rows} rows × {trials} trials × {points}), \

@@ -40,14 +40,14 @@ use goalrl_sim::{Arena, Simulator};
 
 use crate::builtin::{is, one_of, Kind};
 use crate::experiment::{Experiment, ExperimentSpec, FigureKind, Row, RowReward, RowSpec, Spread};
-use goalrl::compound::Compound;
-use goalrl::env::ActionSet;
 use goalrl::error::{Error, Result};
-use goalrl::goal::Catalog;
-use goalrl::metrics::NAMES;
-use goalrl::reward::Primitive;
+use goalrl::learn::env::ActionSet;
+use goalrl::learn::goal::Catalog;
+use goalrl::learn::metrics::NAMES;
+use goalrl::learn::reward::compound::Compound;
+use goalrl::learn::reward::Primitive;
+use goalrl::learn::space::StateSpace;
 use goalrl::rng::hash_str;
-use goalrl::space::StateSpace;
 
 /// Checks every section of `spec` (read from `origin`; relative paths resolve against `base`)
 /// and compiles it.
@@ -292,7 +292,7 @@ fn rows(
     origin: &str,
     base: Option<&Path>,
     space: &StateSpace,
-    actions: &goalrl::env::ActionSet,
+    actions: &goalrl::learn::env::ActionSet,
     catalog: Option<&Catalog>,
     row_specs: &[RowSpec],
 ) -> Result<Vec<Row>> {
@@ -370,7 +370,7 @@ struct CompiledReward {
     label: String,
     goal: Option<Vec<f64>>,
     reward: RowReward,
-    goal_meta: Option<(goalrl::goal::GoalKind, Option<bool>)>,
+    goal_meta: Option<(goalrl::learn::goal::GoalKind, Option<bool>)>,
 }
 
 /// Row `i`'s arena (its own or the experiment's), loaded once per name into `arenas`.
@@ -559,7 +559,7 @@ fn distinct(origin: &str, i: usize, rows: &[Row], name: &str, reward: &RowReward
 fn load_rules(
     base: Option<&Path>,
     name: &str,
-    params: &goalrl::reward::RewardParams,
+    params: &goalrl::learn::reward::RewardParams,
 ) -> Result<(Compound, Option<StateSpace>)> {
     let builtin = crate::builtin::text(Kind::Rules, name);
     let is_builtin = builtin.is_some();
@@ -570,7 +570,7 @@ fn load_rules(
             (Error::read_config(&path)?, path)
         }
     };
-    let spec = goalrl::compound::parse_rules(&text, &origin)?;
+    let spec = goalrl::learn::reward::compound::parse_rules(&text, &origin)?;
     // As `Compound::load`: a file's catalogs resolve against its folder.
     let dir = (!is_builtin).then(|| Path::new(&origin).parent()).flatten();
     let c = Compound::from_spec(&spec, &origin, dir, params)?;
@@ -606,19 +606,19 @@ struct WalkKey<'a> {
     arena_spec: &'a goalrl_sim::ArenaSpec,
     robot: &'a goalrl_sim::EpuckParams,
     space: &'a StateSpace,
-    actions: &'a goalrl::env::ActionSet,
+    actions: &'a goalrl::learn::env::ActionSet,
     seed: u64,
 }
 
 /// A reward's settings: every field of a compiled [`Primitive`] that its value depends on.
 #[derive(serde::Serialize)]
 struct PrimitiveKey<'a> {
-    goal_type: goalrl::reward::GoalType,
-    avoidance: goalrl::reward::AvoidanceMode,
+    goal_type: goalrl::learn::reward::GoalType,
+    avoidance: goalrl::learn::reward::AvoidanceMode,
     goal: &'a [f64],
     /// The attributes the goal constrains (the others are free).
     active: &'a [usize],
-    params: &'a goalrl::reward::RewardParams,
+    params: &'a goalrl::learn::reward::RewardParams,
 }
 
 impl<'a> PrimitiveKey<'a> {
@@ -847,7 +847,7 @@ mod tests {
         assert!(e.contains("goal[1].id") && e.contains("twice"), "{e}");
         let rules = "name = \"twice\"\nspace = \"section5\"\ngoals = [\"section5-goals\", \"section5-goals\"]\n\
                      [[rule]]\nwhen = \"true\"\ntype = \"maintenance\"\ngoal = \"forward\"\n";
-        let spec = goalrl::compound::parse_rules(rules, "r.toml").unwrap();
+        let spec = goalrl::learn::reward::compound::parse_rules(rules, "r.toml").unwrap();
         let e = Compound::from_spec(&spec, "r.toml", None, &Default::default())
             .unwrap_err()
             .to_string();
@@ -909,14 +909,24 @@ mod tests {
             "{MINI}[[figure]]\nid = \"long\"\nkind = \"trajectory\"\nrow = \"G1\"\nsteps = 9223372036854775807\n"
         ));
         assert!(e.contains("figure[0].steps"), "{e}");
-        // The flags are checked the same way, and named.
+        // The overrides are checked the same way, and named as parameters (each front end words
+        // them: `--steps`, `steps=`).
         let x = Experiment::from_toml(MINI, "x.toml", None).unwrap();
         let b = BudgetOverrides {
             steps: Some(1_000_000_000_000_000),
             ..BudgetOverrides::default()
         };
-        let e = limits::budget(&x, &b).unwrap_err().to_string();
-        assert!(e.starts_with("--steps: ") && e.contains("fix"), "{e}");
+        let err = limits::budget(&x, &b).unwrap_err();
+        let e = err.to_string();
+        assert!(
+            e.starts_with("steps: ") && e.contains("fix") && !e.contains("--"),
+            "{e}"
+        );
+        let cli = err.worded(|name, _| format!("--{name}"));
+        assert!(
+            cli.starts_with("--steps: ") && cli.ends_with(e.split_once(": ").unwrap().1),
+            "{cli}"
+        );
         let b = BudgetOverrides {
             trials: Some(9_000),
             steps: Some(90_000_000),

@@ -38,10 +38,10 @@ fn the_comparison_is_the_same_whatever_the_thread_count() {
 #[test]
 fn a_bad_config_is_refused_naming_the_field() {
     let mut cfg = quick_config();
-    if let Some(goalrl::allgoal::Strategy::Opportunity { threshold, .. }) = cfg
+    if let Some(goalrl::learn::allgoal::Strategy::Opportunity { threshold, .. }) = cfg
         .strategy
         .iter_mut()
-        .find(|s| matches!(s, goalrl::allgoal::Strategy::Opportunity { .. }))
+        .find(|s| matches!(s, goalrl::learn::allgoal::Strategy::Opportunity { .. }))
     {
         *threshold = 2.0;
     }

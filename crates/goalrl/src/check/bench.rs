@@ -8,13 +8,13 @@
 
 use goalrl_sim::Simulator;
 
-use crate::dynaq::{DynaQ, DynaQParams};
-use crate::env::{ActionSet, EpuckEnv};
 use crate::error::{Error, Result};
-use crate::goal::Catalog;
-use crate::reward::{GoalType, Primitive, RewardParams};
-use crate::space::StateSpace;
-use crate::trial::run_trial;
+use crate::learn::dynaq::{DynaQ, DynaQParams};
+use crate::learn::env::{ActionSet, EpuckEnv};
+use crate::learn::goal::Catalog;
+use crate::learn::reward::{GoalType, Primitive, RewardParams};
+use crate::learn::space::StateSpace;
+use crate::learn::trial::run_trial;
 
 /// Steps per window of the learning curve, as the experiments use.
 const CURVE_WINDOW: u64 = 1000;

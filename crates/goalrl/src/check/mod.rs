@@ -3,9 +3,9 @@
 
 pub mod bench;
 
-use crate::env::Environment;
-use crate::reward::RewardFunction;
-use crate::space::{Attribute, Binning, StateSpace};
+use crate::learn::env::Environment;
+use crate::learn::reward::RewardFunction;
+use crate::learn::space::{Attribute, Binning, StateSpace};
 
 /// Checks that an environment keeps its own contract: actions exist, observations have the
 /// space's length and are finite, indices are in range, and two copies stepped with the same

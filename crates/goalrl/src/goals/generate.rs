@@ -9,7 +9,7 @@
 //!    ([`EventBounds`]: ~1.57 rad/s for a wheel, ~0.16 rad for θ, 1 for a sensor), so that
 //!    the vigilance means the same fraction of what one action can do. Angle changes are
 //!    wrapped (turning across ±π is a small event; [`StateSpace::event`] — rewards wrap them
-//!    only with the angle-aware distance, as [`crate::space`] explains).
+//!    only with the angle-aware distance, as [`crate::learn::space`] explains).
 //! 3. **Centres**: a centre is the mean of its cluster; binary attributes are then shifted to the
 //!    nearest valid value (0/1 for states, −1/0/1 for events) and continuous ones rounded to
 //!    0.1, as the paper prints them — the paper's suggested fix for hybrid centroids
@@ -18,7 +18,7 @@
 //!    reason, when its cluster is below a minimum size; when an event is larger than one action
 //!    can cause in one step ([`EventBounds`], measured from the action set and the motor model by
 //!    driving the simulated wheels through every pattern of held actions); or when a state's
-//!    sensor pattern cannot be read anywhere in the arena ([`crate::opportunity`], checked by
+//!    sensor pattern cannot be read anywhere in the arena ([`crate::goals::opportunity`], checked by
 //!    placing the simulated robot).
 //! 5. **Descriptions** ([`describe`]): words from the attributes, as the paper wrote them by hand.
 //!
@@ -33,18 +33,18 @@ use std::collections::BTreeMap;
 
 use goalrl_sim::Simulator;
 
-use crate::env::{ActionSet, Environment, EpuckEnv};
 use crate::error::{Error, Result};
-use crate::goal::{Catalog, Goal, GoalKind, SpaceRef};
-use crate::opportunity::geometric_map;
+use crate::goals::opportunity::geometric_map;
+use crate::goals::sart::{Sart, SartParams};
+use crate::learn::env::{ActionSet, Environment, EpuckEnv};
+use crate::learn::goal::{Catalog, Goal, GoalKind, SpaceRef};
+use crate::learn::space::{Binning, StateSpace};
 use crate::rng::{below, rng};
-use crate::sart::{Sart, SartParams};
-use crate::space::{Binning, StateSpace};
 
 /// The most clusters one clustering of [`generate`] may make.
 pub const MAX_CLUSTERS: usize = 2_000;
 // Every catalog generated can be loaded (catalogs hold at most `goal::MAX_GOALS` goals).
-const _: () = assert!(MAX_CLUSTERS <= crate::goal::MAX_GOALS);
+const _: () = assert!(MAX_CLUSTERS <= crate::learn::goal::MAX_GOALS);
 
 /// Goal generation's parameters.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -481,15 +481,16 @@ pub fn generate(
         for row in data.chunks_exact(space.len()) {
             sart.present(row);
             if sart.len() > MAX_CLUSTERS {
-                let flag = if kind == GoalKind::State || p.event_vigilance.is_none() {
-                    "--vigilance"
+                let param = if kind == GoalKind::State || p.event_vigilance.is_none() {
+                    "vigilance"
                 } else {
-                    "--event-vigilance"
+                    "event_vigilance"
                 };
-                return Err(Error::flag(
-                    format!("{flag} {}", params.vigilance),
+                return Err(Error::parameter_value(
+                    param,
+                    params.vigilance,
                     format!("the {name} clustering made more than {MAX_CLUSTERS} clusters (each is compared with every step and screened, so this would not finish)"),
-                    format!("lower {flag} (the documented runs use 0.85-0.93)"),
+                    "lower it (the documented runs use 0.85-0.93)",
                 ));
             }
         }

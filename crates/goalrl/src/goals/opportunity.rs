@@ -23,7 +23,7 @@
 use goalrl_sim::{Simulator, Vec2};
 use serde::{Deserialize, Serialize};
 
-use crate::space::{Attribute, Binning, Observable, StateSpace};
+use crate::learn::space::{Attribute, Binning, Observable, StateSpace};
 
 /// The cell size of the paper's counting argument: the e-puck's binary sensor range, 0.06 m.
 pub const CELL: f64 = 0.06;

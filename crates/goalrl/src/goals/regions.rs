@@ -1,5 +1,5 @@
 //! Regions: a coarse clustering of experienced states into parts of the state space, each
-//! written as a condition of the rule language ([`crate::compound::Condition`]) and in words —
+//! written as a condition of the rule language ([`crate::learn::reward::compound::Condition`]) and in words —
 //! the first step of the paper's Section 6.1 ("a coarse level clustering can be done on the
 //! experienced states to form these regions in the state space").
 //!
@@ -34,11 +34,11 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::compound::Condition;
-use crate::env::Observable;
 use crate::error::{Error, Result};
-use crate::sart::{Sart, SartParams};
-use crate::space::{Binning, StateSpace};
+use crate::goals::sart::{Sart, SartParams};
+use crate::learn::env::Observable;
+use crate::learn::reward::compound::Condition;
+use crate::learn::space::{Binning, StateSpace};
 
 /// Region finding's parameters.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -56,11 +56,14 @@ pub struct RegionParams {
     pub attributes: Vec<String>,
 }
 
+/// Region SART's default vigilance: coarse, so that regions are few and readable.
+pub const DEFAULT_REGION_VIGILANCE: f64 = 0.6;
+
 impl Default for RegionParams {
     fn default() -> Self {
         Self {
             sart: SartParams {
-                vigilance: 0.6,
+                vigilance: DEFAULT_REGION_VIGILANCE,
                 ..SartParams::default()
             },
             purity: 0.9,
@@ -188,12 +191,13 @@ pub fn find(states: &[f64], space: &StateSpace, p: &RegionParams) -> Result<Vec<
             x[k] = s[i];
         }
         sart.present(&x);
-        if sart.len() > crate::generate::MAX_CLUSTERS {
-            return Err(Error::flag(
-                format!("region vigilance {}", p.sart.vigilance),
+        if sart.len() > crate::goals::generate::MAX_CLUSTERS {
+            return Err(Error::parameter_value(
+                "region_vigilance",
+                p.sart.vigilance,
                 format!(
                     "made more than {} regions: not a coarse clustering",
-                    crate::generate::MAX_CLUSTERS
+                    crate::goals::generate::MAX_CLUSTERS
                 ),
                 "lower the region vigilance (default 0.6)",
             ));

@@ -46,9 +46,9 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
-use crate::goal::{Catalog, GoalKind};
-use crate::reward::{GoalType, Primitive, RewardParams};
-use crate::space::StateSpace;
+use crate::learn::goal::{Catalog, GoalKind};
+use crate::learn::reward::{GoalType, Primitive, RewardParams};
+use crate::learn::space::StateSpace;
 
 /// The relation measures' parameters.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -63,10 +63,13 @@ pub struct RelateParams {
     pub min_count: u64,
 }
 
+/// The default horizon k of the relations, steps.
+pub const DEFAULT_K: u64 = 8;
+
 impl Default for RelateParams {
     fn default() -> Self {
         Self {
-            k: 8,
+            k: DEFAULT_K,
             lift: 1.5,
             min_count: 20,
         }

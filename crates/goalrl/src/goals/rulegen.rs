@@ -7,14 +7,14 @@
 //! from conflicting ones. [`generate`] does that from random-policy experience alone:
 //!
 //! 1. **Experience.** A uniformly random policy drives the robot for `steps` steps
-//!    ([`crate::generate::gather`], the same experience as goal generation with the same seed).
-//! 2. **Goals.** SART goal generation ([`crate::generate::generate`]): state goals and event
+//!    ([`crate::goals::generate::gather`], the same experience as goal generation with the same seed).
+//! 2. **Goals.** SART goal generation ([`crate::goals::generate::generate`]): state goals and event
 //!    goals, screened. Every valid state goal becomes three candidates (maintain, approach,
-//!    avoid), every valid event goal one (achieve): [`crate::relate::candidates`].
+//!    avoid), every valid event goal one (achieve): [`crate::goals::relate::candidates`].
 //! 3. **Regions.** A coarse SART clustering of the sensed part of the states
-//!    ([`crate::regions::find`]), each region a condition of the rule language.
+//!    ([`crate::goals::regions::find`]), each region a condition of the rule language.
 //! 4. **Relations.** Every pair of candidates measured on the experience
-//!    ([`crate::relate::relate`]).
+//!    ([`crate::goals::relate::relate`]).
 //! 5. **The compound goal (target).** The rules serve one goal, the compound goal of Section
 //!    6.1's "map the regions (primitive goal) with the goal state (compound goal)". Unless given
 //!    ([`RuleGenParams::target`]), it is the maintenance candidate whose rules (step 6) would
@@ -22,7 +22,7 @@
 //!    to — ties broken by more rewarded steps, then by catalog order.
 //! 6. **One rule per region.** In region `R` (the steps whose state `R`'s condition takes first,
 //!    as a rule list in region order would see them), a candidate `g` is *eligible* when the
-//!    rule checker ([`crate::rulecheck`]) finds it rewardable under `R`'s condition, it is
+//!    rule checker ([`crate::learn::reward::rulecheck`]) finds it rewardable under `R`'s condition, it is
 //!    rewarded on at least [`RuleGenParams::min_in_region`] of `R`'s steps (reachable from the
 //!    region), on at most [`RuleGenParams::max_opportunity`] of them (a goal the random policy
 //!    already meets nearly always teaches nothing), and its relation to the target is not
@@ -55,15 +55,15 @@ use serde::{Deserialize, Serialize};
 
 use goalrl_sim::Simulator;
 
-use crate::compound::{Compound, RuleSpec, RulesSpec};
-use crate::env::{ActionSet, EpuckEnv};
 use crate::error::{Error, Result};
-use crate::generate::{gather, GenerateParams};
-use crate::goal::Catalog;
-use crate::regions::{Region, RegionParams};
-use crate::relate::{Bits, Candidate, RelateParams, Relation, Verdict};
-use crate::reward::{GoalType, RewardParams};
-use crate::space::StateSpace;
+use crate::goals::generate::{gather, GenerateParams};
+use crate::goals::regions::{Region, RegionParams};
+use crate::goals::relate::{Bits, Candidate, RelateParams, Relation, Verdict};
+use crate::learn::env::{ActionSet, EpuckEnv};
+use crate::learn::goal::Catalog;
+use crate::learn::reward::compound::{Compound, RuleSpec, RulesSpec};
+use crate::learn::reward::{GoalType, RewardParams};
+use crate::learn::space::StateSpace;
 
 /// Rule generation's parameters.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -228,25 +228,25 @@ pub fn generate(
             "use a share in (0, 1], e.g. 0.95",
         ));
     }
-    let (states_cat, events_cat) = crate::generate::generate(sim, space, actions, &p.goals)?;
+    let (states_cat, events_cat) = crate::goals::generate::generate(sim, space, actions, &p.goals)?;
     let mut env = EpuckEnv::new(sim.clone(), space.clone(), actions, p.goals.seed)?;
     let exp = gather(&mut env, p.goals.steps, p.goals.seed);
     let catalogs = [states_cat.clone(), events_cat.clone()];
-    let cands = crate::relate::candidates(&catalogs, &p.reward)?;
+    let cands = crate::goals::relate::candidates(&catalogs, &p.reward)?;
     if cands.is_empty() {
-        return Err(Error::flag(
-            "--steps",
+        return Err(Error::parameter(
+            "steps",
             "goal generation found no valid goal",
-            "gather more experience (--steps) or change the vigilance",
+            "gather more experience (more steps) or change the vigilance",
         ));
     }
-    let bits = crate::relate::rewarded(&cands, &exp.states, space);
+    let bits = crate::goals::relate::rewarded(&cands, &exp.states, space);
     let ev = Evidence {
         states: exp.states,
         cands,
         bits,
     };
-    let relations = crate::relate::relate(&ev.bits, &p.relate)?;
+    let relations = crate::goals::relate::relate(&ev.bits, &p.relate)?;
     let rel = |a: usize, b: usize| -> &Relation {
         let (lo, hi) = (a.min(b), a.max(b));
         let n = ev.cands.len();
@@ -258,8 +258,8 @@ pub fn generate(
     };
     let k = p.relate.k as usize;
     let lam = p.relate.lift;
-    let regions = crate::regions::find(&ev.states, space, &p.regions)?;
-    let assign = crate::regions::assign(&regions, &ev.states, space);
+    let regions = crate::goals::regions::find(&ev.states, space, &p.regions)?;
+    let assign = crate::goals::regions::assign(&regions, &ev.states, space);
     let steps = assign.len();
     let hi = steps.saturating_sub(k);
     let spec_of = |rules: Vec<RuleSpec>| RulesSpec {
@@ -369,8 +369,9 @@ pub fn generate(
     // The target.
     let target = match &p.target {
         Some(label) => ev.cands.iter().position(|c| c.label() == *label).ok_or_else(|| {
-            Error::flag(
-                format!("--target {label}"),
+            Error::parameter_value(
+                "target",
+                label,
                 "is no candidate of the generated goals",
                 format!(
                     "give a verb and a goal id, e.g. `maintain {}` (see the generated catalogs)",
@@ -389,10 +390,10 @@ pub fn generate(
                 .max_by(|x, y| x.1.cmp(&y.1).then(x.2.cmp(&y.2)).then(y.0.cmp(&x.0)))
                 .map(|x| x.0)
                 .ok_or_else(|| {
-                    Error::flag(
-                        "--steps",
+                    Error::parameter(
+                        "steps",
                         "goal generation found no valid state goal to serve as the compound goal",
-                        "gather more experience (--steps) or change the vigilance",
+                        "gather more experience (more steps) or change the vigilance",
                     )
                 })?
         }
@@ -405,7 +406,7 @@ pub fn generate(
         slots.len(),
         100.0 * covered(&picks) as f64 / measured,
         if p.target.is_some() {
-            "; chosen by --target"
+            "; chosen as the target"
         } else {
             "; the most of any maintenance goal"
         }
@@ -446,14 +447,15 @@ pub fn generate(
         }
     }
     if rules.is_empty() {
-        return Err(Error::flag(
-            format!("--steps {}", p.goals.steps),
+        return Err(Error::parameter_value(
+            "steps",
+            p.goals.steps,
             format!(
                 "no region of the experience in `{}` has a goal that leads to the compound goal {}, so there is no rule to write",
                 sim.arena().name,
                 ev.cands[target].label()
             ),
-            "gather more experience (--steps), or give another compound goal (--target)",
+            "gather more experience (more steps), or give another compound goal (the target)",
         ));
     }
     // Compile and check; drop rules the checker says never fire (a safeguard: see the docs).
@@ -630,7 +632,7 @@ mod tests {
         fn generated_rules_always_pass_the_rule_checker(a in 0usize..4, seed in 0u64..1000) {
             let arena = ["maze", "obstacles", "circular-track", "small-25cm"][a];
             let g = run(arena, 6_000, seed);
-            let report = crate::rulecheck::check(&g.compound, &StateSpace::section5());
+            let report = crate::learn::reward::rulecheck::check(&g.compound.rules, g.compound.view().on(), &StateSpace::section5());
             prop_assert!(report.first_problem().is_none(), "{:?}", report.first_problem());
             prop_assert!(report.rules.iter().all(|r| r.fires != Some(false)));
             let loaded = load_written(&g, &format!("{arena}-{seed}"));
@@ -700,6 +702,7 @@ mod tests {
         )
         .unwrap_err()
         .to_string();
-        assert!(e.contains("--target maintain G9999"), "{e}");
+        assert!(e.contains("target = maintain G9999: is no candidate"), "{e}");
+        assert!(!e.contains("--"), "the library names no flag: {e}");
     }
 }

@@ -84,10 +84,13 @@ pub struct SartParams {
     pub normalisation: Normalisation,
 }
 
+/// The default vigilance (the documented runs use 0.85-0.93).
+pub const DEFAULT_VIGILANCE: f64 = 0.85;
+
 impl Default for SartParams {
     fn default() -> Self {
         Self {
-            vigilance: 0.85,
+            vigilance: DEFAULT_VIGILANCE,
             similarity: Similarity::Euclidean,
             update: Update::RunningMean,
             normalisation: Normalisation::Range,

@@ -1,4 +1,4 @@
-//! Agents: what [`run_trial`](crate::trial::run_trial) drives.
+//! Agents: what [`run_trial`](crate::learn::trial::run_trial) drives.
 //!
 //! The paper's learner is tabular Dyna-Q ([`DynaQ`]); a reader who wants to compare it with an
 //! agent of their own — or with no learning at all ([`RandomAgent`]) — plugs it in through
@@ -8,7 +8,7 @@
 //! Design decisions:
 //!
 //! - States are the environment's discrete indices (`u64`, see
-//!   [`Environment::state_index`](crate::env::Environment::state_index)), because every agent of
+//!   [`Environment::state_index`](crate::learn::env::Environment::state_index)), because every agent of
 //!   the paper is tabular. An agent that wants the state vector can be given the environment's
 //!   space at construction and keep its own copy of what it needs.
 //! - [`Agent::act`] receives the step `t` and the trial's length, so that schedules such as the
@@ -18,7 +18,7 @@
 //! - The trial is non-episodic (Section 4 of the paper), so [`Agent::learn`] has no terminal
 //!   flag; [`DynaQ::learn`] keeps one for episodic uses such as Sutton & Barto's Dyna maze.
 
-use crate::dynaq::DynaQ;
+use crate::learn::dynaq::DynaQ;
 use crate::rng::{below, Rng};
 
 /// A learning (or non-learning) agent over discrete states and actions.
@@ -87,7 +87,7 @@ impl Agent for RandomAgent {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::dynaq::{DynaQParams, Epsilon};
+    use crate::learn::dynaq::{DynaQParams, Epsilon};
 
     #[test]
     fn the_random_agent_uses_every_action_about_equally() {

@@ -15,8 +15,12 @@ use std::f64::consts::PI;
 use goalrl_sim::{RobotState, Simulator, LEFT, RIGHT};
 
 use crate::error::{Error, Result};
+use crate::learn::space::StateSpace;
+use crate::names::{Kind, Named};
 use crate::rng::Rng;
-use crate::space::StateSpace;
+
+/// The built-in action sets, by name: Section 4's wheel increments and Section 5's steering.
+pub const ACTION_SETS: [Named<ActionSet>; 2] = [("section4", ActionSet::section4), ("section5", ActionSet::section5)];
 
 /// A discrete-action environment with a named state space.
 pub trait Environment {
@@ -37,7 +41,7 @@ pub trait Environment {
     }
 }
 
-pub use crate::space::Observable;
+pub use crate::learn::space::Observable;
 
 impl Observable {
     /// Reads this observable from the robot.
@@ -95,10 +99,9 @@ impl ActionSet {
         }
     }
 
-    /// A set by name ([`crate::builtin::ACTION_SETS`]: `section4`, `section5`).
+    /// A set by name ([`ACTION_SETS`]: `section4`, `section5`).
     pub fn preset(name: &str) -> Result<Self> {
-        use crate::builtin::{make, Kind, ACTION_SETS};
-        make(&ACTION_SETS, Kind::ActionSet, "actions", name, "")
+        crate::names::make(&ACTION_SETS, Kind::ActionSet, "actions", name, "")
     }
 
     /// Number of actions.

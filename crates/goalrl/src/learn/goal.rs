@@ -27,13 +27,22 @@
 //! that its compound rules name (Section 5), where the rule's condition already fixes the
 //! sensors.
 
-use crate::builtin::{self, Kind};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::Path;
 
 use crate::error::{Error, Result};
-use crate::space::StateSpace;
+use crate::learn::space::StateSpace;
+use crate::names::{self, keys, Kind};
+
+/// The built-in goal catalogs, as TOML: the paper's Tables 1 and 4, and the goals and events the
+/// Section 5 rule sets name.
+pub const CATALOGS: [(&str, &str); 4] = [
+    ("paper-table1", include_str!("../../catalog/paper-table1.toml")),
+    ("paper-table4", include_str!("../../catalog/paper-table4.toml")),
+    ("section5-goals", include_str!("../../catalog/section5-goals.toml")),
+    ("section5-events", include_str!("../../catalog/section5-events.toml")),
+];
 
 /// State goals are maintained, approached or avoided; event goals are achieved.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -135,13 +144,13 @@ impl Catalog {
         Ok(c)
     }
 
-    /// Reads a catalog file, or a built-in catalog by name ([`crate::builtin::CATALOGS`]:
+    /// Reads a catalog file, or a built-in catalog by name ([`CATALOGS`]:
     /// `paper-table1`, `paper-table4`, `section5-goals`, `section5-events`).
     pub fn load(name_or_path: &str) -> Result<Self> {
-        if let Some((text, origin)) = builtin::text(Kind::Catalog, name_or_path) {
+        if let Some((text, origin)) = names::text(&CATALOGS, Kind::Catalog, name_or_path) {
             return Self::from_toml(text, &origin);
         }
-        if let Some(e) = builtin::misspelt(Kind::Catalog, name_or_path) {
+        if let Some(e) = names::misspelt(Kind::Catalog.noun(), name_or_path, &keys(&CATALOGS)) {
             return Err(e);
         }
         let text = Error::read_config(Path::new(name_or_path))?;
@@ -155,7 +164,10 @@ impl Catalog {
                 origin,
                 "space",
                 format!("{:?} is not a known state space", self.space),
-                format!("use {} or an inline [space] table", builtin::one_of(Kind::Space)),
+                format!(
+                    "use {} or an inline [space] table",
+                    names::one_of_names(&keys(&crate::learn::space::SPACES))
+                ),
             )
         })?;
         space.validate(origin)?;

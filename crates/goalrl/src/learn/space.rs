@@ -32,6 +32,15 @@ use std::f64::consts::PI;
 use goalrl_sim::{LEFT, RIGHT};
 
 use crate::error::{Error, Result};
+use crate::names::{Kind, Named};
+
+/// The built-in state spaces, by name: Section 4's `[ωR, ωL, θ, six IR]`, the same with the
+/// wheels swapped (a sensitivity reading, docs/REPRODUCTION.md), and Section 5's binary space.
+pub const SPACES: [Named<StateSpace>; 3] = [
+    ("section4", StateSpace::section4),
+    ("section4-lr", StateSpace::section4_lr),
+    ("section5", StateSpace::section5),
+];
 
 /// One attribute's part of the event `E_t = S_t − S_{t−1}` (Section 3.4): `cur − prev`, wrapped
 /// to `[-π, π]` when `wrap` is true (for an angle, when the caller wraps angles; see the module
@@ -280,10 +289,9 @@ impl StateSpace {
         }
     }
 
-    /// A preset by name ([`crate::builtin::SPACES`]: `section4`, `section4-lr`, `section5`).
+    /// A preset by name ([`SPACES`]: `section4`, `section4-lr`, `section5`).
     pub fn preset(name: &str) -> Result<Self> {
-        use crate::builtin::{make, Kind, SPACES};
-        make(&SPACES, Kind::Space, "space", name, ", or define the attributes inline")
+        crate::names::make(&SPACES, Kind::Space, "space", name, ", or define the attributes inline")
     }
 
     /// Number of attributes.

@@ -7,10 +7,10 @@
 //! [`Agent`] will do. A caller that wants trajectories or maps observes each step
 //! through the `on_step` callback.
 
-use crate::agent::Agent;
-use crate::env::Environment;
-use crate::metrics::{Metrics, MetricsAccumulator};
-use crate::reward::{Outcome, RewardFunction};
+use crate::learn::agent::Agent;
+use crate::learn::env::Environment;
+use crate::learn::metrics::{Metrics, MetricsAccumulator};
+use crate::learn::reward::{Outcome, RewardFunction};
 use crate::rng::Rng;
 
 /// What a trial reports.
@@ -128,14 +128,14 @@ where
 /// Compact ids of a trial's learning states (first visit first), for the reward memos: a memo
 /// then holds one value per state visited. Nothing is interned when no memo is used.
 struct Ids {
-    map: Option<crate::dynaq::StateIds>,
+    map: Option<crate::learn::dynaq::StateIds>,
     next: u32,
 }
 
 impl Ids {
-    fn new(space: &crate::space::StateSpace, used: bool) -> Self {
+    fn new(space: &crate::learn::space::StateSpace, used: bool) -> Self {
         Ids {
-            map: used.then(|| crate::dynaq::StateIds::new(space.num_states())),
+            map: used.then(|| crate::learn::dynaq::StateIds::new(space.num_states())),
             next: 0,
         }
     }
@@ -197,10 +197,10 @@ impl Score {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::agent::RandomAgent;
-    use crate::env::{ActionSet, EpuckEnv};
-    use crate::reward::{GoalType, Primitive, RewardOn, RewardParams};
-    use crate::space::StateSpace;
+    use crate::learn::agent::RandomAgent;
+    use crate::learn::env::{ActionSet, EpuckEnv};
+    use crate::learn::reward::{GoalType, Primitive, RewardOn, RewardParams};
+    use crate::learn::space::StateSpace;
     use goalrl_sim::{Arena, EpuckParams, Simulator};
 
     #[test]

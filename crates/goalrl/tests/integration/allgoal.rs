@@ -2,14 +2,14 @@
 //! one Dyna-Q per goal, the strategies on a toy world whose feasible goals are known, and
 //! thread-count independence of the comparison.
 
-use goalrl::allgoal::select::{LearningProgress, Opportunity, RoundRobin, Situation, UniformRandom};
-use goalrl::allgoal::{AllGoal, AllGoalParams, GoalSelector, GoalSet, PlanFor};
-use goalrl::dynaq::{DynaQ, DynaQParams, Epsilon};
-use goalrl::env::{ActionSet, Environment, EpuckEnv};
-use goalrl::goal::Catalog;
-use goalrl::reward::{GoalType, Primitive, RewardOn, RewardParams};
-use goalrl::space::{Attribute, Binning, StateSpace};
-use goalrl::trial::run_trial;
+use goalrl::learn::allgoal::select::{LearningProgress, Opportunity, RoundRobin, Situation, UniformRandom};
+use goalrl::learn::allgoal::{AllGoal, AllGoalParams, GoalSelector, GoalSet, PlanFor};
+use goalrl::learn::dynaq::{DynaQ, DynaQParams, Epsilon};
+use goalrl::learn::env::{ActionSet, Environment, EpuckEnv};
+use goalrl::learn::goal::Catalog;
+use goalrl::learn::reward::{GoalType, Primitive, RewardOn, RewardParams};
+use goalrl::learn::space::{Attribute, Binning, StateSpace};
+use goalrl::learn::trial::run_trial;
 use goalrl_sim::{Arena, EpuckParams, Simulator};
 
 fn epuck() -> EpuckEnv {

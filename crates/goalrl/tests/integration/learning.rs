@@ -2,12 +2,12 @@
 //! the e-puck.
 
 use goalrl::check::{check_env, check_reward, DynaMaze};
-use goalrl::dynaq::{DynaQ, DynaQParams, Epsilon};
-use goalrl::env::{ActionSet, Environment, EpuckEnv};
-use goalrl::goal::Catalog;
-use goalrl::reward::{GoalType, Primitive, RewardParams};
-use goalrl::space::StateSpace;
-use goalrl::trial::run_trial;
+use goalrl::learn::dynaq::{DynaQ, DynaQParams, Epsilon};
+use goalrl::learn::env::{ActionSet, Environment, EpuckEnv};
+use goalrl::learn::goal::Catalog;
+use goalrl::learn::reward::{GoalType, Primitive, RewardParams};
+use goalrl::learn::space::StateSpace;
+use goalrl::learn::trial::run_trial;
 use goalrl_sim::{Arena, EpuckParams, Simulator};
 
 /// Runs `episodes` episodes of the Dyna maze; returns the steps each took.

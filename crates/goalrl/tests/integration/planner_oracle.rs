@@ -24,14 +24,14 @@
 
 use std::collections::{BTreeSet, HashMap};
 
-use goalrl::dynaq::{DynaQ, DynaQParams, Epsilon, Planning};
-use goalrl::env::{ActionSet, EpuckEnv};
-use goalrl::goal::Catalog;
+use goalrl::learn::dynaq::{DynaQ, DynaQParams, Epsilon, Planning};
+use goalrl::learn::env::{ActionSet, EpuckEnv};
+use goalrl::learn::goal::Catalog;
+use goalrl::learn::reward::{GoalType, Primitive, RewardParams};
+use goalrl::learn::space::StateSpace;
+use goalrl::learn::trial::run_trial;
 use goalrl::rand::{Rng as _, RngExt};
-use goalrl::reward::{GoalType, Primitive, RewardParams};
 use goalrl::rng::{below, lemire, rng, Rng};
-use goalrl::space::StateSpace;
-use goalrl::trial::run_trial;
 use goalrl::Agent;
 use goalrl_sim::{Arena, EpuckParams, Simulator};
 

@@ -14,9 +14,9 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::env::{Environment, EpuckEnv};
-use crate::metrics::MetricsAccumulator;
-use crate::reward::GoalType;
+use crate::learn::env::{Environment, EpuckEnv};
+use crate::learn::metrics::MetricsAccumulator;
+use crate::learn::reward::GoalType;
 use crate::rng::Rng;
 use goalrl_sim::RobotState;
 

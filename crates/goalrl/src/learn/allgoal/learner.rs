@@ -5,14 +5,14 @@
 //! transition is a training example for every goal at once: each goal's Q-table takes a
 //! Q-learning update (S&B Eq. 6.8) from it with that goal's own reward, whatever goal the robot
 //! was pursuing (Q-learning is off-policy). The model `(S, A) → S'` (deterministic, last seen, as
-//! in [`DynaQ`](crate::dynaq::DynaQ)) is the same for every goal and is stored once.
+//! in [`DynaQ`](crate::learn::dynaq::DynaQ)) is the same for every goal and is stored once.
 //!
 //! **Rewards in planning.** A planning update of goal `g` replays a stored transition `(S, A, S')`
 //! and needs `g`'s reward for it. The stored transition's rewards are judged once, when the real
 //! step is stored, for all goals, and kept as one bit per goal (success: σ_g, else φ_g) beside
 //! the next state: eight bytes per model entry for up to 64 goals, instead of the transition's
 //! two state vectors. This is the reward each goal's own Dyna-Q would have stored with the
-//! transition (`Model(S,A) ← (R, S')`), so for one goal the learner is exactly [`DynaQ`](crate::dynaq::DynaQ)
+//! transition (`Model(S,A) ← (R, S')`), so for one goal the learner is exactly [`DynaQ`](crate::learn::dynaq::DynaQ)
 //! (tested). With the default rewards on the learning state ([`RewardOn`])
 //! the reward is even a function of the two state indices, so the bit is also what judging
 //! `(S, S')` again would give.
@@ -36,16 +36,16 @@
 //! even while it is not pursued). A goal that was never met stays at exactly 0 everywhere; a
 //! goal met a few steps away from `S` reads about `γ_r^steps`.
 //!
-//! **Storage.** As in [`DynaQ`](crate::dynaq::DynaQ): states interned into compact ids on first
+//! **Storage.** As in [`DynaQ`](crate::learn::dynaq::DynaQ): states interned into compact ids on first
 //! sight, dense arrays per compact id; one `f32` row of `A` values per state and goal.
 
 use rand::RngExt;
 
-use crate::dynaq::{greedy_nan, max_row, nth_set_bit, DynaQParams, Planning, StateIds, NTH_BIT};
 use crate::error::{Error, Result};
-use crate::reward::{GoalType, Primitive, RewardFunction, RewardOn};
+use crate::learn::dynaq::{greedy_nan, max_row, nth_set_bit, DynaQParams, Planning, StateIds, NTH_BIT};
+use crate::learn::reward::{GoalType, Primitive, RewardFunction, RewardOn};
+use crate::learn::space::StateSpace;
 use crate::rng::{below, lemire, Rng};
-use crate::space::StateSpace;
 
 /// The most goals one learner holds (one bit each in a model entry).
 pub const MAX_GOALS: usize = 64;
@@ -142,7 +142,7 @@ impl GoalSet {
             .map(|g| {
                 let mut p = g.clone();
                 if on == RewardOn::LearningState {
-                    let params = crate::reward::RewardParams {
+                    let params = crate::learn::reward::RewardParams {
                         on: RewardOn::StateVector,
                         ..g.params.clone()
                     };
@@ -193,7 +193,7 @@ impl GoalSet {
 
     /// The successes of every goal on the transition `prev → cur` (both as [`GoalSet::read`]
     /// gives them): bit `g` set when goal `g`'s reward is σ; and the bits of `within`
-    /// ([`Outcome::within`](crate::reward::Outcome)).
+    /// ([`Outcome::within`](crate::learn::reward::Outcome)).
     #[inline]
     pub fn judge(&self, prev: &[f64], cur: &[f64]) -> (u64, u64) {
         let (mut success, mut within) = (0u64, 0u64);
@@ -427,7 +427,7 @@ impl AllGoal {
     }
 
     /// ε-greedy action for goal `g` in state `s`, ties broken at random: the same draws as
-    /// [`DynaQ::act`](crate::dynaq::DynaQ::act).
+    /// [`DynaQ::act`](crate::learn::dynaq::DynaQ::act).
     #[inline]
     pub fn act(&mut self, g: usize, s: u64, epsilon: f64, rng: &mut Rng) -> usize {
         let id = self.id(s) as usize;
@@ -549,7 +549,7 @@ impl AllGoal {
     }
 
     /// `n` planning updates of goal `g`, drawn and replayed in chunks as
-    /// [`DynaQ`](crate::dynaq::DynaQ) does (the same draws, so the same updates).
+    /// [`DynaQ`](crate::learn::dynaq::DynaQ) does (the same draws, so the same updates).
     #[inline(always)]
     fn plan<const NA: usize>(&mut self, g: usize, n: usize, rng: &mut Rng) {
         let (alpha, gamma) = (self.params.dynaq.alpha as f32, self.params.dynaq.gamma as f32);
@@ -605,7 +605,7 @@ impl AllGoal {
     }
 
     /// A previously observed `(S, A)` entry: a state uniformly, then an action taken in it
-    /// uniformly, from one 64-bit draw as [`DynaQ`](crate::dynaq::DynaQ) draws it.
+    /// uniformly, from one 64-bit draw as [`DynaQ`](crate::learn::dynaq::DynaQ) draws it.
     #[inline(always)]
     fn sample_n<const NA: usize>(&self, rng: &mut Rng) -> usize {
         let na = if NA > 0 { NA } else { self.num_actions };

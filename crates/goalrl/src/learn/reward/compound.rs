@@ -20,150 +20,30 @@
 //! `== != < <= > >=`, joined by `and`/`or` (`&&`/`||` also read). Conditions and rewards read
 //! the state the same way: the learning state or the state vector (`RewardParams::on`).
 //!
-//! Every rule set is checked when it loads ([`crate::rulecheck`]): a rule whose goal cannot be
+//! Every rule set is checked when it loads ([`crate::learn::reward::rulecheck`]): a rule whose goal cannot be
 //! rewarded in any state its condition admits, or that earlier rules always shadow, is refused
 //! with the rule's index, the attribute that blocks it and the fix.
 
-use crate::builtin::{self, Kind};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
 use crate::error::{Error, Result};
-use crate::goal::Catalog;
-use crate::reward::{GoalType, Outcome, Primitive, RewardFunction, RewardOn, RewardParams, View};
-use crate::space::StateSpace;
+use crate::learn::goal::Catalog;
+use crate::learn::reward::{GoalType, Outcome, Primitive, RewardFunction, RewardOn, RewardParams, View};
+use crate::learn::space::StateSpace;
+use crate::names::{self, keys, Kind};
 
-/// A comparison operator.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) enum Op {
-    Eq,
-    Ne,
-    Lt,
-    Le,
-    Gt,
-    Ge,
-}
+pub use super::rule::{Condition, Rule};
 
-/// One comparison `attr op value`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct Cmp {
-    pub(crate) attr: usize,
-    pub(crate) op: Op,
-    pub(crate) value: f64,
-}
-
-impl Cmp {
-    #[inline]
-    fn holds(&self, x: f64) -> bool {
-        match self.op {
-            Op::Eq => x == self.value,
-            Op::Ne => x != self.value,
-            Op::Lt => x < self.value,
-            Op::Le => x <= self.value,
-            Op::Gt => x > self.value,
-            Op::Ge => x >= self.value,
-        }
-    }
-}
-
-/// A condition in disjunctive normal form: any of the conjunctions holds.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Condition {
-    pub(crate) any: Vec<Vec<Cmp>>,
-    text: String,
-}
-
-impl Condition {
-    /// Parses a condition over the attributes of `space`.
-    pub fn parse(text: &str, space: &StateSpace) -> std::result::Result<Self, String> {
-        let norm = text.replace("&&", " and ").replace("||", " or ");
-        let t = norm.trim();
-        if t.eq_ignore_ascii_case("true") || t.eq_ignore_ascii_case("else") {
-            return Ok(Condition {
-                any: vec![vec![]],
-                text: text.to_string(),
-            });
-        }
-        let mut any = Vec::new();
-        for disj in split_word(t, "or") {
-            let mut all = Vec::new();
-            for c in split_word(&disj, "and") {
-                all.push(parse_cmp(c.trim(), space)?);
-            }
-            any.push(all);
-        }
-        Ok(Condition {
-            any,
-            text: text.to_string(),
-        })
-    }
-
-    /// Whether the condition holds for the state `s`, its values read as they are (no [`View`]
-    /// applied; [`Compound::rule_for`] reads the state through the compound's view).
-    #[inline]
-    pub fn holds(&self, s: &[f64]) -> bool {
-        self.holds_by(|i| s[i])
-    }
-
-    /// Whether the condition holds for the state whose attribute `i` is `x(i)`.
-    #[inline]
-    pub fn holds_by(&self, x: impl Fn(usize) -> f64) -> bool {
-        self.any.iter().any(|all| all.iter().all(|c| c.holds(x(c.attr))))
-    }
-
-    /// The condition as written, before `&&` and `||` are read as `and` and `or`.
-    pub fn text(&self) -> &str {
-        &self.text
-    }
-}
-
-fn split_word(s: &str, word: &str) -> Vec<String> {
-    let mut parts = vec![String::new()];
-    for tok in s.split_whitespace() {
-        if tok.eq_ignore_ascii_case(word) {
-            parts.push(String::new());
-        } else {
-            let last = parts.last_mut().expect("non-empty");
-            if !last.is_empty() {
-                last.push(' ');
-            }
-            last.push_str(tok);
-        }
-    }
-    parts
-}
-
-fn parse_cmp(c: &str, space: &StateSpace) -> std::result::Result<Cmp, String> {
-    const OPS: [(&str, Op); 6] = [
-        ("==", Op::Eq),
-        ("!=", Op::Ne),
-        ("<=", Op::Le),
-        (">=", Op::Ge),
-        ("<", Op::Lt),
-        (">", Op::Gt),
-    ];
-    for (sym, op) in OPS {
-        if let Some((lhs, rhs)) = c.split_once(sym) {
-            let name = lhs.trim();
-            let attr = space.position(name).ok_or_else(|| {
-                format!(
-                    "`{name}` is not an attribute of `{}` ({})",
-                    space.name,
-                    space.names().join(", ")
-                )
-            })?;
-            let value: f64 = rhs
-                .trim()
-                .parse()
-                .map_err(|_| format!("`{}` in `{c}` is not a number", rhs.trim()))?;
-            if !value.is_finite() {
-                return Err(format!("`{c}` compares with a non-finite number"));
-            }
-            return Ok(Cmp { attr, op, value });
-        }
-    }
-    Err(format!("`{c}` is not a comparison like `sL == 1`"))
-}
+/// The paper's three compound rule sets (Section 5, Functions 1–3), as TOML.
+pub const RULES: [(&str, &str); 3] = [
+    ("wall-following", include_str!("../../../rules/wall-following.toml")),
+    (
+        "obstacle-avoidance",
+        include_str!("../../../rules/obstacle-avoidance.toml"),
+    ),
+    ("track-following", include_str!("../../../rules/track-following.toml")),
+];
 
 /// One rule as written.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -204,18 +84,6 @@ pub struct RulesSpec {
     pub rules: Vec<RuleSpec>,
 }
 
-/// A compiled rule.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Rule {
-    /// When the rule applies: a condition on the current state `S_t`.
-    pub condition: Condition,
-    /// The primitive reward paid while the rule applies: its goal type and goal, with the
-    /// attributes the goal leaves free out of the distance ([`Primitive::with_free`]).
-    pub reward: Primitive,
-    /// The goal's id, as the rules file names it.
-    pub goal_id: String,
-}
-
 /// An ordered list of rules: the first whose condition holds gives the reward.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Compound {
@@ -234,7 +102,7 @@ impl Compound {
     pub fn from_spec(spec: &RulesSpec, origin: &str, base: Option<&Path>, params: &RewardParams) -> Result<Self> {
         let mut catalogs = Vec::new();
         for (i, g) in spec.goals.iter().enumerate() {
-            let path = crate::resolve_path(base, g, builtin::is(Kind::Catalog, g));
+            let path = names::resolve_path(base, g, keys(&crate::learn::goal::CATALOGS).contains(&g.as_str()));
             let c = Catalog::load(&path).map_err(|e| {
                 e.within(
                     origin,
@@ -257,7 +125,7 @@ impl Compound {
                 origin,
                 "space",
                 format!("`{}` is not a known state space", spec.space),
-                format!("use {}", builtin::one_of(Kind::Space)),
+                format!("use {}", names::one_of_names(&keys(&crate::learn::space::SPACES))),
             )
         })?;
         params.validate(origin, space.len())?;
@@ -336,8 +204,8 @@ impl Compound {
             phi: params.phi,
             view: View::new(params.on, &space),
         };
-        // Load-time guarantee: every rule can fire and can reward (crate::rulecheck).
-        let report = crate::rulecheck::check(&compound, &space);
+        // Load-time guarantee: every rule can fire and can reward (crate::learn::reward::rulecheck).
+        let report = super::rulecheck::check(&compound.rules, compound.view.on(), &space);
         if let Some((i, why, fix)) = report.first_problem() {
             return Err(Error::invalid(origin, format!("rule[{i}]"), why, fix));
         }
@@ -346,11 +214,11 @@ impl Compound {
 
     /// Loads a built-in rule set by name, or a rules file.
     pub fn load(name_or_path: &str, params: &RewardParams) -> Result<Self> {
-        if let Some((text, origin)) = builtin::text(Kind::Rules, name_or_path) {
+        if let Some((text, origin)) = names::text(&RULES, Kind::Rules, name_or_path) {
             let spec = parse_rules(text, &origin)?;
             return Self::from_spec(&spec, &origin, None, params);
         }
-        if let Some(e) = builtin::misspelt(Kind::Rules, name_or_path) {
+        if let Some(e) = names::misspelt(Kind::Rules.noun(), name_or_path, &keys(&RULES)) {
             return Err(e);
         }
         let text = Error::read_config(name_or_path)?;
@@ -361,7 +229,7 @@ impl Compound {
     /// A rule set of already compiled rules over `space`, without a rules file: what the Python
     /// package builds for rules of one's own. `phi` is the reward when no rule holds and `on`
     /// says how conditions read the state. The same load-time check as [`Compound::from_spec`]
-    /// runs ([`crate::rulecheck`]): a rule that can never fire or never reward is refused, with
+    /// runs ([`crate::learn::reward::rulecheck`]): a rule that can never fire or never reward is refused, with
     /// `origin` and the rule's index in the error.
     pub fn from_rules(
         origin: &str,
@@ -377,7 +245,7 @@ impl Compound {
             phi,
             view: View::new(on, space),
         };
-        let report = crate::rulecheck::check(&compound, space);
+        let report = super::rulecheck::check(&compound.rules, compound.view.on(), space);
         if let Some((i, why, fix)) = report.first_problem() {
             return Err(Error::invalid(origin, format!("rule[{i}]"), why, fix));
         }
@@ -478,7 +346,7 @@ mod tests {
     #[test]
     fn the_papers_rule_sets_compile_and_the_first_matching_rule_wins() {
         let p = RewardParams::default();
-        for name in crate::builtin::names(crate::builtin::Kind::Rules) {
+        for name in crate::names::keys(&RULES) {
             let c = Compound::load(name, &p).unwrap();
             assert!(!c.rules.is_empty());
             // Every state has a rule: the last one is the catch-all.

@@ -19,12 +19,13 @@
 //! approached, and equal successive distances neither approach nor avoid.
 
 pub mod compound;
+pub mod rule;
 pub mod rulecheck;
 
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
-use crate::space::{change, Binning, StateSpace};
+use crate::learn::space::{change, Binning, StateSpace};
 
 /// How far a state (or event) is from a goal.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
@@ -106,10 +107,10 @@ impl Distance {
 
     /// `d(E, g)` over the attributes `idx`, components read through `prev(i)` and `cur(i)`.
     ///
-    /// The event is [`crate::space::change`], the crate's one definition of `E_t`. Angles are
+    /// The event is [`crate::learn::space::change`], the crate's one definition of `E_t`. Angles are
     /// wrapped only with [`Distance::AngleAware`]: with the other distances Equation 7's
     /// `E_t = S_t − S_{t−1}` is taken as printed, a turn across ±π being a change of about ±2π.
-    /// Goal generation wraps always (`crate::space` explains the difference, which is kept on
+    /// Goal generation wraps always (`crate::learn::space` explains the difference, which is kept on
     /// purpose: wrapping here would change the published results).
     #[inline]
     pub fn event_with(
@@ -167,7 +168,7 @@ pub enum RewardOn {
     /// The continuous state vector the robot perceives.
     StateVector,
     /// The learning state: every attribute replaced by its bin's representative (the bin centre,
-    /// [`crate::space::Binning::representative`]); events are differences of learning states.
+    /// [`crate::learn::space::Binning::representative`]); events are differences of learning states.
     #[default]
     LearningState,
 }
@@ -335,10 +336,10 @@ impl GoalType {
         }
     }
     /// The kind of goal this type takes: events for achievement, states for the others.
-    pub fn goal_kind(&self) -> crate::goal::GoalKind {
+    pub fn goal_kind(&self) -> crate::learn::goal::GoalKind {
         match self {
-            Self::Achievement => crate::goal::GoalKind::Event,
-            _ => crate::goal::GoalKind::State,
+            Self::Achievement => crate::learn::goal::GoalKind::Event,
+            _ => crate::learn::goal::GoalKind::State,
         }
     }
 
@@ -371,7 +372,7 @@ pub struct Outcome {
 /// Only [`evaluate`](Self::evaluate) is required. A reward whose value depends on the two states
 /// only through their learning-state indices may also offer a [`StateMemo`]
 /// ([`memo`](Self::memo)), so that a trial computes what depends on one state once per state
-/// seen instead of once per step ([`run_trial`](crate::trial::run_trial) does this whenever a
+/// seen instead of once per step ([`run_trial`](crate::learn::trial::run_trial) does this whenever a
 /// memo is offered); the result must be the very same [`Outcome`].
 pub trait RewardFunction: Sync {
     /// The reward for moving from `prev` to `cur`.
@@ -401,8 +402,8 @@ pub trait RewardFunction: Sync {
 /// Equations 4–6 reads each attribute as its bin's representative, so it is a function of the
 /// learning state: computed on the first visit, looked up afterwards (a trial of 25,000 steps
 /// visits ~3,000–4,000 of Section 4's 46,656 states). The caller names states by compact ids,
-/// numbered in order of first visit within the trial ([`run_trial`](crate::trial::run_trial)
-/// and [`run_walk`](crate::trial::run_walk) intern the space's dense indices), so a memo holds
+/// numbered in order of first visit within the trial ([`run_trial`](crate::learn::trial::run_trial)
+/// and [`run_walk`](crate::learn::trial::run_walk) intern the space's dense indices), so a memo holds
 /// one `f64` per state *visited* — a walk scored for a hundred rows keeps a hundred small memos,
 /// not a hundred tables of the whole space — and spaces of any size are memoised.
 /// Achievement (Equation 7) depends on the pair of states: a direct-mapped cache keyed by the
@@ -695,7 +696,7 @@ impl RewardFunction for Primitive {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::space::{Attribute, Binning};
+    use crate::learn::space::{Attribute, Binning};
 
     /// A one-attribute space: distances are plain |x − g|.
     fn line() -> StateSpace {
@@ -913,7 +914,7 @@ mod tests {
     fn the_state_memo_gives_the_very_outcomes_of_evaluate() {
         // A random walk in the small arena (walls, sensors and speeds all change), every goal
         // type on the learning state, with and without the memo: the same outcome at every step.
-        use crate::env::{ActionSet, Environment, EpuckEnv};
+        use crate::learn::env::{ActionSet, Environment, EpuckEnv};
         use goalrl_sim::{Arena, EpuckParams, Simulator};
         let space = StateSpace::section4();
         let sim = Simulator::new(Arena::preset("small-25cm").unwrap(), EpuckParams::default()).unwrap();

@@ -36,9 +36,9 @@
 //! condition mentions (finite domains: every value) covers every case. Past
 //! [`MAX_ENUMERATION`] points the check is skipped and the report says so.
 
-use crate::compound::{Compound, Condition, Op};
-use crate::reward::{AvoidanceMode, Distance, GoalType, Primitive, RewardOn};
-use crate::space::{Binning, StateSpace};
+use super::rule::{Cmp, Condition, Op, Rule};
+use crate::learn::reward::{AvoidanceMode, Distance, GoalType, Primitive, RewardOn};
+use crate::learn::space::{Binning, StateSpace};
 
 /// Most points the shadowing check enumerates.
 pub const MAX_ENUMERATION: u64 = 2_000_000;
@@ -113,7 +113,7 @@ fn admits(op: Op, x: f64, v: f64) -> bool {
 }
 
 /// The domain of attribute `i` narrowed by the comparisons of one conjunction.
-fn narrow(dom: &Dom, i: usize, conj: &[crate::compound::Cmp]) -> Dom {
+fn narrow(dom: &Dom, i: usize, conj: &[Cmp]) -> Dom {
     let cmps = conj.iter().filter(|c| c.attr == i);
     match dom {
         Dom::Finite(v) => {
@@ -196,7 +196,7 @@ type Terms = Vec<(usize, f64, f64)>;
 
 /// Per-attribute least and greatest terms of one primitive over one conjunction's admitted
 /// states, or `None` when the conjunction admits no state.
-fn terms(p: &Primitive, doms: &[Dom], conj: &[crate::compound::Cmp]) -> Option<Terms> {
+fn terms(p: &Primitive, doms: &[Dom], conj: &[Cmp]) -> Option<Terms> {
     let narrowed: Vec<Dom> = doms.iter().enumerate().map(|(i, d)| narrow(d, i, conj)).collect();
     if narrowed.iter().any(is_empty) {
         return None;
@@ -241,7 +241,7 @@ fn rewardable(
     let dist = &p.params.distance;
     let rho = p.params.rho;
     // (conjunction, its per-attribute terms) for the conjunctions that admit some state.
-    let per_conj: Vec<(&[crate::compound::Cmp], Terms)> = cond
+    let per_conj: Vec<(&[Cmp], Terms)> = cond
         .any
         .iter()
         .filter_map(|c| Some((c.as_slice(), terms(p, doms, c)?)))
@@ -338,11 +338,11 @@ fn candidates(dom: &Dom, i: usize, conds: &[&Condition]) -> Vec<f64> {
     }
 }
 
-/// Checks every rule of `c`, whose rules are written in `space`.
-pub fn check(c: &Compound, space: &StateSpace) -> RulesReport {
-    let on = c.view().on();
+/// Checks every rule of a compound reward (`rules`, in order, whose conditions read the state
+/// as `on` says), written in `space`.
+pub fn check(rules: &[Rule], on: RewardOn, space: &StateSpace) -> RulesReport {
     let doms: Vec<Dom> = space.attributes.iter().map(|a| domain(a.binning, on)).collect();
-    let conds: Vec<&Condition> = c.rules.iter().map(|r| &r.condition).collect();
+    let conds: Vec<&Condition> = rules.iter().map(|r| &r.condition).collect();
     // Attributes some condition mentions; the others do not change any truth value.
     let mut mentioned: Vec<usize> = conds
         .iter()
@@ -353,7 +353,7 @@ pub fn check(c: &Compound, space: &StateSpace) -> RulesReport {
     let cand: Vec<Vec<f64>> = mentioned.iter().map(|&i| candidates(&doms[i], i, &conds)).collect();
     let total = cand.iter().fold(1u64, |n, v| n.saturating_mul(v.len() as u64));
     let fires: Vec<Option<bool>> = if total <= MAX_ENUMERATION {
-        let mut fires = vec![false; c.rules.len()];
+        let mut fires = vec![false; rules.len()];
         let mut point = vec![0.0; space.len()];
         let mut digits = vec![0usize; mentioned.len()];
         for _ in 0..total {
@@ -374,10 +374,9 @@ pub fn check(c: &Compound, space: &StateSpace) -> RulesReport {
         }
         fires.into_iter().map(Some).collect()
     } else {
-        vec![None; c.rules.len()]
+        vec![None; rules.len()]
     };
-    let rules = c
-        .rules
+    let checks = rules
         .iter()
         .enumerate()
         .map(|(index, r)| {
@@ -390,15 +389,15 @@ pub fn check(c: &Compound, space: &StateSpace) -> RulesReport {
             }
         })
         .collect();
-    RulesReport { rules }
+    RulesReport { rules: checks }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::builtin::RULES as BUILTIN_RULES;
-    use crate::compound::parse_rules;
-    use crate::reward::RewardParams;
+    use crate::learn::reward::compound::parse_rules;
+    use crate::learn::reward::compound::{Compound, RULES as BUILTIN_RULES};
+    use crate::learn::reward::RewardParams;
 
     fn compile(text: &str, params: &RewardParams) -> crate::error::Result<Compound> {
         let spec = parse_rules(text, "mine.toml").unwrap();
@@ -453,7 +452,7 @@ mod tests {
             };
             for (name, _) in BUILTIN_RULES {
                 let c = Compound::load(name, &params).unwrap();
-                let report = check(&c, &StateSpace::section5());
+                let report = check(&c.rules, c.view().on(), &StateSpace::section5());
                 for r in &report.rules {
                     assert_eq!(r.fires, Some(true), "{name} rule[{}]", r.index);
                     assert!(
@@ -547,7 +546,7 @@ mod tests {
                 ..Default::default()
             };
             let c = compile(&ok, &params).unwrap();
-            let r = check(&c, &StateSpace::section4());
+            let r = check(&c.rules, c.view().on(), &StateSpace::section4());
             assert_eq!(r.rules[0].fires, Some(true));
             assert_eq!(r.rules[1].fires, Some(true), "`true` still takes wR <= 2");
         }

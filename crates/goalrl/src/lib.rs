@@ -60,8 +60,10 @@ pub use rng::Rng;
 pub use names::resolve_path;
 
 /// The short paths of earlier versions (`goalrl::reward` for `goalrl::learn::reward`), kept for
-/// one release so that code written against them still builds, with a warning naming the path
-/// to use instead. Nothing in this workspace uses them.
+/// one release so that code written against them still builds. Importing one (`use
+/// goalrl::reward;`) warns with the path to use instead; a full path through one
+/// (`goalrl::reward::Primitive`) builds without a warning (rustc checks the item, not the
+/// modules on its path), so CHANGELOG.md lists every move. Nothing in this workspace uses them.
 macro_rules! moved {
     ($($name:ident => $($path:ident)::+, $note:literal;)*) => {$(
         #[deprecated(note = $note)]

@@ -22,8 +22,9 @@ use crate::errors::{config, OrPy};
 pub fn from_py<T: DeserializeOwned>(what: &str, obj: &Bound<'_, PyAny>) -> PyResult<T> {
     pythonize::depythonize(obj).map_err(|e| {
         let msg = e.to_string();
-        // pythonize reads None as serde's unit; no field of the core's types takes it.
-        if msg.contains("unit") || msg.contains("None") {
+        // pythonize reads None as serde's unit ("invalid type: unit value"); no field of the
+        // core's types takes it.
+        if msg.contains("unit value") {
             config(format!(
                 "{what}: has a None value where a number, text, list or dict belongs; fix: leave the key out for its default"
             ))
@@ -55,7 +56,7 @@ pub fn preset_or<T: DeserializeOwned>(
 pub fn toml_text(origin: &str, obj: &Bound<'_, PyAny>) -> PyResult<String> {
     let v: toml::Table = pythonize::depythonize(obj).map_err(|e| {
         let msg = e.to_string();
-        if msg.contains("unit") || msg.contains("None") {
+        if msg.contains("unit value") {
             config(format!(
                 "{origin}: has a None value, and a TOML file has no null; fix: leave such keys out"
             ))

@@ -268,6 +268,15 @@ def test_an_unknown_field_names_the_closest_and_lists_them_all(call, problem, su
     assert "…" not in m, "the list is not cut"
 
 
+def test_none_in_a_dict_is_named_as_none_and_a_field_called_unit_is_just_unknown():
+    with pytest.raises(goalrl.ConfigError, match="motor: has a None value .*fix: leave the key out"):
+        goalrl.EpuckEnv(motor={"kind": "first-order", "tau": None})
+    with pytest.raises(goalrl.ConfigError, match="<dict>: has a None value, and a TOML file has no null"):
+        goalrl.run({"id": "x", "trials": None})
+    with pytest.raises(goalrl.ConfigError, match="space: unknown field `unit`; fix: "):
+        goalrl.EpuckEnv(space={"name": "x", "unit": 1, "attributes": []})
+
+
 def test_messages_show_plain_numbers_not_numpy_reprs():
     with pytest.raises(goalrl.ConfigError) as e:
         goalrl.GoalTypeReward(gym.make("CartPole-v1"), "maintenance", goal=[0.0], components=np.array([7]))

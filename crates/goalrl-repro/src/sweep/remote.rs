@@ -70,22 +70,23 @@ pub fn accept(sweep: &Sweep, journal: &Journal, lines: &[u8]) -> Result<Accepted
         let record = match decode(line) {
             Line::Record(r) => r,
             Line::Corrupt | Line::Unreadable => {
-                return Err(Error::parameter(
-                    "worker",
-                    "a batch's trial came back damaged (its checksum or format does not hold)",
-                    "run the sweep again: it resumes, and the batch is run again",
-                ))
+                return Err(Error::Parse {
+                    origin: "a worker's batch".to_string(),
+                    message: "a trial came back damaged (its checksum or format does not hold); fix: run the sweep \
+                              again: it resumes, and the batch is run again"
+                        .to_string(),
+                })
             }
         };
         if !sweep.owns(&record) {
-            return Err(Error::parameter(
-                "worker",
-                format!(
-                    "a worker returned trial {:?} of row {} of {} with settings this sweep does not have",
+            return Err(Error::Parse {
+                origin: "a worker's batch".to_string(),
+                message: format!(
+                    "a worker returned trial {:?} of row {} of {} with settings this sweep does not have; fix: run \
+                     every worker with the same goalrl build and the same files as the driver",
                     record.trial, record.row, record.experiment
                 ),
-                "run every worker with the same goalrl build and the same files as the driver",
-            ));
+            });
         }
         if journal.put_new(&record)? {
             done.new += 1;

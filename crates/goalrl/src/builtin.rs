@@ -63,11 +63,6 @@ pub fn misspelt(kind: Kind, name: &str) -> Option<crate::Error> {
     crate::names::misspelt(kind.noun(), name, &names(kind))
 }
 
-/// [`misspelt`] over any list of built-in names (the reproduction's experiment ids).
-pub fn misspelt_among(noun: &str, name: &str, builtins: &[&str]) -> Option<crate::Error> {
-    crate::names::misspelt(noun, name, builtins)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

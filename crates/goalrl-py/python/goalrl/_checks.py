@@ -105,16 +105,22 @@ def goals(g: Any, name: str, rows: int, low: np.ndarray, high: np.ndarray) -> np
     if v.shape != (rows, d):
         raise ConfigError(f"{name}: has shape {v.shape} but achieved_goal has {rows} rows; fix: give ({rows}, {d}), "
                           f"or ({d},) for one goal for all")
-    bad = np.argwhere(~np.isfinite(v))
-    if len(bad):
-        r, c = (int(x) for x in bad[0])
-        raise ConfigError(f"{name}[{r}]: value {c} is {plain(v[r, c])}; fix: give finite numbers")
+    finite_rows(v, name)
     out = np.argwhere((v < low - 1e-9) | (v > high + 1e-9))
     if len(out):
         r, c = (int(x) for x in out[0])
         raise ConfigError(f"{name}[{r}]: value {c} is {plain(v[r, c])}, outside the goal space's "
                           f"[{plain(low[c])}, {plain(high[c])}]; fix: give goals within the bounds")
     return np.ascontiguousarray(v)
+
+
+def finite_rows(a: np.ndarray, name: str) -> None:
+    """Every value of the ``(B, d)`` array ``a`` is finite; else the first that is not, by row and
+    column."""
+    bad = np.argwhere(~np.isfinite(a))
+    if len(bad):
+        r, c = (int(x) for x in bad[0])
+        raise ConfigError(f"{name}[{r}]: value {c} is {plain(a[r, c])}; fix: give finite numbers")
 
 
 def batch(x: Any, name: str, dim: int) -> np.ndarray:

@@ -309,9 +309,7 @@ class EpuckGoalEnv(EpuckEnv):
         d = self._desired.shape[0]
         single = np.ndim(achieved_goal) == 1
         a2 = _checks.batch(achieved_goal, "achieved_goal", d)
-        if not np.isfinite(a2).all():
-            r, c = (int(x) for x in np.argwhere(~np.isfinite(a2))[0])
-            raise ConfigError(f"achieved_goal[{r}]: value {c} is {plain(a2[r, c])}; fix: give finite numbers")
+        _checks.finite_rows(a2, "achieved_goal")
         if single and np.ndim(desired_goal) == 2:
             raise ConfigError(f"desired_goal: has shape {np.shape(desired_goal)} for one achieved goal; fix: give "
                               f"({d},), or achieved goals of shape ({np.shape(desired_goal)[0]}, {d})")

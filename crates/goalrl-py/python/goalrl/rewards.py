@@ -70,10 +70,6 @@ def _vec(x: Any, name: str, dim: Optional[int] = None) -> np.ndarray:
 _mat = _checks.batch
 
 
-def _rows(**arrays: Any) -> None:
-    _checks.same_rows(**arrays)
-
-
 class RewardFunction:
     """A reward over vectors of length :attr:`dim`; see the module's documentation."""
 
@@ -113,7 +109,7 @@ class RewardFunction:
     def batch_outcomes(self, prev: Any, cur: Any) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
         """``(rewards, successes, within)`` of ``B`` transitions, each ``(B,)``."""
         p, c = _mat(prev, "prev", self.dim), _mat(cur, "cur", self.dim)
-        _rows(prev=p, cur=c)
+        _checks.same_rows(prev=p, cur=c)
         return self._core.evaluate_batch(p, c)
 
     def __repr__(self) -> str:
@@ -191,7 +187,7 @@ class Primitive(RewardFunction):
         """The events ``E = S_t - S_{t-1}`` of ``B`` transitions as the reward reads them (on its
         learning state or state vector), ``(B, d)``: achievement's achieved goals."""
         p, c = _mat(prev, "prev", self.dim), _mat(cur, "cur", self.dim)
-        _rows(prev=p, cur=c)
+        _checks.same_rows(prev=p, cur=c)
         return self._core.events(p, c)
 
     def relabelled(self, prev: Any, cur: Any, goals: Any) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -199,10 +195,8 @@ class Primitive(RewardFunction):
         ``goals[i]`` instead of :attr:`goal` (hindsight relabelling)."""
         d = self.dim
         p, c, g = _mat(prev, "prev", d), _mat(cur, "cur", d), _mat(goals, "goals", d)
-        _rows(prev=p, cur=c, goals=g)
-        if not np.isfinite(g).all():
-            r, col = (int(x) for x in np.argwhere(~np.isfinite(g))[0])
-            raise ConfigError(f"goals[{r}]: value {col} is {plain(g[r, col])}; fix: give finite numbers")
+        _checks.same_rows(prev=p, cur=c, goals=g)
+        _checks.finite_rows(g, "goals")
         return self._core.evaluate_goals(p, c, g)
 
 

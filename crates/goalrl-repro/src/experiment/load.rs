@@ -50,7 +50,7 @@ impl Experiment {
             return Self::from_toml(text, &origin, None);
         }
         let ids = crate::builtin::experiment_ids();
-        if let Some(e) = goalrl::builtin::misspelt_among("experiment", name_or_path, &ids) {
+        if let Some(e) = goalrl::names::misspelt("experiment", name_or_path, &ids) {
             return Err(e);
         }
         let text = goalrl_sim::input::read_config(Path::new(name_or_path)).map_err(|e| Error::Io {

@@ -19,21 +19,19 @@
 //! deterministic). Arrays are reserved up front, so a trial does not allocate per step for
 //! spaces up to [`DENSE_LIMIT`] states. Q-values are `f32`: rewards are ±1 and values stay
 //! within ±1/(1−γ), far inside its precision, and half the cache footprint of `f64`.
+//!
+//! The model, its planning sample and the chunked planner live in `learn::model` (private)
+//! and are the all-goal learner's too; this file is what makes them Dyna-Q: the model stores
+//! the reward itself, and the agent holds one Q-table.
 
 use rand::RngExt;
 use serde::{Deserialize, Serialize};
-use std::collections::HashMap;
 
 use crate::error::{Error, Result};
-use crate::rng::{below, lemire, Rng};
+use crate::learn::model::{backup, greedy, td_target, Entry, Model, TERMINAL};
+use crate::rng::Rng;
 
-/// Largest state count mapped through a dense index table (else a hash map).
-pub const DENSE_LIMIT: u64 = 1 << 24;
-
-/// Marks a model entry whose next state is terminal.
-const TERMINAL: u32 = u32::MAX;
-/// Marks a model entry never filled.
-const UNSEEN: u32 = u32::MAX - 1;
+pub use crate::learn::model::{Planning, DENSE_LIMIT};
 
 /// The exploration rate over a trial.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -92,17 +90,6 @@ impl Epsilon {
             ))
         }
     }
-}
-
-/// How planning picks the `(S, A)` to replay.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "kebab-case")]
-pub enum Planning {
-    /// A previously observed state uniformly, then an action previously taken in it (the book).
-    #[default]
-    Book,
-    /// Uniformly over previously observed `(S, A)` pairs.
-    UniformPairs,
 }
 
 /// Dyna-Q's parameters.
@@ -171,185 +158,21 @@ impl DynaQParams {
     }
 }
 
-/// The model's entry for one `(state, action)`: last reward and next state.
-#[derive(Debug, Clone, Copy)]
-struct Entry {
-    reward: f32,
-    next: u32,
-}
-
-/// A state in which at least one action was taken, with the mask of those actions.
-///
-/// `base` (`id · A`, the state's first entry) and `count` (the mask's population) are kept
-/// beside the mask, so that a planning sample reads one 16-byte record and no lookup table or
-/// multiply stands between drawing the state and loading its entry.
-#[derive(Debug, Clone, Copy)]
-struct Observed {
-    mask: u64,
-    base: u32,
-    count: u32,
-}
-
-/// Compact ids of the states seen, numbered in order of first sight (shared by [`DynaQ`] and
-/// the all-goal learner). Spaces of at most [`DENSE_LIMIT`] states get a dense table, so that
-/// the hot path — a seen state — is one load; larger spaces a hash map. In the dense table
-/// `u32::MAX` marks a state not seen yet: a packed `Option<u32>` (4 bytes a state instead of 8),
-/// never visible outside this type.
-#[derive(Debug, Clone)]
-pub(crate) enum StateIds {
-    Dense(Vec<u32>),
-    Sparse(HashMap<u64, u32>),
-}
-
-impl StateIds {
-    /// An empty map for a space of `num_states` states.
-    pub(crate) fn new(num_states: u64) -> Self {
-        if num_states <= DENSE_LIMIT {
-            StateIds::Dense(vec![u32::MAX; num_states as usize])
-        } else {
-            StateIds::Sparse(HashMap::new())
-        }
-    }
-
-    /// Forgets every state.
-    pub(crate) fn clear(&mut self) {
-        match self {
-            StateIds::Dense(v) => v.fill(u32::MAX),
-            StateIds::Sparse(m) => m.clear(),
-        }
-    }
-
-    /// The id of `s` when the table is dense and `s` was seen: the hot path.
-    #[inline(always)]
-    pub(crate) fn dense_hit(&self, s: u64) -> Option<u32> {
-        match self {
-            StateIds::Dense(v) => Some(v[s as usize]).filter(|&id| id != u32::MAX),
-            StateIds::Sparse(_) => None,
-        }
-    }
-
-    /// The id of `s`, if seen.
-    pub(crate) fn get(&self, s: u64) -> Option<u32> {
-        let id = match self {
-            StateIds::Dense(v) => *v.get(s as usize)?,
-            StateIds::Sparse(m) => *m.get(&s)?,
-        };
-        (id != u32::MAX).then_some(id)
-    }
-
-    /// The id of `s`, giving it `fresh` when unseen; whether it was new.
-    pub(crate) fn get_or_insert(&mut self, s: u64, fresh: u32) -> (u32, bool) {
-        let slot = match self {
-            StateIds::Dense(v) => &mut v[s as usize],
-            StateIds::Sparse(m) => m.entry(s).or_insert(u32::MAX),
-        };
-        if *slot != u32::MAX {
-            return (*slot, false);
-        }
-        *slot = fresh;
-        (fresh, true)
-    }
-
-    /// Bytes in use (`len`) or reserved (`capacity`).
-    pub(crate) fn bytes(&self, capacity: bool) -> usize {
-        match self {
-            StateIds::Dense(v) => (if capacity { v.capacity() } else { v.len() }) * 4,
-            StateIds::Sparse(m) => (if capacity { m.capacity() } else { m.len() }) * 16,
-        }
-    }
-}
-
-/// `max` of a row of Q-values (see [`DynaQ::max_q`]).
-#[inline(always)]
-pub(crate) fn max_row(row: &[f32]) -> f32 {
-    #[inline(always)]
-    fn mx(x: f32, y: f32) -> f32 {
-        if y > x {
-            y
-        } else {
-            x
-        }
-    }
-    match row {
-        [q0, q1, q2, q3, q4] => mx(mx(mx(*q0, *q1), mx(*q2, *q3)), *q4),
-        [q0, q1, q2] => mx(mx(*q0, *q1), *q2),
-        _ => row[1..].iter().fold(row[0], |m, &v| mx(m, v)),
-    }
-}
-
-/// The greedy action of a row holding NaN, where [`max_row`]'s comparisons find no maximum in
-/// the row: the first largest of the numbers, or action 0 when none is a number. Validation
-/// keeps Q-values finite (`goalrl_repro::validate::limits`, [`crate::input::MAX_REWARD`]), so this is never reached by a valid
-/// experiment; it keeps any other input from a panic. Out of line, so the hot path is unchanged.
-#[cold]
-#[inline(never)]
-pub(crate) fn greedy_nan(row: &[f32]) -> usize {
-    let mut best: Option<(usize, f32)> = None;
-    for (i, &q) in row.iter().enumerate() {
-        if !q.is_nan() && best.is_none_or(|(_, b)| q > b) {
-            best = Some((i, q));
-        }
-    }
-    best.map_or(0, |(i, _)| i)
-}
-
-/// The `k`-th set bit of `mask`.
-pub(crate) fn nth_set_bit(mask: u64, k: u32) -> usize {
-    let mut seen = 0;
-    for a in 0..64 {
-        if mask >> a & 1 == 1 {
-            if seen == k {
-                return a;
-            }
-            seen += 1;
-        }
-    }
-    unreachable!("k < popcount")
-}
-
-/// For an 8-bit mask: the positions of its set bits `[0..count]`, and its count at `[8]`.
-/// Replaces a bit loop in the planning sample (measured in `docs/PERFORMANCE.md`).
-pub(crate) const NTH_BIT: [[u8; 9]; 256] = {
-    let mut t = [[0u8; 9]; 256];
-    let mut m = 0;
-    while m < 256 {
-        let mut c = 0;
-        let mut b = 0;
-        while b < 8 {
-            if m >> b & 1 == 1 {
-                t[m][c] = b as u8;
-                c += 1;
-            }
-            b += 1;
-        }
-        t[m][8] = c as u8;
-        m += 1;
-    }
-    t
-};
-
 /// A Dyna-Q agent over `num_states` discrete states and `num_actions` actions (at most 64).
 #[derive(Debug, Clone)]
 pub struct DynaQ {
     params: DynaQParams,
     num_actions: usize,
-    map: StateIds,
     /// Q-values, `[id * A + a]`: kept apart from the model so that the table the `max` reads
     /// stays small (20 bytes a state for 5 actions; a trial's few thousand states fit in L1).
     q: Vec<f32>,
-    /// Model, `[id * A + a]`; the next state is TERMINAL or UNSEEN when so.
-    entries: Vec<Entry>,
-    /// Per state id: its position in `observed`, or `u32::MAX`.
-    slot: Vec<u32>,
-    /// States with at least one action taken, in order of first visit, with their action masks.
-    observed: Vec<Observed>,
-    /// Observed `(id * A + a)` pairs, for [`Planning::UniformPairs`].
-    pairs: Vec<u32>,
+    /// `Model(S, A) ← (R, S')` and the observed states planning samples from.
+    model: Model<f32>,
     updates: u64,
 }
 
 impl DynaQ {
-    /// A fresh agent for `num_states` states and `num_actions` actions (at most 32).
+    /// A fresh agent for `num_states` states and `num_actions` actions (at most 64).
     pub fn new(params: DynaQParams, num_states: u64, num_actions: usize) -> Result<Self> {
         params.validate("learner")?;
         if num_actions == 0 || num_actions > 64 {
@@ -360,17 +183,12 @@ impl DynaQ {
                 "use between 1 and 64 actions",
             ));
         }
-        let map = StateIds::new(num_states);
         let reserve = num_states.min(1 << 16) as usize;
         Ok(Self {
             params,
             num_actions,
-            map,
             q: Vec::with_capacity(reserve * num_actions),
-            entries: Vec::with_capacity(reserve * num_actions),
-            slot: Vec::with_capacity(reserve),
-            observed: Vec::with_capacity(reserve),
-            pairs: Vec::with_capacity(reserve * num_actions),
+            model: Model::new(params.planning, num_states, num_actions, reserve),
             updates: 0,
         })
     }
@@ -382,119 +200,49 @@ impl DynaQ {
 
     /// Forgets everything (a fresh Q-table and model), keeping the memory.
     pub fn reset(&mut self) {
-        self.map.clear();
         self.q.clear();
-        self.entries.clear();
-        self.slot.clear();
-        self.observed.clear();
-        self.pairs.clear();
+        self.model.clear();
         self.updates = 0;
     }
 
-    /// The compact id of state `s`, interning it on first sight. The hot path (a seen state in
-    /// a dense table) is one load; interning, and every lookup of a sparse table, is kept out of
-    /// line.
+    /// The compact id of state `s`, interning it (and its row of initial values) on first sight.
     #[inline(always)]
     fn id(&mut self, s: u64) -> u32 {
-        match self.map.dense_hit(s) {
-            Some(id) => id,
-            None => self.intern(s),
-        }
+        self.model.id(s, || {
+            self.q
+                .extend(std::iter::repeat_n(self.params.q_init as f32, self.num_actions))
+        })
     }
 
-    #[cold]
-    #[inline(never)]
-    fn intern(&mut self, s: u64) -> u32 {
-        let (fresh, new) = self.map.get_or_insert(s, self.slot.len() as u32);
-        if !new {
-            return fresh;
-        }
-        let e = Entry {
-            reward: 0.0,
-            next: UNSEEN,
-        };
-        self.entries.extend(std::iter::repeat_n(e, self.num_actions));
-        self.q
-            .extend(std::iter::repeat_n(self.params.q_init as f32, self.num_actions));
-        self.slot.push(u32::MAX);
-        fresh
-    }
-
-    fn lookup(&self, s: u64) -> Option<u32> {
-        self.map.get(s)
-    }
-
-    /// `max_a Q(id, a)`.
-    ///
-    /// Q-values are never NaN (parameters and rewards are checked finite and within what `f32`
-    /// holds), so a plain `>` comparison does (a row holding NaN anyway is handled by
-    /// [`greedy_nan`]); for the paper's 5- and 3-action sets a fixed-size tree of comparisons
-    /// replaces the serial fold. Measured with `cargo bench -p goalrl --bench learn`: the
-    /// NaN-aware `f32::max` fold took ~45% of a trial's time; this brings the whole trial from
-    /// 1.17 M to the figure in `docs/PERFORMANCE.md`.
-    #[inline]
-    fn max_q(&self, id: u32) -> f32 {
+    /// State id `id`'s row of Q-values.
+    #[inline(always)]
+    fn row(&self, id: u32) -> &[f32] {
         let a = self.num_actions;
-        max_row(&self.q[id as usize * a..id as usize * a + a])
+        &self.q[id as usize * a..id as usize * a + a]
     }
 
-    /// The greedy action in `s`, ties broken at random.
-    #[inline]
-    fn greedy(&self, id: u32, rng: &mut Rng) -> usize {
-        let a = self.num_actions;
-        let row = &self.q[id as usize * a..id as usize * a + a];
-        let best = self.max_q(id);
-        let ties = row.iter().filter(|&&q| q == best).count();
-        if ties == 0 {
-            return greedy_nan(row);
-        }
-        let mut k = if ties > 1 { rng.random_range(0..ties) } else { 0 };
-        for (i, &q) in row.iter().enumerate() {
-            if q == best {
-                if k == 0 {
-                    return i;
-                }
-                k -= 1;
-            }
-        }
-        unreachable!("ties > 0: the maximum is in the row")
-    }
-
-    /// ε-greedy action in state `s`.
+    /// ε-greedy action in state `s`, ties in the argmax broken at random.
     #[inline]
     pub fn act(&mut self, s: u64, epsilon: f64, rng: &mut Rng) -> usize {
         let id = self.id(s);
         if epsilon > 0.0 && rng.random::<f64>() < epsilon {
             rng.random_range(0..self.num_actions)
         } else {
-            self.greedy(id, rng)
+            greedy(self.row(id), rng)
         }
     }
 
     /// The greedy action in `s` (ties at random), without exploring.
     pub fn best_action(&mut self, s: u64, rng: &mut Rng) -> usize {
         let id = self.id(s);
-        self.greedy(id, rng)
+        greedy(self.row(id), rng)
     }
 
     /// `Q(s, a)`, or the initial value for a state never seen.
     pub fn q(&self, s: u64, a: usize) -> f64 {
-        self.lookup(s).map_or(self.params.q_init, |id| {
+        self.model.lookup(s).map_or(self.params.q_init, |id| {
             self.q[id as usize * self.num_actions + a] as f64
         })
-    }
-
-    /// One Q-learning update of entry `k = id * A + a` toward `r + γ max Q(next)`.
-    #[inline]
-    fn update(&mut self, k: usize, r: f32, next: u32) {
-        let boot = if next == TERMINAL {
-            0.0
-        } else {
-            self.params.gamma as f32 * self.max_q(next)
-        };
-        let q = &mut self.q[k];
-        *q += self.params.alpha as f32 * (r + boot - *q);
-        self.updates += 1;
     }
 
     /// Learns from the real step `(s, a, r, s2)`: a Q-learning update, the model update, then
@@ -503,45 +251,27 @@ impl DynaQ {
     pub fn learn(&mut self, s: u64, a: usize, r: f64, s2: u64, terminal: bool, rng: &mut Rng) {
         let i = self.id(s);
         let j = if terminal { TERMINAL } else { self.id(s2) };
-        let k = i as usize * self.num_actions + a;
+        let na = self.num_actions;
+        let k = i as usize * na + a;
         let r = r as f32;
+        let (alpha, gamma) = (self.params.alpha as f32, self.params.gamma as f32);
 
         // (1) Direct RL: S&B Eq. 6.8.
-        self.update(k, r, j);
+        let target = td_target(r, j, &self.q, na, gamma);
+        backup(&mut self.q[k], alpha, target);
+        self.updates += 1;
 
         // (2) Model learning: Model(S, A) ← (R, S'), last seen.
-        self.entries[k].next = j;
-        self.entries[k].reward = r;
-        let slot = self.slot[i as usize];
-        if slot == u32::MAX {
-            self.slot[i as usize] = self.observed.len() as u32;
-            self.observed.push(Observed {
-                mask: 1 << a,
-                base: i * self.num_actions as u32,
-                count: 1,
-            });
-            self.pairs.push(k as u32);
-        } else {
-            let o = &mut self.observed[slot as usize];
-            if o.mask & (1 << a) == 0 {
-                o.mask |= 1 << a;
-                o.count += 1;
-                self.pairs.push(k as u32);
-            }
-        }
+        self.model.record(i, a, Entry { payload: r, next: j });
 
-        // (3) Planning: n simulated updates from the model. The samples are drawn first, in
-        // chunks, then replayed: the model's (R, S') and the observed states do not change
-        // during planning and the updates draw no random numbers, so this is the same sequence
-        // of updates as drawing one and updating one — but the loads of independent samples can
-        // overlap in the processor instead of waiting for each other (measured: ~1.6× faster).
-        // `tests/integration/planner_oracle.rs` checks the claim against a planner that draws one sample and
-        // updates one, Q-table bit for bit.
+        // (3) Planning: n simulated updates from the model, drawn and replayed in chunks by the
+        // planner both learners share (`learn::model`; `tests/integration/planner_oracle.rs`
+        // checks it against one sample drawn and applied at a time, bit for bit). The paper's
+        // action sets get loops compiled for their size (row strides and `max` become
+        // constants; measured in docs/PERFORMANCE.md); any other size runs the same code with a
+        // run-time stride.
         let n = self.params.planning_steps as usize;
-        // The paper's action sets get loops compiled for their size (row strides and `max`
-        // become constants; measured in docs/PERFORMANCE.md); any other size runs the same code
-        // with a run-time stride.
-        match self.num_actions {
+        match na {
             5 => self.plan::<5>(n, rng),
             3 => self.plan::<3>(n, rng),
             _ => self.plan::<0>(n, rng),
@@ -553,68 +283,14 @@ impl DynaQ {
     fn plan<const NA: usize>(&mut self, n: usize, rng: &mut Rng) {
         let (alpha, gamma) = (self.params.alpha as f32, self.params.gamma as f32);
         let na = if NA > 0 { NA } else { self.num_actions };
-        let mut buf = [0u32; 32];
-        let mut done = 0;
-        // A local copy of the generator's state stays in registers; through `&mut` it would be
-        // stored to memory after every draw.
-        let mut local = rng.clone();
-        while done < n {
-            let m = (n - done).min(buf.len());
-            for b in &mut buf[..m] {
-                *b = self.sample_n::<NA>(&mut local) as u32;
-            }
-            // Locals instead of `self.` fields: the compiler cannot otherwise keep α, γ and the
-            // slices in registers across the stores into `q`.
-            let (q, entries) = (&mut self.q[..], &self.entries[..]);
-            for &k in &buf[..m] {
-                let Entry { reward: r, next } = entries[k as usize];
-                let boot = if next == TERMINAL {
-                    0.0
-                } else {
-                    gamma * max_row(&q[next as usize * na..next as usize * na + na])
-                };
-                let v = &mut q[k as usize];
-                *v += alpha * (r + boot - *v);
-            }
-            done += m;
-        }
-        *rng = local;
+        let target = |e: Entry<f32>, q: &[f32]| td_target(e.payload, e.next, q, na, gamma);
+        self.model.plan::<NA>(&mut self.q, n, alpha, target, rng);
         self.updates += n as u64;
-    }
-
-    /// A previously observed `(S, A)` entry, as [`Planning`] says.
-    #[inline(always)]
-    fn sample_n<const NA: usize>(&self, rng: &mut Rng) -> usize {
-        let na = if NA > 0 { NA } else { self.num_actions };
-        match self.params.planning {
-            Planning::Book => {
-                // One 64-bit draw serves both picks (the state from the high half, the action
-                // from the low half), each by Lemire's multiply-shift with its rejection test;
-                // the rare rejected half falls back to a fresh draw.
-                let x = rand::Rng::next_u64(rng);
-                let len = self.observed.len() as u32;
-                let si = lemire((x >> 32) as u32, len).unwrap_or_else(|| below(rng, len));
-                let Observed { mask, base, count } = self.observed[si as usize];
-                let chosen = if na <= 8 {
-                    let pick = if count > 1 {
-                        lemire(x as u32, count).unwrap_or_else(|| below(rng, count))
-                    } else {
-                        0
-                    };
-                    NTH_BIT[mask as u8 as usize][pick as usize] as usize
-                } else {
-                    let pick = if count > 1 { below(rng, count) } else { 0 };
-                    nth_set_bit(mask, pick)
-                };
-                base as usize + chosen
-            }
-            Planning::UniformPairs => self.pairs[below(rng, self.pairs.len() as u32) as usize] as usize,
-        }
     }
 
     /// Number of distinct states seen so far.
     pub fn states_seen(&self) -> usize {
-        self.slot.len()
+        self.model.states_seen()
     }
 
     /// Number of Q-value updates so far (real and planning).
@@ -630,8 +306,6 @@ mod tests {
     #[test]
     fn a_row_holding_nan_still_gives_an_action() {
         // Before: `greedy` found no action equal to the NaN maximum and panicked.
-        assert_eq!(greedy_nan(&[f32::NAN, 1.0, 3.0, f32::NAN, 2.0]), 2);
-        assert_eq!(greedy_nan(&[f32::NAN; 5]), 0);
         let mut agent = DynaQ::new(DynaQParams::default(), 10, 5).unwrap();
         let mut rng = crate::rng::rng(1);
         let id = agent.id(3);

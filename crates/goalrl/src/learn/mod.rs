@@ -8,7 +8,8 @@
 //! - [`goal`] — goals and catalogs: the target a reward is computed against (Tables 1 and 4);
 //! - [`reward`] — distances, the four goal-type rewards (Equations 4–7) and compound if-then
 //!   rules ([`reward::compound`], checked by [`reward::rulecheck`]);
-//! - [`agent`], [`dynaq`] — the [`Agent`] trait and tabular Dyna-Q;
+//! - [`agent`], [`dynaq`] — the [`Agent`] trait and tabular Dyna-Q, whose model and chunked
+//!   planner (`model`, private) the all-goal learner shares;
 //! - [`trial`] — one non-episodic trial, CleanRL-style, top to bottom;
 //! - [`metrics`] — M1–M7 over a trial's rewards;
 //! - [`allgoal`] — beyond the paper (its Section 6.2): every goal of a catalog learned from
@@ -25,6 +26,7 @@ pub mod dynaq;
 pub mod env;
 pub mod goal;
 pub mod metrics;
+mod model;
 pub mod reward;
 pub mod space;
 pub mod trial;

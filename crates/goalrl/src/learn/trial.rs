@@ -128,14 +128,14 @@ where
 /// Compact ids of a trial's learning states (first visit first), for the reward memos: a memo
 /// then holds one value per state visited. Nothing is interned when no memo is used.
 struct Ids {
-    map: Option<crate::learn::dynaq::StateIds>,
+    map: Option<crate::learn::model::StateIds>,
     next: u32,
 }
 
 impl Ids {
     fn new(space: &crate::learn::space::StateSpace, used: bool) -> Self {
         Ids {
-            map: used.then(|| crate::learn::dynaq::StateIds::new(space.num_states())),
+            map: used.then(|| crate::learn::model::StateIds::new(space.num_states())),
             next: 0,
         }
     }

@@ -1,5 +1,5 @@
-//! A plain Dyna-Q, one planning sample at a time, as the test oracle of [`DynaQ`]'s chunked
-//! planner.
+//! A plain Dyna-Q and a plain all-goal learner, one planning sample at a time, as the test
+//! oracles of the chunked planner both [`DynaQ`] and [`AllGoal`] use.
 //!
 //! [`DynaQ`] plans in chunks: it draws up to 32 samples into a buffer, then replays them, from
 //! interned compact ids, dense arrays, a bit table for the action pick and a generator copy kept
@@ -21,9 +21,16 @@
 //! ascending order) with Lemire's [`lemire`], a rejected half being redrawn with [`below`] (for
 //! more than 8 actions the action is always a fresh [`below`]); a uniform-pairs sample is one
 //! [`below`] over the pairs in order of first observation.
+//!
+//! [`AllGoal`] plans with the same planner over a model whose entries hold the goals' success
+//! bits. Its oracle, `PlainAllGoal`, is written the same plain way (a hash map per goal, one
+//! sample at a time) for every way of planning ([`PlanFor`]: the pursued goal, every goal on the
+//! same samples, a rotating extra goal) and for the reach tables, and is required to give every
+//! goal's Q-values and reach bit for bit.
 
 use std::collections::{BTreeSet, HashMap};
 
+use goalrl::learn::allgoal::{AllGoal, AllGoalParams, GoalSet, PlanFor};
 use goalrl::learn::dynaq::{DynaQ, DynaQParams, Epsilon, Planning};
 use goalrl::learn::env::{ActionSet, EpuckEnv};
 use goalrl::learn::goal::Catalog;
@@ -93,19 +100,7 @@ impl PlainDynaQ {
     /// One planning sample: a previously observed `(S, A)`.
     fn sample(&self, rng: &mut Rng) -> (u64, usize) {
         match self.p.planning {
-            Planning::Book => {
-                let x = rng.next_u64();
-                let len = self.observed.len() as u32;
-                let si = lemire((x >> 32) as u32, len).unwrap_or_else(|| below(rng, len));
-                let (s, actions) = &self.observed[si as usize];
-                let count = actions.len() as u32;
-                let pick = match count {
-                    1 => 0,
-                    _ if self.na <= 8 => lemire(x as u32, count).unwrap_or_else(|| below(rng, count)),
-                    _ => below(rng, count),
-                };
-                (*s, *actions.iter().nth(pick as usize).unwrap())
-            }
+            Planning::Book => book_sample(&self.observed, self.na, rng),
             Planning::UniformPairs => self.pairs[below(rng, self.pairs.len() as u32) as usize],
         }
     }
@@ -147,6 +142,23 @@ impl PlainDynaQ {
         };
         ties[k]
     }
+}
+
+/// A book planning sample, drawn plainly: one 64-bit draw, the high half picking a state of
+/// `observed` (in order of first visit), the low half an action taken there (ascending), each
+/// by Lemire's method with a rejected half redrawn; more than 8 actions: a fresh draw.
+fn book_sample(observed: &[(u64, BTreeSet<usize>)], na: usize, rng: &mut Rng) -> (u64, usize) {
+    let x = rng.next_u64();
+    let len = observed.len() as u32;
+    let si = lemire((x >> 32) as u32, len).unwrap_or_else(|| below(rng, len));
+    let (s, actions) = &observed[si as usize];
+    let count = actions.len() as u32;
+    let pick = match count {
+        1 => 0,
+        _ if na <= 8 => lemire(x as u32, count).unwrap_or_else(|| below(rng, count)),
+        _ => below(rng, count),
+    };
+    (*s, *actions.iter().nth(pick as usize).unwrap())
 }
 
 impl Agent for PlainDynaQ {
@@ -338,4 +350,262 @@ fn the_chunked_planner_makes_the_same_updates_as_one_sample_at_a_time_on_the_epu
         );
         assert_eq!(rng_c.next_u64(), rng_p.next_u64(), "{arena}");
     }
+}
+
+/// The all-goal learner written the plain way, for comparison only: one Q-table (and reach table)
+/// per goal as hash maps by raw state, `Model(S, A) = (success bits, S')`, one planning sample
+/// drawn and applied at a time ([`PlainDynaQ`]'s protocol of draws), [`PlanFor`] and the reach
+/// tables as the learner's module docs define them.
+struct PlainAllGoal {
+    p: AllGoalParams,
+    na: usize,
+    sigma: Vec<f32>,
+    phi: Vec<f32>,
+    q: Vec<HashMap<u64, Vec<f32>>>,
+    reach: Vec<HashMap<u64, Vec<f32>>>,
+    model: HashMap<(u64, usize), (u64, u64)>,
+    observed: Vec<(u64, BTreeSet<usize>)>,
+    position: HashMap<u64, usize>,
+    rotate: usize,
+    reach_rotate: usize,
+    updates: u64,
+}
+
+impl PlainAllGoal {
+    fn new(p: AllGoalParams, goals: &GoalSet, na: usize) -> Self {
+        let g = goals.len();
+        Self {
+            p,
+            na,
+            sigma: (0..g).map(|i| goals.goal(i).params.sigma as f32).collect(),
+            phi: (0..g).map(|i| goals.goal(i).params.phi as f32).collect(),
+            q: vec![HashMap::new(); g],
+            reach: vec![HashMap::new(); if p.reach.is_some() { g } else { 0 }],
+            model: HashMap::new(),
+            observed: Vec::new(),
+            position: HashMap::new(),
+            rotate: 0,
+            reach_rotate: 0,
+            updates: 0,
+        }
+    }
+
+    fn value(&self, g: usize, s: u64, a: usize) -> f32 {
+        self.q[g].get(&s).map_or(self.p.dynaq.q_init as f32, |r| r[a])
+    }
+
+    fn reach_value(&self, g: usize, s: u64, a: usize) -> f32 {
+        self.reach[g].get(&s).map_or(0.0, |r| r[a])
+    }
+
+    /// The reach the learner reports: the best over the actions taken in `s`, 0 when none.
+    fn reach_of(&self, g: usize, s: u64) -> f64 {
+        self.position.get(&s).map_or(0.0, |&i| {
+            self.observed[i]
+                .1
+                .iter()
+                .map(|&a| self.reach_value(g, s, a) as f64)
+                .fold(0.0, f64::max)
+        })
+    }
+
+    /// Goal `g`'s Q-learning update (S&B Eq. 6.8) with its own reward, σ_g or φ_g.
+    fn update_q(&mut self, g: usize, s: u64, a: usize, success: u64, s2: u64) {
+        let (alpha, gamma) = (self.p.dynaq.alpha as f32, self.p.dynaq.gamma as f32);
+        let r = if success >> g & 1 == 1 {
+            self.sigma[g]
+        } else {
+            self.phi[g]
+        };
+        let boot = gamma
+            * (0..self.na)
+                .map(|b| self.value(g, s2, b))
+                .fold(f32::NEG_INFINITY, f32::max);
+        let (na, init) = (self.na, self.p.dynaq.q_init as f32);
+        let v = &mut self.q[g].entry(s).or_insert_with(|| vec![init; na])[a];
+        *v += alpha * (r + boot - *v);
+        self.updates += 1;
+    }
+
+    /// Goal `g`'s reach update: toward 1 on a success, else `γ_r max P(S', ·)`.
+    fn update_reach(&mut self, g: usize, s: u64, a: usize, success: u64, s2: u64) {
+        let alpha = self.p.dynaq.alpha as f32;
+        let gr = self.p.reach.unwrap() as f32;
+        let target = if success >> g & 1 == 1 {
+            1.0
+        } else {
+            gr * (0..self.na)
+                .map(|b| self.reach_value(g, s2, b))
+                .fold(f32::NEG_INFINITY, f32::max)
+        };
+        let na = self.na;
+        let v = &mut self.reach[g].entry(s).or_insert_with(|| vec![0.0; na])[a];
+        *v += alpha * (target - *v);
+        self.updates += 1;
+    }
+
+    /// One book planning sample (the draws of [`PlainDynaQ::sample`]).
+    fn sample(&self, rng: &mut Rng) -> (u64, usize) {
+        book_sample(&self.observed, self.na, rng)
+    }
+
+    /// `n` planning updates of goal `g`'s Q-table, one sample drawn and applied at a time.
+    fn plan(&mut self, g: usize, n: usize, rng: &mut Rng) {
+        for _ in 0..n {
+            let (s, a) = self.sample(rng);
+            let (success, s2) = self.model[&(s, a)];
+            self.update_q(g, s, a, success, s2);
+        }
+    }
+
+    fn learn(&mut self, s: u64, a: usize, success: u64, s2: u64, pursued: usize, rng: &mut Rng) {
+        let goals = self.q.len();
+        for g in 0..goals {
+            self.update_q(g, s, a, success, s2);
+        }
+        if self.p.reach.is_some() {
+            for g in 0..goals {
+                self.update_reach(g, s, a, success, s2);
+            }
+        }
+        self.model.insert((s, a), (success, s2));
+        match self.position.get(&s) {
+            None => {
+                self.position.insert(s, self.observed.len());
+                self.observed.push((s, BTreeSet::from([a])));
+            }
+            Some(&i) => {
+                self.observed[i].1.insert(a);
+            }
+        }
+        let n = self.p.dynaq.planning_steps as usize;
+        match self.p.plan_for {
+            PlanFor::Pursued => self.plan(pursued, n, rng),
+            PlanFor::Rotating { extra } => {
+                self.plan(pursued, n, rng);
+                if goals > 1 {
+                    self.rotate = (self.rotate + 1) % goals;
+                    if self.rotate == pursued {
+                        self.rotate = (self.rotate + 1) % goals;
+                    }
+                    self.plan(self.rotate, extra as usize, rng);
+                }
+            }
+            PlanFor::All => {
+                let samples: Vec<(u64, usize)> = (0..n).map(|_| self.sample(rng)).collect();
+                for g in 0..goals {
+                    for &(ps, pa) in &samples {
+                        let (success, s2) = self.model[&(ps, pa)];
+                        self.update_q(g, ps, pa, success, s2);
+                    }
+                }
+            }
+        }
+        if self.p.reach.is_some() {
+            self.reach_rotate = (self.reach_rotate + 1) % goals;
+            let g = self.reach_rotate;
+            for _ in 0..n {
+                let (ps, pa) = self.sample(rng);
+                let (success, s2) = self.model[&(ps, pa)];
+                self.update_reach(g, ps, pa, success, s2);
+            }
+        }
+    }
+}
+
+/// `count` goals of every type with rewards of their own (σ and φ differ between goals), for
+/// their σ and φ only: the random MDP below draws the successes.
+fn goal_set(count: usize) -> GoalSet {
+    let space = StateSpace::section4();
+    let cat = Catalog::load("paper-table1").unwrap();
+    let types = [
+        GoalType::Maintenance,
+        GoalType::Approach,
+        GoalType::Avoidance,
+        GoalType::Achievement,
+    ];
+    let goals = (0..count)
+        .map(|i| {
+            let params = RewardParams {
+                sigma: 1.0 + i as f64 * 0.25,
+                phi: -1.0 + (i % 3) as f64 * 0.5,
+                ..RewardParams::default()
+            };
+            let values = cat.goals[i % cat.goals.len()].values.clone();
+            Primitive::new(types[i % 4], values, params, &space).unwrap()
+        })
+        .collect();
+    GoalSet::new(goals, &space).unwrap()
+}
+
+/// Runs the all-goal learner and [`PlainAllGoal`] on a random MDP whose transitions carry
+/// random success bits, pursuing each goal in turn for 300 steps; compares every goal's
+/// Q-values (and reach) bit for bit every 97 steps and at the end.
+fn all_goal_agrees_on_mdp(mdp: &RandomMdp, p: AllGoalParams, goals: usize, steps: u64, seed: u64) {
+    let na = mdp.actions;
+    let set = goal_set(goals);
+    let mut chunked = AllGoal::new(p, &set, mdp.states, na).unwrap();
+    let mut plain = PlainAllGoal::new(p, &set, na);
+    let (mut act_rng, mut env_rng) = (rng(seed ^ 0xA5A5), rng(seed ^ 0x5A5A));
+    let (mut plan_c, mut plan_p) = (rng(seed), rng(seed));
+    let mut s = 0;
+    for t in 0..steps {
+        let pursued = (t / 300) as usize % goals;
+        let a = chunked.act(pursued, s, 0.3, &mut act_rng);
+        let (_, s2, _) = mdp.step(s, a, &mut env_rng);
+        let success = env_rng.random::<u64>() & ((1u64 << goals) - 1) & env_rng.random::<u64>();
+        chunked.learn(s, a, success, s2, pursued, &mut plan_c);
+        plain.learn(s, a, success, s2, pursued, &mut plan_p);
+        if t % 97 == 0 || t + 1 == steps {
+            for g in 0..goals {
+                for st in 0..mdp.states {
+                    for b in 0..na {
+                        let (c, q) = (chunked.q(g, st, b), plain.value(g, st, b) as f64);
+                        assert_eq!(
+                            c.to_bits(),
+                            q.to_bits(),
+                            "{na} actions, {p:?}, goal {g}, seed {seed}: after step {t}, Q({st}, {b}) is {c} chunked but {q} one at a time"
+                        );
+                    }
+                    if p.reach.is_some() {
+                        let (c, q) = (chunked.reach(g, st).unwrap(), plain.reach_of(g, st));
+                        assert_eq!(
+                            c.to_bits(),
+                            q.to_bits(),
+                            "{p:?}, goal {g}: reach of {st} after step {t}"
+                        );
+                    }
+                }
+            }
+        }
+        s = s2;
+    }
+    assert_eq!(chunked.updates(), plain.updates, "{p:?}");
+    assert_eq!(plan_c.next_u64(), plan_p.next_u64(), "{na} actions, {p:?}");
+}
+
+#[test]
+fn the_all_goal_learner_plans_as_one_sample_at_a_time_for_every_way_of_planning() {
+    // The same chunked planner as Dyna-Q's (`learn::model`), driven through the all-goal
+    // learner: the pursued goal, every goal on the same samples, a rotating extra goal, and the
+    // reach tables; action counts through both action picks, planning lengths across a chunk.
+    let mut runs = 0;
+    for (k, &na) in [2usize, 3, 5, 9].iter().enumerate() {
+        let mdp = RandomMdp::new(30, na, 300 + k as u64);
+        for plan_for in [PlanFor::Pursued, PlanFor::All, PlanFor::Rotating { extra: 7 }] {
+            for (n, reach) in [(25, None), (70, Some(0.9)), (1, Some(0.5))] {
+                let p = AllGoalParams {
+                    dynaq: DynaQParams {
+                        planning_steps: n,
+                        ..DynaQParams::default()
+                    },
+                    plan_for,
+                    reach,
+                };
+                all_goal_agrees_on_mdp(&mdp, p, 5, 2_000, 40 + runs);
+                runs += 1;
+            }
+        }
+    }
+    assert_eq!(runs, 36);
 }

@@ -36,22 +36,23 @@
 //! even while it is not pursued). A goal that was never met stays at exactly 0 everywhere; a
 //! goal met a few steps away from `S` reads about `γ_r^steps`.
 //!
-//! **Storage.** As in [`DynaQ`](crate::learn::dynaq::DynaQ): states interned into compact ids on first
-//! sight, dense arrays per compact id; one `f32` row of `A` values per state and goal.
+//! **Storage and planning.** The model, the observed states, the planning sample and the chunked
+//! planner are [`DynaQ`](crate::learn::dynaq::DynaQ)'s own (the private `learn::model`, written
+//! once for both): states interned into compact ids on first sight, dense arrays per compact id;
+//! a model entry holds the next state and the goals' success bits (16 bytes); one `f32` row of
+//! `A` values per state and goal.
 
 use rand::RngExt;
 
 use crate::error::{Error, Result};
-use crate::learn::dynaq::{greedy_nan, max_row, nth_set_bit, DynaQParams, Planning, StateIds, NTH_BIT};
+use crate::learn::dynaq::{DynaQParams, Planning};
+use crate::learn::model::{backup, bootstrap, greedy, max_row, replay, Entry, Model};
 use crate::learn::reward::{GoalType, Primitive, RewardFunction, RewardOn};
 use crate::learn::space::StateSpace;
-use crate::rng::{below, lemire, Rng};
+use crate::rng::Rng;
 
 /// The most goals one learner holds (one bit each in a model entry).
 pub const MAX_GOALS: usize = 64;
-
-/// Marks a model entry never filled.
-const UNSEEN: u32 = u32::MAX;
 
 /// Which goals plan after each real step (see the module docs for the cost).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize, Default)]
@@ -92,13 +93,6 @@ impl Default for AllGoalParams {
             reach: None,
         }
     }
-}
-
-/// A state in which at least one action was taken, with the mask of those actions.
-#[derive(Debug, Clone, Copy)]
-struct Observed {
-    mask: u64,
-    id: u32,
 }
 
 /// The goals' rewards, judged together on each transition.
@@ -194,7 +188,12 @@ impl GoalSet {
     /// The successes of every goal on the transition `prev → cur` (both as [`GoalSet::read`]
     /// gives them): bit `g` set when goal `g`'s reward is σ; and the bits of `within`
     /// ([`Outcome::within`](crate::learn::reward::Outcome)).
-    #[inline]
+    ///
+    /// Out of line on purpose: one call per step, inside which every goal's reward is inlined.
+    /// Inlined into the caller's step loop, the loop grew past what the compiler inlines into,
+    /// and the rewards' distance folds became calls: +800 M instructions (+14 %) in a quick
+    /// `goalrl allgoal` run, measured with callgrind when the planner moved to `learn::model`.
+    #[inline(never)]
     pub fn judge(&self, prev: &[f64], cur: &[f64]) -> (u64, u64) {
         let (mut success, mut within) = (0u64, 0u64);
         for (g, p) in self.on_read.iter().enumerate() {
@@ -232,7 +231,6 @@ pub struct AllGoal {
     params: AllGoalParams,
     num_actions: usize,
     num_goals: usize,
-    map: StateIds,
     /// Per goal, Q-values `[id * A + a]`.
     q: Vec<Vec<f32>>,
     /// Per goal, the reach tables `[id * A + a]` (empty when not kept).
@@ -240,13 +238,9 @@ pub struct AllGoal {
     /// σ_g and φ_g as `f32`.
     sigma: Vec<f32>,
     phi: Vec<f32>,
-    /// Model: next state id per entry `[id * A + a]`, UNSEEN when never filled.
-    next: Vec<u32>,
-    /// Model: the goals' success bits of the stored transition, per entry.
-    success: Vec<u64>,
-    /// Per state id: its position in `observed`, or `u32::MAX`.
-    slot: Vec<u32>,
-    observed: Vec<Observed>,
+    /// `Model(S, A) ← (the goals' success bits, S')`, shared with [`DynaQ`](crate::learn::dynaq::DynaQ)'s
+    /// planner (`learn::model`).
+    model: Model<u64>,
     /// Sample buffer for planning every goal on the same samples.
     samples: Vec<u32>,
     rotate: usize,
@@ -285,24 +279,20 @@ impl AllGoal {
                 "use between 1 and 64 actions",
             ));
         }
-        let map = StateIds::new(num_states);
         let g = goals.len();
-        let reserve = num_states.min(1 << 12) as usize * num_actions;
+        let states = num_states.min(1 << 12) as usize;
+        let reserve = states * num_actions;
         Ok(Self {
             params,
             num_actions,
             num_goals: g,
-            map,
             q: (0..g).map(|_| Vec::with_capacity(reserve)).collect(),
             reach: (0..if params.reach.is_some() { g } else { 0 })
                 .map(|_| Vec::with_capacity(reserve))
                 .collect(),
             sigma: goals.goals.iter().map(|p| p.params.sigma as f32).collect(),
             phi: goals.goals.iter().map(|p| p.params.phi as f32).collect(),
-            next: Vec::with_capacity(reserve),
-            success: Vec::with_capacity(reserve),
-            slot: Vec::with_capacity(reserve / num_actions),
-            observed: Vec::with_capacity(reserve / num_actions),
+            model: Model::new(Planning::Book, num_states, num_actions, states),
             samples: Vec::with_capacity(params.dynaq.planning_steps as usize),
             rotate: 0,
             reach_rotate: 0,
@@ -327,55 +317,34 @@ impl AllGoal {
 
     /// Forgets everything, keeping the memory.
     pub fn reset(&mut self) {
-        self.map.clear();
         self.q.iter_mut().for_each(Vec::clear);
         self.reach.iter_mut().for_each(Vec::clear);
-        self.next.clear();
-        self.success.clear();
-        self.slot.clear();
-        self.observed.clear();
+        self.model.clear();
         self.rotate = 0;
         self.reach_rotate = 0;
         self.updates = 0;
     }
 
+    /// The compact id of state `s`, interning it (and its rows in every goal's tables) on first
+    /// sight.
     #[inline(always)]
     fn id(&mut self, s: u64) -> u32 {
-        match self.map.dense_hit(s) {
-            Some(id) => id,
-            None => self.intern(s),
-        }
-    }
-
-    #[cold]
-    #[inline(never)]
-    fn intern(&mut self, s: u64) -> u32 {
-        let (fresh, new) = self.map.get_or_insert(s, self.slot.len() as u32);
-        if !new {
-            return fresh;
-        }
-        let na = self.num_actions;
-        let init = self.params.dynaq.q_init as f32;
-        for q in &mut self.q {
-            q.extend(std::iter::repeat_n(init, na));
-        }
-        for r in &mut self.reach {
-            r.extend(std::iter::repeat_n(0.0, na));
-        }
-        self.next.extend(std::iter::repeat_n(UNSEEN, na));
-        self.success.extend(std::iter::repeat_n(0, na));
-        self.slot.push(u32::MAX);
-        fresh
-    }
-
-    fn lookup(&self, s: u64) -> Option<u32> {
-        self.map.get(s)
+        self.model.id(s, || {
+            let (init, na) = (self.params.dynaq.q_init as f32, self.num_actions);
+            for q in self.q.iter_mut() {
+                q.extend(std::iter::repeat_n(init, na));
+            }
+            for r in self.reach.iter_mut() {
+                r.extend(std::iter::repeat_n(0.0, na));
+            }
+        })
     }
 
     /// Goal `g`'s Q-values in state `s`, or `None` for a state never seen.
     pub fn q_row(&self, g: usize, s: u64) -> Option<&[f32]> {
         let a = self.num_actions;
-        self.lookup(s)
+        self.model
+            .lookup(s)
             .map(|id| &self.q[g][id as usize * a..id as usize * a + a])
     }
 
@@ -389,14 +358,10 @@ impl AllGoal {
     /// taken, `None` when the reach tables are not kept.
     pub fn reach(&self, g: usize, s: u64) -> Option<f64> {
         let table = self.reach.get(g)?;
-        let Some(id) = self.lookup(s) else {
+        let Some(id) = self.model.lookup(s) else {
             return Some(0.0);
         };
-        let slot = self.slot[id as usize];
-        if slot == u32::MAX {
-            return Some(0.0);
-        }
-        let mask = self.observed[slot as usize].mask;
+        let mask = self.model.mask(id);
         let a = self.num_actions;
         let row = &table[id as usize * a..id as usize * a + a];
         Some(
@@ -405,25 +370,6 @@ impl AllGoal {
                 .map(|i| row[i] as f64)
                 .fold(0.0, f64::max),
         )
-    }
-
-    #[inline]
-    fn greedy_row(row: &[f32], rng: &mut Rng) -> usize {
-        let best = max_row(row);
-        let ties = row.iter().filter(|&&q| q == best).count();
-        if ties == 0 {
-            return greedy_nan(row);
-        }
-        let mut k = if ties > 1 { rng.random_range(0..ties) } else { 0 };
-        for (i, &q) in row.iter().enumerate() {
-            if q == best {
-                if k == 0 {
-                    return i;
-                }
-                k -= 1;
-            }
-        }
-        unreachable!("ties > 0: the maximum is in the row")
     }
 
     /// ε-greedy action for goal `g` in state `s`, ties broken at random: the same draws as
@@ -435,7 +381,7 @@ impl AllGoal {
             rng.random_range(0..self.num_actions)
         } else {
             let a = self.num_actions;
-            Self::greedy_row(&self.q[g][id * a..id * a + a], rng)
+            greedy(&self.q[g][id * a..id * a + a], rng)
         }
     }
 
@@ -443,7 +389,7 @@ impl AllGoal {
     /// action ties, so one at random).
     pub fn greedy(&self, g: usize, s: u64, rng: &mut Rng) -> usize {
         match self.q_row(g, s) {
-            Some(row) => Self::greedy_row(row, rng),
+            Some(row) => greedy(row, rng),
             None => rng.random_range(0..self.num_actions),
         }
     }
@@ -460,52 +406,58 @@ impl AllGoal {
         }
     }
 
+    /// Goal `g`'s reward for an entry whose success bits are `success`: σ_g or φ_g.
+    #[inline(always)]
+    fn reward(sigma: f32, phi: f32, success: u64, g: usize) -> f32 {
+        if success >> g & 1 == 1 {
+            sigma
+        } else {
+            phi
+        }
+    }
+
+    /// The reach tables' target (see the module docs): 1 on a success of goal `g`, else
+    /// `γ_r max_a' P(S', a')`.
+    #[inline(always)]
+    fn reach_target(e: Entry<u64>, g: usize, table: &[f32], na: usize, gr: f32) -> f32 {
+        if e.payload >> g & 1 == 1 {
+            1.0
+        } else {
+            gr * max_row(&table[e.next as usize * na..e.next as usize * na + na])
+        }
+    }
+
     #[inline(always)]
     fn learn_n<const NA: usize>(&mut self, s: u64, a: usize, success: u64, s2: u64, pursued: usize, rng: &mut Rng) {
         let na = if NA > 0 { NA } else { self.num_actions };
         let i = self.id(s);
-        let j = self.id(s2) as usize;
+        let j = self.id(s2);
         let k = i as usize * na + a;
         let (alpha, gamma) = (self.params.dynaq.alpha as f32, self.params.dynaq.gamma as f32);
+        let e = Entry {
+            payload: success,
+            next: j,
+        };
 
         // (1) Direct RL for every goal, each with its own reward: S&B Eq. 6.8.
         for (g, q) in self.q.iter_mut().enumerate() {
-            let r = if success >> g & 1 == 1 {
-                self.sigma[g]
-            } else {
-                self.phi[g]
-            };
-            let boot = gamma * max_row(&q[j * na..j * na + na]);
-            let v = &mut q[k];
-            *v += alpha * (r + boot - *v);
+            let r = Self::reward(self.sigma[g], self.phi[g], success, g);
+            let target = r + bootstrap(j, q, na, gamma);
+            backup(&mut q[k], alpha, target);
         }
         self.updates += self.num_goals as u64;
         if let Some(gr) = self.params.reach {
-            let gr = gr as f32;
             for (g, p) in self.reach.iter_mut().enumerate() {
-                let target = if success >> g & 1 == 1 {
-                    1.0
-                } else {
-                    gr * max_row(&p[j * na..j * na + na])
-                };
-                let v = &mut p[k];
-                *v += alpha * (target - *v);
+                let target = Self::reach_target(e, g, p, na, gr as f32);
+                backup(&mut p[k], alpha, target);
             }
             self.updates += self.num_goals as u64;
         }
 
-        // (2) Model learning: Model(S, A) ← (S', the goals' successes), last seen.
-        self.next[k] = j as u32;
-        self.success[k] = success;
-        let slot = self.slot[i as usize];
-        if slot == u32::MAX {
-            self.slot[i as usize] = self.observed.len() as u32;
-            self.observed.push(Observed { mask: 1 << a, id: i });
-        } else {
-            self.observed[slot as usize].mask |= 1 << a;
-        }
+        // (2) Model learning: Model(S, A) ← (the goals' successes, S'), last seen.
+        self.model.record(i, a, e);
 
-        // (3) Planning.
+        // (3) Planning, by the planner DynaQ uses (`learn::model`).
         let n = self.params.dynaq.planning_steps as usize;
         match self.params.plan_for {
             PlanFor::Pursued => self.plan::<NA>(pursued, n, rng),
@@ -532,49 +484,22 @@ impl AllGoal {
         let alpha = self.params.dynaq.alpha as f32;
         let gr = self.params.reach.unwrap_or(0.0) as f32;
         let na = if NA > 0 { NA } else { self.num_actions };
-        let mut local = rng.clone();
-        for _ in 0..n {
-            let k = self.sample_n::<NA>(&mut local);
-            let nx = self.next[k] as usize;
-            let p = &mut self.reach[g];
-            let target = if self.success[k] >> g & 1 == 1 {
-                1.0
-            } else {
-                gr * max_row(&p[nx * na..nx * na + na])
-            };
-            p[k] += alpha * (target - p[k]);
-        }
-        *rng = local;
+        let target = |e: Entry<u64>, p: &[f32]| Self::reach_target(e, g, p, na, gr);
+        self.model.plan::<NA>(&mut self.reach[g], n, alpha, target, rng);
         self.updates += n as u64;
     }
 
-    /// `n` planning updates of goal `g`, drawn and replayed in chunks as
-    /// [`DynaQ`](crate::learn::dynaq::DynaQ) does (the same draws, so the same updates).
+    /// `n` planning updates of goal `g`: the same draws and updates as
+    /// [`DynaQ`](crate::learn::dynaq::DynaQ)'s planner, with goal `g`'s reward read from the
+    /// entry's success bits.
     #[inline(always)]
     fn plan<const NA: usize>(&mut self, g: usize, n: usize, rng: &mut Rng) {
         let (alpha, gamma) = (self.params.dynaq.alpha as f32, self.params.dynaq.gamma as f32);
         let na = if NA > 0 { NA } else { self.num_actions };
         let (sigma, phi) = (self.sigma[g], self.phi[g]);
-        let mut buf = [0u32; 32];
-        let mut done = 0;
-        let mut local = rng.clone();
-        while done < n {
-            let m = (n - done).min(buf.len());
-            for b in &mut buf[..m] {
-                *b = self.sample_n::<NA>(&mut local) as u32;
-            }
-            let (q, next, success) = (&mut self.q[g][..], &self.next[..], &self.success[..]);
-            for &k in &buf[..m] {
-                let k = k as usize;
-                let nx = next[k] as usize;
-                let r = if success[k] >> g & 1 == 1 { sigma } else { phi };
-                let boot = gamma * max_row(&q[nx * na..nx * na + na]);
-                let v = &mut q[k];
-                *v += alpha * (r + boot - *v);
-            }
-            done += m;
-        }
-        *rng = local;
+        let target =
+            |e: Entry<u64>, q: &[f32]| Self::reward(sigma, phi, e.payload, g) + bootstrap(e.next, q, na, gamma);
+        self.model.plan::<NA>(&mut self.q[g], n, alpha, target, rng);
         self.updates += n as u64;
     }
 
@@ -582,52 +507,14 @@ impl AllGoal {
     fn plan_all<const NA: usize>(&mut self, n: usize, rng: &mut Rng) {
         let (alpha, gamma) = (self.params.dynaq.alpha as f32, self.params.dynaq.gamma as f32);
         let na = if NA > 0 { NA } else { self.num_actions };
-        let mut samples = std::mem::take(&mut self.samples);
-        samples.clear();
-        let mut local = rng.clone();
-        for _ in 0..n {
-            samples.push(self.sample_n::<NA>(&mut local) as u32);
-        }
-        *rng = local;
+        self.model.sample_into::<NA>(&mut self.samples, n, rng);
         for (g, q) in self.q.iter_mut().enumerate() {
             let (sigma, phi) = (self.sigma[g], self.phi[g]);
-            for &k in &samples {
-                let k = k as usize;
-                let nx = self.next[k] as usize;
-                let r = if self.success[k] >> g & 1 == 1 { sigma } else { phi };
-                let boot = gamma * max_row(&q[nx * na..nx * na + na]);
-                let v = &mut q[k];
-                *v += alpha * (r + boot - *v);
-            }
+            let target =
+                |e: Entry<u64>, q: &[f32]| Self::reward(sigma, phi, e.payload, g) + bootstrap(e.next, q, na, gamma);
+            replay(q, self.model.entries(), &self.samples, alpha, &target);
         }
         self.updates += (n * self.num_goals) as u64;
-        self.samples = samples;
-    }
-
-    /// A previously observed `(S, A)` entry: a state uniformly, then an action taken in it
-    /// uniformly, from one 64-bit draw as [`DynaQ`](crate::learn::dynaq::DynaQ) draws it.
-    #[inline(always)]
-    fn sample_n<const NA: usize>(&self, rng: &mut Rng) -> usize {
-        let na = if NA > 0 { NA } else { self.num_actions };
-        let x = rand::Rng::next_u64(rng);
-        let len = self.observed.len() as u32;
-        let si = lemire((x >> 32) as u32, len).unwrap_or_else(|| below(rng, len));
-        let Observed { id, mask } = self.observed[si as usize];
-        let chosen = if na <= 8 {
-            let m = mask as u8 as usize;
-            let count = NTH_BIT[m][8] as u32;
-            let pick = if count > 1 {
-                lemire(x as u32, count).unwrap_or_else(|| below(rng, count))
-            } else {
-                0
-            };
-            NTH_BIT[m][pick as usize] as usize
-        } else {
-            let count = mask.count_ones();
-            let pick = if count > 1 { below(rng, count) } else { 0 };
-            nth_set_bit(mask, pick)
-        };
-        id as usize * na + chosen
     }
 
     /// The goals' successes stored with the model's entry for `s --a-->`, when that entry leads
@@ -635,14 +522,14 @@ impl AllGoal {
     /// judging the 34 rewards again (the real step's cost is then mostly the updates).
     #[inline]
     pub fn recall(&self, s: u64, a: usize, s2: u64) -> Option<u64> {
-        let (i, j) = (self.lookup(s)?, self.lookup(s2)?);
-        let k = i as usize * self.num_actions + a;
-        (self.next[k] == j).then(|| self.success[k])
+        let (i, j) = (self.model.lookup(s)?, self.model.lookup(s2)?);
+        let e = self.model.entry(i as usize * self.num_actions + a);
+        (e.next == j).then_some(e.payload)
     }
 
     /// Number of distinct states seen.
     pub fn states_seen(&self) -> usize {
-        self.slot.len()
+        self.model.states_seen()
     }
 
     /// Number of value updates so far (direct, reach and planning).
@@ -653,23 +540,15 @@ impl AllGoal {
     /// Bytes of the tables and the model in use: the states seen so far (their Q-, reach and model
     /// rows), and the dense index of every state.
     pub fn used_bytes(&self) -> usize {
-        let map = self.map.bytes(false);
-        map + self.q.iter().map(|q| q.len() * 4).sum::<usize>()
+        self.model.bytes(false)
+            + self.q.iter().map(|q| q.len() * 4).sum::<usize>()
             + self.reach.iter().map(|q| q.len() * 4).sum::<usize>()
-            + self.next.len() * 4
-            + self.success.len() * 8
-            + self.slot.len() * 4
-            + self.observed.len() * std::mem::size_of::<Observed>()
     }
 
     /// Bytes held by the tables and the model (capacity, not counting the struct itself).
     pub fn memory_bytes(&self) -> usize {
-        let map = self.map.bytes(true);
-        map + self.q.iter().map(|q| q.capacity() * 4).sum::<usize>()
+        self.model.bytes(true)
+            + self.q.iter().map(|q| q.capacity() * 4).sum::<usize>()
             + self.reach.iter().map(|q| q.capacity() * 4).sum::<usize>()
-            + self.next.capacity() * 4
-            + self.success.capacity() * 8
-            + self.slot.capacity() * 4
-            + self.observed.capacity() * std::mem::size_of::<Observed>()
     }
 }

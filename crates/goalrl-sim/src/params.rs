@@ -237,36 +237,37 @@ impl EpuckParams {
 
     /// Checks every field; returns the first problem as `(field, message)`.
     pub fn check(&self) -> Result<(), (String, String)> {
-        let pos = |name: &str, v: f64| {
-            if v.is_finite() && v > 0.0 {
-                Ok(())
-            } else {
-                Err((name.to_string(), format!("must be a finite number > 0, got {v}")))
-            }
-        };
-        let nonneg = |name: &str, v: f64| {
-            if v.is_finite() && v >= 0.0 {
-                Ok(())
-            } else {
-                Err((name.to_string(), format!("must be a finite number >= 0, got {v}")))
-            }
-        };
-        pos("body_radius", self.body_radius)?;
-        pos("wheel_radius", self.wheel_radius)?;
-        pos("axle_length", self.axle_length)?;
-        pos("dt", self.dt)?;
-        pos("motor.max_speed", self.motor.max_speed)?;
-        nonneg("motor.speed_noise_sd", self.motor.speed_noise_sd)?;
+        self.check_ranges()?;
+        self.check_step()?;
+        self.check_mounts()?;
+        self.check_lookup()
+    }
+
+    /// Each number in its range: sizes, times and speeds > 0, noise ≥ 0, a lookup table of at
+    /// least two rows.
+    fn check_ranges(&self) -> Result<(), (String, String)> {
+        positive("body_radius", self.body_radius)?;
+        positive("wheel_radius", self.wheel_radius)?;
+        positive("axle_length", self.axle_length)?;
+        positive("dt", self.dt)?;
+        positive("motor.max_speed", self.motor.max_speed)?;
+        non_negative("motor.speed_noise_sd", self.motor.speed_noise_sd)?;
         match self.motor.model {
             MotorModel::Instantaneous => {}
-            MotorModel::FirstOrder { tau } => pos("motor.model.tau", tau)?,
-            MotorModel::AccelLimited { max_accel } => pos("motor.model.max_accel", max_accel)?,
+            MotorModel::FirstOrder { tau } => positive("motor.model.tau", tau)?,
+            MotorModel::AccelLimited { max_accel } => positive("motor.model.max_accel", max_accel)?,
         }
-        pos("ir.binary_range", self.ir.binary_range)?;
-        nonneg("ir.noise_rel_sd", self.ir.noise_rel_sd)?;
+        positive("ir.binary_range", self.ir.binary_range)?;
+        non_negative("ir.noise_rel_sd", self.ir.noise_rel_sd)?;
         if self.ir.lookup.len() < 2 {
             return Err(("ir.lookup".into(), "needs at least two rows".into()));
         }
+        Ok(())
+    }
+
+    /// A step is a step of a robot: it moves the body at most 100 body radii, and the speed
+    /// noise is at most ten times the top speed.
+    fn check_step(&self) -> Result<(), (String, String)> {
         // (All factors are checked finite and positive above; an overflowing product is inf.)
         // A step moves the body at most max_speed × wheel_radius × dt (plus noise); beyond 100
         // body radii a step is no longer a step of a robot (the e-puck moves 0.004 m, a tenth of
@@ -293,24 +294,13 @@ impl EpuckParams {
                 ),
             ));
         }
-        // Sensors sit on the body: a mount far off it (1e9 m) or NaN would cast rays from
-        // nowhere and defeat the distance cull. Within 10 body radii of the centre.
-        let on_body = |name: String, p: Vec2| {
-            let r = 10.0 * self.body_radius;
-            if p.x.is_finite() && p.y.is_finite() && p.norm() <= r {
-                Ok(())
-            } else {
-                Err((
-                    name,
-                    format!(
-                        "is ({}, {}): a sensor must sit within {r} m (10 body radii) of the centre",
-                        p.x, p.y
-                    ),
-                ))
-            }
-        };
+        Ok(())
+    }
+
+    /// Every IR and ground sensor on the body, and every IR heading finite.
+    fn check_mounts(&self) -> Result<(), (String, String)> {
         for (i, m) in self.ir.mounts.iter().enumerate() {
-            on_body(format!("ir.mounts[{i}].pos"), m.pos)?;
+            self.on_body(format!("ir.mounts[{i}].pos"), m.pos)?;
             if !m.heading.is_finite() {
                 return Err((
                     format!("ir.mounts[{i}].heading"),
@@ -319,8 +309,30 @@ impl EpuckParams {
             }
         }
         for (i, g) in self.ground_mounts.iter().enumerate() {
-            on_body(format!("ground_mounts[{i}]"), *g)?;
+            self.on_body(format!("ground_mounts[{i}]"), *g)?;
         }
+        Ok(())
+    }
+
+    /// Sensors sit on the body: a mount far off it (1e9 m) or NaN would cast rays from
+    /// nowhere and defeat the distance cull. Within 10 body radii of the centre.
+    fn on_body(&self, name: String, p: Vec2) -> Result<(), (String, String)> {
+        let r = 10.0 * self.body_radius;
+        if p.x.is_finite() && p.y.is_finite() && p.norm() <= r {
+            Ok(())
+        } else {
+            Err((
+                name,
+                format!(
+                    "is ({}, {}): a sensor must sit within {r} m (10 body radii) of the centre",
+                    p.x, p.y
+                ),
+            ))
+        }
+    }
+
+    /// The IR lookup table's distances finite and strictly increasing, its values finite.
+    fn check_lookup(&self) -> Result<(), (String, String)> {
         for w in self.ir.lookup.windows(2) {
             let increasing = w[0].0 < w[1].0 && w[0].0.is_finite() && w[1].0.is_finite();
             if !increasing || !w[1].1.is_finite() || !w[0].1.is_finite() {
@@ -331,6 +343,24 @@ impl EpuckParams {
             }
         }
         Ok(())
+    }
+}
+
+/// Field `name`'s value `v` is a finite number > 0.
+fn positive(name: &str, v: f64) -> Result<(), (String, String)> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err((name.to_string(), format!("must be a finite number > 0, got {v}")))
+    }
+}
+
+/// Field `name`'s value `v` is a finite number ≥ 0.
+fn non_negative(name: &str, v: f64) -> Result<(), (String, String)> {
+    if v.is_finite() && v >= 0.0 {
+        Ok(())
+    } else {
+        Err((name.to_string(), format!("must be a finite number >= 0, got {v}")))
     }
 }
 

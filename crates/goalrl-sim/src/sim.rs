@@ -468,6 +468,11 @@ impl Simulator {
     }
 
     /// Reads the sensors with the heading's `(sin θ, cos θ)` given (the step has it already).
+    ///
+    /// One piece: the simulator's hot path (every step casts all eight rays), read top to bottom
+    /// as four stages (cull the shapes within reach, cast each ray against them, add the IR
+    /// noise, read the ground sensors) that share the cull lists and the borrowed readings;
+    /// split, they would only pass those around, and the inner ray loop must stay as it is.
     fn read_sensors<R: Rng + ?Sized>(&self, state: &mut RobotState, (s, c): (f64, f64), rng: Option<&mut R>) {
         let a = &self.arena;
         let p = state.position();

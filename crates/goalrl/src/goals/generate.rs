@@ -443,25 +443,14 @@ pub fn generate(
     let bounds = EventBounds::measure(sim, space, actions)?;
     let state_ranges = ranges(space);
     let event_ranges: Vec<(f64, f64)> = bounds.max_change.iter().map(|&b| (-b, b)).collect();
-    let mut generation = BTreeMap::new();
-    generation.insert("arena".to_string(), toml::Value::from(sim.arena().name.clone()));
-    generation.insert("steps".to_string(), toml::Value::from(p.steps as i64));
-    generation.insert("seed".to_string(), toml::Value::from(p.seed as i64));
-    generation.insert("on".to_string(), toml::Value::from("state-vector"));
-    generation.insert("vigilance".to_string(), toml::Value::from(p.sart.vigilance));
-    generation.insert("event_vigilance".to_string(), toml::Value::from(event_sart.vigilance));
-    generation.insert(
-        "similarity".to_string(),
-        toml::Value::from(format!("{:?}", p.sart.similarity)),
-    );
-    generation.insert("update".to_string(), toml::Value::from(format!("{:?}", p.sart.update)));
-    generation.insert("min_cluster".to_string(), toml::Value::from(p.min_cluster() as i64));
-    generation.insert("policy".to_string(), toml::Value::from("uniformly random actions"));
-    generation.insert("actions".to_string(), toml::Value::from(format!("{actions:?}")));
-    generation.insert(
-        "motor".to_string(),
-        toml::Value::from(format!("{:?}", sim.params().motor.model)),
-    );
+    let generation = generation_record(sim, actions, p, event_sart.vigilance);
+    let screen = Screen {
+        sim,
+        space,
+        bounds: &bounds,
+        min_cluster: p.min_cluster(),
+        samples: p.geometry_samples,
+    };
     let mut out = Vec::new();
     for (kind, data, rng, prefix, name, params) in [
         (GoalKind::State, &exp.states, &state_ranges, "G", "maintenance", &p.sart),
@@ -474,65 +463,108 @@ pub fn generate(
             &event_sart,
         ),
     ] {
-        let mut sart = Sart::new(params.clone(), rng)?;
-        // Every input is compared with every cluster, and every cluster is screened: a vigilance
-        // so high that nearly every step makes its own cluster would not finish. Stop at
-        // MAX_CLUSTERS, with the fix.
-        for row in data.chunks_exact(space.len()) {
-            sart.present(row);
-            if sart.len() > MAX_CLUSTERS {
-                let param = if kind == GoalKind::State || p.event_vigilance.is_none() {
-                    "vigilance"
-                } else {
-                    "event_vigilance"
-                };
-                return Err(Error::parameter_value(
-                    param,
-                    params.vigilance,
-                    format!("the {name} clustering made more than {MAX_CLUSTERS} clusters (each is compared with every step and screened, so this would not finish)"),
-                    "lower it (the documented runs use 0.85-0.93)",
-                ));
-            }
-        }
-        let mut clusters: Vec<(Vec<f64>, u64)> =
-            sart.centres().into_iter().zip(sart.counts().iter().copied()).collect();
-        clusters.sort_by_key(|c| std::cmp::Reverse(c.1));
-        let goals = clusters
-            .iter()
-            .enumerate()
-            .map(|(i, (c, n))| {
-                let values = snap(space, kind, c);
-                let why = Screen {
-                    sim,
-                    space,
-                    bounds: &bounds,
-                    min_cluster: p.min_cluster(),
-                    samples: p.geometry_samples,
-                }
-                .check(kind, &values, *n);
-                Goal {
-                    id: format!("{prefix}{}", i + 1),
-                    meaning: describe(space, kind, &values),
-                    valid: Some(why.is_none()),
-                    note: why.unwrap_or_default(),
-                    cluster_size: Some(*n),
-                    values,
-                    free: Vec::new(),
-                }
-            })
-            .collect();
+        let clusters = cluster(kind, data, rng, params, name, space, p)?;
         out.push(Catalog {
             name: format!("generated-{name}"),
             kind,
             space: SpaceRef::Inline(space.clone()),
             source: format!("goalrl goals generate: SART over {} random-policy steps", p.steps),
             generation: generation.clone(),
-            goals,
+            goals: goals_of(&clusters, kind, prefix, &screen),
         });
     }
     let events = out.pop().expect("two catalogs");
     let states = out.pop().expect("two catalogs");
     Ok((states, events))
+}
+
+/// How a generated catalog was made (its `generation` table): the arena, the experience, the
+/// clustering's parameters (`event_vigilance` the one used), the policy, the actions, the motor.
+fn generation_record(
+    sim: &Simulator,
+    actions: ActionSet,
+    p: &GenerateParams,
+    event_vigilance: f64,
+) -> BTreeMap<String, toml::Value> {
+    let mut generation = BTreeMap::new();
+    generation.insert("arena".to_string(), toml::Value::from(sim.arena().name.clone()));
+    generation.insert("steps".to_string(), toml::Value::from(p.steps as i64));
+    generation.insert("seed".to_string(), toml::Value::from(p.seed as i64));
+    generation.insert("on".to_string(), toml::Value::from("state-vector"));
+    generation.insert("vigilance".to_string(), toml::Value::from(p.sart.vigilance));
+    generation.insert("event_vigilance".to_string(), toml::Value::from(event_vigilance));
+    generation.insert(
+        "similarity".to_string(),
+        toml::Value::from(format!("{:?}", p.sart.similarity)),
+    );
+    generation.insert("update".to_string(), toml::Value::from(format!("{:?}", p.sart.update)));
+    generation.insert("min_cluster".to_string(), toml::Value::from(p.min_cluster() as i64));
+    generation.insert("policy".to_string(), toml::Value::from("uniformly random actions"));
+    generation.insert("actions".to_string(), toml::Value::from(format!("{actions:?}")));
+    generation.insert(
+        "motor".to_string(),
+        toml::Value::from(format!("{:?}", sim.params().motor.model)),
+    );
+    generation
+}
+
+/// SART over the rows of `data` (states or events, of spans `ranges`) with `params`: the
+/// clusters' centres and sizes, largest first. `name` names the clustering in the error.
+fn cluster(
+    kind: GoalKind,
+    data: &[f64],
+    ranges: &[(f64, f64)],
+    params: &SartParams,
+    name: &str,
+    space: &StateSpace,
+    p: &GenerateParams,
+) -> Result<Vec<(Vec<f64>, u64)>> {
+    let mut sart = Sart::new(params.clone(), ranges)?;
+    // Every input is compared with every cluster, and every cluster is screened: a vigilance
+    // so high that nearly every step makes its own cluster would not finish. Stop at
+    // MAX_CLUSTERS, with the fix.
+    for row in data.chunks_exact(space.len()) {
+        sart.present(row);
+        if sart.len() > MAX_CLUSTERS {
+            let param = if kind == GoalKind::State || p.event_vigilance.is_none() {
+                "vigilance"
+            } else {
+                "event_vigilance"
+            };
+            return Err(Error::parameter_value(
+                param,
+                params.vigilance,
+                format!("the {name} clustering made more than {MAX_CLUSTERS} clusters (each is compared with every step and screened, so this would not finish)"),
+                "lower it (the documented runs use 0.85-0.93)",
+            ));
+        }
+    }
+    let mut clusters: Vec<(Vec<f64>, u64)> = sart.centres().into_iter().zip(sart.counts().iter().copied()).collect();
+    clusters.sort_by_key(|c| std::cmp::Reverse(c.1));
+    Ok(clusters)
+}
+
+/// The goals of `clusters` (largest first): ids `prefix1`, `prefix2`, …, values snapped,
+/// screened by `screen` and described.
+fn goals_of(clusters: &[(Vec<f64>, u64)], kind: GoalKind, prefix: &str, screen: &Screen) -> Vec<Goal> {
+    let space = screen.space;
+    clusters
+        .iter()
+        .enumerate()
+        .map(|(i, (c, n))| {
+            let values = snap(space, kind, c);
+            let why = screen.check(kind, &values, *n);
+            Goal {
+                id: format!("{prefix}{}", i + 1),
+                meaning: describe(space, kind, &values),
+                valid: Some(why.is_none()),
+                note: why.unwrap_or_default(),
+                cluster_size: Some(*n),
+                values,
+                free: Vec::new(),
+            }
+        })
+        .collect()
 }
 
 /// A reference goal's id and its nearest candidate `(id, distance)`, if any is valid.

@@ -169,6 +169,7 @@ impl Region {
     }
 }
 
+/// An attribute's span: its range, or 0 to 1 for a binary one.
 fn span(b: Binning) -> (f64, f64) {
     match b {
         Binning::Uniform { min, max, .. } => (min, max),
@@ -179,14 +180,28 @@ fn span(b: Binning) -> (f64, f64) {
 /// Finds the regions of the experienced `states` (flat, `space.len()` values a row).
 pub fn find(states: &[f64], space: &StateSpace, p: &RegionParams) -> Result<Vec<Region>> {
     p.validate("regions", space)?;
-    let dim = space.len();
     let attrs = p.attribute_indices(space, "regions")?;
     let ranges: Vec<(f64, f64)> = attrs.iter().map(|&i| span(space.attributes[i].binning)).collect();
-    let mut sart = Sart::new(p.sart.clone(), &ranges)?;
+    let total = states.chunks_exact(space.len()).len() as u64;
+    // Steps 2–4 of the module docs.
+    let sart = cluster(states, space.len(), &attrs, &ranges, p)?;
+    let stats = Members::gather(&sart, states, space.len(), &attrs, &ranges);
+    let mut out = conditions(&stats, space, &attrs, p.purity);
+    order(&mut out);
+    drop_small(&mut out, states, space, (p.min_share * total as f64).ceil() as u64);
+    for (n, r) in out.iter_mut().enumerate() {
+        r.id = format!("R{}", n + 1);
+        r.share = r.steps as f64 / total.max(1) as f64;
+    }
+    Ok(out)
+}
+
+/// Step 2's clustering: SART over the attributes `attrs` (of spans `ranges`) of every state,
+/// refusing a vigilance that makes more than [`crate::goals::generate::MAX_CLUSTERS`] clusters.
+fn cluster(states: &[f64], dim: usize, attrs: &[usize], ranges: &[(f64, f64)], p: &RegionParams) -> Result<Sart> {
+    let mut sart = Sart::new(p.sart.clone(), ranges)?;
     let mut x = vec![0.0; attrs.len()];
-    let rows = states.chunks_exact(dim);
-    let total = rows.len() as u64;
-    for s in rows.clone() {
+    for s in states.chunks_exact(dim) {
         for (k, &i) in attrs.iter().enumerate() {
             x[k] = s[i];
         }
@@ -203,100 +218,143 @@ pub fn find(states: &[f64], space: &StateSpace, p: &RegionParams) -> Result<Vec<
             ));
         }
     }
-    // Assign every state to its nearest final prototype (normalised Euclidean distance).
-    let centres: Vec<Vec<f64>> = sart
-        .centres()
-        .iter()
-        .map(|c| {
-            c.iter()
-                .zip(&ranges)
-                .map(|(v, (lo, hi))| (v - lo) / (hi - lo))
-                .collect()
-        })
-        .collect();
-    let k = centres.len();
-    let mut ones = vec![vec![0u64; attrs.len()]; k];
-    let mut lo = vec![vec![f64::INFINITY; attrs.len()]; k];
-    let mut hi = vec![vec![f64::NEG_INFINITY; attrs.len()]; k];
-    let mut size = vec![0u64; k];
-    for s in rows.clone() {
-        let mut best = (f64::INFINITY, 0);
-        for (j, c) in centres.iter().enumerate() {
-            let d: f64 = attrs
-                .iter()
-                .zip(c)
-                .zip(&ranges)
-                .map(|((&i, w), (a, b))| {
-                    let v = (s[i] - a) / (b - a) - w;
-                    v * v
-                })
-                .sum();
-            if d < best.0 {
-                best = (d, j);
+    Ok(sart)
+}
+
+/// What the states assigned to each cluster hold, per cluster and attribute.
+struct Members {
+    /// States with the attribute at 1 (≥ 0.5).
+    ones: Vec<Vec<u64>>,
+    /// The attribute's smallest value.
+    lo: Vec<Vec<f64>>,
+    /// The attribute's largest value.
+    hi: Vec<Vec<f64>>,
+    /// States assigned to the cluster.
+    size: Vec<u64>,
+}
+
+impl Members {
+    /// Assigns every state to its nearest final prototype of `sart` (normalised Euclidean
+    /// distance) and counts what each cluster's states hold.
+    fn gather(sart: &Sart, states: &[f64], dim: usize, attrs: &[usize], ranges: &[(f64, f64)]) -> Self {
+        let centres: Vec<Vec<f64>> = sart
+            .centres()
+            .iter()
+            .map(|c| c.iter().zip(ranges).map(|(v, (lo, hi))| (v - lo) / (hi - lo)).collect())
+            .collect();
+        let k = centres.len();
+        let mut m = Members {
+            ones: vec![vec![0u64; attrs.len()]; k],
+            lo: vec![vec![f64::INFINITY; attrs.len()]; k],
+            hi: vec![vec![f64::NEG_INFINITY; attrs.len()]; k],
+            size: vec![0u64; k],
+        };
+        for s in states.chunks_exact(dim) {
+            let j = nearest(&centres, s, attrs, ranges);
+            m.size[j] += 1;
+            for (q, &i) in attrs.iter().enumerate() {
+                m.ones[j][q] += (s[i] >= 0.5) as u64;
+                m.lo[j][q] = m.lo[j][q].min(s[i]);
+                m.hi[j][q] = m.hi[j][q].max(s[i]);
             }
         }
-        let j = best.1;
-        size[j] += 1;
-        for (q, &i) in attrs.iter().enumerate() {
-            ones[j][q] += (s[i] >= 0.5) as u64;
-            lo[j][q] = lo[j][q].min(s[i]);
-            hi[j][q] = hi[j][q].max(s[i]);
+        m
+    }
+}
+
+/// The index of the centre (normalised) nearest to state `s`'s attributes `attrs` (the first
+/// of equals).
+fn nearest(centres: &[Vec<f64>], s: &[f64], attrs: &[usize], ranges: &[(f64, f64)]) -> usize {
+    let mut best = (f64::INFINITY, 0);
+    for (j, c) in centres.iter().enumerate() {
+        let d: f64 = attrs
+            .iter()
+            .zip(c)
+            .zip(ranges)
+            .map(|((&i, w), (a, b))| {
+                let v = (s[i] - a) / (b - a) - w;
+                v * v
+            })
+            .sum();
+        if d < best.0 {
+            best = (d, j);
         }
     }
-    // Conditions, merged by text.
+    best.1
+}
+
+/// Steps 3 and 4's merging: each non-empty cluster's condition, clusters of the same condition
+/// one region (their steps summed), in cluster order.
+fn conditions(m: &Members, space: &StateSpace, attrs: &[usize], purity: f64) -> Vec<Region> {
     let mut out: Vec<Region> = Vec::new();
-    for j in (0..k).filter(|&j| size[j] > 0) {
-        let mut fixed = Vec::new();
-        let mut bounded = Vec::new();
-        for (q, &i) in attrs.iter().enumerate() {
-            match space.attributes[i].binning {
-                Binning::Binary => {
-                    let f = ones[j][q] as f64 / size[j] as f64;
-                    if f >= p.purity {
-                        fixed.push((i, 1.0));
-                    } else if 1.0 - f >= p.purity {
-                        fixed.push((i, 0.0));
-                    }
-                }
-                Binning::Uniform { min, max, .. } => {
-                    let (a, b) = ((lo[j][q] * 10.0).floor() / 10.0, (hi[j][q] * 10.0).ceil() / 10.0);
-                    let (a, b) = (a.max(min), b.min(max));
-                    if b - a < 0.9 * (max - min) {
-                        bounded.push((i, a, b));
-                    }
-                }
-            }
-        }
+    for j in (0..m.size.len()).filter(|&j| m.size[j] > 0) {
+        let (fixed, bounded) = cluster_condition(m, j, space, attrs, purity);
         let condition = condition_text(space, &fixed, &bounded);
         if let Some(r) = out.iter_mut().find(|r| r.condition == condition) {
-            r.steps += size[j];
+            r.steps += m.size[j];
         } else {
             out.push(Region {
                 id: String::new(),
                 words: words(space, &fixed, &bounded),
                 condition,
-                steps: size[j],
+                steps: m.size[j],
                 share: 0.0,
                 fixed,
                 ranges: bounded,
             });
         }
     }
-    // Order: most specific, then largest (by cluster size), then text.
-    let order = |out: &mut Vec<Region>| {
-        out.sort_by(|a, b| {
-            b.specificity()
-                .cmp(&a.specificity())
-                .then(b.steps.cmp(&a.steps))
-                .then(a.condition.cmp(&b.condition))
-        })
-    };
-    order(&mut out);
-    // Drop small regions, counting steps by first match, until every region left is large
-    // enough (dropping one moves its states to later regions).
+    out
+}
+
+/// The binary attributes a condition fixes: `(attribute, value)`.
+type Fixed = Vec<(usize, f64)>;
+/// The continuous attributes a condition bounds: `(attribute, low, high)`.
+type Bounded = Vec<(usize, f64, f64)>;
+
+/// Cluster `j`'s condition (step 3): the binary attributes on which `purity` of its states
+/// agree, fixed, and the continuous ones bounded to their range rounded outward to 0.1 (left
+/// out when that covers 90% of the span).
+fn cluster_condition(m: &Members, j: usize, space: &StateSpace, attrs: &[usize], purity: f64) -> (Fixed, Bounded) {
+    let mut fixed = Vec::new();
+    let mut bounded = Vec::new();
+    for (q, &i) in attrs.iter().enumerate() {
+        match space.attributes[i].binning {
+            Binning::Binary => {
+                let f = m.ones[j][q] as f64 / m.size[j] as f64;
+                if f >= purity {
+                    fixed.push((i, 1.0));
+                } else if 1.0 - f >= purity {
+                    fixed.push((i, 0.0));
+                }
+            }
+            Binning::Uniform { min, max, .. } => {
+                let (a, b) = ((m.lo[j][q] * 10.0).floor() / 10.0, (m.hi[j][q] * 10.0).ceil() / 10.0);
+                let (a, b) = (a.max(min), b.min(max));
+                if b - a < 0.9 * (max - min) {
+                    bounded.push((i, a, b));
+                }
+            }
+        }
+    }
+    (fixed, bounded)
+}
+
+/// Step 4's order: most specific, then largest (by cluster size), then text.
+fn order(out: &mut [Region]) {
+    out.sort_by(|a, b| {
+        b.specificity()
+            .cmp(&a.specificity())
+            .then(b.steps.cmp(&a.steps))
+            .then(a.condition.cmp(&b.condition))
+    })
+}
+
+/// Drops small regions, counting steps by first match, until every region left has at least
+/// `min` steps (and one): dropping one moves its states to later regions.
+fn drop_small(out: &mut Vec<Region>, states: &[f64], space: &StateSpace, min: u64) {
     loop {
-        recount(&mut out, states, space);
-        let min = (p.min_share * total as f64).ceil() as u64;
+        recount(out, states, space);
         match out.iter().rposition(|r| r.steps < min.max(1)) {
             Some(i) => {
                 out.remove(i);
@@ -304,11 +362,6 @@ pub fn find(states: &[f64], space: &StateSpace, p: &RegionParams) -> Result<Vec<
             None => break,
         }
     }
-    for (n, r) in out.iter_mut().enumerate() {
-        r.id = format!("R{}", n + 1);
-        r.share = r.steps as f64 / total.max(1) as f64;
-    }
-    Ok(out)
 }
 
 /// Recounts each region's steps as the first region (in order) whose condition holds.

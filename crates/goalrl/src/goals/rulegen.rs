@@ -197,6 +197,7 @@ struct Pick {
     eligible: usize,
 }
 
+/// The steps `1..hi` that `assign` gives to region `which` (`None`: to no region).
 fn region_bits(assign: &[Option<usize>], which: Option<usize>, hi: usize) -> Bits {
     let mut b = Bits::new(assign.len());
     for (t, a) in assign.iter().enumerate().take(hi).skip(1) {
@@ -218,271 +219,38 @@ pub fn generate(
     catalog_files: [&str; 2],
     p: &RuleGenParams,
 ) -> Result<GeneratedRules> {
-    p.regions.validate("rules generate", space)?;
-    p.relate.validate("rules generate")?;
-    if !(p.max_opportunity.is_finite() && p.max_opportunity > 0.0 && p.max_opportunity <= 1.0) {
-        return Err(Error::invalid(
-            "rules generate",
-            "max_opportunity",
-            format!("is {}", p.max_opportunity),
-            "use a share in (0, 1], e.g. 0.95",
-        ));
-    }
+    check_params(space, p)?;
+    // Steps 1–2: the experience and the goals.
     let (states_cat, events_cat) = crate::goals::generate::generate(sim, space, actions, &p.goals)?;
-    let mut env = EpuckEnv::new(sim.clone(), space.clone(), actions, p.goals.seed)?;
-    let exp = gather(&mut env, p.goals.steps, p.goals.seed);
     let catalogs = [states_cat.clone(), events_cat.clone()];
-    let cands = crate::goals::relate::candidates(&catalogs, &p.reward)?;
-    if cands.is_empty() {
-        return Err(Error::parameter(
-            "steps",
-            "goal generation found no valid goal",
-            "gather more experience (more steps) or change the vigilance",
-        ));
-    }
-    let bits = crate::goals::relate::rewarded(&cands, &exp.states, space);
-    let ev = Evidence {
-        states: exp.states,
-        cands,
-        bits,
-    };
+    let ev = gather_evidence(sim, space, actions, &catalogs, p)?;
+    // Steps 4 and 3: the relations and the regions.
     let relations = crate::goals::relate::relate(&ev.bits, &p.relate)?;
-    let rel = |a: usize, b: usize| -> &Relation {
-        let (lo, hi) = (a.min(b), a.max(b));
-        let n = ev.cands.len();
-        // Index of (lo, hi) in the order (0,1), (0,2), …
-        let idx = lo * n - lo * (lo + 1) / 2 + (hi - lo - 1);
-        let r = &relations[idx];
-        debug_assert!(r.a == lo && r.b == hi);
-        r
-    };
-    let k = p.relate.k as usize;
-    let lam = p.relate.lift;
     let regions = crate::goals::regions::find(&ev.states, space, &p.regions)?;
     let assign = crate::goals::regions::assign(&regions, &ev.states, space);
-    let steps = assign.len();
-    let hi = steps.saturating_sub(k);
-    let spec_of = |rules: Vec<RuleSpec>| RulesSpec {
-        name: name.to_string(),
-        description: String::new(),
-        space: space.name.clone(),
-        goals: catalog_files.iter().map(|s| s.to_string()).collect(),
-        rules,
+    let hi = assign.len().saturating_sub(p.relate.k as usize);
+    let mut gen = RuleGen {
+        name,
+        space,
+        catalog_files,
+        catalogs: &catalogs,
+        p,
+        origin: format!("generated rules `{name}`"),
+        ev,
+        relations,
+        slots: region_slots(&regions, &assign, hi, p.min_in_region),
     };
-    let origin = format!("generated rules `{name}`");
-    let rewardable = |when: &str, c: &Candidate| {
-        let spec = spec_of(vec![RuleSpec {
-            when: when.to_string(),
-            ty: c.ty,
-            goal: c.goal.clone(),
-            paper: String::new(),
-        }]);
-        Compound::from_catalogs(&spec, &origin, &catalogs, &p.reward).is_ok()
-    };
-    // The regions, and a catch-all for the steps none takes.
-    let mut slots: Vec<Slot> = regions
-        .iter()
-        .enumerate()
-        .map(|(i, r)| Slot::new(Some(i), &r.condition, &r.id, &r.words, &assign, hi))
-        .collect();
-    let uncovered = assign.iter().take(hi).skip(1).filter(|a| a.is_none()).count() as u64;
-    if uncovered >= p.min_in_region && regions.last().is_none_or(|r| r.condition != "true") {
-        slots.push(Slot::new(None, "true", "else", "no region above", &assign, hi));
-    }
-    // Eligibility that does not depend on the target: rewardable under the condition (the rule
-    // checker), reachable (rewarded on ≥ min_in_region of the region's steps), not already met
-    // nearly always.
-    for sl in &mut slots {
-        let n_r = sl.n_r;
-        sl.eligible = ev
-            .cands
-            .par_iter()
-            .enumerate()
-            .filter_map(|(g, c)| {
-                let with = sl.in_r.and(&ev.bits[g]);
-                let n_g = with.count();
-                let opp = n_g as f64 / n_r.max(1) as f64;
-                (n_g >= p.min_in_region && opp <= p.max_opportunity && rewardable(&sl.when, c))
-                    .then_some((g, with, n_g, opp))
-            })
-            .collect();
-    }
-    // For a target: per slot, the complementary (lift ≥ λ) eligible candidate of largest
-    // opportunity, not conflicting with the target.
-    let choose = |t: usize| -> Vec<Option<Pick>> {
-        let soon = ev.bits[t].within(k);
-        slots
-            .iter()
-            .map(|sl| {
-                let base = sl.in_r.and_count(&soon) as f64 / sl.n_r.max(1) as f64;
-                if base == 0.0 {
-                    return None;
-                }
-                let mut n_elig = 0;
-                let mut best: Option<Pick> = None;
-                let target_here = sl.eligible.iter().any(|e| e.0 == t);
-                for (g, with, n_g, opp) in &sl.eligible {
-                    if *g != t && rel(*g, t).verdict == Verdict::Conflicting {
-                        continue;
-                    }
-                    n_elig += 1;
-                    let lift = with.and_count(&soon) as f64 / *n_g as f64 / base;
-                    // Where the compound goal itself can be held, the rule holds it.
-                    if target_here {
-                        if *g == t {
-                            best = Some(Pick {
-                                g: t,
-                                lift,
-                                opp: *opp,
-                                eligible: 0,
-                            });
-                        }
-                        continue;
-                    }
-                    if lift < lam {
-                        continue;
-                    }
-                    if best
-                        .as_ref()
-                        .is_none_or(|b| *opp > b.opp || (*opp == b.opp && lift > b.lift))
-                    {
-                        best = Some(Pick {
-                            g: *g,
-                            lift,
-                            opp: *opp,
-                            eligible: 0,
-                        });
-                    }
-                }
-                best.map(|b| Pick { eligible: n_elig, ..b })
-            })
-            .collect()
-    };
-    let covered = |picks: &[Option<Pick>]| -> u64 {
-        picks
-            .iter()
-            .zip(&slots)
-            .filter(|(c, _)| c.is_some())
-            .map(|(_, s)| s.n_r)
-            .sum()
-    };
-    // The target.
-    let target = match &p.target {
-        Some(label) => ev.cands.iter().position(|c| c.label() == *label).ok_or_else(|| {
-            Error::parameter_value(
-                "target",
-                label,
-                "is no candidate of the generated goals",
-                format!(
-                    "give a verb and a goal id, e.g. `maintain {}` (see the generated catalogs)",
-                    ev.cands.first().map_or("G1", |c| c.goal.as_str())
-                ),
-            )
-        })?,
-        None => {
-            let scored: Vec<(usize, u64, u64)> = (0..ev.cands.len())
-                .into_par_iter()
-                .filter(|&t| ev.cands[t].ty == GoalType::Maintenance)
-                .map(|t| (t, covered(&choose(t)), ev.bits[t].count()))
-                .collect();
-            scored
-                .iter()
-                .max_by(|x, y| x.1.cmp(&y.1).then(x.2.cmp(&y.2)).then(y.0.cmp(&x.0)))
-                .map(|x| x.0)
-                .ok_or_else(|| {
-                    Error::parameter(
-                        "steps",
-                        "goal generation found no valid state goal to serve as the compound goal",
-                        "gather more experience (more steps) or change the vigilance",
-                    )
-                })?
-        }
-    };
-    let picks = choose(target);
+    gen.fill_eligible();
+    // Steps 5–7: the target and a rule per region.
+    let target = gen.target()?;
+    let picks = gen.choose(target);
     let measured = hi.saturating_sub(1).max(1) as f64;
-    let target_reason = format!(
-        "from {} of the {} regions (with the catch-all) a complementary goal leads to it, covering {:.1}% of the steps{}",
-        picks.iter().filter(|c| c.is_some()).count(),
-        slots.len(),
-        100.0 * covered(&picks) as f64 / measured,
-        if p.target.is_some() {
-            "; chosen as the target"
-        } else {
-            "; the most of any maintenance goal"
-        }
-    );
-    let mut rules = Vec::new();
-    let mut choices = Vec::new();
-    let mut skipped = Vec::new();
-    for (sl, pick) in slots.iter().zip(&picks) {
-        let share = sl.n_r as f64 / measured;
-        match pick {
-            Some(pk) => {
-                let c = &ev.cands[pk.g];
-                rules.push(RuleSpec {
-                    when: sl.when.clone(),
-                    ty: c.ty,
-                    goal: c.goal.clone(),
-                    paper: format!("{}: {} -> {} ({})", sl.rid, sl.words, c.label(), c.meaning),
-                });
-                choices.push(Choice {
-                    region: sl.rid.clone(),
-                    region_words: sl.words.clone(),
-                    region_steps: sl.n_r,
-                    region_share: share,
-                    candidate: c.label(),
-                    meaning: c.meaning.clone(),
-                    opportunity: pk.opp,
-                    lift: pk.lift,
-                    relation: (pk.g != target).then(|| rel(pk.g, target).verdict),
-                    eligible: pk.eligible,
-                });
-            }
-            None => skipped.push(format!(
-                "{} ({}; {:.1}% of the steps): no eligible goal leads to the target (lift ≥ {lam})",
-                sl.rid,
-                sl.words,
-                100.0 * share
-            )),
-        }
-    }
-    if rules.is_empty() {
-        return Err(Error::parameter_value(
-            "steps",
-            p.goals.steps,
-            format!(
-                "no region of the experience in `{}` has a goal that leads to the compound goal {}, so there is no rule to write",
-                sim.arena().name,
-                ev.cands[target].label()
-            ),
-            "gather more experience (more steps), or give another compound goal (the target)",
-        ));
-    }
-    // Compile and check; drop rules the checker says never fire (a safeguard: see the docs).
-    let compound = loop {
-        let spec = spec_of(rules.clone());
-        match Compound::from_catalogs(&spec, &origin, &catalogs, &p.reward) {
-            Ok(c) => break c,
-            Err(e) => {
-                // The culprit: the last rule of the shortest prefix that fails.
-                let bad = (1..=rules.len())
-                    .find(|&m| {
-                        Compound::from_catalogs(&spec_of(rules[..m].to_vec()), &origin, &catalogs, &p.reward).is_err()
-                    })
-                    .map(|m| m - 1);
-                match bad {
-                    Some(i) if rules.len() > 1 => {
-                        skipped.push(format!("{}: dropped, {e}", choices[i].region));
-                        rules.remove(i);
-                        choices.remove(i);
-                    }
-                    _ => return Err(e),
-                }
-            }
-        }
-    };
-    let t = &ev.cands[target];
-    let mut spec = spec_of(rules);
+    let target_reason = gen.target_reason(&picks, measured);
+    let (mut rules, mut choices, mut skipped) = gen.rules(&picks, target, measured, &sim.arena().name)?;
+    // Step 8: the check.
+    let compound = gen.compile(&mut rules, &mut choices, &mut skipped)?;
+    let t = &gen.ev.cands[target];
+    let mut spec = gen.spec_of(rules);
     spec.description = format!(
         "Generated from {} random-policy steps in `{}`: {} regions, each mapped to a goal that leads to the compound goal {} ({})",
         p.goals.steps,
@@ -504,6 +272,351 @@ pub fn generate(
         arena: sim.arena().name.clone(),
         params: p.clone(),
     })
+}
+
+/// Checks the parameters that goal generation does not: the regions', the relations' and
+/// `max_opportunity`.
+fn check_params(space: &StateSpace, p: &RuleGenParams) -> Result<()> {
+    p.regions.validate("rules generate", space)?;
+    p.relate.validate("rules generate")?;
+    if !(p.max_opportunity.is_finite() && p.max_opportunity > 0.0 && p.max_opportunity <= 1.0) {
+        return Err(Error::invalid(
+            "rules generate",
+            "max_opportunity",
+            format!("is {}", p.max_opportunity),
+            "use a share in (0, 1], e.g. 0.95",
+        ));
+    }
+    Ok(())
+}
+
+/// Step 1 and the candidates of step 2: the random-policy experience (the same as goal
+/// generation's, with the same seed) and each candidate's rewarded steps on it.
+fn gather_evidence(
+    sim: &Simulator,
+    space: &StateSpace,
+    actions: ActionSet,
+    catalogs: &[Catalog; 2],
+    p: &RuleGenParams,
+) -> Result<Evidence> {
+    let mut env = EpuckEnv::new(sim.clone(), space.clone(), actions, p.goals.seed)?;
+    let exp = gather(&mut env, p.goals.steps, p.goals.seed);
+    let cands = crate::goals::relate::candidates(catalogs, &p.reward)?;
+    if cands.is_empty() {
+        return Err(Error::parameter(
+            "steps",
+            "goal generation found no valid goal",
+            "gather more experience (more steps) or change the vigilance",
+        ));
+    }
+    let bits = crate::goals::relate::rewarded(&cands, &exp.states, space);
+    Ok(Evidence {
+        states: exp.states,
+        cands,
+        bits,
+    })
+}
+
+/// The regions as slots, and a catch-all for the steps none takes (step 7) when there are at
+/// least `min_in_region` of them.
+fn region_slots(regions: &[Region], assign: &[Option<usize>], hi: usize, min_in_region: u64) -> Vec<Slot> {
+    let mut slots: Vec<Slot> = regions
+        .iter()
+        .enumerate()
+        .map(|(i, r)| Slot::new(Some(i), &r.condition, &r.id, &r.words, assign, hi))
+        .collect();
+    let uncovered = assign.iter().take(hi).skip(1).filter(|a| a.is_none()).count() as u64;
+    if uncovered >= min_in_region && regions.last().is_none_or(|r| r.condition != "true") {
+        slots.push(Slot::new(None, "true", "else", "no region above", assign, hi));
+    }
+    slots
+}
+
+/// The rules, why each was chosen, and the regions without a rule.
+type RuleList = (Vec<RuleSpec>, Vec<Choice>, Vec<String>);
+
+/// Rule generation once the experience is measured: the evidence, the relations, the slots,
+/// and what a rules file of the set needs (its name, space and catalogs).
+struct RuleGen<'a> {
+    name: &'a str,
+    space: &'a StateSpace,
+    catalog_files: [&'a str; 2],
+    catalogs: &'a [Catalog; 2],
+    p: &'a RuleGenParams,
+    /// Where compile errors say the rules come from.
+    origin: String,
+    ev: Evidence,
+    /// Every pair of candidates, in the order (0,1), (0,2), …
+    relations: Vec<Relation>,
+    slots: Vec<Slot>,
+}
+
+impl RuleGen<'_> {
+    /// The relation of candidates `a` and `b` (either order).
+    fn rel(&self, a: usize, b: usize) -> &Relation {
+        let (lo, hi) = (a.min(b), a.max(b));
+        let n = self.ev.cands.len();
+        // Index of (lo, hi) in the order (0,1), (0,2), …
+        let idx = lo * n - lo * (lo + 1) / 2 + (hi - lo - 1);
+        let r = &self.relations[idx];
+        debug_assert!(r.a == lo && r.b == hi);
+        r
+    }
+
+    /// A rules file of the set holding `rules`.
+    fn spec_of(&self, rules: Vec<RuleSpec>) -> RulesSpec {
+        RulesSpec {
+            name: self.name.to_string(),
+            description: String::new(),
+            space: self.space.name.clone(),
+            goals: self.catalog_files.iter().map(|s| s.to_string()).collect(),
+            rules,
+        }
+    }
+
+    /// Whether the rule checker finds candidate `c` rewardable under the condition `when`.
+    fn rewardable(&self, when: &str, c: &Candidate) -> bool {
+        let spec = self.spec_of(vec![RuleSpec {
+            when: when.to_string(),
+            ty: c.ty,
+            goal: c.goal.clone(),
+            paper: String::new(),
+        }]);
+        Compound::from_catalogs(&spec, &self.origin, self.catalogs, &self.p.reward).is_ok()
+    }
+
+    /// Eligibility that does not depend on the target, for every slot: rewardable under the
+    /// condition (the rule checker), reachable (rewarded on ≥ min_in_region of the region's
+    /// steps), not already met nearly always.
+    fn fill_eligible(&mut self) {
+        let eligible: Vec<_> = self.slots.iter().map(|sl| self.eligible_in(sl)).collect();
+        for (sl, e) in self.slots.iter_mut().zip(eligible) {
+            sl.eligible = e;
+        }
+    }
+
+    /// The candidates eligible in `sl` regardless of the target (see [`Self::fill_eligible`]).
+    fn eligible_in(&self, sl: &Slot) -> Vec<(usize, Bits, u64, f64)> {
+        let p = self.p;
+        let n_r = sl.n_r;
+        self.ev
+            .cands
+            .par_iter()
+            .enumerate()
+            .filter_map(|(g, c)| {
+                let with = sl.in_r.and(&self.ev.bits[g]);
+                let n_g = with.count();
+                let opp = n_g as f64 / n_r.max(1) as f64;
+                (n_g >= p.min_in_region && opp <= p.max_opportunity && self.rewardable(&sl.when, c))
+                    .then_some((g, with, n_g, opp))
+            })
+            .collect()
+    }
+
+    /// For a target `t`: per slot, the complementary (lift ≥ λ) eligible candidate of largest
+    /// opportunity, not conflicting with the target (step 6).
+    fn choose(&self, t: usize) -> Vec<Option<Pick>> {
+        let soon = self.ev.bits[t].within(self.p.relate.k as usize);
+        self.slots.iter().map(|sl| self.choose_in(sl, t, &soon)).collect()
+    }
+
+    /// Step 6 in one slot: `soon` are the steps the target's reward follows within `k`.
+    fn choose_in(&self, sl: &Slot, t: usize, soon: &Bits) -> Option<Pick> {
+        let lam = self.p.relate.lift;
+        let base = sl.in_r.and_count(soon) as f64 / sl.n_r.max(1) as f64;
+        if base == 0.0 {
+            return None;
+        }
+        let mut n_elig = 0;
+        let mut best: Option<Pick> = None;
+        let target_here = sl.eligible.iter().any(|e| e.0 == t);
+        for (g, with, n_g, opp) in &sl.eligible {
+            if *g != t && self.rel(*g, t).verdict == Verdict::Conflicting {
+                continue;
+            }
+            n_elig += 1;
+            // lift_R(g) = P(target_(t,t+k] | S_t ∈ R, g_t) / P(target_(t,t+k] | S_t ∈ R)
+            let lift = with.and_count(soon) as f64 / *n_g as f64 / base;
+            // Where the compound goal itself can be held, the rule holds it.
+            if target_here {
+                if *g == t {
+                    best = Some(Pick {
+                        g: t,
+                        lift,
+                        opp: *opp,
+                        eligible: 0,
+                    });
+                }
+                continue;
+            }
+            if lift < lam {
+                continue;
+            }
+            if best
+                .as_ref()
+                .is_none_or(|b| *opp > b.opp || (*opp == b.opp && lift > b.lift))
+            {
+                best = Some(Pick {
+                    g: *g,
+                    lift,
+                    opp: *opp,
+                    eligible: 0,
+                });
+            }
+        }
+        best.map(|b| Pick { eligible: n_elig, ..b })
+    }
+
+    /// The experienced steps in the slots that `picks` give a rule.
+    fn covered(&self, picks: &[Option<Pick>]) -> u64 {
+        picks
+            .iter()
+            .zip(&self.slots)
+            .filter(|(c, _)| c.is_some())
+            .map(|(_, s)| s.n_r)
+            .sum()
+    }
+
+    /// Step 5, the target: the one given, or the maintenance candidate whose rules would cover
+    /// the most steps (ties: more rewarded steps, then catalog order).
+    fn target(&self) -> Result<usize> {
+        let cands = &self.ev.cands;
+        Ok(match &self.p.target {
+            Some(label) => cands.iter().position(|c| c.label() == *label).ok_or_else(|| {
+                Error::parameter_value(
+                    "target",
+                    label,
+                    "is no candidate of the generated goals",
+                    format!(
+                        "give a verb and a goal id, e.g. `maintain {}` (see the generated catalogs)",
+                        cands.first().map_or("G1", |c| c.goal.as_str())
+                    ),
+                )
+            })?,
+            None => {
+                let scored: Vec<(usize, u64, u64)> = (0..cands.len())
+                    .into_par_iter()
+                    .filter(|&t| cands[t].ty == GoalType::Maintenance)
+                    .map(|t| (t, self.covered(&self.choose(t)), self.ev.bits[t].count()))
+                    .collect();
+                scored
+                    .iter()
+                    .max_by(|x, y| x.1.cmp(&y.1).then(x.2.cmp(&y.2)).then(y.0.cmp(&x.0)))
+                    .map(|x| x.0)
+                    .ok_or_else(|| {
+                        Error::parameter(
+                            "steps",
+                            "goal generation found no valid state goal to serve as the compound goal",
+                            "gather more experience (more steps) or change the vigilance",
+                        )
+                    })?
+            }
+        })
+    }
+
+    /// Why the target, in words: from how many slots a goal leads to it, covering what share of
+    /// the `measured` steps.
+    fn target_reason(&self, picks: &[Option<Pick>], measured: f64) -> String {
+        format!(
+            "from {} of the {} regions (with the catch-all) a complementary goal leads to it, covering {:.1}% of the steps{}",
+            picks.iter().filter(|c| c.is_some()).count(),
+            self.slots.len(),
+            100.0 * self.covered(picks) as f64 / measured,
+            if self.p.target.is_some() {
+                "; chosen as the target"
+            } else {
+                "; the most of any maintenance goal"
+            }
+        )
+    }
+
+    /// The rules of `picks` with why each was chosen, and the slots without a rule (the
+    /// skipped, with why); refused when there is no rule at all (`arena` names the arena).
+    fn rules(&self, picks: &[Option<Pick>], target: usize, measured: f64, arena: &str) -> Result<RuleList> {
+        let mut rules = Vec::new();
+        let mut choices = Vec::new();
+        let mut skipped = Vec::new();
+        for (sl, pick) in self.slots.iter().zip(picks) {
+            let share = sl.n_r as f64 / measured;
+            match pick {
+                Some(pk) => {
+                    let c = &self.ev.cands[pk.g];
+                    rules.push(RuleSpec {
+                        when: sl.when.clone(),
+                        ty: c.ty,
+                        goal: c.goal.clone(),
+                        paper: format!("{}: {} -> {} ({})", sl.rid, sl.words, c.label(), c.meaning),
+                    });
+                    choices.push(Choice {
+                        region: sl.rid.clone(),
+                        region_words: sl.words.clone(),
+                        region_steps: sl.n_r,
+                        region_share: share,
+                        candidate: c.label(),
+                        meaning: c.meaning.clone(),
+                        opportunity: pk.opp,
+                        lift: pk.lift,
+                        relation: (pk.g != target).then(|| self.rel(pk.g, target).verdict),
+                        eligible: pk.eligible,
+                    });
+                }
+                None => skipped.push(format!(
+                    "{} ({}; {:.1}% of the steps): no eligible goal leads to the target (lift ≥ {})",
+                    sl.rid,
+                    sl.words,
+                    100.0 * share,
+                    self.p.relate.lift
+                )),
+            }
+        }
+        if rules.is_empty() {
+            return Err(Error::parameter_value(
+                "steps",
+                self.p.goals.steps,
+                format!(
+                    "no region of the experience in `{}` has a goal that leads to the compound goal {}, so there is no rule to write",
+                    arena,
+                    self.ev.cands[target].label()
+                ),
+                "gather more experience (more steps), or give another compound goal (the target)",
+            ));
+        }
+        Ok((rules, choices, skipped))
+    }
+
+    /// Step 8: compiles and checks the rules, dropping those the checker says never fire (a
+    /// safeguard: see the module docs) with their choices, and saying so in `skipped`.
+    fn compile(
+        &self,
+        rules: &mut Vec<RuleSpec>,
+        choices: &mut Vec<Choice>,
+        skipped: &mut Vec<String>,
+    ) -> Result<Compound> {
+        let (catalogs, reward) = (self.catalogs, &self.p.reward);
+        loop {
+            let spec = self.spec_of(rules.clone());
+            match Compound::from_catalogs(&spec, &self.origin, catalogs, reward) {
+                Ok(c) => return Ok(c),
+                Err(e) => {
+                    // The culprit: the last rule of the shortest prefix that fails.
+                    let bad = (1..=rules.len())
+                        .find(|&m| {
+                            Compound::from_catalogs(&self.spec_of(rules[..m].to_vec()), &self.origin, catalogs, reward)
+                                .is_err()
+                        })
+                        .map(|m| m - 1);
+                    match bad {
+                        Some(i) if rules.len() > 1 => {
+                            skipped.push(format!("{}: dropped, {e}", choices[i].region));
+                            rules.remove(i);
+                            choices.remove(i);
+                        }
+                        _ => return Err(e),
+                    }
+                }
+            }
+        }
+    }
 }
 
 fn quoted(s: &str) -> String {

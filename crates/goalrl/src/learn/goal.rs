@@ -190,54 +190,7 @@ impl Catalog {
                     "give every goal a unique id",
                 ));
             }
-            if g.values.len() != space.len() {
-                return Err(Error::invalid(
-                    origin,
-                    format!("goal[{i}] ({}).values", g.id),
-                    format!(
-                        "has {} values but the space `{}` has {} attributes ({})",
-                        g.values.len(),
-                        space.name,
-                        space.len(),
-                        space.names().join(", ")
-                    ),
-                    format!("write exactly {} values, one per attribute", space.len()),
-                ));
-            }
-            for (k, name) in g.free.iter().enumerate() {
-                if space.position(name).is_none() {
-                    return Err(Error::invalid(
-                        origin,
-                        format!("goal[{i}] ({}).free[{k}]", g.id),
-                        format!("`{name}` is not an attribute of `{}`", space.name),
-                        format!("name attributes of the space: {}", space.names().join(", ")),
-                    ));
-                }
-                if g.free[..k].contains(name) {
-                    return Err(Error::invalid(
-                        origin,
-                        format!("goal[{i}] ({}).free[{k}]", g.id),
-                        format!("`{name}` is listed twice"),
-                        "name each free attribute once",
-                    ));
-                }
-            }
-            if g.free.len() == space.len() {
-                return Err(Error::invalid(
-                    origin,
-                    format!("goal[{i}] ({}).free", g.id),
-                    "leaves every attribute free, so every state would be at distance 0",
-                    "constrain at least one attribute",
-                ));
-            }
-            if let Some(k) = g.values.iter().position(|v| !v.is_finite()) {
-                return Err(Error::invalid(
-                    origin,
-                    format!("goal[{i}] ({}).values[{k}]", g.id),
-                    "is not a finite number",
-                    "write a finite number (no nan or inf)",
-                ));
-            }
+            check_goal(origin, i, g, &space)?;
         }
         Ok(())
     }
@@ -261,6 +214,67 @@ impl Catalog {
 /// The most goals a catalog may hold: as many as one `goals generate` clustering can find
 /// (its `MAX_CLUSTERS`, checked at compile time there), so that every generated catalog loads.
 pub const MAX_GOALS: usize = 2_000;
+
+/// Goal `i` of a catalog, `g`, against the catalog's `space`: one value per attribute, its free
+/// attributes ([`check_free`]), finite values.
+fn check_goal(origin: &str, i: usize, g: &Goal, space: &StateSpace) -> Result<()> {
+    if g.values.len() != space.len() {
+        return Err(Error::invalid(
+            origin,
+            format!("goal[{i}] ({}).values", g.id),
+            format!(
+                "has {} values but the space `{}` has {} attributes ({})",
+                g.values.len(),
+                space.name,
+                space.len(),
+                space.names().join(", ")
+            ),
+            format!("write exactly {} values, one per attribute", space.len()),
+        ));
+    }
+    check_free(origin, i, g, space)?;
+    if let Some(k) = g.values.iter().position(|v| !v.is_finite()) {
+        return Err(Error::invalid(
+            origin,
+            format!("goal[{i}] ({}).values[{k}]", g.id),
+            "is not a finite number",
+            "write a finite number (no nan or inf)",
+        ));
+    }
+    Ok(())
+}
+
+/// Goal `i`'s free attributes (`g.free`): attributes of `space`, each named once, not all of
+/// them.
+fn check_free(origin: &str, i: usize, g: &Goal, space: &StateSpace) -> Result<()> {
+    for (k, name) in g.free.iter().enumerate() {
+        if space.position(name).is_none() {
+            return Err(Error::invalid(
+                origin,
+                format!("goal[{i}] ({}).free[{k}]", g.id),
+                format!("`{name}` is not an attribute of `{}`", space.name),
+                format!("name attributes of the space: {}", space.names().join(", ")),
+            ));
+        }
+        if g.free[..k].contains(name) {
+            return Err(Error::invalid(
+                origin,
+                format!("goal[{i}] ({}).free[{k}]", g.id),
+                format!("`{name}` is listed twice"),
+                "name each free attribute once",
+            ));
+        }
+    }
+    if g.free.len() == space.len() {
+        return Err(Error::invalid(
+            origin,
+            format!("goal[{i}] ({}).free", g.id),
+            "leaves every attribute free, so every state would be at distance 0",
+            "constrain at least one attribute",
+        ));
+    }
+    Ok(())
+}
 
 /// What a catalog's loader does not see field by field: at least one goal, goal ids that can
 /// name rows (and so files), text that can be drawn.

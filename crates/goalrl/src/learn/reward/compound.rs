@@ -129,23 +129,7 @@ impl Compound {
             )
         })?;
         params.validate(origin, space.len())?;
-        if let Some((i, c)) = catalogs
-            .iter()
-            .enumerate()
-            .find(|(_, c)| c.state_space().names() != space.names())
-        {
-            return Err(Error::invalid(
-                origin,
-                format!("goals[{i}]"),
-                format!(
-                    "catalog `{}` is in space `{}`, the rules in `{}`",
-                    c.name,
-                    c.state_space().name,
-                    space.name
-                ),
-                "use goals written in the rules' state space",
-            ));
-        }
+        check_catalog_spaces(origin, catalogs, &space)?;
         check_rules_file(spec, origin, catalogs)?;
         if spec.rules.is_empty() {
             return Err(Error::invalid(
@@ -155,49 +139,12 @@ impl Compound {
                 "add at least one [[rule]]",
             ));
         }
-        let mut rules = Vec::new();
-        for (i, r) in spec.rules.iter().enumerate() {
-            let condition = Condition::parse(&r.when, &space).map_err(|m| {
-                Error::invalid(
-                    origin,
-                    format!("rule[{i}].when"),
-                    m,
-                    "write comparisons like `sL == 1 and sFL == 0`",
-                )
-            })?;
-            let (cat, goal) = catalogs
-                .iter()
-                .find_map(|c| c.get(&r.goal).map(|g| (c, g)))
-                .ok_or_else(|| {
-                    Error::invalid(
-                        origin,
-                        format!("rule[{i}].goal"),
-                        format!("`{}` is in none of the goal catalogs", r.goal),
-                        "name a goal id from the catalogs listed in `goals`",
-                    )
-                })?;
-            let want = r.ty.goal_kind();
-            if cat.kind != want {
-                return Err(Error::invalid(
-                    origin,
-                    format!("rule[{i}].goal"),
-                    format!(
-                        "`{}` is a {:?} goal but a {} reward needs a {:?} goal",
-                        r.goal,
-                        cat.kind,
-                        r.ty.as_str(),
-                        want
-                    ),
-                    "achievement rules take event goals; the others take state goals",
-                ));
-            }
-            rules.push(Rule {
-                condition,
-                reward: Primitive::new(r.ty, goal.values.clone(), params.clone(), &space)?
-                    .with_free(&goal.free_mask(&space)),
-                goal_id: r.goal.clone(),
-            });
-        }
+        let rules = spec
+            .rules
+            .iter()
+            .enumerate()
+            .map(|(i, r)| compile_rule(origin, i, r, catalogs, params, &space))
+            .collect::<Result<Vec<_>>>()?;
         let compound = Compound {
             name: spec.name.clone(),
             rules,
@@ -290,6 +237,79 @@ impl RewardFunction for Compound {
             },
         }
     }
+}
+
+/// Every catalog of a rules file is in the rules' state space.
+fn check_catalog_spaces(origin: &str, catalogs: &[Catalog], space: &StateSpace) -> Result<()> {
+    if let Some((i, c)) = catalogs
+        .iter()
+        .enumerate()
+        .find(|(_, c)| c.state_space().names() != space.names())
+    {
+        return Err(Error::invalid(
+            origin,
+            format!("goals[{i}]"),
+            format!(
+                "catalog `{}` is in space `{}`, the rules in `{}`",
+                c.name,
+                c.state_space().name,
+                space.name
+            ),
+            "use goals written in the rules' state space",
+        ));
+    }
+    Ok(())
+}
+
+/// Compiles rule `i` of a rules file, `r`: its condition, and its goal (found in `catalogs`,
+/// of the kind its goal type takes) as a primitive reward.
+fn compile_rule(
+    origin: &str,
+    i: usize,
+    r: &RuleSpec,
+    catalogs: &[Catalog],
+    params: &RewardParams,
+    space: &StateSpace,
+) -> Result<Rule> {
+    let condition = Condition::parse(&r.when, space).map_err(|m| {
+        Error::invalid(
+            origin,
+            format!("rule[{i}].when"),
+            m,
+            "write comparisons like `sL == 1 and sFL == 0`",
+        )
+    })?;
+    let (cat, goal) = catalogs
+        .iter()
+        .find_map(|c| c.get(&r.goal).map(|g| (c, g)))
+        .ok_or_else(|| {
+            Error::invalid(
+                origin,
+                format!("rule[{i}].goal"),
+                format!("`{}` is in none of the goal catalogs", r.goal),
+                "name a goal id from the catalogs listed in `goals`",
+            )
+        })?;
+    let want = r.ty.goal_kind();
+    if cat.kind != want {
+        return Err(Error::invalid(
+            origin,
+            format!("rule[{i}].goal"),
+            format!(
+                "`{}` is a {:?} goal but a {} reward needs a {:?} goal",
+                r.goal,
+                cat.kind,
+                r.ty.as_str(),
+                want
+            ),
+            "achievement rules take event goals; the others take state goals",
+        ));
+    }
+    Ok(Rule {
+        condition,
+        reward: Primitive::new(r.ty, goal.values.clone(), params.clone(), space)?.with_free(&goal.free_mask(space)),
+        goal_id: r.goal.clone(),
+    })
 }
 
 /// What a rules file's compiler does not see rule by rule: the set's name names rows (and so

@@ -28,7 +28,7 @@ use std::path::Path;
 use goalrl::error::{Error, Result};
 use goalrl::learn::allgoal::competence::{greedy_competence, random_competence, start_poses, CompetenceParams};
 use goalrl::learn::allgoal::learner::{AllGoal, AllGoalParams, GoalSet, PlanFor};
-use goalrl::learn::allgoal::select::{Situation, Strategy};
+use goalrl::learn::allgoal::select::{GoalSelector, Situation, Strategy};
 use goalrl::learn::dynaq::DynaQParams;
 use goalrl::learn::env::{ActionSet, Environment, EpuckEnv};
 use goalrl::learn::goal::Catalog;
@@ -318,27 +318,67 @@ impl AllGoalConfig {
     /// Checks everything and loads the arena and the goals; `origin` names the file in errors and
     /// `base` is its folder (for relative paths).
     pub fn prepare(self, origin: &str, base: Option<&Path>) -> Result<Prepared> {
-        let bad = |field: &str, problem: String, fix: &str| Error::invalid(origin, field, problem, fix);
         // The id and the title go into the report (Markdown, HTML and its chart's SVG).
         goalrl::input::name(origin, "id", &self.id)?;
         goalrl::input::text(origin, "title", &self.title)?;
+        self.check_budget(origin)?;
+        self.check_competence(origin)?;
+        self.check_mastery(origin)?;
+        self.check_strategies(origin)?;
+        self.check_learner(origin)?;
+        let (space, rewards, infos) = self.load_goals(origin, base)?;
+        if rewards.len() > goalrl::learn::allgoal::learner::MAX_GOALS {
+            return Err(Error::invalid(
+                origin,
+                "goals",
+                format!("holds {} goals", rewards.len()),
+                format!("use at most {} goals", goalrl::learn::allgoal::learner::MAX_GOALS),
+            ));
+        }
+        self.check_work(origin, rewards.len() as u64)?;
+        let env = self.load_env(base, &space)?;
+        let singles = rewards
+            .iter()
+            .map(|r| GoalSet::new(vec![r.clone()], &space))
+            .collect::<Result<Vec<_>>>()?;
+        let goals = GoalSet::new(rewards, &space)?;
+        Ok(Prepared {
+            config: self,
+            env,
+            space,
+            goals,
+            singles,
+            infos,
+        })
+    }
+
+    /// Checks `steps_per_goal` and `repeats` against their limits.
+    fn check_budget(&self, origin: &str) -> Result<()> {
         if self.steps_per_goal == 0 || self.steps_per_goal > MAX_STEPS_PER_GOAL {
-            return Err(bad(
+            return Err(Error::invalid(
+                origin,
                 "steps_per_goal",
                 format!("is {}", self.steps_per_goal),
-                &format!("use between 1 and {MAX_STEPS_PER_GOAL}, e.g. the paper's 25000"),
+                format!("use between 1 and {MAX_STEPS_PER_GOAL}, e.g. the paper's 25000"),
             ));
         }
         if self.repeats == 0 || self.repeats > MAX_REPEATS {
-            return Err(bad(
+            return Err(Error::invalid(
+                origin,
                 "repeats",
                 format!("is {}", self.repeats),
-                &format!("use between 1 and {MAX_REPEATS}"),
+                format!("use between 1 and {MAX_REPEATS}"),
             ));
         }
+        Ok(())
+    }
+
+    /// Checks the competence test: its sizes, the random baseline's runs and the metrics.
+    fn check_competence(&self, origin: &str) -> Result<()> {
         let c = &self.competence;
         if c.test_steps == 0 || c.test_steps > 100_000 || c.every == 0 || c.poses == 0 || c.poses > 9 {
-            return Err(bad(
+            return Err(Error::invalid(
+                origin,
                 "competence",
                 format!("{c:?} has a zero or too large field"),
                 "use test_steps in 1..=100000, every >= 1, poses in 1..=9",
@@ -346,10 +386,11 @@ impl AllGoalConfig {
         }
         // The baseline's spread needs two runs in all (random_runs from each of the poses).
         if !(1..=MAX_RANDOM_RUNS).contains(&c.random_runs) || c.random_runs as usize * c.poses < 2 {
-            return Err(bad(
+            return Err(Error::invalid(
+                origin,
                 "competence.random_runs",
                 format!("is {} (from each of {} poses)", c.random_runs, c.poses),
-                &format!(
+                format!(
                     "use between 1 and {MAX_RANDOM_RUNS}, at least two runs in all (the baseline's spread needs \
                      two; default 16)"
                 ),
@@ -363,59 +404,90 @@ impl AllGoalConfig {
         ] {
             let name = c.metrics.of(ty);
             if !goalrl::learn::metrics::NAMES.contains(&name) {
-                return Err(bad(
-                    &format!("competence.metrics.{}", ty.as_str()),
+                return Err(Error::invalid(
+                    origin,
+                    format!("competence.metrics.{}", ty.as_str()),
                     format!("is `{name}`"),
                     "use one of M1, M2, M3, M4, M5, M6, M7",
                 ));
             }
         }
+        Ok(())
+    }
+
+    /// Checks that the mastery level's gaps and spread are finite and not negative.
+    fn check_mastery(&self, origin: &str) -> Result<()> {
         let m = &self.mastery;
         if ![m.gap_other, m.gap_m1, m.gap_m2, m.gap_m5, m.spread]
             .iter()
             .all(|v| v.is_finite() && *v >= 0.0)
         {
-            return Err(bad("mastery", format!("{m:?}"), "use finite numbers >= 0"));
+            return Err(Error::invalid(
+                origin,
+                "mastery",
+                format!("{m:?}"),
+                "use finite numbers >= 0",
+            ));
         }
+        Ok(())
+    }
+
+    /// Checks the strategies: at least one, at most [`MAX_STRATEGIES`], each valid and with its
+    /// own name.
+    fn check_strategies(&self, origin: &str) -> Result<()> {
         if self.strategy.is_empty() {
-            return Err(bad(
+            return Err(Error::invalid(
+                origin,
                 "strategy",
-                "is empty".into(),
+                "is empty",
                 "add at least one [[strategy]] table",
             ));
         }
         if self.strategy.len() > MAX_STRATEGIES {
-            return Err(bad(
+            return Err(Error::invalid(
+                origin,
                 "strategy",
                 format!("lists {} strategies", self.strategy.len()),
-                &format!(
-                    "compare at most {MAX_STRATEGIES} (each runs `repeats` times, and the report charts them all)"
-                ),
+                format!("compare at most {MAX_STRATEGIES} (each runs `repeats` times, and the report charts them all)"),
             ));
         }
         let mut names = std::collections::BTreeSet::new();
         for (i, s) in self.strategy.iter().enumerate() {
             s.validate(origin, &format!("strategy[{i}]"))?;
             if !names.insert(s.name()) {
-                return Err(bad(
-                    &format!("strategy[{i}].name"),
+                return Err(Error::invalid(
+                    origin,
+                    format!("strategy[{i}].name"),
                     format!("`{}` is used twice", s.name()),
                     "give each strategy its own name",
                 ));
             }
         }
+        Ok(())
+    }
+
+    /// Checks the learner's parameters (the all-goal learner plans only as the book does).
+    fn check_learner(&self, origin: &str) -> Result<()> {
         self.learner.validate(origin)?;
         if self.learner.planning != goalrl::learn::dynaq::Planning::Book {
-            return Err(bad(
+            return Err(Error::invalid(
+                origin,
                 "learner.planning",
-                "is uniform-pairs".into(),
+                "is uniform-pairs",
                 "the all-goal learner samples planning as the book does; remove the field",
             ));
         }
+        Ok(())
+    }
+
+    /// Loads the catalogs of `goals` (relative to `base`), each checked against its goal type and
+    /// the first catalog's state space: the space, every goal's reward and its info.
+    fn load_goals(&self, origin: &str, base: Option<&Path>) -> Result<(StateSpace, Vec<Primitive>, Vec<GoalInfo>)> {
         if self.goals.is_empty() {
-            return Err(bad(
+            return Err(Error::invalid(
+                origin,
                 "goals",
-                "is empty".into(),
+                "is empty",
                 "add [[goals]] with a catalog and a reward",
             ));
         }
@@ -426,32 +498,7 @@ impl AllGoalConfig {
             let builtin = crate::builtin::is(crate::builtin::Kind::Catalog, &src.catalog);
             let name = goalrl::resolve_path(base, &src.catalog, builtin);
             let cat = Catalog::load(&name)?;
-            if cat.kind != src.reward.goal_kind() {
-                return Err(bad(
-                    &format!("goals[{i}].reward"),
-                    format!(
-                        "`{}` takes {:?} goals but `{}` holds {:?} goals",
-                        src.reward.as_str(),
-                        src.reward.goal_kind(),
-                        src.catalog,
-                        cat.kind
-                    ),
-                    "use achievement for event catalogs and maintenance, approach or avoidance for state catalogs",
-                ));
-            }
-            let sp = cat.state_space();
-            if let Some(s0) = &space {
-                if *s0 != sp {
-                    return Err(bad(
-                        &format!("goals[{i}].catalog"),
-                        format!(
-                            "`{}` is in space `{}`, the first catalog in `{}`",
-                            src.catalog, sp.name, s0.name
-                        ),
-                        "use catalogs of one state space",
-                    ));
-                }
-            }
+            let sp = check_catalog(origin, i, src, &cat, space.as_ref())?;
             for g in &cat.goals {
                 let p = Primitive::new(src.reward, g.values.clone(), self.reward_params.clone(), &sp)?
                     .with_free(&g.free_mask(&sp));
@@ -467,14 +514,11 @@ impl AllGoalConfig {
             space = Some(sp);
         }
         let space = space.expect("at least one catalog");
-        if rewards.len() > goalrl::learn::allgoal::learner::MAX_GOALS {
-            return Err(bad(
-                "goals",
-                format!("holds {} goals", rewards.len()),
-                &format!("use at most {} goals", goalrl::learn::allgoal::learner::MAX_GOALS),
-            ));
-        }
-        self.check_work(origin, rewards.len() as u64)?;
+        Ok((space, rewards, infos))
+    }
+
+    /// The environment: the arena (relative to `base`), the e-puck, the action set, in `space`.
+    fn load_env(&self, base: Option<&Path>, space: &StateSpace) -> Result<EpuckEnv> {
         let arena_name = goalrl::resolve_path(
             base,
             &self.arena,
@@ -484,21 +528,48 @@ impl AllGoalConfig {
         let arena = Arena::load(&arena_name, params.body_radius)?;
         let sim = Simulator::new(arena, params)?;
         let actions = ActionSet::preset(&self.actions)?;
-        let env = EpuckEnv::new(sim, space.clone(), actions, 1)?;
-        let singles = rewards
-            .iter()
-            .map(|r| GoalSet::new(vec![r.clone()], &space))
-            .collect::<Result<Vec<_>>>()?;
-        let goals = GoalSet::new(rewards, &space)?;
-        Ok(Prepared {
-            config: self,
-            env,
-            space,
-            goals,
-            singles,
-            infos,
-        })
+        EpuckEnv::new(sim, space.clone(), actions, 1)
     }
+}
+
+/// Checks catalog `cat` of `goals[i]` (`src`): its kind fits the goal type, and its state space
+/// is the first catalog's (`first`, `None` for the first). Returns its state space.
+fn check_catalog(
+    origin: &str,
+    i: usize,
+    src: &GoalSource,
+    cat: &Catalog,
+    first: Option<&StateSpace>,
+) -> Result<StateSpace> {
+    if cat.kind != src.reward.goal_kind() {
+        return Err(Error::invalid(
+            origin,
+            format!("goals[{i}].reward"),
+            format!(
+                "`{}` takes {:?} goals but `{}` holds {:?} goals",
+                src.reward.as_str(),
+                src.reward.goal_kind(),
+                src.catalog,
+                cat.kind
+            ),
+            "use achievement for event catalogs and maintenance, approach or avoidance for state catalogs",
+        ));
+    }
+    let sp = cat.state_space();
+    if let Some(s0) = first {
+        if *s0 != sp {
+            return Err(Error::invalid(
+                origin,
+                format!("goals[{i}].catalog"),
+                format!(
+                    "`{}` is in space `{}`, the first catalog in `{}`",
+                    src.catalog, sp.name, s0.name
+                ),
+                "use catalogs of one state space",
+            ));
+        }
+    }
+    Ok(sp)
 }
 
 /// What one run (strategy × repeat) gives.
@@ -536,14 +607,7 @@ impl Prepared {
     pub fn run(&self, progress: &(dyn Fn(usize, usize) + Sync)) -> Result<Comparison> {
         let cfg = &self.config;
         let poses = start_poses(&self.env, cfg.competence.poses);
-        let mut scratch = self.env.clone();
-        let random_runs = random_competence(
-            &mut scratch,
-            &poses,
-            &self.goals,
-            &cfg.competence,
-            &mut rng(derive_seed(cfg.seed, &[hash_str("random-baseline")])),
-        );
+        let random_runs = self.random_baseline(&poses);
         let random: Vec<f64> = random_runs
             .iter()
             .map(|v| v.iter().sum::<f64>() / v.len() as f64)
@@ -551,86 +615,27 @@ impl Prepared {
         let jobs: Vec<(usize, u32)> = (0..cfg.strategy.len())
             .flat_map(|s| (0..cfg.repeats).map(move |r| (s, r)))
             .collect();
-        let done = std::sync::atomic::AtomicUsize::new(0);
-        let outs: Vec<RunOut> = jobs
-            .par_iter()
-            .map(|&(s, r)| {
-                let out = self.run_one(&cfg.strategy[s], r, &poses);
-                let d = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
-                progress(d, jobs.len());
-                out
-            })
-            .collect::<Result<Vec<_>>>()?;
+        let outs = self.run_jobs(&jobs, &poses, progress)?;
         let test_steps = self.test_steps();
-        let total = self.total_steps();
-        let g = self.goals.len();
-        let mut strategies = Vec::new();
-        for (si, s) in cfg.strategy.iter().enumerate() {
-            let runs: Vec<&RunOut> = jobs
-                .iter()
-                .zip(&outs)
-                .filter(|((j, _), _)| *j == si)
-                .map(|(_, o)| o)
-                .collect();
-            let n = runs.len() as f64;
-            // All repeats' runs of goal `gi` at test `k`.
-            let pooled = |k: usize, gi: usize| -> Vec<f64> {
-                runs.iter().flat_map(|o| o.competence[k][gi].iter().copied()).collect()
-            };
-            let competence: Vec<Vec<f64>> = (0..test_steps.len())
-                .map(|k| {
-                    (0..g)
-                        .map(|gi| {
-                            let v = pooled(k, gi);
-                            v.iter().sum::<f64>() / v.len() as f64
-                        })
-                        .collect()
-                })
-                .collect();
-            let mastered_then: Vec<Vec<bool>> = (0..test_steps.len())
-                .map(|k| {
-                    (0..g)
-                        .map(|gi| self.passes(gi, &pooled(k, gi), &random_runs[gi]))
-                        .collect()
-                })
-                .collect();
-            let mastered_at = first_for_good(&mastered_then, &test_steps);
-            let mastered_per_repeat = runs
-                .iter()
-                .map(|o| {
-                    let then: Vec<Vec<bool>> = o
-                        .competence
-                        .iter()
-                        .map(|row| (0..g).map(|gi| self.passes(gi, &row[gi], &random_runs[gi])).collect())
-                        .collect();
-                    first_for_good(&then, &test_steps).iter().flatten().count()
-                })
-                .collect();
-            let pursued_share: Vec<f64> = (0..g)
-                .map(|gi| runs.iter().map(|o| o.pursued[gi] as f64).sum::<f64>() / n / total as f64)
-                .collect();
-            let invalid_share = pursued_share
-                .iter()
-                .zip(&self.infos)
-                .filter(|(_, i)| i.valid == Some(false))
-                .map(|(p, _)| p)
-                .sum();
-            strategies.push(StrategyResult {
-                name: s.name(),
-                mastered: mastered_at.iter().flatten().count(),
-                competence,
-                mastered_then,
-                mastered_at,
-                mastered_per_repeat,
-                pursued_share,
-                invalid_share,
-            });
-        }
+        let strategies = cfg
+            .strategy
+            .iter()
+            .enumerate()
+            .map(|(si, s)| {
+                let runs: Vec<&RunOut> = jobs
+                    .iter()
+                    .zip(&outs)
+                    .filter(|((j, _), _)| *j == si)
+                    .map(|(_, o)| o)
+                    .collect();
+                self.strategy_result(s, &runs, &random_runs, &test_steps)
+            })
+            .collect();
         Ok(Comparison {
             id: cfg.id.clone(),
             title: cfg.title.clone(),
             config: cfg.clone(),
-            total_steps: total,
+            total_steps: self.total_steps(),
             test_steps,
             goals: self.infos.clone(),
             random,
@@ -640,91 +645,237 @@ impl Prepared {
         })
     }
 
+    /// The random policy's test runs per goal (start poses × runs), from its own generator.
+    fn random_baseline(&self, poses: &[goalrl_sim::RobotState]) -> Vec<Vec<f64>> {
+        let cfg = &self.config;
+        let mut scratch = self.env.clone();
+        random_competence(
+            &mut scratch,
+            poses,
+            &self.goals,
+            &cfg.competence,
+            &mut rng(derive_seed(cfg.seed, &[hash_str("random-baseline")])),
+        )
+    }
+
+    /// Runs the `jobs` (strategy, repeat) in parallel, results in the jobs' order, calling
+    /// `progress(done, total)` as each finishes.
+    fn run_jobs(
+        &self,
+        jobs: &[(usize, u32)],
+        poses: &[goalrl_sim::RobotState],
+        progress: &(dyn Fn(usize, usize) + Sync),
+    ) -> Result<Vec<RunOut>> {
+        let done = std::sync::atomic::AtomicUsize::new(0);
+        jobs.par_iter()
+            .map(|&(s, r)| {
+                let out = self.run_one(&self.config.strategy[s], r, poses);
+                let d = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+                progress(d, jobs.len());
+                out
+            })
+            .collect::<Result<Vec<_>>>()
+    }
+
+    /// Strategy `s`'s results from its repeats' `runs`, against the random policy's runs.
+    fn strategy_result(
+        &self,
+        s: &Strategy,
+        runs: &[&RunOut],
+        random_runs: &[Vec<f64>],
+        test_steps: &[u64],
+    ) -> StrategyResult {
+        let total = self.total_steps();
+        let g = self.goals.len();
+        let n = runs.len() as f64;
+        // All repeats' runs of goal `gi` at test `k`.
+        let pooled = |k: usize, gi: usize| -> Vec<f64> {
+            runs.iter().flat_map(|o| o.competence[k][gi].iter().copied()).collect()
+        };
+        let competence: Vec<Vec<f64>> = (0..test_steps.len())
+            .map(|k| {
+                (0..g)
+                    .map(|gi| {
+                        let v = pooled(k, gi);
+                        v.iter().sum::<f64>() / v.len() as f64
+                    })
+                    .collect()
+            })
+            .collect();
+        let mastered_then: Vec<Vec<bool>> = (0..test_steps.len())
+            .map(|k| {
+                (0..g)
+                    .map(|gi| self.passes(gi, &pooled(k, gi), &random_runs[gi]))
+                    .collect()
+            })
+            .collect();
+        let mastered_at = first_for_good(&mastered_then, test_steps);
+        let mastered_per_repeat = runs
+            .iter()
+            .map(|o| self.mastered_in(o, random_runs, test_steps))
+            .collect();
+        let pursued_share: Vec<f64> = (0..g)
+            .map(|gi| runs.iter().map(|o| o.pursued[gi] as f64).sum::<f64>() / n / total as f64)
+            .collect();
+        let invalid_share = pursued_share
+            .iter()
+            .zip(&self.infos)
+            .filter(|(_, i)| i.valid == Some(false))
+            .map(|(p, _)| p)
+            .sum();
+        StrategyResult {
+            name: s.name(),
+            mastered: mastered_at.iter().flatten().count(),
+            competence,
+            mastered_then,
+            mastered_at,
+            mastered_per_repeat,
+            pursued_share,
+            invalid_share,
+        }
+    }
+
+    /// Goals that one run `o` masters at the end, on its own test runs.
+    fn mastered_in(&self, o: &RunOut, random_runs: &[Vec<f64>], test_steps: &[u64]) -> usize {
+        let g = self.goals.len();
+        let then: Vec<Vec<bool>> = o
+            .competence
+            .iter()
+            .map(|row| (0..g).map(|gi| self.passes(gi, &row[gi], &random_runs[gi])).collect())
+            .collect();
+        first_for_good(&then, test_steps).iter().flatten().count()
+    }
+
     /// Whether goal `g`'s test runs `runs` pass the mastery level.
     fn passes(&self, g: usize, runs: &[f64], random: &[f64]) -> bool {
         self.config.mastery.mastered(&self.infos[g].metric, runs, random)
     }
 
+    /// One run (strategy × repeat): the paper's protocol or one life of the whole budget, from
+    /// generators derived from the seed, the strategy's name and the repeat.
     fn run_one(&self, strategy: &Strategy, repeat: u32, poses: &[goalrl_sim::RobotState]) -> Result<RunOut> {
-        let cfg = &self.config;
-        let base = derive_seed(cfg.seed, &[hash_str(&strategy.name()), repeat as u64]);
-        let mut r = rng(derive_seed(base, &[1]));
-        let mut test_rng = rng(derive_seed(base, &[2]));
-        let mut env = self.env.clone();
-        let mut test_env = self.env.clone();
+        let base = derive_seed(self.config.seed, &[hash_str(&strategy.name()), repeat as u64]);
         let n = self.space.len();
-        let (mut prev, mut cur) = (vec![0.0; n], vec![0.0; n]);
         let g_count = self.goals.len();
+        let mut run = Run {
+            r: rng(derive_seed(base, &[1])),
+            test_rng: rng(derive_seed(base, &[2])),
+            env: self.env.clone(),
+            test_env: self.env.clone(),
+            prev: vec![0.0; n],
+            cur: vec![0.0; n],
+            poses,
+            pursued: vec![0u64; g_count],
+            competence: Vec::with_capacity(self.test_steps().len()),
+        };
+        match strategy.selector(g_count) {
+            None => self.paper_protocol(&mut run)?,
+            Some(selector) => self.one_life(&mut run, strategy, selector)?,
+        }
+        Ok(RunOut {
+            competence: run.competence,
+            pursued: run.pursued,
+        })
+    }
+
+    /// The paper's protocol: one fresh single-goal learner per goal, in turn; a test that falls
+    /// in goal `g`'s trial tests `g`'s learner so far and the other goals as last tested.
+    fn paper_protocol(&self, run: &mut Run) -> Result<()> {
+        let cfg = &self.config;
+        let tests = self.test_steps();
+        let na = run.env.num_actions();
+        let empty = AllGoal::new(self.params(None), &self.goals, self.space.num_states(), na)?;
+        let mut final_c = greedy_competence(
+            &mut run.test_env,
+            run.poses,
+            &self.goals,
+            &empty,
+            &cfg.competence,
+            &mut run.test_rng,
+        );
+        let mut next_test = 0;
+        for g in 0..self.goals.len() {
+            let single = &self.singles[g];
+            let learner = self.paper_trial(run, g, &tests, &mut next_test, &final_c)?;
+            run.pursued[g] = cfg.steps_per_goal;
+            final_c[g] = competence_one(
+                &mut run.test_env,
+                run.poses,
+                single,
+                &learner,
+                &cfg.competence,
+                &mut run.test_rng,
+            );
+        }
+        while run.competence.len() < tests.len() {
+            run.competence.push(final_c.clone());
+        }
+        Ok(())
+    }
+
+    /// Goal `g`'s trial of the paper's protocol: a fresh learner of that goal alone, the robot
+    /// back at the start pose, ε decaying over the trial; the tests due in it (`tests` from
+    /// `next_test`) use `last` for the other goals. Returns the trained learner.
+    fn paper_trial(
+        &self,
+        run: &mut Run,
+        g: usize,
+        tests: &[u64],
+        next_test: &mut usize,
+        last: &[Vec<f64>],
+    ) -> Result<AllGoal> {
+        let cfg = &self.config;
+        let single = &self.singles[g];
+        let per = cfg.steps_per_goal;
+        let na = run.env.num_actions();
+        let mut learner = AllGoal::new(self.params(None), single, self.space.num_states(), na)?;
+        run.env.reset();
+        single.read(run.env.observation(), &mut run.prev);
+        let mut s = run.env.state_index();
+        for t in 0..per {
+            let global = g as u64 * per + t;
+            while *next_test < tests.len() && tests[*next_test] == global {
+                let mut row = last.to_vec();
+                row[g] = competence_one(
+                    &mut run.test_env,
+                    run.poses,
+                    single,
+                    &learner,
+                    &cfg.competence,
+                    &mut run.test_rng,
+                );
+                run.competence.push(row);
+                *next_test += 1;
+            }
+            let eps = cfg.learner.epsilon.at(t, per);
+            let a = learner.act(0, s, eps, &mut run.r);
+            run.env.step(a);
+            single.read(run.env.observation(), &mut run.cur);
+            let (succ, _) = single.judge(&run.prev, &run.cur);
+            let s2 = run.env.state_index();
+            learner.learn(s, a, succ, s2, 0, &mut run.r);
+            std::mem::swap(&mut run.prev, &mut run.cur);
+            s = s2;
+        }
+        Ok(learner)
+    }
+
+    /// One life of the whole budget: one all-goal learner updating every goal from every step,
+    /// the `selector` picking which goal's ε-greedy policy drives each attempt.
+    fn one_life(&self, run: &mut Run, strategy: &Strategy, mut selector: Box<dyn GoalSelector + Send>) -> Result<()> {
+        let cfg = &self.config;
         let total = self.total_steps();
         let tests = self.test_steps();
-        let na = env.num_actions();
-        let num_states = self.space.num_states();
-        let mut pursued = vec![0u64; g_count];
-        let mut competence = Vec::with_capacity(tests.len());
-
-        let Some(mut selector) = strategy.selector(g_count) else {
-            // The paper's protocol: one fresh single-goal learner per goal, in turn.
-            let empty = AllGoal::new(self.params(None), &self.goals, num_states, na)?;
-            let initial = greedy_competence(
-                &mut test_env,
-                poses,
-                &self.goals,
-                &empty,
-                &cfg.competence,
-                &mut test_rng,
-            );
-            let mut final_c = initial.clone();
-            let per = cfg.steps_per_goal;
-            let mut next_test = 0;
-            for g in 0..g_count {
-                let single = &self.singles[g];
-                let mut learner = AllGoal::new(self.params(None), single, num_states, na)?;
-                env.reset();
-                single.read(env.observation(), &mut prev);
-                let mut s = env.state_index();
-                for t in 0..per {
-                    let global = g as u64 * per + t;
-                    while next_test < tests.len() && tests[next_test] == global {
-                        let mut row = final_c.clone();
-                        row[g] = competence_one(&mut test_env, poses, single, &learner, &cfg.competence, &mut test_rng);
-                        competence.push(row);
-                        next_test += 1;
-                    }
-                    let eps = cfg.learner.epsilon.at(t, per);
-                    let a = learner.act(0, s, eps, &mut r);
-                    env.step(a);
-                    single.read(env.observation(), &mut cur);
-                    let (succ, _) = single.judge(&prev, &cur);
-                    let s2 = env.state_index();
-                    learner.learn(s, a, succ, s2, 0, &mut r);
-                    std::mem::swap(&mut prev, &mut cur);
-                    s = s2;
-                }
-                pursued[g] = per;
-                final_c[g] = competence_one(&mut test_env, poses, single, &learner, &cfg.competence, &mut test_rng);
-            }
-            while competence.len() < tests.len() {
-                competence.push(final_c.clone());
-            }
-            return Ok(RunOut { competence, pursued });
-        };
-
-        let mut learner = AllGoal::new(self.params(strategy.reach()), &self.goals, num_states, na)?;
+        let na = run.env.num_actions();
+        let mut learner = AllGoal::new(self.params(strategy.reach()), &self.goals, self.space.num_states(), na)?;
         let pure = self.goals.is_pure();
-        self.goals.read(env.observation(), &mut prev);
-        let mut s = env.state_index();
+        self.goals.read(run.env.observation(), &mut run.prev);
+        let mut s = run.env.state_index();
         let (mut goal, mut start, mut end, mut successes) = (0usize, 0u64, 0u64, 0u64);
         let mut next_test = 0;
         for t in 0..total {
             while next_test < tests.len() && tests[next_test] == t {
-                competence.push(greedy_competence(
-                    &mut test_env,
-                    poses,
-                    &self.goals,
-                    &learner,
-                    &cfg.competence,
-                    &mut test_rng,
-                ));
+                self.test_all(run, &learner);
                 next_test += 1;
             }
             if t == end {
@@ -736,39 +887,60 @@ impl Prepared {
                         t,
                         state: s,
                         learner: &learner,
-                        pursued: &pursued,
+                        pursued: &run.pursued,
                     },
-                    &mut r,
+                    &mut run.r,
                 );
                 start = t;
                 end = (t + selector.period()).min(total);
                 successes = 0;
             }
             let eps = cfg.learner.epsilon.at(t - start, selector.period());
-            let a = learner.act(goal, s, eps, &mut r);
-            env.step(a);
-            self.goals.read(env.observation(), &mut cur);
-            let s2 = env.state_index();
+            let a = learner.act(goal, s, eps, &mut run.r);
+            run.env.step(a);
+            self.goals.read(run.env.observation(), &mut run.cur);
+            let s2 = run.env.state_index();
             let succ = match learner.recall(s, a, s2) {
                 Some(bits) if pure => bits,
-                _ => self.goals.judge(&prev, &cur).0,
+                _ => self.goals.judge(&run.prev, &run.cur).0,
             };
-            learner.learn(s, a, succ, s2, goal, &mut r);
+            learner.learn(s, a, succ, s2, goal, &mut run.r);
             successes += succ >> goal & 1;
-            pursued[goal] += 1;
-            std::mem::swap(&mut prev, &mut cur);
+            run.pursued[goal] += 1;
+            std::mem::swap(&mut run.prev, &mut run.cur);
             s = s2;
         }
-        competence.push(greedy_competence(
-            &mut test_env,
-            poses,
-            &self.goals,
-            &learner,
-            &cfg.competence,
-            &mut test_rng,
-        ));
-        Ok(RunOut { competence, pursued })
+        self.test_all(run, &learner);
+        Ok(())
     }
+
+    /// Tests every goal's greedy competence under `learner`, adding a row to the run's.
+    fn test_all(&self, run: &mut Run, learner: &AllGoal) {
+        let row = greedy_competence(
+            &mut run.test_env,
+            run.poses,
+            &self.goals,
+            learner,
+            &self.config.competence,
+            &mut run.test_rng,
+        );
+        run.competence.push(row);
+    }
+}
+
+/// One run's state: its generators (the learner's and the tests'), its environments (the
+/// learner's and the tests'), the observation buffers, and what it gives so far.
+struct Run<'a> {
+    r: goalrl::rng::Rng,
+    test_rng: goalrl::rng::Rng,
+    env: EpuckEnv,
+    test_env: EpuckEnv,
+    prev: Vec<f64>,
+    cur: Vec<f64>,
+    poses: &'a [goalrl_sim::RobotState],
+    pursued: Vec<u64>,
+    /// `[test][goal][pose]`.
+    competence: Vec<Vec<Vec<f64>>>,
 }
 
 /// Per goal, the first test from which `then[test][goal]` holds to the end.

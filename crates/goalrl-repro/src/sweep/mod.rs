@@ -194,101 +194,15 @@ impl Sweep {
             ));
         }
         let set = flatten(&spec.set, "");
-        no_twice(o, "set", &set)?;
-        for (path, _) in &set {
-            reserved(o, &format!("set.{path}"), path)?;
-            let overridden = match path.as_str() {
-                "extends" => Some("sets the experiment to start from; fix: write it as `base = \"…\"`, or sweep it in `[grid]`"),
-                "figure" if !spec.figures => Some("would be dropped: a sweep draws no figures unless `figures = true`; fix: add `figures = true` at the top"),
-                "title" | "sensitivity" | "discussion" | "explain" | "paper_note" => Some(
-                    "is set by the sweep for each point (the title from the sweep's and the coordinates; points are sensitivity runs without the base's words); fix: remove it",
-                ),
-                _ => None,
-            };
-            if let Some(why) = overridden {
-                let (problem, fix) = why.split_once("; fix: ").expect("problem; fix");
-                return Err(Error::invalid(o, format!("set.{path}"), problem, fix));
-            }
-        }
-        let listed: Vec<Vec<(String, toml::Value)>> = spec.points.iter().map(|p| flatten(p, "")).collect();
-        for (i, p) in listed.iter().enumerate() {
-            let table = format!("point[{i}]");
-            no_twice(o, &table, p)?;
-            for (path, _) in p {
-                reserved(o, &format!("{table}.{path}"), path)?;
-                clash(o, &format!("{table}.{path}"), path, &set, "[set]")?;
-            }
-        }
+        check_set(o, &spec, &set)?;
+        let listed = listed_points(o, &spec, &set)?;
         let grid = grid_axes(o, &spec.grid, &set, &listed)?;
-        if spec.base.is_none() && !grid.iter().any(|a| a.field == "extends") {
-            let without = if listed.is_empty() {
-                Some("the sweep sets no `extends` in `[grid]` or `[[point]]`".to_string())
-            } else {
-                listed
-                    .iter()
-                    .position(|p| !p.iter().any(|(k, _)| k == "extends"))
-                    .map(|i| format!("point[{i}] sets no `extends`"))
-            };
-            if let Some(which) = without {
-                return Err(Error::invalid(
-                    o,
-                    "base",
-                    format!("is missing, and {which}"),
-                    "name the experiment to start from: `base = \"table1-maintenance\"` (a built-in id or a file)",
-                ));
-            }
-        }
-        let n_listed = listed.len().max(1);
-        let count = grid
-            .iter()
-            .try_fold(n_listed, |n, a| n.checked_mul(a.values.len()))
-            .filter(|&n| n <= MAX_POINTS);
-        let Some(count) = count else {
-            return Err(Error::invalid(
-                o,
-                "grid",
-                format!("has more than {MAX_POINTS} points"),
-                "sweep fewer values, or split the sweep into several files",
-            ));
-        };
+        check_base(o, &spec, &grid, &listed)?;
+        let count = point_count(o, &listed, &grid)?;
         let points = expand(&listed, &grid, count);
-        let mut axes: Vec<Axis> = Vec::new();
-        for (i, p) in listed.iter().enumerate() {
-            for (k, v) in p {
-                chart_name(o, &format!("point[{i}].{k}"), k)?;
-                match axes.iter_mut().find(|a| a.field == *k) {
-                    Some(a) if !a.values.contains(v) => a.values.push(v.clone()),
-                    Some(_) => {}
-                    None => axes.push(Axis {
-                        field: k.clone(),
-                        values: vec![v.clone()],
-                    }),
-                }
-            }
-        }
+        let mut axes = listed_axes(o, &listed)?;
         axes.extend(grid);
-        let mut rows = 0;
-        let experiments = points
-            .iter()
-            .enumerate()
-            .map(|(i, p)| {
-                let e = compile_point(&spec, o, base, i, p)?;
-                rows += e.rows.len();
-                if rows > MAX_SWEEP_ROWS {
-                    return Err(Error::invalid(
-                        o,
-                        "grid",
-                        format!(
-                            "makes more than {MAX_SWEEP_ROWS} rows in all (point {i} of {} reaches it), which are \
-                             compiled and held in memory before any work",
-                            points.len()
-                        ),
-                        "sweep fewer values or rows (`only = [...]` in `[set]`), or split the sweep into several files",
-                    ));
-                }
-                Ok(e)
-            })
-            .collect::<Result<Vec<_>>>()?;
+        let experiments = compile_points(&spec, o, base, &points)?;
         Ok(Sweep {
             spec,
             origin: origin.to_string(),
@@ -385,6 +299,131 @@ pub fn run_shard(
 /// Whether two dotted paths name the same field or one lies inside the other.
 fn overlaps(a: &str, b: &str) -> bool {
     a == b || a.starts_with(&format!("{b}.")) || b.starts_with(&format!("{a}."))
+}
+
+/// Checks the fields of `[set]` (`set`, flattened): each set once, none reserved, none the sweep
+/// overrides or drops.
+fn check_set(o: &str, spec: &SweepSpec, set: &[(String, toml::Value)]) -> Result<()> {
+    no_twice(o, "set", set)?;
+    for (path, _) in set {
+        reserved(o, &format!("set.{path}"), path)?;
+        let overridden = match path.as_str() {
+            "extends" => Some("sets the experiment to start from; fix: write it as `base = \"…\"`, or sweep it in `[grid]`"),
+            "figure" if !spec.figures => Some("would be dropped: a sweep draws no figures unless `figures = true`; fix: add `figures = true` at the top"),
+            "title" | "sensitivity" | "discussion" | "explain" | "paper_note" => Some(
+                "is set by the sweep for each point (the title from the sweep's and the coordinates; points are sensitivity runs without the base's words); fix: remove it",
+            ),
+            _ => None,
+        };
+        if let Some(why) = overridden {
+            let (problem, fix) = why.split_once("; fix: ").expect("problem; fix");
+            return Err(Error::invalid(o, format!("set.{path}"), problem, fix));
+        }
+    }
+    Ok(())
+}
+
+/// The listed points (`[[point]]`), flattened and checked: each field set once, none reserved,
+/// none also in `[set]`.
+fn listed_points(o: &str, spec: &SweepSpec, set: &[(String, toml::Value)]) -> Result<Vec<Vec<(String, toml::Value)>>> {
+    let listed: Vec<Vec<(String, toml::Value)>> = spec.points.iter().map(|p| flatten(p, "")).collect();
+    for (i, p) in listed.iter().enumerate() {
+        let table = format!("point[{i}]");
+        no_twice(o, &table, p)?;
+        for (path, _) in p {
+            reserved(o, &format!("{table}.{path}"), path)?;
+            clash(o, &format!("{table}.{path}"), path, set, "[set]")?;
+        }
+    }
+    Ok(listed)
+}
+
+/// Without `base`, every point must say what it extends (in `[grid]`, or in each listed point).
+fn check_base(o: &str, spec: &SweepSpec, grid: &[Axis], listed: &[Vec<(String, toml::Value)>]) -> Result<()> {
+    if spec.base.is_none() && !grid.iter().any(|a| a.field == "extends") {
+        let without = if listed.is_empty() {
+            Some("the sweep sets no `extends` in `[grid]` or `[[point]]`".to_string())
+        } else {
+            listed
+                .iter()
+                .position(|p| !p.iter().any(|(k, _)| k == "extends"))
+                .map(|i| format!("point[{i}] sets no `extends`"))
+        };
+        if let Some(which) = without {
+            return Err(Error::invalid(
+                o,
+                "base",
+                format!("is missing, and {which}"),
+                "name the experiment to start from: `base = \"table1-maintenance\"` (a built-in id or a file)",
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The number of points (the listed ones, or one, times every grid axis's values), at most
+/// [`MAX_POINTS`].
+fn point_count(o: &str, listed: &[Vec<(String, toml::Value)>], grid: &[Axis]) -> Result<usize> {
+    let n_listed = listed.len().max(1);
+    let count = grid
+        .iter()
+        .try_fold(n_listed, |n, a| n.checked_mul(a.values.len()))
+        .filter(|&n| n <= MAX_POINTS);
+    count.ok_or_else(|| {
+        Error::invalid(
+            o,
+            "grid",
+            format!("has more than {MAX_POINTS} points"),
+            "sweep fewer values, or split the sweep into several files",
+        )
+    })
+}
+
+/// The listed points' fields as axes, in order of first appearance, each with its distinct
+/// values in order; every field must make a chart's file name.
+fn listed_axes(o: &str, listed: &[Vec<(String, toml::Value)>]) -> Result<Vec<Axis>> {
+    let mut axes: Vec<Axis> = Vec::new();
+    for (i, p) in listed.iter().enumerate() {
+        for (k, v) in p {
+            chart_name(o, &format!("point[{i}].{k}"), k)?;
+            match axes.iter_mut().find(|a| a.field == *k) {
+                Some(a) if !a.values.contains(v) => a.values.push(v.clone()),
+                Some(_) => {}
+                None => axes.push(Axis {
+                    field: k.clone(),
+                    values: vec![v.clone()],
+                }),
+            }
+        }
+    }
+    Ok(axes)
+}
+
+/// Compiles every point's experiment, refusing a sweep of more than [`MAX_SWEEP_ROWS`] rows in
+/// all (counted as they are compiled).
+fn compile_points(spec: &SweepSpec, o: &str, base: Option<&Path>, points: &[Point]) -> Result<Vec<Experiment>> {
+    let mut rows = 0;
+    points
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            let e = compile_point(spec, o, base, i, p)?;
+            rows += e.rows.len();
+            if rows > MAX_SWEEP_ROWS {
+                return Err(Error::invalid(
+                    o,
+                    "grid",
+                    format!(
+                        "makes more than {MAX_SWEEP_ROWS} rows in all (point {i} of {} reaches it), which are \
+                         compiled and held in memory before any work",
+                        points.len()
+                    ),
+                    "sweep fewer values or rows (`only = [...]` in `[set]`), or split the sweep into several files",
+                ));
+            }
+            Ok(e)
+        })
+        .collect::<Result<Vec<_>>>()
 }
 
 /// Refuses a table (`[set]`, a `[[point]]`, `[grid]`) that names a field twice (a dotted key and

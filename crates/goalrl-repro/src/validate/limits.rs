@@ -54,6 +54,36 @@ fn source(e: &Experiment, param: Option<&str>, field: &str, problem: String, fix
 /// Checks `e`'s budget after the overrides of `b` (the file's own when `b` is the default).
 /// Errors name the parameter when the number came from an override (`trials`, `steps`).
 pub fn budget(e: &Experiment, b: &BudgetOverrides) -> Result<()> {
+    let points = trial_budget(e, b)?;
+    if e.rows.len() > MAX_ROWS {
+        return Err(Error::invalid(
+            &e.origin,
+            "row",
+            format!(
+                "makes {} rows, more than the {MAX_ROWS} an experiment may have",
+                e.rows.len()
+            ),
+            "split the experiment, or pick the rows to run with `only = [...]`",
+        ));
+    }
+    let long = e.long_runs(b);
+    for (_, s, id) in &long {
+        if *s > MAX_STEPS {
+            return Err(Error::invalid(
+                &e.origin,
+                format!("figure `{id}`.steps"),
+                format!("is {s}, more than the {MAX_STEPS} steps a run may have"),
+                "give the long run fewer steps",
+            ));
+        }
+    }
+    let long_steps: u64 = long.iter().map(|(_, s, _)| *s).sum();
+    experiment_budget(e, b, points, long_steps)
+}
+
+/// One trial's budget: its trials, its steps and its learning-curve points within the limits.
+/// Returns the curve points of a trial.
+fn trial_budget(e: &Experiment, b: &BudgetOverrides) -> Result<u64> {
     let trials = e.trials(b);
     let steps = e.steps(b);
     let tparam = b.trials.map(|_| "trials");
@@ -93,30 +123,16 @@ pub fn budget(e: &Experiment, b: &BudgetOverrides) -> Result<()> {
             &format!("use a curve_window of at least {}", steps.div_ceil(MAX_CURVE_POINTS)),
         ));
     }
-    if e.rows.len() > MAX_ROWS {
-        return Err(Error::invalid(
-            &e.origin,
-            "row",
-            format!(
-                "makes {} rows, more than the {MAX_ROWS} an experiment may have",
-                e.rows.len()
-            ),
-            "split the experiment, or pick the rows to run with `only = [...]`",
-        ));
-    }
+    Ok(points)
+}
+
+/// The whole experiment's budget: its steps (rows × trials × steps, plus `long_steps` of long
+/// runs) and its learning-curve points (`points` a trial) within the limits.
+fn experiment_budget(e: &Experiment, b: &BudgetOverrides, points: u64, long_steps: u64) -> Result<()> {
+    let trials = e.trials(b);
+    let steps = e.steps(b);
+    let param = b.steps.map(|_| "steps").or(b.trials.map(|_| "trials"));
     let rows = e.rows.len() as u64;
-    let long = e.long_runs(b);
-    for (_, s, id) in &long {
-        if *s > MAX_STEPS {
-            return Err(Error::invalid(
-                &e.origin,
-                format!("figure `{id}`.steps"),
-                format!("is {s}, more than the {MAX_STEPS} steps a run may have"),
-                "give the long run fewer steps",
-            ));
-        }
-    }
-    let long_steps: u64 = long.iter().map(|(_, s, _)| *s).sum();
     let total = rows
         .saturating_mul(trials as u64)
         .saturating_mul(steps)
@@ -124,7 +140,7 @@ pub fn budget(e: &Experiment, b: &BudgetOverrides) -> Result<()> {
     if total > MAX_EXPERIMENT_STEPS {
         return Err(source(
             e,
-            sparam.or(tparam),
+            param,
             "steps",
             format!(
                 "makes {total} steps in all ({rows} rows × {trials} trials × {steps} steps, plus long runs), \
@@ -137,7 +153,7 @@ pub fn budget(e: &Experiment, b: &BudgetOverrides) -> Result<()> {
     if curve_total > MAX_EXPERIMENT_CURVE_POINTS {
         return Err(source(
             e,
-            sparam.or(tparam),
+            param,
             "curve_window",
             format!(
                 "gives {curve_total} learning-curve points in all ({rows} rows × {trials} trials × {points}), \

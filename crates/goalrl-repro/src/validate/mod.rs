@@ -698,35 +698,7 @@ fn paper_values(spec: &ExperimentSpec, origin: &str, rows: &[Row], catalog: Opti
 /// has at most one long run (the journal keys it by row), so its figures agree on its length.
 fn figures(spec: &ExperimentSpec, origin: &str, rows: &[Row]) -> Result<()> {
     for (i, f) in spec.figures.iter().enumerate() {
-        id(origin, format!("figure[{i}].id"), &f.id)?;
-        text(origin, format!("figure[{i}].caption"), &f.caption)?;
-        // The figure's id names its files (crate::outputs): unique in the experiment (ignoring
-        // case, as case-insensitive file systems do), and not the learning curves' name.
-        if f.id.to_lowercase() == crate::outputs::CURVES {
-            return Err(Error::invalid(
-                origin,
-                format!("figure[{i}].id"),
-                format!("`{}` is the name of the experiment's learning-curve chart", f.id),
-                format!(
-                    "give the figure another id (every experiment writes figures/<id>/{}.svg)",
-                    crate::outputs::CURVES
-                ),
-            ));
-        }
-        if let Some(j) = spec.figures[..i]
-            .iter()
-            .position(|g| g.id.to_lowercase() == f.id.to_lowercase())
-        {
-            return Err(Error::invalid(
-                origin,
-                format!("figure[{i}].id"),
-                format!(
-                    "`{}` names another figure too (figure[{j}], `{}`; case does not count: both would write figures/{}/{}.svg)",
-                    f.id, spec.figures[j].id, spec.id, f.id
-                ),
-                "give every figure of the experiment its own id",
-            ));
-        }
+        figure_id(spec, origin, i)?;
         if let Some(s) = f.steps.filter(|s| *s > limits::MAX_STEPS) {
             return Err(Error::invalid(
                 origin,
@@ -735,47 +707,96 @@ fn figures(spec: &ExperimentSpec, origin: &str, rows: &[Row]) -> Result<()> {
                 "give the long run fewer steps",
             ));
         }
-        if !rows.iter().any(|r| r.name == f.row) {
-            return Err(Error::invalid(
-                origin,
-                format!("figure[{i}].row"),
-                format!("`{}` is not a row of this experiment", f.row),
-                "name a row (the goal id, or the row's name)",
-            ));
-        }
-        if f.kind == FigureKind::Opportunity && !rows.iter().any(|r| r.name == f.row && r.goal.is_some()) {
-            return Err(Error::invalid(
-                origin,
-                format!("figure[{i}].kind"),
-                "an opportunity map needs a state goal",
-                "draw opportunity maps for goal rows only",
-            ));
-        }
-        if f.steps == Some(0) {
+        figure_row(origin, i, f, rows)?;
+        figure_long_run(spec, origin, i)?;
+    }
+    Ok(())
+}
+
+/// Figure `i`'s id and caption. The figure's id names its files (crate::outputs): unique in the
+/// experiment (ignoring case, as case-insensitive file systems do), and not the learning
+/// curves' name.
+fn figure_id(spec: &ExperimentSpec, origin: &str, i: usize) -> Result<()> {
+    let f = &spec.figures[i];
+    id(origin, format!("figure[{i}].id"), &f.id)?;
+    text(origin, format!("figure[{i}].caption"), &f.caption)?;
+    if f.id.to_lowercase() == crate::outputs::CURVES {
+        return Err(Error::invalid(
+            origin,
+            format!("figure[{i}].id"),
+            format!("`{}` is the name of the experiment's learning-curve chart", f.id),
+            format!(
+                "give the figure another id (every experiment writes figures/<id>/{}.svg)",
+                crate::outputs::CURVES
+            ),
+        ));
+    }
+    if let Some(j) = spec.figures[..i]
+        .iter()
+        .position(|g| g.id.to_lowercase() == f.id.to_lowercase())
+    {
+        return Err(Error::invalid(
+            origin,
+            format!("figure[{i}].id"),
+            format!(
+                "`{}` names another figure too (figure[{j}], `{}`; case does not count: both would write figures/{}/{}.svg)",
+                f.id, spec.figures[j].id, spec.id, f.id
+            ),
+            "give every figure of the experiment its own id",
+        ));
+    }
+    Ok(())
+}
+
+/// Figure `i` (`f`) draws a row of the experiment, and an opportunity map a goal row.
+fn figure_row(origin: &str, i: usize, f: &crate::experiment::FigureSpec, rows: &[Row]) -> Result<()> {
+    if !rows.iter().any(|r| r.name == f.row) {
+        return Err(Error::invalid(
+            origin,
+            format!("figure[{i}].row"),
+            format!("`{}` is not a row of this experiment", f.row),
+            "name a row (the goal id, or the row's name)",
+        ));
+    }
+    if f.kind == FigureKind::Opportunity && !rows.iter().any(|r| r.name == f.row && r.goal.is_some()) {
+        return Err(Error::invalid(
+            origin,
+            format!("figure[{i}].kind"),
+            "an opportunity map needs a state goal",
+            "draw opportunity maps for goal rows only",
+        ));
+    }
+    Ok(())
+}
+
+/// Figure `i`'s long run: of some steps, and of the same length as the earlier figures' of its
+/// row (a row has at most one long run).
+fn figure_long_run(spec: &ExperimentSpec, origin: &str, i: usize) -> Result<()> {
+    let f = &spec.figures[i];
+    if f.steps == Some(0) {
+        return Err(Error::invalid(
+            origin,
+            format!("figure[{i}].steps"),
+            "is 0",
+            "omit it or give a positive count",
+        ));
+    }
+    if let Some(steps) = f.steps {
+        if let Some(g) = spec.figures[..i]
+            .iter()
+            .find(|g| g.row == f.row && g.steps.is_some_and(|s| s != steps))
+        {
             return Err(Error::invalid(
                 origin,
                 format!("figure[{i}].steps"),
-                "is 0",
-                "omit it or give a positive count",
+                format!(
+                    "is {steps} but figure `{}` asks row `{}` for a long run of {} steps",
+                    g.id,
+                    f.row,
+                    g.steps.unwrap_or(0)
+                ),
+                "give the long trajectories of one row the same `steps`",
             ));
-        }
-        if let Some(steps) = f.steps {
-            if let Some(g) = spec.figures[..i]
-                .iter()
-                .find(|g| g.row == f.row && g.steps.is_some_and(|s| s != steps))
-            {
-                return Err(Error::invalid(
-                    origin,
-                    format!("figure[{i}].steps"),
-                    format!(
-                        "is {steps} but figure `{}` asks row `{}` for a long run of {} steps",
-                        g.id,
-                        f.row,
-                        g.steps.unwrap_or(0)
-                    ),
-                    "give the long trajectories of one row the same `steps`",
-                ));
-            }
         }
     }
     Ok(())

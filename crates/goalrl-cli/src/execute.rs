@@ -58,6 +58,8 @@ pub fn execute_sweep(sweep: &Sweep, opts: &Options, before: impl FnOnce(&OutDir)
     execute_with(&sweep.experiments, Some(sweep), opts, before)
 }
 
+/// [`execute`] and [`execute_sweep`]: check, lock the folder, open the journal, run, then write
+/// the results, the sweep's tables and charts, the figures, the reports and the timings.
 fn execute_with(
     exps: &[Experiment],
     sweep: Option<&Sweep>,
@@ -81,16 +83,7 @@ fn execute_with(
     check_out(exps, opts)?;
     // Every file the run will write, checked before the work (a folder where a file goes, a
     // FIFO, a name too long would otherwise fail after every trial).
-    let mut planned: Vec<String> = ["results.json", "report.md", "report.html", "timing.json"]
-        .map(String::from)
-        .to_vec();
-    planned.extend(exps.iter().flat_map(goalrl_repro::outputs::files));
-    if let Some(s) = sweep {
-        planned.extend(["sweep.csv".to_string(), "summary.csv".to_string()]);
-        for a in &s.axes {
-            planned.extend(["svg", "png"].map(|x| goalrl_repro::sweep::chart_file(&a.field, x)));
-        }
-    }
+    let planned = planned_files(exps, sweep);
     dir.check_planned(planned.iter().map(String::as_str))?;
     before(&dir)?;
     // The journal's own lock, which a Python sweep (`goalrl.sweep(…, journal=…)`, the Ray
@@ -98,45 +91,11 @@ fn execute_with(
     let _journal_lock = dir.lock_journal()?;
     let journal = Journal::open(&dir.path("journal.jsonl")?)?;
     if opts.journal_only {
-        let missing = goalrl_repro::runner::missing(exps, &opts.budget, &journal);
-        if !missing.is_empty() {
-            anyhow::bail!(
-                "{} of {} jobs still lack trials in {}; fix: run the same command again (it resumes)",
-                missing.len(),
-                goalrl_repro::runner::jobs(exps, &opts.budget).len(),
-                dir.path("journal.jsonl")?.display()
-            );
-        }
+        check_journal_full(exps, opts, &journal, &dir)?;
     }
-    // Ctrl-C: every finished trial is already in the journal (one line each, a partial last line
-    // is dropped on resume) and result files are only ever renamed into place, so stopping at
-    // once leaves a consistent directory. Say how to resume.
-    let shown = out.display().to_string();
-    let _ = ctrlc::set_handler(move || {
-        eprintln!("\ninterrupted: finished trials are in {shown}/journal.jsonl; run the same command again to resume");
-        std::process::exit(130);
-    });
-    if journal.unreadable() > 0 {
-        eprintln!(
-            "warning: {} journal lines could not be read (another version?); their trials run again",
-            journal.unreadable()
-        );
-    }
-    if journal.corrupt() > 0 {
-        eprintln!(
-            "warning: {} journal lines failed their checksum (edited or damaged) and were dropped; their trials run again",
-            journal.corrupt()
-        );
-    }
-    let bar = ProgressBar::new(count_trials(exps, &opts.budget));
-    bar.set_style(
-        ProgressStyle::with_template(
-            "{spinner} {msg:<10} [{bar:40}] {pos}/{len} trials  {elapsed_precise} (eta {eta})",
-        )
-        .expect("valid template")
-        .progress_chars("=> "),
-    );
-    bar.set_message("running");
+    on_interrupt(out);
+    warn_journal(&journal);
+    let bar = progress_bar(count_trials(exps, &opts.budget));
     let output = match sweep {
         Some(s) => goalrl_repro::sweep::run(s, &params, &journal, |_, _| bar.inc(1))?,
         None => goalrl_repro::pipeline::run(exps, &params, &journal, |_, _| bar.inc(1))?,
@@ -153,12 +112,97 @@ fn execute_with(
     for e in &results.experiments {
         write_atomic(&dir.path(&e.table)?, e.to_csv().as_bytes())?;
     }
-    // A sweep's tables, and its summary drawn: one chart per swept field.
+    let sweep_svgs = write_sweep(&dir, &results)?;
+    let t1 = Instant::now();
+    let drawn = write_figures(&dir, exps, &figures)?;
+    let t_fig = stats.figure_seconds + t1.elapsed().as_secs_f64();
+    let wall = t0.elapsed().as_secs_f64();
+    let details = run_details(exps, opts, &stats, wall);
+    write_reports(&dir, &results, drawn, sweep_svgs, &details)?;
+    write_timing(&dir, &stats, t_fig, wall)?;
+    summary(&results, out, stats.trials, stats.resumed, stats.threads, wall);
+    Ok(())
+}
+
+/// Every file a run of `exps` (a sweep's points when `sweep` is given) writes, relative to its
+/// folder.
+fn planned_files(exps: &[Experiment], sweep: Option<&Sweep>) -> Vec<String> {
+    let mut planned: Vec<String> = ["results.json", "report.md", "report.html", "timing.json"]
+        .map(String::from)
+        .to_vec();
+    planned.extend(exps.iter().flat_map(goalrl_repro::outputs::files));
+    if let Some(s) = sweep {
+        planned.extend(["sweep.csv".to_string(), "summary.csv".to_string()]);
+        for a in &s.axes {
+            planned.extend(["svg", "png"].map(|x| goalrl_repro::sweep::chart_file(&a.field, x)));
+        }
+    }
+    planned
+}
+
+/// `--journal-only`: refuses to go on unless every job's trials are in the journal.
+fn check_journal_full(exps: &[Experiment], opts: &Options, journal: &Journal, dir: &OutDir) -> Result<()> {
+    let missing = goalrl_repro::runner::missing(exps, &opts.budget, journal);
+    if !missing.is_empty() {
+        anyhow::bail!(
+            "{} of {} jobs still lack trials in {}; fix: run the same command again (it resumes)",
+            missing.len(),
+            goalrl_repro::runner::jobs(exps, &opts.budget).len(),
+            dir.path("journal.jsonl")?.display()
+        );
+    }
+    Ok(())
+}
+
+/// Ctrl-C: every finished trial is already in the journal (one line each, a partial last line
+/// is dropped on resume) and result files are only ever renamed into place, so stopping at
+/// once leaves a consistent directory. Says how to resume.
+fn on_interrupt(out: &Path) {
+    let shown = out.display().to_string();
+    let _ = ctrlc::set_handler(move || {
+        eprintln!("\ninterrupted: finished trials are in {shown}/journal.jsonl; run the same command again to resume");
+        std::process::exit(130);
+    });
+}
+
+/// Warns of journal lines that were dropped (unreadable, or failing their checksum).
+fn warn_journal(journal: &Journal) {
+    if journal.unreadable() > 0 {
+        eprintln!(
+            "warning: {} journal lines could not be read (another version?); their trials run again",
+            journal.unreadable()
+        );
+    }
+    if journal.corrupt() > 0 {
+        eprintln!(
+            "warning: {} journal lines failed their checksum (edited or damaged) and were dropped; their trials run again",
+            journal.corrupt()
+        );
+    }
+}
+
+/// The trials' progress bar, of `trials` in all.
+fn progress_bar(trials: u64) -> ProgressBar {
+    let bar = ProgressBar::new(trials);
+    bar.set_style(
+        ProgressStyle::with_template(
+            "{spinner} {msg:<10} [{bar:40}] {pos}/{len} trials  {elapsed_precise} (eta {eta})",
+        )
+        .expect("valid template")
+        .progress_chars("=> "),
+    );
+    bar.set_message("running");
+    bar
+}
+
+/// A sweep's tables, and its summary drawn: one chart per swept field (SVG and PNG). Returns
+/// the charts' `(file, SVG)` for the report (none when `results` are no sweep's).
+fn write_sweep(dir: &OutDir, results: &goalrl_repro::results::Results) -> Result<Vec<(String, String)>> {
     let mut sweep_svgs: Vec<(String, String)> = Vec::new();
     if let Some(info) = &results.sweep {
-        write_atomic(&dir.path("sweep.csv")?, info.points_csv(&results).as_bytes())?;
+        write_atomic(&dir.path("sweep.csv")?, info.points_csv(results).as_bytes())?;
         write_atomic(&dir.path("summary.csv")?, info.summary_csv().as_bytes())?;
-        for chart in info.charts(&results) {
+        for chart in info.charts(results) {
             let title = format!("{} / {}: {} by {}", info.id, chart.field, chart.metric, chart.field);
             let svg = draw::sweep_svg(&title, &chart);
             let file = goalrl_repro::sweep::chart_file(&chart.field, "svg");
@@ -168,23 +212,29 @@ fn execute_with(
             sweep_svgs.push((file, svg));
         }
     }
+    Ok(sweep_svgs)
+}
 
-    let t1 = Instant::now();
+/// Draws every figure (in parallel) and writes its SVG and PNG.
+fn write_figures(dir: &OutDir, exps: &[Experiment], figures: &[Figure]) -> Result<Vec<Drawn>> {
     let drawn: Vec<Drawn> = figures.par_iter().map(|f| draw_figure(exps, f)).collect();
     drawn.par_iter().try_for_each(|d| -> Result<()> {
         write_atomic(&dir.path(&d.file.svg)?, d.svg.as_bytes())?;
         let png = draw::png(&d.svg).with_context(|| format!("rasterising {}", d.file.svg))?;
         write_atomic(&dir.path(&d.file.png)?, &png)
     })?;
-    let t_fig = stats.figure_seconds + t1.elapsed().as_secs_f64();
-    let facts: BTreeMap<String, String> = drawn.iter().map(|d| (d.file.svg.clone(), d.facts.clone())).collect();
-    let svgs: BTreeMap<String, String> = drawn
-        .into_iter()
-        .map(|d| (d.file.svg, d.svg))
-        .chain(sweep_svgs)
-        .collect();
-    let wall = t0.elapsed().as_secs_f64();
-    let details = report::RunDetails {
+    Ok(drawn)
+}
+
+/// The run's details for the reports: the command, when, how long (`wall` seconds), where, the
+/// trials and the seeds.
+fn run_details(
+    exps: &[Experiment],
+    opts: &Options,
+    stats: &goalrl_repro::pipeline::RunStats,
+    wall: f64,
+) -> report::RunDetails {
+    report::RunDetails {
         command: opts.command.clone(),
         date: utc_now(),
         wall_seconds: wall,
@@ -193,16 +243,38 @@ fn execute_with(
         trials: stats.trials,
         resumed: stats.resumed,
         seeds: exps.iter().map(|e| (e.spec.id.clone(), e.spec.seed)).collect(),
-    };
+    }
+}
+
+/// `report.md` and `report.html`, with the figures `drawn`, the sweep's charts and the run's
+/// details.
+fn write_reports(
+    dir: &OutDir,
+    results: &goalrl_repro::results::Results,
+    drawn: Vec<Drawn>,
+    sweep_svgs: Vec<(String, String)>,
+    details: &report::RunDetails,
+) -> Result<()> {
+    let facts: BTreeMap<String, String> = drawn.iter().map(|d| (d.file.svg.clone(), d.facts.clone())).collect();
+    let svgs: BTreeMap<String, String> = drawn
+        .into_iter()
+        .map(|d| (d.file.svg, d.svg))
+        .chain(sweep_svgs)
+        .collect();
     let extra = report::Extra {
-        run: Some(&details),
+        run: Some(details),
         facts: &facts,
     };
-    write_atomic(&dir.path("report.md")?, report::markdown(&results, &extra).as_bytes())?;
+    write_atomic(&dir.path("report.md")?, report::markdown(results, &extra).as_bytes())?;
     write_atomic(
         &dir.path("report.html")?,
-        report::html(&results, &svgs, &extra).as_bytes(),
+        report::html(results, &svgs, &extra).as_bytes(),
     )?;
+    Ok(())
+}
+
+/// `timing.json`: the run's threads, trials and timings (`t_fig` the figures', `wall` in all).
+fn write_timing(dir: &OutDir, stats: &goalrl_repro::pipeline::RunStats, t_fig: f64, wall: f64) -> Result<()> {
     let timing = serde_json::json!({
         "threads": stats.threads, "trials": stats.trials, "resumed_trials": stats.resumed,
         "run_seconds": stats.run_seconds, "results_seconds": stats.results_seconds, "figure_seconds": t_fig, "wall_seconds": wall,
@@ -212,8 +284,6 @@ fn execute_with(
         &dir.path("timing.json")?,
         (serde_json::to_string_pretty(&timing)? + "\n").as_bytes(),
     )?;
-
-    summary(&results, out, stats.trials, stats.resumed, stats.threads, wall);
     Ok(())
 }
 
@@ -417,29 +487,8 @@ pub struct Drawn {
 fn draw_figure(exps: &[Experiment], f: &Figure) -> Drawn {
     let e = &exps[f.experiment];
     let name = format!("{} / {}", e.spec.id, f.file.id);
-    let (trials, steps) = (f.trials, f.steps);
-    let window = e.spec.curve_window;
     let (svg, facts) = match (&f.data, f.row) {
-        (FigureData::Curves { panels }, None) => {
-            let svg = draw::curves_svg(&titled(&name, &e.spec.title), window, steps, trials, panels);
-            let facts = format!(
-                "One panel per row: the share of steps on which the row's reward was σ, in windows of {} steps; \
-                 line and band: mean ± sd over {trials} trials of {} steps; dashed: the random policy. \
-                 Each panel has its own y scale.",
-                goalrl_draw::thousands(window),
-                goalrl_draw::thousands(steps)
-            );
-            (svg, facts)
-        }
-        (FigureData::Curves { panels }, Some(_)) => {
-            let svg = draw::curves_svg(&titled(&name, &f.caption), window, steps, trials, panels);
-            let facts = format!(
-                "Share of steps on which the reward was σ, in windows of {} steps; mean ± sd over {trials} \
-                 trials; dashed: the random policy.",
-                goalrl_draw::thousands(window)
-            );
-            (svg, facts)
-        }
+        (FigureData::Curves { panels }, row) => draw_curves(e, f, &name, panels, row.is_none()),
         (
             FigureData::Trajectory {
                 points,
@@ -449,63 +498,11 @@ fn draw_figure(exps: &[Experiment], f: &Figure) -> Drawn {
             },
             Some(ri),
         ) => {
-            let row = &e.rows[ri];
             let ends = ends.as_deref().map(|(a, b)| (a, b));
-            let svg = draw::trajectory_svg(&row.sim, points, ends, &format!("{name}: row {}", row.name));
-            let which = if *long { "one long run" } else { "trial 1" };
-            let facts = format!(
-                "Drawn: {which} of row {}, {} steps ({:.0} s of robot time) in `{}`.",
-                row.name,
-                goalrl_draw::thousands(*steps),
-                *steps as f64 * row.sim.params().dt,
-                row.arena
-            );
-            (svg, facts)
+            draw_trajectory(&name, &e.rows[ri], points, ends, *steps, *long)
         }
         (FigureData::Opportunity { geometric, rewarded }, Some(ri)) => {
-            let row = &e.rows[ri];
-            let grid = &geometric.grid;
-            let received: f64 = rewarded.iter().sum();
-            let cm = grid.cell * 100.0;
-            let unit_geo = "share of sampled poses reading the pattern".to_string();
-            let unit_rew = format!("steps rewarded per {cm:.0} cm cell, {trials} trials");
-            let title_rew = format!("where reward σ was received (row {})", row.name);
-            let svg = draw::heatmaps_svg(
-                &row.sim,
-                grid,
-                &format!("{name}: row {}", row.name),
-                [
-                    draw::MapPanel {
-                        title: "where the goal's sensor pattern can be read",
-                        unit: &unit_geo,
-                        values: &geometric.value,
-                        empty: "no pose reads this pattern",
-                        decimals: 2,
-                    },
-                    draw::MapPanel {
-                        title: &title_rew,
-                        unit: &unit_rew,
-                        values: rewarded,
-                        empty: "no reward received in any trial",
-                        decimals: 0,
-                    },
-                ],
-            );
-            let facts = format!(
-                "Left, geometry alone: per {cm:.0} cm cell, the share of sampled poses (positions in the cell, \
-                 headings in the goal's orientation bucket) at which the robot reads the goal's IR pattern; \
-                 over the arena {:.3}% of placements do, and the chance of the whole goal state is {:.4}% \
-                 (the paper's 9 × 9 orientation × speed buckets). Right, what the learner received: {} \
-                 rewarded steps in {trials} trials of {} steps. The maps differ where the pattern can be read \
-                 but the learner never earned σ there (it did not go there, or not with the goal's wheel \
-                 speeds and heading), and where σ was earned although the exact pattern cannot be read \
-                 (the reward's threshold ρ accepts states near the goal, Equation 4).",
-                100.0 * geometric.coverage,
-                100.0 * geometric.state_probability,
-                goalrl_draw::thousands(received as u64),
-                goalrl_draw::thousands(steps)
-            );
-            (svg, facts)
+            draw_opportunity(&name, &e.rows[ri], geometric, rewarded, f.trials, f.steps)
         }
         (_, None) => unreachable!("only the learning-curve chart draws no single row"),
     };
@@ -514,6 +511,113 @@ fn draw_figure(exps: &[Experiment], f: &Figure) -> Drawn {
         svg,
         facts,
     }
+}
+
+/// Learning curves, SVG and facts: the experiment's chart of every row (`every_row`, titled by
+/// the experiment) or a `[[figure]]`'s (titled by its caption).
+fn draw_curves(
+    e: &Experiment,
+    f: &Figure,
+    name: &str,
+    panels: &[goalrl_repro::figures::CurvePanel],
+    every_row: bool,
+) -> (String, String) {
+    let (trials, steps) = (f.trials, f.steps);
+    let window = e.spec.curve_window;
+    if every_row {
+        let svg = draw::curves_svg(&titled(name, &e.spec.title), window, steps, trials, panels);
+        let facts = format!(
+            "One panel per row: the share of steps on which the row's reward was σ, in windows of {} steps; \
+             line and band: mean ± sd over {trials} trials of {} steps; dashed: the random policy. \
+             Each panel has its own y scale.",
+            goalrl_draw::thousands(window),
+            goalrl_draw::thousands(steps)
+        );
+        (svg, facts)
+    } else {
+        let svg = draw::curves_svg(&titled(name, &f.caption), window, steps, trials, panels);
+        let facts = format!(
+            "Share of steps on which the reward was σ, in windows of {} steps; mean ± sd over {trials} \
+             trials; dashed: the random policy.",
+            goalrl_draw::thousands(window)
+        );
+        (svg, facts)
+    }
+}
+
+/// A row's recorded path (`steps` steps of trial 1, or of the long run), SVG and facts.
+fn draw_trajectory(
+    name: &str,
+    row: &goalrl_repro::experiment::Row,
+    points: &[[f32; 2]],
+    ends: Option<(&goalrl_sim::RobotState, &goalrl_sim::RobotState)>,
+    steps: u64,
+    long: bool,
+) -> (String, String) {
+    let svg = draw::trajectory_svg(&row.sim, points, ends, &format!("{name}: row {}", row.name));
+    let which = if long { "one long run" } else { "trial 1" };
+    let facts = format!(
+        "Drawn: {which} of row {}, {} steps ({:.0} s of robot time) in `{}`.",
+        row.name,
+        goalrl_draw::thousands(steps),
+        steps as f64 * row.sim.params().dt,
+        row.arena
+    );
+    (svg, facts)
+}
+
+/// A row's opportunity maps, SVG and facts: where the goal's sensor pattern can be read
+/// (`geometric`) beside where the learner received σ (`rewarded`, over `trials` of `steps`).
+fn draw_opportunity(
+    name: &str,
+    row: &goalrl_repro::experiment::Row,
+    geometric: &goalrl::goals::opportunity::GeometricMap,
+    rewarded: &[f64],
+    trials: u32,
+    steps: u64,
+) -> (String, String) {
+    let grid = &geometric.grid;
+    let received: f64 = rewarded.iter().sum();
+    let cm = grid.cell * 100.0;
+    let unit_geo = "share of sampled poses reading the pattern".to_string();
+    let unit_rew = format!("steps rewarded per {cm:.0} cm cell, {trials} trials");
+    let title_rew = format!("where reward σ was received (row {})", row.name);
+    let svg = draw::heatmaps_svg(
+        &row.sim,
+        grid,
+        &format!("{name}: row {}", row.name),
+        [
+            draw::MapPanel {
+                title: "where the goal's sensor pattern can be read",
+                unit: &unit_geo,
+                values: &geometric.value,
+                empty: "no pose reads this pattern",
+                decimals: 2,
+            },
+            draw::MapPanel {
+                title: &title_rew,
+                unit: &unit_rew,
+                values: rewarded,
+                empty: "no reward received in any trial",
+                decimals: 0,
+            },
+        ],
+    );
+    let facts = format!(
+        "Left, geometry alone: per {cm:.0} cm cell, the share of sampled poses (positions in the cell, \
+         headings in the goal's orientation bucket) at which the robot reads the goal's IR pattern; \
+         over the arena {:.3}% of placements do, and the chance of the whole goal state is {:.4}% \
+         (the paper's 9 × 9 orientation × speed buckets). Right, what the learner received: {} \
+         rewarded steps in {trials} trials of {} steps. The maps differ where the pattern can be read \
+         but the learner never earned σ there (it did not go there, or not with the goal's wheel \
+         speeds and heading), and where σ was earned although the exact pattern cannot be read \
+         (the reward's threshold ρ accepts states near the goal, Equation 4).",
+        100.0 * geometric.coverage,
+        100.0 * geometric.state_probability,
+        goalrl_draw::thousands(received as u64),
+        goalrl_draw::thousands(steps)
+    );
+    (svg, facts)
 }
 
 /// `name: text`, or `name` alone when there is no text.

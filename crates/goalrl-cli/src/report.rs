@@ -535,67 +535,19 @@ struct Section {
     notes: Vec<(Vec<String>, String)>,
 }
 
+/// An experiment's section of the reports: its table (a row per goal), the goals' notable
+/// differences and the explanations.
 fn section(e: &ExperimentResult) -> Section {
-    let spread = match e.spread {
-        Spread::Sd => "sd",
-        Spread::Ci95 => "95% CI",
-    };
-    let with_paper = has_any_paper(e);
-    let mut header = vec!["goal".to_string(), "meaning".to_string()];
-    let mut groups: Vec<(String, usize)> = vec![(String::new(), 2)];
-    for m in &e.metrics_shown {
-        if has_paper(e, m) {
-            header.push("paper".into());
-            header.push("ours".into());
-            groups.push((format!("{m} (± {spread})"), 2));
-        } else {
-            header.push(format!("{m} (± {spread})"));
-            groups.push((String::new(), 1));
-        }
-    }
     let show_valid = e
         .goals
         .iter()
         .any(|g| g.catalog_valid.is_some() || g.screening.is_some());
-    if show_valid {
-        header.push("valid".into());
-    }
-    header.push("learned".into());
-    header.push("vs random".into());
-    let tail = header.len() - groups.iter().map(|g| g.1).sum::<usize>();
-    groups.push((String::new(), tail));
+    let (header, groups) = section_header(e, show_valid);
     let mut rows = Vec::new();
     let mut differences = Vec::new();
     let mut notes: Vec<(Vec<String>, String)> = Vec::new();
     for g in &e.goals {
-        let mut r = vec![g.goal.clone(), g.label.clone()];
-        for m in &e.metrics_shown {
-            if has_paper(e, m) {
-                r.push(paper_cell(g, m));
-            }
-            r.push(ours_cell(e, g, m));
-        }
-        let (lp, lo) = (g.learned.paper, g.learned.reading);
-        let mark = match (lp, lo) {
-            (Some(a), Some(b)) if a != b => " ✗",
-            _ => "",
-        };
-        if show_valid {
-            let sv = g.screening.as_ref().map(|v| v.valid);
-            let differ = matches!((g.catalog_valid, sv), (Some(a), Some(b)) if a != b);
-            r.push(if with_paper {
-                format!("{} / {}{}", yn(g.catalog_valid), yn(sv), if differ { " ≠" } else { "" })
-            } else {
-                yn(sv.or(g.catalog_valid)).to_string()
-            });
-        }
-        r.push(if with_paper {
-            format!("{} / {}{mark}", yn(lp), yn(lo))
-        } else {
-            yn(lo).to_string()
-        });
-        r.push(vs_random_cell(g.learned.vs_baseline.as_ref()));
-        rows.push(r);
+        rows.push(section_row(e, g, show_valid));
         let mut diffs: Vec<String> = e.metrics_shown.iter().filter_map(|m| notable(e, g, m)).collect();
         if let Some(v) = g.screening.as_ref().filter(|v| !v.valid) {
             diffs.push(format!("screening: {}", v.reason));
@@ -615,6 +567,68 @@ fn section(e: &ExperimentResult) -> Section {
         differences,
         notes,
     }
+}
+
+/// The header of an experiment's table and its groups (a metric with the paper's values spans
+/// two columns, paper and ours); the `valid` column when `show_valid`.
+fn section_header(e: &ExperimentResult, show_valid: bool) -> (Vec<String>, Vec<(String, usize)>) {
+    let spread = match e.spread {
+        Spread::Sd => "sd",
+        Spread::Ci95 => "95% CI",
+    };
+    let mut header = vec!["goal".to_string(), "meaning".to_string()];
+    let mut groups: Vec<(String, usize)> = vec![(String::new(), 2)];
+    for m in &e.metrics_shown {
+        if has_paper(e, m) {
+            header.push("paper".into());
+            header.push("ours".into());
+            groups.push((format!("{m} (± {spread})"), 2));
+        } else {
+            header.push(format!("{m} (± {spread})"));
+            groups.push((String::new(), 1));
+        }
+    }
+    if show_valid {
+        header.push("valid".into());
+    }
+    header.push("learned".into());
+    header.push("vs random".into());
+    let tail = header.len() - groups.iter().map(|g| g.1).sum::<usize>();
+    groups.push((String::new(), tail));
+    (header, groups)
+}
+
+/// Goal `g`'s row of its experiment's table (see [`section_header`]).
+fn section_row(e: &ExperimentResult, g: &RowResult, show_valid: bool) -> Vec<String> {
+    let with_paper = has_any_paper(e);
+    let mut r = vec![g.goal.clone(), g.label.clone()];
+    for m in &e.metrics_shown {
+        if has_paper(e, m) {
+            r.push(paper_cell(g, m));
+        }
+        r.push(ours_cell(e, g, m));
+    }
+    let (lp, lo) = (g.learned.paper, g.learned.reading);
+    let mark = match (lp, lo) {
+        (Some(a), Some(b)) if a != b => " ✗",
+        _ => "",
+    };
+    if show_valid {
+        let sv = g.screening.as_ref().map(|v| v.valid);
+        let differ = matches!((g.catalog_valid, sv), (Some(a), Some(b)) if a != b);
+        r.push(if with_paper {
+            format!("{} / {}{}", yn(g.catalog_valid), yn(sv), if differ { " ≠" } else { "" })
+        } else {
+            yn(sv.or(g.catalog_valid)).to_string()
+        });
+    }
+    r.push(if with_paper {
+        format!("{} / {}{mark}", yn(lp), yn(lo))
+    } else {
+        yn(lo).to_string()
+    });
+    r.push(vs_random_cell(g.learned.vs_baseline.as_ref()));
+    r
 }
 
 fn budget_line(e: &ExperimentResult) -> String {
@@ -875,6 +889,21 @@ fn chart_caption(field: &str) -> String {
 /// `report.md`.
 pub fn markdown(r: &Results, extra: &Extra) -> String {
     let mut s = String::new();
+    md_front(&mut s, r);
+    if let Some(sw) = &r.sweep {
+        md_sweep(&mut s, sw);
+    }
+    md_details(&mut s, r, extra);
+    for e in &r.experiments {
+        md_experiment(&mut s, e, extra);
+    }
+    md_index(&mut s, r);
+    s
+}
+
+/// `report.md`'s front: the title, the introduction, the contents, and the summary with the
+/// rules of its verdicts.
+fn md_front(s: &mut String, r: &Results) {
     let _ = writeln!(s, "# {}\n", title(r));
     let _ = writeln!(s, "{}\n", intro(r).replace("\n", " "));
     if r.config.quick {
@@ -888,23 +917,29 @@ pub fn markdown(r: &Results, extra: &Extra) -> String {
         let _ = writeln!(s, "- [{t}](#{id})");
     }
     let _ = writeln!(s, "\n<a id=\"summary\"></a>\n## Summary\n");
-    md_table(&mut s, &summary(r));
+    md_table(s, &summary(r));
     if own_only(r) {
         let _ = writeln!(s, "\n{}\n", own_rules());
     } else {
         let _ = writeln!(s, "\n{}\n", verdict_rules());
         let _ = writeln!(s, "{RULE}\n");
     }
-    if let Some(sw) = &r.sweep {
-        let (text, table) = sweep_section(sw);
-        let _ = writeln!(s, "<a id=\"sweep\"></a>\n## The sweep, per swept value\n\n{text}\n");
-        for a in &sw.axes {
-            let file = goalrl_repro::sweep::chart_file(&a.field, "svg");
-            let _ = writeln!(s, "![{}]({file})\n\n*{}*\n", a.field, chart_caption(&a.field));
-        }
-        md_table(&mut s, &table);
-        let _ = writeln!(s);
+}
+
+/// `report.md`'s sweep section: the text, a chart per swept field, the table.
+fn md_sweep(s: &mut String, sw: &goalrl_repro::sweep::SweepInfo) {
+    let (text, table) = sweep_section(sw);
+    let _ = writeln!(s, "<a id=\"sweep\"></a>\n## The sweep, per swept value\n\n{text}\n");
+    for a in &sw.axes {
+        let file = goalrl_repro::sweep::chart_file(&a.field, "svg");
+        let _ = writeln!(s, "![{}]({file})\n\n*{}*\n", a.field, chart_caption(&a.field));
     }
+    md_table(s, &table);
+    let _ = writeln!(s);
+}
+
+/// `report.md`'s run details and definitions.
+fn md_details(s: &mut String, r: &Results, extra: &Extra) {
     let _ = writeln!(s, "<a id=\"run\"></a>\n## Run details\n");
     for (k, v) in run_rows(r, extra.run) {
         let _ = writeln!(s, "- **{k}**: {v}");
@@ -918,55 +953,62 @@ pub fn markdown(r: &Results, extra: &Extra) -> String {
         let _ = writeln!(s, "- **{k}** — {v}");
     }
     let _ = writeln!(s);
-    for e in &r.experiments {
-        let sec = section(e);
-        let _ = writeln!(s, "<a id=\"{}\"></a>\n## {} ({})\n", e.id, e.title, e.id);
-        let _ = writeln!(s, "{}\n", budget_line(e));
-        if !e.paper_note.is_empty() {
-            let _ = writeln!(s, "{}\n", e.paper_note);
-        }
-        md_table(&mut s, &sec.table);
-        let line = score_line(&e.agreement);
-        if !line.is_empty() {
-            let _ = writeln!(s, "\nScore: {line}.");
-        }
-        if let Some(t) = behaviour_table(e) {
-            let _ = writeln!(
-                s,
-                "\nBehaviour, measured from the simulator (learner beside the random policy):\n"
-            );
-            md_table(&mut s, &t);
-        }
-        if let Some(t) = rules_table(e) {
-            let _ = writeln!(
-                s,
-                "\nRules: share of the steps on which each rule applied and rewarded:\n"
-            );
-            md_table(&mut s, &t);
-        }
-        if !sec.differences.is_empty() {
-            let _ = writeln!(s, "\nNotable differences from the paper:\n");
-            for (g, t) in &sec.differences {
-                let _ = writeln!(s, "- **{g}** — {t}");
-            }
-        }
-        if !sec.notes.is_empty() {
-            let _ = writeln!(s, "\nExplanations:\n");
-            for (goals, t) in &sec.notes {
-                let _ = writeln!(s, "- **{}** — {t}", goals.join(", "));
-            }
-        }
-        if !e.discussion.is_empty() {
-            let _ = writeln!(s, "\n{}", e.discussion);
-        }
-        if !e.figures.is_empty() {
-            let _ = writeln!(s);
-            for f in &e.figures {
-                let _ = writeln!(s, "![{}]({})\n\n*{}*\n", caption(f), f.svg, figure_caption(e, f, extra));
-            }
-        }
-        let _ = writeln!(s);
+}
+
+/// `report.md`'s section of experiment `e`: its table and score, behaviour and rules tables,
+/// differences, explanations, discussion and figures.
+fn md_experiment(s: &mut String, e: &ExperimentResult, extra: &Extra) {
+    let sec = section(e);
+    let _ = writeln!(s, "<a id=\"{}\"></a>\n## {} ({})\n", e.id, e.title, e.id);
+    let _ = writeln!(s, "{}\n", budget_line(e));
+    if !e.paper_note.is_empty() {
+        let _ = writeln!(s, "{}\n", e.paper_note);
     }
+    md_table(s, &sec.table);
+    let line = score_line(&e.agreement);
+    if !line.is_empty() {
+        let _ = writeln!(s, "\nScore: {line}.");
+    }
+    if let Some(t) = behaviour_table(e) {
+        let _ = writeln!(
+            s,
+            "\nBehaviour, measured from the simulator (learner beside the random policy):\n"
+        );
+        md_table(s, &t);
+    }
+    if let Some(t) = rules_table(e) {
+        let _ = writeln!(
+            s,
+            "\nRules: share of the steps on which each rule applied and rewarded:\n"
+        );
+        md_table(s, &t);
+    }
+    if !sec.differences.is_empty() {
+        let _ = writeln!(s, "\nNotable differences from the paper:\n");
+        for (g, t) in &sec.differences {
+            let _ = writeln!(s, "- **{g}** — {t}");
+        }
+    }
+    if !sec.notes.is_empty() {
+        let _ = writeln!(s, "\nExplanations:\n");
+        for (goals, t) in &sec.notes {
+            let _ = writeln!(s, "- **{}** — {t}", goals.join(", "));
+        }
+    }
+    if !e.discussion.is_empty() {
+        let _ = writeln!(s, "\n{}", e.discussion);
+    }
+    if !e.figures.is_empty() {
+        let _ = writeln!(s);
+        for f in &e.figures {
+            let _ = writeln!(s, "![{}]({})\n\n*{}*\n", caption(f), f.svg, figure_caption(e, f, extra));
+        }
+    }
+    let _ = writeln!(s);
+}
+
+/// `report.md`'s index of the figures by experiment (none when there are no figures).
+fn md_index(s: &mut String, r: &Results) {
     let rows = index(r);
     if !rows.is_empty() {
         let _ = writeln!(s, "<a id=\"figure-index\"></a>\n## Figures by experiment\n");
@@ -976,7 +1018,6 @@ pub fn markdown(r: &Results, extra: &Extra) -> String {
             let _ = writeln!(s, "| `{file}` | {exp} | {fig} | {kind} | {row} |");
         }
     }
-    s
 }
 
 /// What the definitions are.
@@ -1055,6 +1096,22 @@ table.details td{text-align:left}";
 /// figure's SVG text by its `svg` path.
 pub fn html(r: &Results, svgs: &BTreeMap<String, String>, extra: &Extra) -> String {
     let mut s = String::new();
+    html_front(&mut s, r);
+    if let Some(sw) = &r.sweep {
+        html_sweep(&mut s, sw, svgs);
+    }
+    html_details(&mut s, r, extra);
+    for e in &r.experiments {
+        html_experiment(&mut s, e, svgs, extra);
+    }
+    html_index(&mut s, r);
+    s.push_str("</body></html>\n");
+    s
+}
+
+/// `report.html`'s head and front: the title, the introduction, the contents, and the summary
+/// with the rules of its verdicts.
+fn html_front(s: &mut String, r: &Results) {
     let _ = writeln!(
         s,
         "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{}</title>\n<style>\n{STYLE}\n</style></head><body>",
@@ -1070,34 +1127,41 @@ pub fn html(r: &Results, svgs: &BTreeMap<String, String>, extra: &Extra) -> Stri
     }
     s.push_str("</ol></nav>\n");
     s.push_str("<h2 id=\"summary\">Summary</h2>\n");
-    html_table(&mut s, &summary(r));
+    html_table(s, &summary(r));
     if own_only(r) {
         let _ = writeln!(s, "<p>{}</p>", h(&own_rules()));
     } else {
         let _ = writeln!(s, "<p>{}</p>", h(&verdict_rules()));
         let _ = writeln!(s, "<p>{}</p>", h(RULE));
     }
-    if let Some(sw) = &r.sweep {
-        let (text, table) = sweep_section(sw);
-        let _ = writeln!(
-            s,
-            "<h2 id=\"sweep\">The sweep, per swept value</h2>\n<p>{}</p>",
-            inline(&text)
-        );
-        for a in &sw.axes {
-            let file = goalrl_repro::sweep::chart_file(&a.field, "svg");
-            if let Some(svg) = svgs.get(&file) {
-                let _ = writeln!(
-                    s,
-                    "<figure id=\"sweep/{}\">{}<figcaption>{}</figcaption></figure>",
-                    h(&a.field),
-                    svg.trim_start_matches(|c| c != '<'),
-                    inline(&chart_caption(&a.field))
-                );
-            }
+}
+
+/// `report.html`'s sweep section: the text, a chart per swept field (those in `svgs`), the
+/// table.
+fn html_sweep(s: &mut String, sw: &goalrl_repro::sweep::SweepInfo, svgs: &BTreeMap<String, String>) {
+    let (text, table) = sweep_section(sw);
+    let _ = writeln!(
+        s,
+        "<h2 id=\"sweep\">The sweep, per swept value</h2>\n<p>{}</p>",
+        inline(&text)
+    );
+    for a in &sw.axes {
+        let file = goalrl_repro::sweep::chart_file(&a.field, "svg");
+        if let Some(svg) = svgs.get(&file) {
+            let _ = writeln!(
+                s,
+                "<figure id=\"sweep/{}\">{}<figcaption>{}</figcaption></figure>",
+                h(&a.field),
+                svg.trim_start_matches(|c| c != '<'),
+                inline(&chart_caption(&a.field))
+            );
         }
-        html_table(&mut s, &table);
     }
+    html_table(s, &table);
+}
+
+/// `report.html`'s run details and definitions.
+fn html_details(s: &mut String, r: &Results, extra: &Extra) {
     s.push_str("<h2 id=\"run\">Run details</h2>\n<table class=\"details\">\n");
     for (k, v) in run_rows(r, extra.run) {
         let _ = writeln!(s, "<tr><th class=\"text\">{}</th><td>{}</td></tr>", h(&k), inline(&v));
@@ -1112,65 +1176,78 @@ pub fn html(r: &Results, svgs: &BTreeMap<String, String>, extra: &Extra) -> Stri
         let _ = writeln!(s, "<dt>{}</dt><dd>{}</dd>", h(k), h(v));
     }
     s.push_str("</dl>\n");
-    for e in &r.experiments {
-        let sec = section(e);
-        let _ = writeln!(
-            s,
-            "<h2 id=\"{}\">{} ({})</h2>\n<p>{}</p>",
-            h(&e.id),
-            h(&e.title),
-            h(&e.id),
-            inline(&budget_line(e))
-        );
-        if !e.paper_note.is_empty() {
-            let _ = writeln!(s, "<p class=\"note\">{}</p>", inline(&e.paper_note));
-        }
-        html_table(&mut s, &sec.table);
-        let line = score_line(&e.agreement);
-        if !line.is_empty() {
-            let _ = writeln!(s, "<p>Score: {}.</p>", h(&line));
-        }
-        if let Some(t) = behaviour_table(e) {
-            s.push_str("<p>Behaviour, measured from the simulator (learner beside the random policy):</p>\n");
-            html_table(&mut s, &t);
-        }
-        if let Some(t) = rules_table(e) {
-            s.push_str("<p>Rules: share of the steps on which each rule applied and rewarded:</p>\n");
-            html_table(&mut s, &t);
-        }
-        if !sec.differences.is_empty() {
-            s.push_str("<p>Notable differences from the paper:</p><ul>\n");
-            for (g, t) in &sec.differences {
-                let _ = writeln!(s, "<li><b>{}</b> — {}</li>", h(g), inline(t));
-            }
-            s.push_str("</ul>\n");
-        }
-        if !sec.notes.is_empty() {
-            s.push_str("<p>Explanations:</p><ul>\n");
-            for (goals, t) in &sec.notes {
-                let _ = writeln!(s, "<li><b>{}</b> — {}</li>", h(&goals.join(", ")), inline(t));
-            }
-            s.push_str("</ul>\n");
-        }
-        if !e.discussion.is_empty() {
-            for para in e.discussion.split("\n\n") {
-                let _ = writeln!(s, "<p>{}</p>", inline(para));
-            }
-        }
-        for f in &e.figures {
-            let svg = svgs
-                .get(&f.svg)
-                .map(|t| t.trim_start_matches(|c| c != '<'))
-                .unwrap_or("");
-            let _ = writeln!(
-                s,
-                "<figure id=\"{}/{}\">{svg}<figcaption>{}</figcaption></figure>",
-                h(&e.id),
-                h(&f.id),
-                inline(&figure_caption(e, f, extra)),
-            );
+}
+
+/// `report.html`'s section of experiment `e`: its table and score, behaviour and rules tables,
+/// differences and explanations ([`html_notes`]), discussion and figures (from `svgs`).
+fn html_experiment(s: &mut String, e: &ExperimentResult, svgs: &BTreeMap<String, String>, extra: &Extra) {
+    let sec = section(e);
+    let _ = writeln!(
+        s,
+        "<h2 id=\"{}\">{} ({})</h2>\n<p>{}</p>",
+        h(&e.id),
+        h(&e.title),
+        h(&e.id),
+        inline(&budget_line(e))
+    );
+    if !e.paper_note.is_empty() {
+        let _ = writeln!(s, "<p class=\"note\">{}</p>", inline(&e.paper_note));
+    }
+    html_table(s, &sec.table);
+    let line = score_line(&e.agreement);
+    if !line.is_empty() {
+        let _ = writeln!(s, "<p>Score: {}.</p>", h(&line));
+    }
+    if let Some(t) = behaviour_table(e) {
+        s.push_str("<p>Behaviour, measured from the simulator (learner beside the random policy):</p>\n");
+        html_table(s, &t);
+    }
+    if let Some(t) = rules_table(e) {
+        s.push_str("<p>Rules: share of the steps on which each rule applied and rewarded:</p>\n");
+        html_table(s, &t);
+    }
+    html_notes(s, &sec);
+    if !e.discussion.is_empty() {
+        for para in e.discussion.split("\n\n") {
+            let _ = writeln!(s, "<p>{}</p>", inline(para));
         }
     }
+    for f in &e.figures {
+        let svg = svgs
+            .get(&f.svg)
+            .map(|t| t.trim_start_matches(|c| c != '<'))
+            .unwrap_or("");
+        let _ = writeln!(
+            s,
+            "<figure id=\"{}/{}\">{svg}<figcaption>{}</figcaption></figure>",
+            h(&e.id),
+            h(&f.id),
+            inline(&figure_caption(e, f, extra)),
+        );
+    }
+}
+
+/// A section's notable differences and explanations, as HTML lists (none when empty).
+fn html_notes(s: &mut String, sec: &Section) {
+    if !sec.differences.is_empty() {
+        s.push_str("<p>Notable differences from the paper:</p><ul>\n");
+        for (g, t) in &sec.differences {
+            let _ = writeln!(s, "<li><b>{}</b> — {}</li>", h(g), inline(t));
+        }
+        s.push_str("</ul>\n");
+    }
+    if !sec.notes.is_empty() {
+        s.push_str("<p>Explanations:</p><ul>\n");
+        for (goals, t) in &sec.notes {
+            let _ = writeln!(s, "<li><b>{}</b> — {}</li>", h(&goals.join(", ")), inline(t));
+        }
+        s.push_str("</ul>\n");
+    }
+}
+
+/// `report.html`'s index of the figures by experiment, each linking to its figure (none when
+/// there are no figures).
+fn html_index(s: &mut String, r: &Results) {
     let rows = index(r);
     if !rows.is_empty() {
         s.push_str("<h2 id=\"figure-index\">Figures by experiment</h2>\n<table><tr>");
@@ -1193,6 +1270,4 @@ pub fn html(r: &Results, svgs: &BTreeMap<String, String>, extra: &Extra) -> Stri
         }
         s.push_str("</table>\n");
     }
-    s.push_str("</body></html>\n");
-    s
 }

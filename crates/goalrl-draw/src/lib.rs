@@ -407,84 +407,98 @@ pub fn heatmaps_svg(sim: &Simulator, grid: &Grid, title: &str, panels: [MapPanel
     for (k, p) in panels.iter().enumerate() {
         let (mut v, _, _) = View::fit(sim, size, k as f64 * panel_w);
         v.top = top;
-        let max = p.values.iter().cloned().fold(0.0_f64, f64::max);
-        let _ = writeln!(
-            s,
-            r##"<text x="{:.0}" y="{:.0}" font-size="13" fill="#222">{}</text>"##,
-            20.0 + v.ox,
-            top - 10.0,
-            label(p.title)
-        );
-        let (ax, ay) = v.p(sim.arena().bounds.0);
-        let _ = writeln!(
-            s,
-            r##"<rect x="{ax:.1}" y="{:.1}" width="{w:.1}" height="{h:.1}" fill="#f2f0ea"/>"##,
-            ay - h
-        );
-        s.push_str(r#"<g shape-rendering="crispEdges">"#);
-        for (c, &val) in p.values.iter().enumerate() {
-            if val <= 0.0 || max <= 0.0 {
-                continue;
-            }
-            let (cx, cy) = grid.centre(c as u32);
-            let half = grid.cell / 2.0;
-            let (x0, y0) = v.p(Vec2::new(cx - half, cy + half));
-            let (x1, y1) = v.p(Vec2::new(cx + half, cy - half));
-            let (x0, y0, x1, y1) = (x0.round(), y0.round(), x1.round(), y1.round());
-            let (r, g, b) = sequential(val / max);
-            let _ = write!(
-                s,
-                r##"<rect x="{x0:.0}" y="{y0:.0}" width="{:.0}" height="{:.0}" fill="rgb({r},{g},{b})"/>"##,
-                (x1 - x0).max(1.0),
-                (y1 - y0).max(1.0)
-            );
-        }
-        s.push_str("</g>\n");
-        walls(&mut s, sim, &v);
-        if max <= 0.0 {
-            let (mx, my) = (ax + w / 2.0, ay - h / 2.0);
-            let _ = writeln!(
-                s,
-                r##"<rect x="{:.1}" y="{:.1}" width="{:.1}" height="28" rx="4" fill="#fff" stroke="#999"/><text x="{mx:.1}" y="{:.1}" font-size="13" text-anchor="middle" fill="#222">{}</text>"##,
-                mx - 0.45 * w,
-                my - 18.0,
-                0.9 * w,
-                my + 1.0,
-                label(p.empty)
-            );
-        }
-        if max <= 0.0 {
-            continue;
-        }
-        // The colour bar: 0 at the bottom, the maximum at the top.
-        let bx = v.ox + w + 32.0;
-        let n = 40;
-        for i in 0..n {
-            let t = (i as f64 + 0.5) / n as f64;
-            let (r, g, b) = sequential(t);
-            let y = top + h - (i as f64 + 1.0) * h / n as f64;
-            let _ = write!(
-                s,
-                r##"<rect x="{bx:.1}" y="{y:.2}" width="14" height="{:.2}" fill="rgb({r},{g},{b})" shape-rendering="crispEdges"/>"##,
-                h / n as f64 + 0.5
-            );
-        }
-        let d = p.decimals;
-        let _ = writeln!(
-            s,
-            r##"<rect x="{bx:.1}" y="{top:.1}" width="14" height="{h:.1}" fill="none" stroke="#666"/><text x="{:.1}" y="{:.1}" font-size="10" fill="#222">{:.d$}</text><text x="{:.1}" y="{:.1}" font-size="10" fill="#222">0</text><text transform="translate({:.1},{:.1}) rotate(-90)" font-size="11" text-anchor="middle" fill="#444">{}</text>"##,
-            bx + 18.0,
-            top + 8.0,
-            max,
-            bx + 18.0,
-            top + h,
-            bx + 48.0,
-            top + h / 2.0,
-            label(p.unit)
-        );
+        map_panel(&mut s, sim, grid, p, &v, (w, h));
     }
     s.push_str("</svg>\n");
     s
+}
+
+/// One map of [`heatmaps_svg`] in view `v` (the arena `w × h` pixels): its title, the cells,
+/// the walls, and its colour bar (or, when no cell is above 0, the panel's `empty` note).
+fn map_panel(s: &mut String, sim: &Simulator, grid: &Grid, p: &MapPanel, v: &View, (w, h): (f64, f64)) {
+    let top = v.top;
+    let max = p.values.iter().cloned().fold(0.0_f64, f64::max);
+    let _ = writeln!(
+        s,
+        r##"<text x="{:.0}" y="{:.0}" font-size="13" fill="#222">{}</text>"##,
+        20.0 + v.ox,
+        top - 10.0,
+        label(p.title)
+    );
+    let (ax, ay) = v.p(sim.arena().bounds.0);
+    let _ = writeln!(
+        s,
+        r##"<rect x="{ax:.1}" y="{:.1}" width="{w:.1}" height="{h:.1}" fill="#f2f0ea"/>"##,
+        ay - h
+    );
+    map_cells(s, grid, v, p.values, max);
+    walls(s, sim, v);
+    if max <= 0.0 {
+        let (mx, my) = (ax + w / 2.0, ay - h / 2.0);
+        let _ = writeln!(
+            s,
+            r##"<rect x="{:.1}" y="{:.1}" width="{:.1}" height="28" rx="4" fill="#fff" stroke="#999"/><text x="{mx:.1}" y="{:.1}" font-size="13" text-anchor="middle" fill="#222">{}</text>"##,
+            mx - 0.45 * w,
+            my - 18.0,
+            0.9 * w,
+            my + 1.0,
+            label(p.empty)
+        );
+        return;
+    }
+    colour_bar(s, v.ox + w + 32.0, top, h, max, p);
+}
+
+/// The cells of a map above 0, coloured by their share of `max`, snapped to whole pixels.
+fn map_cells(s: &mut String, grid: &Grid, v: &View, values: &[f64], max: f64) {
+    s.push_str(r#"<g shape-rendering="crispEdges">"#);
+    for (c, &val) in values.iter().enumerate() {
+        if val <= 0.0 || max <= 0.0 {
+            continue;
+        }
+        let (cx, cy) = grid.centre(c as u32);
+        let half = grid.cell / 2.0;
+        let (x0, y0) = v.p(Vec2::new(cx - half, cy + half));
+        let (x1, y1) = v.p(Vec2::new(cx + half, cy - half));
+        let (x0, y0, x1, y1) = (x0.round(), y0.round(), x1.round(), y1.round());
+        let (r, g, b) = sequential(val / max);
+        let _ = write!(
+            s,
+            r##"<rect x="{x0:.0}" y="{y0:.0}" width="{:.0}" height="{:.0}" fill="rgb({r},{g},{b})"/>"##,
+            (x1 - x0).max(1.0),
+            (y1 - y0).max(1.0)
+        );
+    }
+    s.push_str("</g>\n");
+}
+
+/// A map's colour bar at `bx`, from `top` down `h` pixels: 0 at the bottom, `max` at the top,
+/// labelled with the panel's unit.
+fn colour_bar(s: &mut String, bx: f64, top: f64, h: f64, max: f64, p: &MapPanel) {
+    let n = 40;
+    for i in 0..n {
+        let t = (i as f64 + 0.5) / n as f64;
+        let (r, g, b) = sequential(t);
+        let y = top + h - (i as f64 + 1.0) * h / n as f64;
+        let _ = write!(
+            s,
+            r##"<rect x="{bx:.1}" y="{y:.2}" width="14" height="{:.2}" fill="rgb({r},{g},{b})" shape-rendering="crispEdges"/>"##,
+            h / n as f64 + 0.5
+        );
+    }
+    let d = p.decimals;
+    let _ = writeln!(
+        s,
+        r##"<rect x="{bx:.1}" y="{top:.1}" width="14" height="{h:.1}" fill="none" stroke="#666"/><text x="{:.1}" y="{:.1}" font-size="10" fill="#222">{:.d$}</text><text x="{:.1}" y="{:.1}" font-size="10" fill="#222">0</text><text transform="translate({:.1},{:.1}) rotate(-90)" font-size="11" text-anchor="middle" fill="#444">{}</text>"##,
+        bx + 18.0,
+        top + 8.0,
+        max,
+        bx + 18.0,
+        top + h,
+        bx + 48.0,
+        top + h / 2.0,
+        label(p.unit)
+    );
 }
 
 /// A round step (1, 2 or 5 times a power of ten) near `raw`.
@@ -552,20 +566,9 @@ pub fn curves_svg(title: &str, window: u64, steps: u64, trials: u32, panels: &[C
     } else {
         String::new()
     };
-    let n = panels.len().max(1);
-    let cols = n.min(4);
-    let rows = n.div_ceil(cols);
-    let (pw, ph) = match n {
-        1 => (640.0, 300.0),
-        2 => (420.0, 220.0),
-        3 => (330.0, 190.0),
-        _ => (250.0, 130.0),
-    };
-    let (left, gap_x, gap_y, top) = (64.0, 56.0, 50.0, 76.0);
-    let width = left + cols as f64 * (pw + gap_x) + 10.0;
-    let height = top + rows as f64 * (ph + gap_y) + 4.0;
+    let g = CurveGrid::new(panels.len());
     let mut s = String::new();
-    header(&mut s, width, height);
+    header(&mut s, g.width, g.height);
     let _ = writeln!(
         s,
         r##"<text x="20" y="22" font-size="14" fill="#222">{}{}</text>"##,
@@ -577,122 +580,246 @@ pub fn curves_svg(title: &str, window: u64, steps: u64, trials: u32, panels: &[C
         r##"<g font-size="12" fill="#222"><line x1="20" y1="44" x2="44" y2="44" stroke="#1f5fa8" stroke-width="2"/><text x="50" y="48">learner, mean of {trials} trials</text><rect x="230" y="38" width="24" height="12" fill="#1f5fa8" fill-opacity="0.2"/><text x="260" y="48">± 1 sd over the trials</text><line x1="420" y1="44" x2="444" y2="44" stroke="#555" stroke-width="1.5" stroke-dasharray="5 3"/><text x="450" y="48">random policy (baseline)</text></g>"##
     );
     let (xt, xtop) = ticks(steps.max(1) as f64, 4);
-    let xstep = xt.get(1).copied().unwrap_or(1.0);
+    let axis = StepAxis {
+        window,
+        steps,
+        ticks: xt,
+        top: xtop,
+    };
     for (k, p) in panels.iter().enumerate() {
         let (ox, oy) = (
-            left + (k % cols) as f64 * (pw + gap_x),
-            top + (k / cols) as f64 * (ph + gap_y),
+            g.left + (k % g.cols) as f64 * (g.pw + g.gap_x),
+            g.top + (k / g.cols) as f64 * (g.ph + g.gap_y),
         );
-        let ymax = p
-            .mean
-            .iter()
-            .zip(p.sd.iter().chain(std::iter::repeat(&0.0)))
-            .map(|(m, s)| m + s)
-            .chain(p.baseline.iter().copied())
-            .fold(0.0_f64, f64::max)
-            .min(1.0);
-        let (yt, ytop) = ticks(ymax.max(0.01), 4);
-        let ystep = yt.get(1).copied().unwrap_or(1.0);
-        // Each window's value is drawn at its centre (the last window may be shorter).
-        let x = |i: usize| {
-            let (a, b) = (
-                i as f64 * window as f64,
-                ((i + 1) as f64 * window as f64).min(steps as f64),
-            );
-            ox + (a + b) / 2.0 / xtop * pw
-        };
-        let y = |v: f64| oy + ph - (v.clamp(0.0, ytop) / ytop) * ph;
-        let name = if p.label.is_empty() || p.label == p.name {
-            p.name.clone()
-        } else {
-            format!("{}: {}", p.name, p.label)
-        };
-        // About 7 px per character of the bold 12 px title.
-        let limit = (pw / 7.0) as usize;
-        let name: String = if name.chars().count() > limit {
-            name.chars().take(limit - 1).collect::<String>() + "…"
-        } else {
-            name
-        };
-        let _ = writeln!(
-            s,
-            r##"<text x="{ox:.1}" y="{:.1}" font-size="12" font-weight="bold" fill="#222">{}</text><rect x="{ox:.1}" y="{oy:.1}" width="{pw}" height="{ph}" fill="#fff" stroke="#bbb"/>"##,
-            oy - 6.0,
-            label(&name)
-        );
-        for &t in &yt {
-            let py = y(t);
-            let _ = writeln!(
-                s,
-                r##"<line x1="{ox:.1}" y1="{py:.1}" x2="{:.1}" y2="{py:.1}" stroke="#eee"/><text x="{:.1}" y="{:.1}" font-size="10" text-anchor="end" fill="#444">{}</text>"##,
-                ox + pw,
-                ox - 4.0,
-                py + 3.5,
-                tick_label(t, ystep)
-            );
-        }
-        for &t in &xt {
-            let px = ox + t / xtop * pw;
-            let _ = writeln!(
-                s,
-                r##"<line x1="{px:.1}" y1="{:.1}" x2="{px:.1}" y2="{:.1}" stroke="#888"/><text x="{px:.1}" y="{:.1}" font-size="10" text-anchor="middle" fill="#444">{}</text>"##,
-                oy + ph,
-                oy + ph + 4.0,
-                oy + ph + 15.0,
-                tick_label(t, xstep)
-            );
-        }
-        if !p.mean.is_empty() && p.sd.len() == p.mean.len() {
-            let mut band = String::new();
-            for (i, (&m, &sd)) in p.mean.iter().zip(&p.sd).enumerate() {
-                let _ = write!(band, "{}{:.1},{:.1} ", if i == 0 { "M" } else { "L" }, x(i), y(m + sd));
-            }
-            for (i, (&m, &sd)) in p.mean.iter().zip(&p.sd).enumerate().rev() {
-                let _ = write!(band, "L{:.1},{:.1} ", x(i), y(m - sd));
-            }
-            let _ = writeln!(
-                s,
-                r##"<path d="{band}Z" fill="#1f5fa8" fill-opacity="0.2" stroke="none"/>"##
-            );
-        }
-        let line = |v: &[f64]| {
-            let mut d = String::new();
-            for (i, &val) in v.iter().enumerate() {
-                let _ = write!(d, "{}{:.1},{:.1} ", if i == 0 { "M" } else { "L" }, x(i), y(val));
-            }
-            d
-        };
-        if !p.baseline.is_empty() {
-            let _ = writeln!(
-                s,
-                r##"<path d="{}" fill="none" stroke="#555" stroke-width="1.5" stroke-dasharray="5 3"/>"##,
-                line(&p.baseline)
-            );
-        }
-        let _ = writeln!(
-            s,
-            r##"<path d="{}" fill="none" stroke="#1f5fa8" stroke-width="2"/>"##,
-            line(&p.mean)
-        );
-        if ymax <= 0.0 {
-            let _ = writeln!(
-                s,
-                r##"<text x="{:.1}" y="{:.1}" font-size="11" text-anchor="middle" fill="#777">never rewarded, learner or random</text>"##,
-                ox + pw / 2.0,
-                oy + ph / 2.0
-            );
-        }
+        curve_panel(&mut s, p, (ox, oy), &g, &axis);
     }
     let _ = writeln!(
         s,
         r##"<text x="{:.1}" y="{:.1}" font-size="12" text-anchor="middle" fill="#444">step of the trial (each point: a window of {} steps)</text><text transform="translate(16,{:.1}) rotate(-90)" font-size="12" text-anchor="middle" fill="#444">share of steps rewarded</text>"##,
-        left + (cols as f64 * (pw + gap_x)) / 2.0,
-        height - 6.0,
+        g.left + (g.cols as f64 * (g.pw + g.gap_x)) / 2.0,
+        g.height - 6.0,
         thousands(window),
-        top + (rows as f64 * (ph + gap_y)) / 2.0
+        g.top + (g.rows as f64 * (g.ph + g.gap_y)) / 2.0
     );
     s.push_str("</svg>\n");
     s
+}
+
+/// The layout of [`curves_svg`]'s panels: columns and rows, a panel's size, the margins and
+/// gaps, and the drawing's size.
+struct CurveGrid {
+    cols: usize,
+    rows: usize,
+    pw: f64,
+    ph: f64,
+    left: f64,
+    gap_x: f64,
+    gap_y: f64,
+    top: f64,
+    width: f64,
+    height: f64,
+}
+
+impl CurveGrid {
+    /// The layout of `panels` panels: up to 4 columns, larger panels when there are fewer.
+    fn new(panels: usize) -> Self {
+        let n = panels.max(1);
+        let cols = n.min(4);
+        let rows = n.div_ceil(cols);
+        let (pw, ph) = match n {
+            1 => (640.0, 300.0),
+            2 => (420.0, 220.0),
+            3 => (330.0, 190.0),
+            _ => (250.0, 130.0),
+        };
+        let (left, gap_x, gap_y, top) = (64.0, 56.0, 50.0, 76.0);
+        let width = left + cols as f64 * (pw + gap_x) + 10.0;
+        let height = top + rows as f64 * (ph + gap_y) + 4.0;
+        CurveGrid {
+            cols,
+            rows,
+            pw,
+            ph,
+            left,
+            gap_x,
+            gap_y,
+            top,
+            width,
+            height,
+        }
+    }
+}
+
+/// The step axis every panel shares: windows of `window` steps over a trial of `steps`, ticks
+/// `ticks` up to `top`.
+struct StepAxis {
+    window: u64,
+    steps: u64,
+    ticks: Vec<f64>,
+    top: f64,
+}
+
+/// One panel's plot area: its corner `(ox, oy)`, size, the step axis and the top of its own
+/// share axis.
+struct CurvePlot<'a> {
+    ox: f64,
+    oy: f64,
+    pw: f64,
+    ph: f64,
+    axis: &'a StepAxis,
+    ytop: f64,
+}
+
+impl CurvePlot<'_> {
+    /// Window `i`'s x, pixels: each window's value is drawn at its centre (the last window may
+    /// be shorter).
+    fn x(&self, i: usize) -> f64 {
+        let (window, steps) = (self.axis.window as f64, self.axis.steps as f64);
+        let (a, b) = (i as f64 * window, ((i + 1) as f64 * window).min(steps));
+        self.ox + (a + b) / 2.0 / self.axis.top * self.pw
+    }
+
+    /// A share's y, pixels (clamped to the axis).
+    fn y(&self, v: f64) -> f64 {
+        self.oy + self.ph - (v.clamp(0.0, self.ytop) / self.ytop) * self.ph
+    }
+
+    /// The path `M x,y L x,y …` through the values `v`, one per window.
+    fn line(&self, v: &[f64]) -> String {
+        let mut d = String::new();
+        for (i, &val) in v.iter().enumerate() {
+            let _ = write!(
+                d,
+                "{}{:.1},{:.1} ",
+                if i == 0 { "M" } else { "L" },
+                self.x(i),
+                self.y(val)
+            );
+        }
+        d
+    }
+}
+
+/// One panel of [`curves_svg`] at `(ox, oy)`: its title and frame, the ticks (the shared step
+/// axis on x, its own scale on y), the band, the baseline and the mean.
+fn curve_panel(s: &mut String, p: &CurvePanel, (ox, oy): (f64, f64), g: &CurveGrid, axis: &StepAxis) {
+    let (pw, ph) = (g.pw, g.ph);
+    let ymax = p
+        .mean
+        .iter()
+        .zip(p.sd.iter().chain(std::iter::repeat(&0.0)))
+        .map(|(m, s)| m + s)
+        .chain(p.baseline.iter().copied())
+        .fold(0.0_f64, f64::max)
+        .min(1.0);
+    let (yt, ytop) = ticks(ymax.max(0.01), 4);
+    let plot = CurvePlot {
+        ox,
+        oy,
+        pw,
+        ph,
+        axis,
+        ytop,
+    };
+    let _ = writeln!(
+        s,
+        r##"<text x="{ox:.1}" y="{:.1}" font-size="12" font-weight="bold" fill="#222">{}</text><rect x="{ox:.1}" y="{oy:.1}" width="{pw}" height="{ph}" fill="#fff" stroke="#bbb"/>"##,
+        oy - 6.0,
+        label(&panel_name(p, pw))
+    );
+    curve_ticks(s, &plot, &yt);
+    curve_lines(s, &plot, p);
+    if ymax <= 0.0 {
+        let _ = writeln!(
+            s,
+            r##"<text x="{:.1}" y="{:.1}" font-size="11" text-anchor="middle" fill="#777">never rewarded, learner or random</text>"##,
+            ox + pw / 2.0,
+            oy + ph / 2.0
+        );
+    }
+}
+
+/// A panel's title: the row's name and label, cut to the panel's width `pw`.
+fn panel_name(p: &CurvePanel, pw: f64) -> String {
+    let name = if p.label.is_empty() || p.label == p.name {
+        p.name.clone()
+    } else {
+        format!("{}: {}", p.name, p.label)
+    };
+    // About 7 px per character of the bold 12 px title.
+    let limit = (pw / 7.0) as usize;
+    if name.chars().count() > limit {
+        name.chars().take(limit - 1).collect::<String>() + "…"
+    } else {
+        name
+    }
+}
+
+/// A panel's ticks: grid lines and labels at `yt` (shares), ticks and labels at the step
+/// axis's.
+fn curve_ticks(s: &mut String, plot: &CurvePlot, yt: &[f64]) {
+    let (ox, oy, pw, ph) = (plot.ox, plot.oy, plot.pw, plot.ph);
+    let xt = &plot.axis.ticks;
+    let ystep = yt.get(1).copied().unwrap_or(1.0);
+    let xstep = xt.get(1).copied().unwrap_or(1.0);
+    for &t in yt {
+        let py = plot.y(t);
+        let _ = writeln!(
+            s,
+            r##"<line x1="{ox:.1}" y1="{py:.1}" x2="{:.1}" y2="{py:.1}" stroke="#eee"/><text x="{:.1}" y="{:.1}" font-size="10" text-anchor="end" fill="#444">{}</text>"##,
+            ox + pw,
+            ox - 4.0,
+            py + 3.5,
+            tick_label(t, ystep)
+        );
+    }
+    for &t in xt {
+        let px = ox + t / plot.axis.top * pw;
+        let _ = writeln!(
+            s,
+            r##"<line x1="{px:.1}" y1="{:.1}" x2="{px:.1}" y2="{:.1}" stroke="#888"/><text x="{px:.1}" y="{:.1}" font-size="10" text-anchor="middle" fill="#444">{}</text>"##,
+            oy + ph,
+            oy + ph + 4.0,
+            oy + ph + 15.0,
+            tick_label(t, xstep)
+        );
+    }
+}
+
+/// A panel's curves: the ± sd band (when every window has an sd), the random baseline
+/// (dashed) and the learner's mean.
+fn curve_lines(s: &mut String, plot: &CurvePlot, p: &CurvePanel) {
+    if !p.mean.is_empty() && p.sd.len() == p.mean.len() {
+        let mut band = String::new();
+        for (i, (&m, &sd)) in p.mean.iter().zip(&p.sd).enumerate() {
+            let _ = write!(
+                band,
+                "{}{:.1},{:.1} ",
+                if i == 0 { "M" } else { "L" },
+                plot.x(i),
+                plot.y(m + sd)
+            );
+        }
+        for (i, (&m, &sd)) in p.mean.iter().zip(&p.sd).enumerate().rev() {
+            let _ = write!(band, "L{:.1},{:.1} ", plot.x(i), plot.y(m - sd));
+        }
+        let _ = writeln!(
+            s,
+            r##"<path d="{band}Z" fill="#1f5fa8" fill-opacity="0.2" stroke="none"/>"##
+        );
+    }
+    if !p.baseline.is_empty() {
+        let _ = writeln!(
+            s,
+            r##"<path d="{}" fill="none" stroke="#555" stroke-width="1.5" stroke-dasharray="5 3"/>"##,
+            plot.line(&p.baseline)
+        );
+    }
+    let _ = writeln!(
+        s,
+        r##"<path d="{}" fill="none" stroke="#1f5fa8" stroke-width="2"/>"##,
+        plot.line(&p.mean)
+    );
 }
 
 pub use goalrl_repro::sweep::SweepChart;
@@ -736,76 +863,18 @@ pub fn sweep_svg(title: &str, chart: &SweepChart) -> String {
         .flat_map(|(_, ys)| ys.iter().flatten().copied())
         .fold(0.0_f64, f64::max);
     let (yt, ytop) = ticks(ymax.max(1e-9), 5);
-    let ystep = yt.get(1).copied().unwrap_or(1.0);
-    let n = chart.values.len().max(1);
-    let x = |i: usize| left + pw * (i as f64 + 0.5) / n as f64;
-    let y = |v: f64| top + ph - (v.clamp(0.0, ytop) / ytop) * ph;
-    let _ = writeln!(
-        s,
-        r##"<rect x="{left}" y="{top}" width="{pw}" height="{ph}" fill="#fff" stroke="#bbb"/>"##
-    );
-    for &t in &yt {
-        let py = y(t);
-        let _ = writeln!(
-            s,
-            r##"<line x1="{left}" y1="{py:.1}" x2="{:.1}" y2="{py:.1}" stroke="#eee"/><text x="{:.1}" y="{:.1}" font-size="11" text-anchor="end" fill="#444">{}</text>"##,
-            left + pw,
-            left - 5.0,
-            py + 4.0,
-            tick_label(t, ystep)
-        );
-    }
-    let stride = n.div_ceil(20);
-    for (i, v) in chart.values.iter().enumerate().step_by(stride) {
-        let _ = writeln!(
-            s,
-            r##"<line x1="{0:.1}" y1="{1:.1}" x2="{0:.1}" y2="{2:.1}" stroke="#888"/><text x="{0:.1}" y="{3:.1}" font-size="11" text-anchor="middle" fill="#444">{4}</text>"##,
-            x(i),
-            top + ph,
-            top + ph + 4.0,
-            top + ph + 17.0,
-            label(v)
-        );
-    }
-    let dots = n <= 50;
+    let plot = SweepPlot {
+        left,
+        top,
+        pw,
+        ph,
+        n: chart.values.len().max(1),
+        ytop,
+    };
+    sweep_axes(&mut s, &plot, &yt, &chart.values);
+    let dots = plot.n <= 50;
     for (k, (row, ys)) in series.iter().enumerate() {
-        let colour = PALETTE[k % PALETTE.len()];
-        // Beyond eight rows the colours repeat, dashed the second time round, dotted the third.
-        let dash = ["", r#" stroke-dasharray="6 3""#, r#" stroke-dasharray="2 3""#][(k / PALETTE.len()) % 3];
-        let mut d = String::new();
-        let mut pen_up = true;
-        for (i, v) in ys.iter().enumerate() {
-            match v {
-                Some(v) => {
-                    let _ = write!(d, "{}{:.1},{:.1} ", if pen_up { "M" } else { "L" }, x(i), y(*v));
-                    if dots {
-                        let _ = writeln!(
-                            s,
-                            r##"<circle cx="{:.1}" cy="{:.1}" r="3.5" fill="{colour}"/>"##,
-                            x(i),
-                            y(*v)
-                        );
-                    }
-                    pen_up = false;
-                }
-                None => pen_up = true,
-            }
-        }
-        let _ = writeln!(
-            s,
-            r##"<path d="{d}" fill="none" stroke="{colour}" stroke-width="2"{dash}/>"##
-        );
-        let ly = top + 8.0 + 18.0 * k as f64;
-        let lx = left + pw + 24.0;
-        let _ = writeln!(
-            s,
-            r##"<line x1="{lx:.1}" y1="{ly:.1}" x2="{:.1}" y2="{ly:.1}" stroke="{colour}" stroke-width="2"{dash}/><circle cx="{:.1}" cy="{ly:.1}" r="3.5" fill="{colour}"/><text x="{:.1}" y="{:.1}" font-size="12" fill="#222">{}</text>"##,
-            lx + 22.0,
-            lx + 11.0,
-            lx + 28.0,
-            ly + 4.0,
-            label(row)
-        );
+        sweep_series(&mut s, &plot, k, row, ys, dots);
     }
     let _ = writeln!(
         s,
@@ -818,6 +887,110 @@ pub fn sweep_svg(title: &str, chart: &SweepChart) -> String {
     );
     s.push_str("</svg>\n");
     s
+}
+
+/// [`sweep_svg`]'s plot area: its corner, size, the number of values on x and the top of y.
+struct SweepPlot {
+    left: f64,
+    top: f64,
+    pw: f64,
+    ph: f64,
+    n: usize,
+    ytop: f64,
+}
+
+impl SweepPlot {
+    /// Value `i`'s x, pixels (the values evenly spaced).
+    fn x(&self, i: usize) -> f64 {
+        self.left + self.pw * (i as f64 + 0.5) / self.n as f64
+    }
+
+    /// A mean's y, pixels (clamped to the axis).
+    fn y(&self, v: f64) -> f64 {
+        self.top + self.ph - (v.clamp(0.0, self.ytop) / self.ytop) * self.ph
+    }
+}
+
+/// The sweep chart's frame and axes: grid lines and labels at `yt`, and at most 20 of the
+/// swept `values` labelled (every k-th).
+fn sweep_axes(s: &mut String, plot: &SweepPlot, yt: &[f64], values: &[String]) {
+    let (left, top, pw, ph) = (plot.left, plot.top, plot.pw, plot.ph);
+    let ystep = yt.get(1).copied().unwrap_or(1.0);
+    let _ = writeln!(
+        s,
+        r##"<rect x="{left}" y="{top}" width="{pw}" height="{ph}" fill="#fff" stroke="#bbb"/>"##
+    );
+    for &t in yt {
+        let py = plot.y(t);
+        let _ = writeln!(
+            s,
+            r##"<line x1="{left}" y1="{py:.1}" x2="{:.1}" y2="{py:.1}" stroke="#eee"/><text x="{:.1}" y="{:.1}" font-size="11" text-anchor="end" fill="#444">{}</text>"##,
+            left + pw,
+            left - 5.0,
+            py + 4.0,
+            tick_label(t, ystep)
+        );
+    }
+    let stride = plot.n.div_ceil(20);
+    for (i, v) in values.iter().enumerate().step_by(stride) {
+        let _ = writeln!(
+            s,
+            r##"<line x1="{0:.1}" y1="{1:.1}" x2="{0:.1}" y2="{2:.1}" stroke="#888"/><text x="{0:.1}" y="{3:.1}" font-size="11" text-anchor="middle" fill="#444">{4}</text>"##,
+            plot.x(i),
+            top + ph,
+            top + ph + 4.0,
+            top + ph + 17.0,
+            label(v)
+        );
+    }
+}
+
+/// Row `k` of the sweep chart, `row` with its means `ys` per value: its line (a gap where a
+/// value has none), its dots (when `dots`), and its legend entry.
+fn sweep_series(s: &mut String, plot: &SweepPlot, k: usize, row: &str, ys: &[Option<f64>], dots: bool) {
+    let colour = PALETTE[k % PALETTE.len()];
+    // Beyond eight rows the colours repeat, dashed the second time round, dotted the third.
+    let dash = ["", r#" stroke-dasharray="6 3""#, r#" stroke-dasharray="2 3""#][(k / PALETTE.len()) % 3];
+    let mut d = String::new();
+    let mut pen_up = true;
+    for (i, v) in ys.iter().enumerate() {
+        match v {
+            Some(v) => {
+                let _ = write!(
+                    d,
+                    "{}{:.1},{:.1} ",
+                    if pen_up { "M" } else { "L" },
+                    plot.x(i),
+                    plot.y(*v)
+                );
+                if dots {
+                    let _ = writeln!(
+                        s,
+                        r##"<circle cx="{:.1}" cy="{:.1}" r="3.5" fill="{colour}"/>"##,
+                        plot.x(i),
+                        plot.y(*v)
+                    );
+                }
+                pen_up = false;
+            }
+            None => pen_up = true,
+        }
+    }
+    let _ = writeln!(
+        s,
+        r##"<path d="{d}" fill="none" stroke="{colour}" stroke-width="2"{dash}/>"##
+    );
+    let ly = plot.top + 8.0 + 18.0 * k as f64;
+    let lx = plot.left + plot.pw + 24.0;
+    let _ = writeln!(
+        s,
+        r##"<line x1="{lx:.1}" y1="{ly:.1}" x2="{:.1}" y2="{ly:.1}" stroke="{colour}" stroke-width="2"{dash}/><circle cx="{:.1}" cy="{ly:.1}" r="3.5" fill="{colour}"/><text x="{:.1}" y="{:.1}" font-size="12" fill="#222">{}</text>"##,
+        lx + 22.0,
+        lx + 11.0,
+        lx + 28.0,
+        ly + 4.0,
+        label(row)
+    );
 }
 
 /// Rasterises an SVG to PNG, its text in the embedded DejaVu Sans ([`fonts`]): the same

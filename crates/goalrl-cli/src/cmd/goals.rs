@@ -3,7 +3,7 @@
 
 use anyhow::{bail, Result};
 use clap::Subcommand;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use goalrl::learn::env::ActionSet;
@@ -92,6 +92,7 @@ pub struct GenerateArgs {
 /// `goals generate`: every flag checked, then experience gathered, clustered, screened and
 /// written as two catalogs.
 fn generate(a: GenerateArgs) -> Result<()> {
+    check_generate_flags(&a)?;
     let GenerateArgs {
         arena,
         steps,
@@ -103,45 +104,13 @@ fn generate(a: GenerateArgs) -> Result<()> {
         min_cluster,
         out,
     } = a;
-    if steps == 0 {
-        bail!("--steps 0: no experience to gather; fix: gather at least one step, e.g. --steps 100000");
-    }
-    steps_flag(
-        "--steps",
-        steps,
-        goalrl::input::MAX_GENERATE_STEPS,
-        "the experience is held in memory, 16 bytes per attribute and step",
-    )?;
-    unit_interval("--vigilance", vigilance)?;
-    if let Some(v) = event_vigilance {
-        unit_interval("--event-vigilance", v)?;
-    }
     let sim = Simulator::new(load_arena(&arena)?, EpuckParams::default())?;
-    known(Kind::Space, &space, false)?;
-    known(Kind::ActionSet, &actions, false)?;
-    let space = StateSpace::preset(&space)
-        .map_err(|_| anyhow::anyhow!("--space {space}: not a state space; fix: use {}", one_of(Kind::Space)))?;
-    let actions = ActionSet::preset(&actions).map_err(|_| {
-        anyhow::anyhow!(
-            "--actions {actions}: not an action set; fix: use {}",
-            one_of(Kind::ActionSet)
-        )
-    })?;
+    let (space, actions) = space_and_actions(&space, &actions)?;
     // One generation per folder at a time, as for runs: a second is refused at once.
     let dir = crate::outdir::OutDir::lock(&out)?;
     let files = ["maintenance.toml", "achievement.toml"];
     dir.check_planned(files)?;
-    // The arena file read is not one of the files written.
-    if let Ok(input) = std::fs::canonicalize(&arena) {
-        for f in files {
-            if std::fs::canonicalize(dir.path(f)?).is_ok_and(|o| o == input) {
-                bail!(
-                    "--out {}: would write {f} over the arena file it reads (--arena {arena}); fix: give another --out",
-                    out.display()
-                );
-            }
-        }
-    }
+    not_over_arena(&dir, &out, &arena, files)?;
     let p = goalrl::goals::generate::GenerateParams {
         steps,
         seed,
@@ -174,6 +143,54 @@ fn generate(a: GenerateArgs) -> Result<()> {
         );
     }
     eprintln!("{:.2} s", t0.elapsed().as_secs_f64());
+    Ok(())
+}
+
+/// The numeric flags of `goals generate`: some steps, not too many, vigilances in [0, 1].
+fn check_generate_flags(a: &GenerateArgs) -> Result<()> {
+    if a.steps == 0 {
+        bail!("--steps 0: no experience to gather; fix: gather at least one step, e.g. --steps 100000");
+    }
+    steps_flag(
+        "--steps",
+        a.steps,
+        goalrl::input::MAX_GENERATE_STEPS,
+        "the experience is held in memory, 16 bytes per attribute and step",
+    )?;
+    unit_interval("--vigilance", a.vigilance)?;
+    if let Some(v) = a.event_vigilance {
+        unit_interval("--event-vigilance", v)?;
+    }
+    Ok(())
+}
+
+/// The state space and the action set named by `--space` and `--actions`.
+fn space_and_actions(space: &str, actions: &str) -> Result<(StateSpace, ActionSet)> {
+    known(Kind::Space, space, false)?;
+    known(Kind::ActionSet, actions, false)?;
+    let space = StateSpace::preset(space)
+        .map_err(|_| anyhow::anyhow!("--space {space}: not a state space; fix: use {}", one_of(Kind::Space)))?;
+    let actions = ActionSet::preset(actions).map_err(|_| {
+        anyhow::anyhow!(
+            "--actions {actions}: not an action set; fix: use {}",
+            one_of(Kind::ActionSet)
+        )
+    })?;
+    Ok((space, actions))
+}
+
+/// The arena file read is not one of the `files` written in `dir` (`--out`).
+fn not_over_arena(dir: &crate::outdir::OutDir, out: &Path, arena: &str, files: [&str; 2]) -> Result<()> {
+    if let Ok(input) = std::fs::canonicalize(arena) {
+        for f in files {
+            if std::fs::canonicalize(dir.path(f)?).is_ok_and(|o| o == input) {
+                bail!(
+                    "--out {}: would write {f} over the arena file it reads (--arena {arena}); fix: give another --out",
+                    out.display()
+                );
+            }
+        }
+    }
     Ok(())
 }
 

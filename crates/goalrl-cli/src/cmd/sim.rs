@@ -52,49 +52,24 @@ pub fn run(args: SimArgs) -> Result<()> {
         "the CSV takes about 100 bytes a step",
     )?;
     let sim = Simulator::new(load_arena(&arena)?, EpuckParams::default())?;
-    let mut rng = SimRng::seed_from_u64(seed);
     let mut s = sim.initial_state();
-    let max = std::f64::consts::PI;
-    let stride = (steps / 5_000).max(1);
-    let mut walk = vec![[s.x as f32, s.y as f32]];
+    let mut walk = Walk {
+        sim: &sim,
+        rng: SimRng::seed_from_u64(seed),
+        steps,
+        stride: (steps / 5_000).max(1),
+        points: vec![[s.x as f32, s.y as f32]],
+    };
     let dt = sim.params().dt;
-    let row = |w: &mut dyn Write, t: u64, s: &goalrl_sim::RobotState| -> std::io::Result<()> {
-        write!(
-            w,
-            "{:.3},{:.6},{:.6},{:.6},{:.4},{:.4}",
-            t as f64 * dt,
-            s.x,
-            s.y,
-            s.theta,
-            s.wheels[0].measured,
-            s.wheels[1].measured
-        )?;
-        for i in 0..8 {
-            write!(w, ",{}", s.readings.ir(i) as u8)?;
-        }
-        for i in 0..3 {
-            write!(w, ",{}", s.readings.dark(i) as u8)?;
-        }
-        w.write_all(b"\n")
-    };
     let start = s;
-    // One random step; the walk for --draw keeps at most ~5,000 points.
-    let mut go = |s: &mut goalrl_sim::RobotState, t: u64| {
-        let l = rng.random_range(-max..=max);
-        let r = rng.random_range(-max..=max);
-        sim.step(s, l, r, &mut rng);
-        if t % stride == 0 || t == steps {
-            walk.push([s.x as f32, s.y as f32]);
-        }
-    };
     if let Some(out) = &out {
         // Streamed: the trajectory is never held in memory.
         write_atomic_with(out, |w| {
             w.write_all(CSV_HEADER.as_bytes())?;
-            row(w, 0, &s)?;
+            csv_row(w, 0, dt, &s)?;
             for t in 1..=steps {
-                go(&mut s, t);
-                row(w, t, &s)?;
+                walk.step(&mut s, t);
+                csv_row(w, t, dt, &s)?;
             }
             Ok(())
         })
@@ -102,7 +77,7 @@ pub fn run(args: SimArgs) -> Result<()> {
         eprintln!("wrote {} ({} steps)", out.display(), steps);
     } else {
         for t in 1..=steps {
-            go(&mut s, t);
+            walk.step(&mut s, t);
         }
     }
     if let Some(file) = &draw {
@@ -112,9 +87,54 @@ pub fn run(args: SimArgs) -> Result<()> {
             steps as f64 * sim.params().dt,
             sim.arena().name
         );
-        let svg = draw::trajectory_svg(&sim, &walk, Some((&start, &s)), &caption);
+        let svg = draw::trajectory_svg(&sim, &walk.points, Some((&start, &s)), &caption);
         write_figure(file, &svg).map_err(|e| flagged("--draw", e))?;
         eprintln!("wrote {}", file.display());
     }
     Ok(())
+}
+
+/// The random walk: uniformly random wheel speeds in [−π, π] each step, and the points kept
+/// for `--draw` (at most ~5,000: every `stride`-th step and the last).
+struct Walk<'a> {
+    sim: &'a Simulator,
+    rng: SimRng,
+    steps: u64,
+    stride: u64,
+    points: Vec<[f32; 2]>,
+}
+
+impl Walk<'_> {
+    /// One random step `t` of the robot at `s`.
+    fn step(&mut self, s: &mut goalrl_sim::RobotState, t: u64) {
+        let max = std::f64::consts::PI;
+        let l = self.rng.random_range(-max..=max);
+        let r = self.rng.random_range(-max..=max);
+        self.sim.step(s, l, r, &mut self.rng);
+        if t % self.stride == 0 || t == self.steps {
+            self.points.push([s.x as f32, s.y as f32]);
+        }
+    }
+}
+
+/// One row of the CSV ([`CSV_HEADER`]): step `t`'s time (steps of `dt`), pose, measured wheel
+/// speeds and binary sensors.
+fn csv_row(w: &mut dyn Write, t: u64, dt: f64, s: &goalrl_sim::RobotState) -> std::io::Result<()> {
+    write!(
+        w,
+        "{:.3},{:.6},{:.6},{:.6},{:.4},{:.4}",
+        t as f64 * dt,
+        s.x,
+        s.y,
+        s.theta,
+        s.wheels[0].measured,
+        s.wheels[1].measured
+    )?;
+    for i in 0..8 {
+        write!(w, ",{}", s.readings.ir(i) as u8)?;
+    }
+    for i in 0..3 {
+        write!(w, ",{}", s.readings.dark(i) as u8)?;
+    }
+    w.write_all(b"\n")
 }

@@ -4,8 +4,6 @@
 
 mod cmd;
 mod execute;
-mod outdir;
-mod report;
 mod util;
 
 use clap::{Parser, Subcommand};

@@ -12,6 +12,7 @@
 
 #![warn(missing_docs)]
 
+pub mod compare;
 mod raster;
 pub use raster::{fonts, rgb, Error};
 

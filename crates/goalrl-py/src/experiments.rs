@@ -6,7 +6,10 @@
 //! checked, every trial run in a rayon pool of the given size without the GIL, results
 //! assembled) — and returns that file's content, as Python objects and as its text. The
 //! same configuration and seed give the same text as the command line, whatever the thread
-//! count. Nothing is written: no journal, tables, figures or report.
+//! count. Without `out` nothing is written. With `out`, the run goes into that folder exactly as
+//! `goalrl run --out` does it, through the same output library ([`goalrl_report::run_into`]):
+//! the folder locked, the journal resumed, and results.json, tables, figures and both reports
+//! written.
 
 use pyo3::prelude::*;
 use pyo3::types::PyString;
@@ -22,8 +25,13 @@ use crate::errors::{config, OrPy};
 /// Runs experiments and returns `(results, text)`: `results.json` as dicts and lists, and its
 /// text byte for byte. Each source is a path (a file or a built-in id) or a dict (the fields of
 /// an experiment file), relative paths in a dict starting from `base`.
+///
+/// With `out`, the run is written into that folder as the command line writes it (`force`
+/// replaces another configuration's results there; `command` is what the report's run details
+/// show as the call).
 #[pyfunction]
-#[pyo3(signature = (sources, trials=None, steps=None, quick=false, threads=None, base=None))]
+#[pyo3(signature = (sources, trials=None, steps=None, quick=false, threads=None, base=None, out=None, force=false, command=None))]
+#[allow(clippy::too_many_arguments)]
 pub fn run<'py>(
     py: Python<'py>,
     sources: Vec<Bound<'py, PyAny>>,
@@ -32,6 +40,9 @@ pub fn run<'py>(
     quick: bool,
     threads: Option<usize>,
     base: Option<String>,
+    out: Option<String>,
+    force: bool,
+    command: Option<String>,
 ) -> PyResult<(Bound<'py, PyAny>, String)> {
     if sources.is_empty() {
         return Err(config(
@@ -54,6 +65,24 @@ pub fn run<'py>(
         });
     }
     let budget = budget(trials, steps, quick);
+    if let Some(out) = out {
+        check_threads(threads)?;
+        let opts = goalrl_report::RunOptions {
+            out: out.into(),
+            budget,
+            quick,
+            threads,
+            force,
+            command: command.unwrap_or_else(|| "goalrl.run(...)".into()),
+            journal_only: false,
+        };
+        let done = py
+            .detach(|| goalrl_report::run_into(&exps, None, &opts, &goalrl_report::Quiet, |_| Ok(())))
+            .py()?;
+        let results = &done.output.results;
+        let text = serde_json::to_string_pretty(results).expect("results serialise") + "\n";
+        return Ok((to_py(py, results)?, text));
+    }
     let params = RunParams {
         budget,
         quick,

@@ -38,6 +38,8 @@ fn _goalrl(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<sweeps::SweepPlan>()?;
     m.add_function(wrap_pyfunction!(sweeps::run_sweep_batch, m)?)?;
     m.add_function(wrap_pyfunction!(sweeps::build_id, m)?)?;
+    m.add_class::<sweeps::FileLock>()?;
+    m.add_function(wrap_pyfunction!(sweeps::lock_file, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

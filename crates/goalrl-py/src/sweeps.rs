@@ -281,3 +281,30 @@ pub fn run_sweep_batch<'py>(
     })?;
     Ok(PyBytes::new(py, &lines))
 }
+
+/// A held lock file ([`lock_file`]); the lock goes with `release()` or when the object does.
+#[pyclass(module = "goalrl._goalrl")]
+pub struct FileLock {
+    file: Option<std::fs::File>,
+}
+
+#[pymethods]
+impl FileLock {
+    /// Releases the lock (the file stays: removing a lock file that others may have opened
+    /// would let two processes hold "the" lock).
+    fn release(&mut self) {
+        self.file = None;
+    }
+}
+
+/// Takes the exclusive advisory lock on `path` (created when missing), the lock `goalrl sweep`
+/// and `goalrl run` take (the output library's [`goalrl_report::outdir::try_lock_file`]:
+/// `flock` on Unix, `LockFileEx` on Windows): the held lock, or `None` at once when another
+/// process holds it. An OS failure raises `OSError`.
+#[pyfunction]
+pub fn lock_file(path: &str) -> PyResult<Option<FileLock>> {
+    match goalrl_report::outdir::try_lock_file(std::path::Path::new(path)) {
+        Ok(file) => Ok(file.map(|f| FileLock { file: Some(f) })),
+        Err(e) => Err(pyo3::exceptions::PyOSError::new_err(e.to_string())),
+    }
+}

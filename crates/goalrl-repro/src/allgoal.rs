@@ -9,7 +9,7 @@
 //! - `paper` — the paper's protocol: goal after goal, a fresh learner for each, which learns
 //!   only its own goal, the robot back at the start pose, ε decaying over the goal's trial;
 //! - every other strategy — one life of the whole budget, one [`AllGoal`] learner updating every
-//!   goal from every step; the [`GoalSelector`](goalrl::learn::allgoal::select::GoalSelector) picks which goal's
+//!   goal from every step; the [`GoalSelector`] picks which goal's
 //!   ε-greedy policy drives each attempt (ε follows the learner's schedule over each attempt).
 //!
 //! Every `competence.every` steps (and at the end) every goal's competence is tested

@@ -83,7 +83,7 @@ fn reproduce(quick: bool, threads: Option<usize>) -> Result<()> {
         serde_json::json!({
             "quick": quick, "threads": threads.unwrap_or_else(rayon::current_num_threads),
             "wall_seconds": wall, "cpu_seconds": cpu, "peak_rss_kb": peak_rss_kb(),
-            "cpu": crate::execute::cpu_model(), "phases": phases,
+            "cpu": goalrl_report::machine::cpu_model(), "phases": phases,
         })
     );
     Ok(())

@@ -107,7 +107,7 @@ fn generate(a: GenerateArgs) -> Result<()> {
     let sim = Simulator::new(load_arena(&arena)?, EpuckParams::default())?;
     let (space, actions) = space_and_actions(&space, &actions)?;
     // One generation per folder at a time, as for runs: a second is refused at once.
-    let dir = crate::outdir::OutDir::lock(&out)?;
+    let dir = goalrl_report::outdir::OutDir::lock(&out)?;
     let files = ["maintenance.toml", "achievement.toml"];
     dir.check_planned(files)?;
     not_over_arena(&dir, &out, &arena, files)?;
@@ -180,7 +180,7 @@ fn space_and_actions(space: &str, actions: &str) -> Result<(StateSpace, ActionSe
 }
 
 /// The arena file read is not one of the `files` written in `dir` (`--out`).
-fn not_over_arena(dir: &crate::outdir::OutDir, out: &Path, arena: &str, files: [&str; 2]) -> Result<()> {
+fn not_over_arena(dir: &goalrl_report::outdir::OutDir, out: &Path, arena: &str, files: [&str; 2]) -> Result<()> {
     if let Ok(input) = std::fs::canonicalize(arena) {
         for f in files {
             if std::fs::canonicalize(dir.path(f)?).is_ok_and(|o| o == input) {

@@ -15,8 +15,8 @@ use goalrl_repro::sweep::Sweep;
 
 use crate::cmd::run::RunArgs;
 use crate::execute::{self, Options};
-use crate::outdir::OutDir;
 use crate::util::write_atomic;
+use goalrl_report::OutDir;
 
 /// Where a sweep's jobs run.
 #[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]

@@ -281,14 +281,9 @@ fn a_second_run_on_one_out_is_refused_and_live_temporaries_are_kept() {
     std::fs::create_dir_all(&out).unwrap();
     let f = write(&d, "e.toml", MINI);
     // This test holds the lock as a live run would.
-    let lock = std::fs::OpenOptions::new()
-        .create(true)
-        .truncate(false)
-        .write(true)
-        .read(true)
-        .open(out.join(".lock"))
+    let lock = goalrl_report::outdir::try_lock_file(&out.join(".lock"))
+        .unwrap()
         .unwrap();
-    fs4::FileExt::try_lock(&lock).unwrap();
     std::fs::write(
         out.join(".lock"),
         "pid 4242, `goalrl reproduce`, started at unix time 0\n",
@@ -825,13 +820,9 @@ fn goals_generate_and_merge_keep_to_their_folders() {
     let d = fresh("gen-lock");
     let out = d.join("out");
     std::fs::create_dir_all(&out).unwrap();
-    let lock = std::fs::OpenOptions::new()
-        .create(true)
-        .truncate(false)
-        .write(true)
-        .open(out.join(".lock"))
+    let lock = goalrl_report::outdir::try_lock_file(&out.join(".lock"))
+        .unwrap()
         .unwrap();
-    fs4::FileExt::try_lock(&lock).unwrap();
     let mut c = goalrl();
     c.args(["goals", "generate", "--steps", "2000", "--out"]).arg(&out);
     refused_cmd(c, &["in use", "fix"]);

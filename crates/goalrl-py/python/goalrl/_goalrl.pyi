@@ -13,6 +13,7 @@ import numpy.typing as npt
 __version__: str
 __all__ = [
     "EpuckCore",
+    "FileLock",
     "MetricsAccumulator_",
     "Reward",
     "SartCore",
@@ -23,6 +24,7 @@ __all__ = [
     "builtin_experiments",
     "generate_goals",
     "load_catalog",
+    "lock_file",
     "metrics",
     "run",
     "run_sweep_batch",
@@ -121,7 +123,9 @@ def load_catalog(name_or_path: str) -> Tuple[Dict[str, Any], Dict[str, Any]]: ..
 def generate_goals(arena: str, space: _Spec, actions: _Spec, params: Dict[str, Any],
                    motor: Optional[Dict[str, Any]] = None) -> Tuple[Dict[str, Any], Dict[str, Any]]: ...
 def run(sources: Sequence[_Spec], trials: Optional[int] = None, steps: Optional[int] = None,
-        quick: bool = False, threads: Optional[int] = None, base: Optional[str] = None) -> Tuple[Dict[str, Any], str]: ...
+        quick: bool = False, threads: Optional[int] = None, base: Optional[str] = None,
+        out: Optional[str] = None, force: bool = False,
+        command: Optional[str] = None) -> Tuple[Dict[str, Any], str]: ...
 def builtin_experiments() -> List[str]: ...
 
 @final
@@ -144,3 +148,9 @@ class SweepPlan:
 def run_sweep_batch(text: str, origin: str, base: str, trials: Optional[int], steps: Optional[int], quick: bool,
                     fingerprint: str, build: str, jobs: Sequence[int]) -> bytes: ...
 def build_id() -> str: ...
+
+@final
+class FileLock:
+    def release(self) -> None: ...
+
+def lock_file(path: str) -> Optional[FileLock]: ...

@@ -88,20 +88,48 @@ def _source(c: Any) -> Union[str, Dict[str, Any]]:
 
 def run(config: Union[Config, Sequence[Config]], *, trials: Optional[int] = None, steps: Optional[int] = None,
         quick: bool = False, threads: Optional[int] = None,
-        base: Union[None, str, "os.PathLike[str]"] = None) -> Results:
+        base: Union[None, str, "os.PathLike[str]"] = None,
+        out: Union[None, str, "os.PathLike[str]"] = None, force: bool = False) -> Results:
     """Runs experiments and returns their :class:`Results`.
 
     ``trials`` and ``steps`` override the files' (as ``--trials``/``--steps``), ``quick`` is
     ``--quick`` (2 trials x 2,000 steps), ``threads`` the worker threads (default one per
     core). Relative paths inside a dict start from ``base`` (default: the current folder).
+
+    With ``out``, the run goes into that folder exactly as ``goalrl run --out`` writes it (the
+    same library): locked while the run lasts, a journal it resumes from, and ``results.json``,
+    ``tables/``, ``figures/``, ``report.md``, ``report.html`` and ``timing.json``. A folder
+    holding another configuration's results is refused unless ``force=True`` replaces them.
+
     Invalid input raises :class:`goalrl.ConfigError` (or :class:`goalrl.FileError`) before any
     trial runs. The GIL is released while the trials run.
     """
     configs = list(config) if isinstance(config, (list, tuple)) else [config]
     sources = [_source(c) for c in configs]
+    if not isinstance(force, bool):
+        raise ConfigError(f"force={plain(force)}: is not True or False; fix: give force=True to replace another "
+                          "run's results in out, or leave it out")
+    target = os.fspath(out) if out is not None else None
+    if target is not None and not isinstance(target, str):
+        raise ConfigError(f"out={plain(out)}: is not a folder path; fix: give a path as a str or os.PathLike")
     data, text = _goalrl.run(sources, trials, steps, bool(quick), threads,
-                             os.fspath(base) if base is not None else os.getcwd())
+                             os.fspath(base) if base is not None else os.getcwd(),
+                             target, force, _call(configs, trials, steps, quick, target))
     return Results(data, text)
+
+
+def _call(configs: Sequence[Config], trials: Optional[int], steps: Optional[int], quick: bool,
+          out: Optional[str]) -> str:
+    """The call as the report's run details show it."""
+    args = [repr(c) if isinstance(c, (str, os.PathLike)) else "{...}" for c in configs]
+    for name, value in (("trials", trials), ("steps", steps)):
+        if value is not None:
+            args.append(f"{name}={value}")
+    if quick:
+        args.append("quick=True")
+    if out is not None:
+        args.append(f"out={out!r}")
+    return f"goalrl.run({', '.join(args)})"
 
 
 def builtin_experiments() -> List[str]:

@@ -74,36 +74,29 @@ def _check_journal(journal: str) -> None:
 
 
 class _JournalLock:
-    """One process per journal: an exclusive advisory lock on ``JOURNAL.lock`` (POSIX ``flock``;
-    released by the system if the process dies), refused at once when another process holds it.
-    ``goalrl sweep`` takes the same lock on its ``journal.jsonl``. The file stays (removing a lock
-    file that others may have opened would let two processes hold "the" lock); on Windows there
-    is no lock."""
+    """One process per journal: an exclusive advisory lock on ``JOURNAL.lock``, refused at once
+    when another process holds it and released by the system if the process dies. It is the
+    output library's lock (``flock`` on Unix, ``LockFileEx`` on Windows), the one ``goalrl sweep``
+    takes on its ``journal.jsonl``. The file stays (removing a lock file that others may have
+    opened would let two processes hold "the" lock)."""
 
     def __init__(self, journal: str) -> None:
-        self._f = None
+        self._lock: Optional[Any] = None
         _check_journal(journal)
         try:
-            import fcntl
-        except ImportError:  # pragma: no cover - Windows: no lock, as documented
-            return
-        try:
-            self._f = open(journal + ".lock", "a+")
+            lock = _goalrl.lock_file(journal + ".lock")
         except OSError as e:
             raise FileError(f"journal {journal}: cannot create its lock file: {e}; fix: give a journal in a folder "
                             "that exists and may be written") from None
-        try:
-            fcntl.flock(self._f, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except OSError:
-            self._f.close()
-            self._f = None
+        if lock is None:
             raise GoalrlError(f"journal {journal}: another sweep is using it (its .lock is held); fix: wait for it, "
                               "or give another journal") from None
+        self._lock = lock
 
     def release(self) -> None:
-        if self._f is not None:
-            self._f.close()
-            self._f = None
+        if self._lock is not None:
+            self._lock.release()
+            self._lock = None
 
 
 def _run_batch(args: Tuple[Any, ...], jobs: Sequence[int]) -> bytes:

@@ -1,5 +1,10 @@
-//! The output folder of `run` and `reproduce`: created, locked for one run at a time, cleaned of
-//! what killed runs left, and the only place output paths are built.
+//! The output folder of a run: created, locked for one run at a time, cleaned of what killed
+//! runs left, and the only place output paths are built. The command line (`--out`) and the
+//! Python package (`goalrl.run(..., out=...)`, and the lock of a sweep's journal) both use it.
+//!
+//! Errors name the parameter `out` (a [`goalrl::Error::Parameter`]); each front end words it its
+//! own way (`--out DIR`, `out=DIR`), and a fix that names another parameter writes it in
+//! backticks (`` `force` ``).
 //!
 //! Design decisions:
 //!
@@ -17,7 +22,9 @@
 //!   (`goalrl_repro::validate`); [`OutDir::path`] checks again where a path is built, refusing any
 //!   component that is not a plain name (`..`, a root, a drive).
 
-use anyhow::{bail, Result};
+use goalrl::{Error, Result};
+
+use crate::files::{file_kind, regular_or_absent};
 use std::io::{Read, Seek, Write};
 use std::path::{Component, Path, PathBuf};
 
@@ -36,57 +43,59 @@ pub struct OutDir {
     created: bool,
 }
 
-/// The error for an OS failure on `--out`: the flag, the folder, the OS's words and a fix.
-pub fn out_error(path: &Path, what: &str, e: &std::io::Error) -> anyhow::Error {
+/// An error of the output folder `root`: the parameter `out`, what is wrong and the fix.
+pub fn out_problem(root: &Path, problem: impl Into<String>, fix: impl Into<String>) -> Error {
+    Error::parameter_value("out", root.display(), problem, fix)
+}
+
+/// The error for an OS failure on the output folder: the folder, the OS's words and a fix.
+pub fn out_error(path: &Path, what: &str, e: &std::io::Error) -> Error {
     let fix = match e.kind() {
         std::io::ErrorKind::PermissionDenied => "choose a folder you may write to, or fix its permissions",
         std::io::ErrorKind::AlreadyExists | std::io::ErrorKind::NotADirectory => {
-            "--out names a file: give a folder (it is created), e.g. --out results"
+            "it names a file: give a folder (it is created)"
         }
-        _ => "give --out a folder on a writable disk with free space",
+        _ => "give `out` a folder on a writable disk with free space",
     };
-    anyhow::anyhow!("--out {}: cannot {what}: {e}; fix: {fix}", path.display())
+    out_problem(path, format!("cannot {what}: {e}"), fix)
 }
 
 impl OutDir {
     /// Creates `root` if needed and locks it for this run.
     pub fn lock(root: &Path) -> Result<Self> {
         if root.exists() && !root.is_dir() {
-            bail!(
-                "--out {}: is a file, not a folder; fix: give a folder (it is created), e.g. --out results",
-                root.display()
-            );
+            return Err(out_problem(
+                root,
+                "is a file, not a folder",
+                "give a folder (it is created)",
+            ));
         }
         let created = std::fs::symlink_metadata(root).is_err();
         std::fs::create_dir_all(root).map_err(|e| out_error(root, "create the folder", &e))?;
         check_inside(root)?;
         let path = root.join(LOCK);
-        let mut file = std::fs::OpenOptions::new()
-            .read(true)
-            .write(true)
-            .create(true)
-            .truncate(false)
-            .open(&path)
-            .map_err(|e| out_error(root, "create its lock file", &e))?;
-        match fs4::FileExt::try_lock(&file) {
-            Ok(()) => {}
-            Err(fs4::TryLockError::WouldBlock) => {
+        let mut file = match try_lock_file(&path) {
+            Ok(Some(file)) => file,
+            Ok(None) => {
                 let mut holder = String::new();
-                let _ = file.take(1024).read_to_string(&mut holder);
+                if let Ok(f) = std::fs::File::open(&path) {
+                    let _ = f.take(1024).read_to_string(&mut holder);
+                }
                 let holder = holder.trim();
                 let who = if holder.is_empty() {
                     "another goalrl run".to_string()
                 } else {
                     format!("another goalrl run ({holder})")
                 };
-                bail!(
-                    "--out {}: is in use by {who}; fix: wait for that run to finish (or stop it: it resumes \
-                     from its journal when started again), or give this run another --out",
-                    root.display()
-                );
+                return Err(out_problem(
+                    root,
+                    format!("is in use by {who}"),
+                    "wait for that run to finish (or stop it: it resumes from its journal when started again), or \
+                     give this run another `out`",
+                ));
             }
-            Err(fs4::TryLockError::Error(e)) => return Err(out_error(root, "lock the folder", &e)),
-        }
+            Err(e) => return Err(out_error(root, "lock the folder", &e)),
+        };
         let since = std::time::SystemTime::now()
             .duration_since(std::time::UNIX_EPOCH)
             .map(|d| d.as_secs())
@@ -115,20 +124,14 @@ impl OutDir {
     /// when another process holds it.
     pub fn lock_journal(&self) -> Result<std::fs::File> {
         let path = self.path("journal.jsonl.lock")?;
-        let file = std::fs::OpenOptions::new()
-            .write(true)
-            .create(true)
-            .truncate(false)
-            .open(&path)
-            .map_err(|e| out_error(&self.root, "create the journal's lock file", &e))?;
-        match fs4::FileExt::try_lock(&file) {
-            Ok(()) => Ok(file),
-            Err(fs4::TryLockError::WouldBlock) => bail!(
-                "--out {}: its journal is in use by another process (a Python `goalrl.sweep` with this journal?); \
-                 fix: wait for it to finish, or give this run another --out",
-                self.root.display()
-            ),
-            Err(fs4::TryLockError::Error(e)) => Err(out_error(&self.root, "lock the journal", &e)),
+        match try_lock_file(&path) {
+            Ok(Some(file)) => Ok(file),
+            Ok(None) => Err(out_problem(
+                &self.root,
+                "its journal is in use by another process (a Python `goalrl.sweep` with this journal?)",
+                "wait for it to finish, or give this run another `out`",
+            )),
+            Err(e) => Err(out_error(&self.root, "lock the journal", &e)),
         }
     }
 
@@ -162,35 +165,43 @@ impl OutDir {
                 at.push(c);
                 // The temporary beside it is `.NAME.tmpPID`: 16 bytes more than the name.
                 if c.as_os_str().len() + 16 > MAX_NAME_BYTES {
-                    bail!(
-                        "--out {}: the output {rel} has a name of {} bytes, more than the {} a file system takes \
-                         (with goalrl's temporary); fix: use shorter ids",
-                        self.root.display(),
-                        c.as_os_str().len(),
-                        MAX_NAME_BYTES - 16
-                    );
+                    return Err(out_problem(
+                        &self.root,
+                        format!(
+                            "the output {rel} has a name of {} bytes, more than the {} a file system takes (with \
+                             goalrl's temporary)",
+                            c.as_os_str().len(),
+                            MAX_NAME_BYTES - 16
+                        ),
+                        "use shorter ids",
+                    ));
                 }
                 let Ok(m) = std::fs::symlink_metadata(&at) else { break };
                 let last = i + 1 == parts.len();
                 if !last && !m.is_dir() {
-                    bail!(
-                        "--out {}: {} is {}, where goalrl writes the folder of {rel}; fix: remove it (goalrl makes \
-                         it again), or give another --out",
-                        self.root.display(),
-                        at.display(),
-                        crate::util::file_kind(m.file_type())
-                    );
+                    return Err(out_problem(
+                        &self.root,
+                        format!(
+                            "{} is {}, where goalrl writes the folder of {rel}",
+                            at.display(),
+                            file_kind(m.file_type())
+                        ),
+                        "remove it (goalrl makes it again), or give another `out`",
+                    ));
                 }
             }
-            crate::util::regular_or_absent(&path)?;
+            regular_or_absent(&path)?;
             let full = std::path::absolute(&path).unwrap_or(path);
             if full.as_os_str().len() + 16 > MAX_PATH_BYTES {
-                bail!(
-                    "--out {}: the output {rel} would have a path of {} bytes, more than the {MAX_PATH_BYTES} a file \
-                     system takes; fix: give a shorter --out",
-                    self.root.display(),
-                    full.as_os_str().len()
-                );
+                return Err(out_problem(
+                    &self.root,
+                    format!(
+                        "the output {rel} would have a path of {} bytes, more than the {MAX_PATH_BYTES} a file system \
+                         takes",
+                        full.as_os_str().len()
+                    ),
+                    "give a shorter `out`",
+                ));
             }
         }
         Ok(())
@@ -216,28 +227,49 @@ impl OutDir {
     }
 }
 
+/// An exclusive advisory lock on `path` (the file created when missing, never truncated): the
+/// file, holding the lock until it is dropped, or `None` at once when another process holds it.
+/// `flock` on Unix and `LockFileEx` on Windows (through `fs4`); the operating system releases
+/// it when the process dies. The one lock of the project: the output folder's, the journal's
+/// (which `goalrl sweep` and a Python sweep's driver both take), on every platform.
+pub fn try_lock_file(path: &Path) -> std::io::Result<Option<std::fs::File>> {
+    let file = std::fs::OpenOptions::new()
+        .read(true)
+        .write(true)
+        .create(true)
+        .truncate(false)
+        .open(path)?;
+    match fs4::FileExt::try_lock(&file) {
+        Ok(()) => Ok(Some(file)),
+        Err(fs4::TryLockError::WouldBlock) => Ok(None),
+        Err(fs4::TryLockError::Error(e)) => Err(e),
+    }
+}
+
 /// `root/rel` when every component of `rel` is a plain name.
 pub fn under(root: &Path, rel: &Path) -> Result<PathBuf> {
     let plain = rel.components().all(|c| matches!(c, Component::Normal(_)));
     if !plain || rel.as_os_str().is_empty() {
-        bail!(
-            "{}: an output path that would leave --out {}; fix: use ids of letters, digits, `-`, `_` and `.`",
-            rel.display(),
-            root.display()
-        );
+        return Err(out_problem(
+            root,
+            format!("{} is an output path that would leave the folder", rel.display()),
+            "use ids of letters, digits, `-`, `_` and `.`",
+        ));
     }
-    // Nothing inside --out may be a link: a `tables` or `figures/<id>` folder linked elsewhere
+    // Nothing inside the folder may be a link: a `tables` or `figures/<id>` folder linked elsewhere
     // would put the outputs there (--out itself may be one: the user chose it).
     let mut at = root.to_path_buf();
     for c in rel.components() {
         at.push(c);
         if std::fs::symlink_metadata(&at).is_ok_and(|m| m.file_type().is_symlink()) {
-            bail!(
-                "{}: is a symbolic link inside --out {}; goalrl writes only inside its output folder; fix: remove the \
-                 link (or give another --out)",
-                at.display(),
-                root.display()
-            );
+            return Err(out_problem(
+                root,
+                format!(
+                    "{} is a symbolic link inside it; goalrl writes only inside its output folder",
+                    at.display()
+                ),
+                "remove the link (or give another `out`)",
+            ));
         }
     }
     Ok(root.join(rel))
@@ -265,17 +297,17 @@ const INSIDE_FOLDERS: [&str; 2] = ["tables", "figures"];
 /// `figures/`) without following links.
 fn check_inside(root: &Path) -> Result<()> {
     let bad = |p: &Path, what: &str, want: &str| {
-        anyhow::anyhow!(
-            "--out {}: {} is {what}, where goalrl keeps {want}; fix: remove it (goalrl makes it again), or give another --out",
-            root.display(),
-            p.display()
+        out_problem(
+            root,
+            format!("{} is {what}, where goalrl keeps {want}", p.display()),
+            "remove it (goalrl makes it again), or give another `out`",
         )
     };
     for name in INSIDE_FILES {
         let p = root.join(name);
         if let Ok(m) = std::fs::symlink_metadata(&p) {
             if !m.file_type().is_file() {
-                return Err(bad(&p, crate::util::file_kind(m.file_type()), "a regular file"));
+                return Err(bad(&p, file_kind(m.file_type()), "a regular file"));
             }
         }
     }
@@ -283,7 +315,7 @@ fn check_inside(root: &Path) -> Result<()> {
         let p = root.join(name);
         if let Ok(m) = std::fs::symlink_metadata(&p) {
             if !m.file_type().is_dir() {
-                return Err(bad(&p, crate::util::file_kind(m.file_type()), "a folder"));
+                return Err(bad(&p, file_kind(m.file_type()), "a folder"));
             }
         }
     }
@@ -331,23 +363,23 @@ mod tests {
     }
 
     #[test]
-    fn os_errors_name_the_flag_and_a_fix() {
+    fn os_errors_name_the_parameter_and_a_fix() {
         // Root is never denied, so the permission case is checked on the message itself.
         let denied = std::io::Error::from(std::io::ErrorKind::PermissionDenied);
         let m = out_error(Path::new("/srv/out"), "create the folder", &denied).to_string();
         assert!(
-            m.starts_with("--out /srv/out: cannot create the folder") && m.contains("fix: choose a folder"),
+            m.starts_with("out = /srv/out: cannot create the folder") && m.contains("fix: choose a folder"),
             "{m}"
         );
         let file = std::env::temp_dir().join(format!("goalrl-outdir-{}", std::process::id()));
         std::fs::write(&file, "").unwrap();
         let m = OutDir::lock(&file).err().unwrap().to_string();
         assert!(
-            m.contains("--out") && m.contains("is a file") && m.contains("fix"),
+            m.starts_with("out = ") && m.contains("is a file") && m.contains("fix"),
             "{m}"
         );
         let m = OutDir::lock(&file.join("sub")).err().unwrap().to_string();
-        assert!(m.starts_with("--out") && m.contains("fix"), "{m}");
+        assert!(m.starts_with("out = ") && m.contains("fix"), "{m}");
         let _ = std::fs::remove_file(&file);
     }
 

@@ -1,0 +1,212 @@
+//! Figures drawn from a run's figure data ([`goalrl_repro::figures`]) and written as SVG and
+//! PNG, with the facts of this run that their captions carry (steps drawn, map totals): the
+//! one place figures are drawn, for every front end and for sweeps' charts.
+//!
+//! Titles inside the drawings are `<experiment> / <figure>`, so that a figure says whose it is
+//! wherever it is copied; the caption is the report's.
+
+use rayon::prelude::*;
+
+use goalrl::{Error, Result};
+use goalrl_draw as draw;
+use goalrl_repro::experiment::Experiment;
+use goalrl_repro::figures::{Figure, FigureData};
+use goalrl_repro::outputs::FigureFile;
+
+use crate::files::write_atomic;
+use crate::outdir::OutDir;
+
+/// The PNG of `svg`, the error naming `file`.
+pub fn png_of(svg: &str, file: &str) -> Result<Vec<u8>> {
+    draw::png(svg).map_err(|e| Error::Io {
+        file: file.to_string(),
+        message: format!("rasterising the figure: {e}"),
+    })
+}
+
+/// Draws every figure (in parallel) and writes its SVG and PNG.
+pub fn write_figures(dir: &OutDir, exps: &[Experiment], figures: &[Figure]) -> Result<Vec<Drawn>> {
+    let drawn: Vec<Drawn> = figures.par_iter().map(|f| draw_figure(exps, f)).collect();
+    drawn.par_iter().try_for_each(|d| -> Result<()> {
+        write_atomic(&dir.path(&d.file.svg)?, d.svg.as_bytes())?;
+        let png = png_of(&d.svg, &d.file.svg)?;
+        write_atomic(&dir.path(&d.file.png)?, &png)
+    })?;
+    Ok(drawn)
+}
+
+/// A sweep's tables, and its summary drawn: one chart per swept field (SVG and PNG). Returns
+/// the charts' `(file, SVG)` for the report (none when `results` are no sweep's).
+pub fn write_sweep(dir: &OutDir, results: &goalrl_repro::results::Results) -> Result<Vec<(String, String)>> {
+    let mut sweep_svgs: Vec<(String, String)> = Vec::new();
+    if let Some(info) = &results.sweep {
+        write_atomic(&dir.path("sweep.csv")?, info.points_csv(results).as_bytes())?;
+        write_atomic(&dir.path("summary.csv")?, info.summary_csv().as_bytes())?;
+        for chart in info.charts(results) {
+            let title = format!("{} / {}: {} by {}", info.id, chart.field, chart.metric, chart.field);
+            let svg = draw::sweep_svg(&title, &chart);
+            let file = goalrl_repro::sweep::chart_file(&chart.field, "svg");
+            write_atomic(&dir.path(&file)?, svg.as_bytes())?;
+            let png = png_of(&svg, &file)?;
+            write_atomic(&dir.path(goalrl_repro::sweep::chart_file(&chart.field, "png"))?, &png)?;
+            sweep_svgs.push((file, svg));
+        }
+    }
+    Ok(sweep_svgs)
+}
+
+/// A drawn figure: its file names, its SVG text, and what the report says below it besides the
+/// experiment file's caption (the run's own numbers: steps drawn, map totals).
+pub struct Drawn {
+    /// The figure's files.
+    pub file: FigureFile,
+    /// The SVG text.
+    pub svg: String,
+    /// Facts of this run for the caption.
+    pub facts: String,
+}
+
+/// A figure's SVG and the facts of this run for its caption.
+pub fn draw_figure(exps: &[Experiment], f: &Figure) -> Drawn {
+    let e = &exps[f.experiment];
+    let name = format!("{} / {}", e.spec.id, f.file.id);
+    let (svg, facts) = match (&f.data, f.row) {
+        (FigureData::Curves { panels }, row) => draw_curves(e, f, &name, panels, row.is_none()),
+        (
+            FigureData::Trajectory {
+                points,
+                ends,
+                steps,
+                long,
+            },
+            Some(ri),
+        ) => {
+            let ends = ends.as_deref().map(|(a, b)| (a, b));
+            draw_trajectory(&name, &e.rows[ri], points, ends, *steps, *long)
+        }
+        (FigureData::Opportunity { geometric, rewarded }, Some(ri)) => {
+            draw_opportunity(&name, &e.rows[ri], geometric, rewarded, f.trials, f.steps)
+        }
+        (_, None) => unreachable!("only the learning-curve chart draws no single row"),
+    };
+    Drawn {
+        file: f.file.clone(),
+        svg,
+        facts,
+    }
+}
+
+/// Learning curves, SVG and facts: the experiment's chart of every row (`every_row`, titled by
+/// the experiment) or a `[[figure]]`'s (titled by its caption).
+fn draw_curves(
+    e: &Experiment,
+    f: &Figure,
+    name: &str,
+    panels: &[goalrl_repro::figures::CurvePanel],
+    every_row: bool,
+) -> (String, String) {
+    let (trials, steps) = (f.trials, f.steps);
+    let window = e.spec.curve_window;
+    if every_row {
+        let svg = draw::curves_svg(&titled(name, &e.spec.title), window, steps, trials, panels);
+        let facts = format!(
+            "One panel per row: the share of steps on which the row's reward was σ, in windows of {} steps; \
+             line and band: mean ± sd over {trials} trials of {} steps; dashed: the random policy. \
+             Each panel has its own y scale.",
+            goalrl_draw::thousands(window),
+            goalrl_draw::thousands(steps)
+        );
+        (svg, facts)
+    } else {
+        let svg = draw::curves_svg(&titled(name, &f.caption), window, steps, trials, panels);
+        let facts = format!(
+            "Share of steps on which the reward was σ, in windows of {} steps; mean ± sd over {trials} \
+             trials; dashed: the random policy.",
+            goalrl_draw::thousands(window)
+        );
+        (svg, facts)
+    }
+}
+
+/// A row's recorded path (`steps` steps of trial 1, or of the long run), SVG and facts.
+fn draw_trajectory(
+    name: &str,
+    row: &goalrl_repro::experiment::Row,
+    points: &[[f32; 2]],
+    ends: Option<(&goalrl_sim::RobotState, &goalrl_sim::RobotState)>,
+    steps: u64,
+    long: bool,
+) -> (String, String) {
+    let svg = draw::trajectory_svg(&row.sim, points, ends, &format!("{name}: row {}", row.name));
+    let which = if long { "one long run" } else { "trial 1" };
+    let facts = format!(
+        "Drawn: {which} of row {}, {} steps ({:.0} s of robot time) in `{}`.",
+        row.name,
+        goalrl_draw::thousands(steps),
+        steps as f64 * row.sim.params().dt,
+        row.arena
+    );
+    (svg, facts)
+}
+
+/// A row's opportunity maps, SVG and facts: where the goal's sensor pattern can be read
+/// (`geometric`) beside where the learner received σ (`rewarded`, over `trials` of `steps`).
+fn draw_opportunity(
+    name: &str,
+    row: &goalrl_repro::experiment::Row,
+    geometric: &goalrl::goals::opportunity::GeometricMap,
+    rewarded: &[f64],
+    trials: u32,
+    steps: u64,
+) -> (String, String) {
+    let grid = &geometric.grid;
+    let received: f64 = rewarded.iter().sum();
+    let cm = grid.cell * 100.0;
+    let unit_geo = "share of sampled poses reading the pattern".to_string();
+    let unit_rew = format!("steps rewarded per {cm:.0} cm cell, {trials} trials");
+    let title_rew = format!("where reward σ was received (row {})", row.name);
+    let svg = draw::heatmaps_svg(
+        &row.sim,
+        grid,
+        &format!("{name}: row {}", row.name),
+        [
+            draw::MapPanel {
+                title: "where the goal's sensor pattern can be read",
+                unit: &unit_geo,
+                values: &geometric.value,
+                empty: "no pose reads this pattern",
+                decimals: 2,
+            },
+            draw::MapPanel {
+                title: &title_rew,
+                unit: &unit_rew,
+                values: rewarded,
+                empty: "no reward received in any trial",
+                decimals: 0,
+            },
+        ],
+    );
+    let facts = format!(
+        "Left, geometry alone: per {cm:.0} cm cell, the share of sampled poses (positions in the cell, \
+         headings in the goal's orientation bucket) at which the robot reads the goal's IR pattern; \
+         over the arena {:.3}% of placements do, and the chance of the whole goal state is {:.4}% \
+         (the paper's 9 × 9 orientation × speed buckets). Right, what the learner received: {} \
+         rewarded steps in {trials} trials of {} steps. The maps differ where the pattern can be read \
+         but the learner never earned σ there (it did not go there, or not with the goal's wheel \
+         speeds and heading), and where σ was earned although the exact pattern cannot be read \
+         (the reward's threshold ρ accepts states near the goal, Equation 4).",
+        100.0 * geometric.coverage,
+        100.0 * geometric.state_probability,
+        goalrl_draw::thousands(received as u64),
+        goalrl_draw::thousands(steps)
+    );
+    (svg, facts)
+}
+
+/// `name: text`, or `name` alone when there is no text.
+fn titled(name: &str, text: &str) -> String {
+    match text.trim() {
+        "" => name.to_string(),
+        t => format!("{name}: {t}"),
+    }
+}

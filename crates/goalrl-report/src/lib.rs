@@ -1,0 +1,32 @@
+//! goalrl's outputs as a library: every file a run writes, written the same way for every
+//! front end. The command line (`goalrl run`, `reproduce`, `sweep`, `allgoal`) and the Python
+//! package (`goalrl.run(..., out=...)`) call it; they add only their flags and their progress
+//! display.
+//!
+//! - [`run`] — a run into an output folder from the validated experiments to the last file
+//!   ([`run::run_into`]), and the writing of a finished run's outputs ([`run::write_outputs`]);
+//! - [`outdir`] — the output folder: created, locked for one run at a time (on every platform:
+//!   `flock` on Unix, `LockFileEx` on Windows), cleaned of what killed runs left, the only place
+//!   output paths are built; also the lock of a journal that a Python sweep takes;
+//! - [`report`] — the Markdown and HTML reports, built from `results.json`'s data;
+//! - [`figures`] — the figures drawn from the run's figure data, as SVG and PNG, with the facts
+//!   of this run their captions carry;
+//! - [`allgoal`] — the Section 6.2 comparison's report, results and charts;
+//! - [`files`] — atomic writes (a temporary, then a rename; never through a link);
+//! - [`machine`] — the date and the machine, for the report's run details.
+//!
+//! Errors are [`goalrl::Error`]s: an output folder's problem names the parameter `out`
+//! ([`goalrl::Error::Parameter`]), which each front end words its own way.
+
+#![warn(missing_docs)]
+
+pub mod allgoal;
+pub mod figures;
+pub mod files;
+pub mod machine;
+pub mod outdir;
+pub mod report;
+pub mod run;
+
+pub use outdir::OutDir;
+pub use run::{run_into, write_outputs, Progress, Quiet, RunOptions};

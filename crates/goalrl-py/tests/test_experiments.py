@@ -105,3 +105,55 @@ def test_the_trials_run_without_the_gil():
     # Measured: a native call holding the GIL (sorted() of 2 M floats) lets this loop reach about
     # 0.03 of its solo rate, goalrl.run about 0.45, even on a loaded machine.
     assert ticks > 0.1 * solo * took[0], (ticks, solo, took)
+
+
+# The report's lines that describe the run itself (when, how long, on what, which call) differ
+# between any two runs; everything else in a report is a function of the results.
+_RUN_DETAIL = tuple(f for k in ("command", "date", "wall time", "machine", "threads")
+                    for f in (f"- **{k}**:", f'<th class="text">{k}</th>'))
+
+
+def _report_lines(path):
+    return [line for line in path.read_text().splitlines() if not any(d in line for d in _RUN_DETAIL)]
+
+
+def test_run_with_out_writes_the_command_lines_folder(tmp_path, cli):
+    f = tmp_path / "tiny.toml"
+    f.write_text(TOML + '\n[[figure]]\nid = "path"\nkind = "trajectory"\nrow = "G1"\n')
+    by_cli, by_py = tmp_path / "cli", tmp_path / "py"
+    subprocess.run([str(cli), "run", str(f), "--out", str(by_cli)], check=True, capture_output=True)
+    r = goalrl.run(f, out=by_py)
+    files = sorted(p.relative_to(by_cli).as_posix() for p in by_cli.rglob("*") if p.is_file())
+    assert sorted(p.relative_to(by_py).as_posix() for p in by_py.rglob("*") if p.is_file()) == files
+    assert {"results.json", "report.md", "report.html", "timing.json", "journal.jsonl",
+            "tables/tiny.csv", "figures/tiny/path.svg", "figures/tiny/path.png"} <= set(files)
+    for name in files:
+        if name in ("report.md", "report.html"):
+            assert _report_lines(by_py / name) == _report_lines(by_cli / name), name
+        elif name not in ("timing.json", ".lock", "journal.jsonl"):
+            assert (by_py / name).read_bytes() == (by_cli / name).read_bytes(), name
+    assert r.to_json() == (by_cli / "results.json").read_text()
+    # The run details name the call that made the report.
+    assert "goalrl.run(" in (by_py / "report.md").read_text()
+
+
+def test_run_with_out_resumes_refuses_another_configuration_and_a_held_folder(tmp_path):
+    out = tmp_path / "out"
+    first = goalrl.run(TINY, out=out)
+    # Again: every trial from the journal, the same results.
+    assert goalrl.run(TINY, out=out).to_json() == first.to_json()
+    # Another budget in the same folder: refused before any work, named as Python's out=.
+    with pytest.raises(goalrl.ConfigError, match=r"^out=.*holds the results of another run.*`force`"):
+        goalrl.run(TINY, steps=400, out=out)
+    assert goalrl.run(TINY, steps=400, out=out, force=True)["config"]["steps"] == 400
+    # A folder locked by another run (the command line's lock, the library's): refused.
+    from goalrl import _goalrl
+    held = _goalrl.lock_file(str(out / ".lock"))
+    assert held is not None
+    try:
+        with pytest.raises(goalrl.ConfigError, match=r"^out=.*is in use by another goalrl run"):
+            goalrl.run(TINY, steps=400, out=out)
+    finally:
+        held.release()
+    with pytest.raises(goalrl.ConfigError, match="force=1"):
+        goalrl.run(TINY, out=out, force=1)

@@ -121,7 +121,7 @@ def run(config: Union[Config, Sequence[Config]], *, trials: Optional[int] = None
 def _call(configs: Sequence[Config], trials: Optional[int], steps: Optional[int], quick: bool,
           out: Optional[str]) -> str:
     """The call as the report's run details show it."""
-    args = [repr(c) if isinstance(c, (str, os.PathLike)) else "{...}" for c in configs]
+    args = [repr(os.fspath(c)) if isinstance(c, (str, os.PathLike)) else "{...}" for c in configs]
     for name, value in (("trials", trials), ("steps", steps)):
         if value is not None:
             args.append(f"{name}={value}")

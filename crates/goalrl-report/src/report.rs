@@ -27,6 +27,7 @@ use std::fmt::Write;
 use goalrl_repro::agreement::{matches, Agreement, Welch, ALPHA, READING, REL_TOLERANCE, SPREADS};
 use goalrl_repro::experiment::{FigureKind, Spread};
 use goalrl_repro::outputs::FigureFile;
+use goalrl_repro::prose::{self, num, spread_label};
 use goalrl_repro::results::{ExperimentResult, Results, RowResult};
 
 /// How the run went, for the report only (never in `results.json`, which must not change from
@@ -92,16 +93,6 @@ pub const DEFINITIONS: [(&str, &str); 12] = [
     ("M6", "Approach or avoidance attempts as a percentage of T: 100 · M1 / T."),
     ("M7", "Steps at the goal to be avoided, d(S_t, G) < ρ: failures to avoid."),
 ];
-
-fn num(v: f64) -> String {
-    if v.abs() >= 100.0 || v == v.round() {
-        format!("{v:.0}")
-    } else if v.abs() >= 10.0 {
-        format!("{v:.1}")
-    } else {
-        format!("{v:.2}")
-    }
-}
 
 /// Ours as `mean ± spread`, the spread of the paper's kind.
 fn ours(e: &ExperimentResult, g: &RowResult, m: &str) -> String {
@@ -537,7 +528,7 @@ struct Section {
 
 /// An experiment's section of the reports: its table (a row per goal), the goals' notable
 /// differences and the explanations.
-fn section(e: &ExperimentResult) -> Section {
+fn section(e: &ExperimentResult, all: &Results) -> Section {
     let show_valid = e
         .goals
         .iter()
@@ -556,9 +547,11 @@ fn section(e: &ExperimentResult) -> Section {
             differences.push((g.goal.clone(), diffs.join("; ")));
         }
         if let Some(x) = g.explain.as_ref().filter(|x| !x.trim().is_empty()) {
-            match notes.iter_mut().find(|(_, t)| t == x) {
+            // The template filled from the results (crate docs: prose follows the numbers).
+            let x = prose::fill(x, e, all);
+            match notes.iter_mut().find(|(_, t)| *t == x) {
                 Some((goals, _)) => goals.push(g.goal.clone()),
-                None => notes.push((vec![g.goal.clone()], x.clone())),
+                None => notes.push((vec![g.goal.clone()], x)),
             }
         }
     }
@@ -572,10 +565,7 @@ fn section(e: &ExperimentResult) -> Section {
 /// The header of an experiment's table and its groups (a metric with the paper's values spans
 /// two columns, paper and ours); the `valid` column when `show_valid`.
 fn section_header(e: &ExperimentResult, show_valid: bool) -> (Vec<String>, Vec<(String, usize)>) {
-    let spread = match e.spread {
-        Spread::Sd => "sd",
-        Spread::Ci95 => "95% CI",
-    };
+    let spread = spread_label(e.spread);
     let mut header = vec!["goal".to_string(), "meaning".to_string()];
     let mut groups: Vec<(String, usize)> = vec![(String::new(), 2)];
     for m in &e.metrics_shown {
@@ -895,7 +885,7 @@ pub fn markdown(r: &Results, extra: &Extra) -> String {
     }
     md_details(&mut s, r, extra);
     for e in &r.experiments {
-        md_experiment(&mut s, e, extra);
+        md_experiment(&mut s, e, r, extra);
     }
     md_index(&mut s, r);
     s
@@ -957,8 +947,8 @@ fn md_details(s: &mut String, r: &Results, extra: &Extra) {
 
 /// `report.md`'s section of experiment `e`: its table and score, behaviour and rules tables,
 /// differences, explanations, discussion and figures.
-fn md_experiment(s: &mut String, e: &ExperimentResult, extra: &Extra) {
-    let sec = section(e);
+fn md_experiment(s: &mut String, e: &ExperimentResult, all: &Results, extra: &Extra) {
+    let sec = section(e, all);
     let _ = writeln!(s, "<a id=\"{}\"></a>\n## {} ({})\n", e.id, e.title, e.id);
     let _ = writeln!(s, "{}\n", budget_line(e));
     if !e.paper_note.is_empty() {
@@ -996,7 +986,7 @@ fn md_experiment(s: &mut String, e: &ExperimentResult, extra: &Extra) {
         }
     }
     if !e.discussion.is_empty() {
-        let _ = writeln!(s, "\n{}", e.discussion);
+        let _ = writeln!(s, "\n{}", prose::fill(&e.discussion, e, all));
     }
     if !e.figures.is_empty() {
         let _ = writeln!(s);
@@ -1102,7 +1092,7 @@ pub fn html(r: &Results, svgs: &BTreeMap<String, String>, extra: &Extra) -> Stri
     }
     html_details(&mut s, r, extra);
     for e in &r.experiments {
-        html_experiment(&mut s, e, svgs, extra);
+        html_experiment(&mut s, e, r, svgs, extra);
     }
     html_index(&mut s, r);
     s.push_str("</body></html>\n");
@@ -1180,8 +1170,14 @@ fn html_details(s: &mut String, r: &Results, extra: &Extra) {
 
 /// `report.html`'s section of experiment `e`: its table and score, behaviour and rules tables,
 /// differences and explanations ([`html_notes`]), discussion and figures (from `svgs`).
-fn html_experiment(s: &mut String, e: &ExperimentResult, svgs: &BTreeMap<String, String>, extra: &Extra) {
-    let sec = section(e);
+fn html_experiment(
+    s: &mut String,
+    e: &ExperimentResult,
+    all: &Results,
+    svgs: &BTreeMap<String, String>,
+    extra: &Extra,
+) {
+    let sec = section(e, all);
     let _ = writeln!(
         s,
         "<h2 id=\"{}\">{} ({})</h2>\n<p>{}</p>",
@@ -1208,8 +1204,8 @@ fn html_experiment(s: &mut String, e: &ExperimentResult, svgs: &BTreeMap<String,
     }
     html_notes(s, &sec);
     if !e.discussion.is_empty() {
-        for para in e.discussion.split("\n\n") {
-            let _ = writeln!(s, "<p>{}</p>", inline(para));
+        for para in prose::fill(&e.discussion, e, all).split("\n\n") {
+            let _ = writeln!(s, "<p class=\"prose\">{}</p>", inline(para));
         }
     }
     for f in &e.figures {
@@ -1232,14 +1228,19 @@ fn html_notes(s: &mut String, sec: &Section) {
     if !sec.differences.is_empty() {
         s.push_str("<p>Notable differences from the paper:</p><ul>\n");
         for (g, t) in &sec.differences {
-            let _ = writeln!(s, "<li><b>{}</b> — {}</li>", h(g), inline(t));
+            let _ = writeln!(s, "<li class=\"prose\"><b>{}</b> — {}</li>", h(g), inline(t));
         }
         s.push_str("</ul>\n");
     }
     if !sec.notes.is_empty() {
         s.push_str("<p>Explanations:</p><ul>\n");
         for (goals, t) in &sec.notes {
-            let _ = writeln!(s, "<li><b>{}</b> — {}</li>", h(&goals.join(", ")), inline(t));
+            let _ = writeln!(
+                s,
+                "<li class=\"prose\"><b>{}</b> — {}</li>",
+                h(&goals.join(", ")),
+                inline(t)
+            );
         }
         s.push_str("</ul>\n");
     }

@@ -14,6 +14,7 @@
 //! - [`results`] — `results.json`: metrics, verdicts against the paper and the baseline
 //!   ([`agreement`]);
 //! - [`figures`] — what each figure draws, computed from the trials;
+//! - [`prose`] — the experiment files' discussions as templates filled from the results;
 //! - [`pipeline`] — all of it as one call: [`reproduce`] the paper, or [`run`] any experiments;
 //! - [`sweep`] — grids and lists of changes to an experiment, run locally, in shards, or as
 //!   batches in other processes (the Python package's Ray backend), with the same results;
@@ -38,6 +39,7 @@ pub mod files;
 pub mod journal;
 pub mod outputs;
 pub mod pipeline;
+pub mod prose;
 pub mod results;
 pub mod runner;
 pub mod sweep;

@@ -8,6 +8,7 @@ mod allgoal_cli;
 mod cli;
 mod fuzz;
 mod hardening;
+mod prose;
 mod reproduce;
 mod rules;
 mod sweep;

@@ -200,6 +200,16 @@ fn the_quick_reproduction_matches_the_golden_files_and_does_not_depend_on_thread
         html.contains("<svg") && !html.contains("src=\"figures/"),
         "figures are inlined"
     );
+    // Issue 25: the prose's numbers are this run's (a quick budget), not another budget's.
+    assert!(
+        html.matches("class=\"prose\"").count() > 20,
+        "the report marks its prose"
+    );
+    let strangers = crate::prose::strangers(&html, &r);
+    assert!(
+        strangers.is_empty(),
+        "numbers in the report's prose that are not in its results.json: {strangers:#?}"
+    );
 
     let g = golden();
     if std::env::var_os("GOALRL_BLESS").is_some() {

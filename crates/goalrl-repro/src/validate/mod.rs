@@ -679,6 +679,25 @@ fn paper_values(spec: &ExperimentSpec, origin: &str, rows: &[Row], catalog: Opti
             ));
         }
     }
+    // The prose's placeholders (crate::prose): their syntax, and goals that are rows or goals of
+    // the catalog (a subset of a paper experiment keeps its discussion).
+    let mut goals: Vec<&str> = rows.iter().map(|r| r.name.as_str()).collect();
+    if let Some(c) = catalog {
+        goals.extend(c.goals.iter().map(|g| g.id.as_str()));
+    }
+    let texts = std::iter::once(("discussion".to_string(), &spec.discussion))
+        .chain(spec.explain.iter().map(|(k, v)| (format!("explain.{k}"), v)));
+    for (field, text) in texts {
+        if let Err(problem) = crate::prose::check(text, &goals) {
+            return Err(Error::invalid(
+                origin,
+                field,
+                problem,
+                "write measured numbers as placeholders such as {aG5.M2} or {pattern} (docs/DEFINITIONS.md, \
+                 \"Prose that follows the numbers\"), and `{{` for a brace",
+            ));
+        }
+    }
     for (row, vals) in &spec.paper_values {
         for (m, v) in vals {
             if !NAMES.contains(&m.as_str()) || v.is_empty() || v.len() > 2 || v.iter().any(|x| !x.is_finite()) {

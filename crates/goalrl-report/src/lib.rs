@@ -9,6 +9,7 @@
 //!   `flock` on Unix, `LockFileEx` on Windows), cleaned of what killed runs left, the only place
 //!   output paths are built; also the lock of a journal that a Python sweep takes;
 //! - [`report`] — the Markdown and HTML reports, built from `results.json`'s data;
+//! - [`verdict`] — the run's verdict in a sentence or two, and the legend of the tables' marks;
 //! - [`figures`] — the figures drawn from the run's figure data, as SVG and PNG, with the facts
 //!   of this run their captions carry;
 //! - [`allgoal`] — the Section 6.2 comparison's report, results and charts;
@@ -27,6 +28,7 @@ pub mod machine;
 pub mod outdir;
 pub mod report;
 pub mod run;
+pub mod verdict;
 
 pub use outdir::OutDir;
 pub use run::{run_into, write_outputs, Progress, Quiet, RunOptions};

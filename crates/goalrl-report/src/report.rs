@@ -895,6 +895,7 @@ pub fn markdown(r: &Results, extra: &Extra) -> String {
 /// rules of its verdicts.
 fn md_front(s: &mut String, r: &Results) {
     let _ = writeln!(s, "# {}\n", title(r));
+    let _ = writeln!(s, "**Verdict.** {}\n", crate::verdict::verdict(r));
     let _ = writeln!(s, "{}\n", intro(r).replace("\n", " "));
     if r.config.quick {
         let _ = writeln!(
@@ -908,6 +909,11 @@ fn md_front(s: &mut String, r: &Results) {
     }
     let _ = writeln!(s, "\n<a id=\"summary\"></a>\n## Summary\n");
     md_table(s, &summary(r));
+    let marks: Vec<String> = crate::verdict::legend(false)
+        .iter()
+        .map(|(m, t)| format!("**{m}** {t}"))
+        .collect();
+    let _ = writeln!(s, "\nLegend: {}.", marks.join("; "));
     if own_only(r) {
         let _ = writeln!(s, "\n{}\n", own_rules());
     } else {
@@ -1075,12 +1081,13 @@ fn inline(t: &str) -> String {
 const STYLE: &str = "body{font-family:system-ui,sans-serif;max-width:1180px;margin:2em auto;padding:0 1em;color:#222;line-height:1.45}\n\
 table{border-collapse:collapse;margin:1em 0;font-size:0.86em}th,td{border:1px solid #ccc;padding:2px 4px;text-align:right;vertical-align:top}\n\
 th{background:#f0ede4;font-weight:600;text-align:center;vertical-align:bottom}th.group{text-align:center;background:#e6e1d3}td.text,th.text{text-align:left}\n\
-td.meaning{text-align:left;max-width:11em;font-size:0.92em;color:#333}td.narrow{font-size:0.92em;text-align:center}\n\
+td.meaning{text-align:left;max-width:11em;color:#333}td.narrow{text-align:center}\n\
 td .sd{display:block;font-size:0.8em;color:#777}td.num{white-space:nowrap}td.num .sd{white-space:normal}\n\
 td.differ{background:#fdf0e6}tr.bad td.learned{color:#b00;font-weight:bold}\n\
 figure{margin:1.5em 0}figure svg{max-width:100%;height:auto;border:1px solid #eee}figcaption{font-size:0.9em;color:#444}\n\
 .note{background:#fff8e0;padding:0.5em 1em;border-left:4px solid #e0b000}nav ol{columns:2}dl.defs dt{font-weight:600;margin-top:0.4em}dl.defs dd{margin-left:1.5em}\n\
-table.details td{text-align:left}";
+table.details td{text-align:left}.verdict{font-size:1.1em;background:#eef4ff;padding:0.5em 1em;border-left:4px solid #3060c0}\n\
+dl.legend{display:grid;grid-template-columns:max-content 1fr;gap:0.1em 1em;font-size:0.9em}dl.legend dt{font-weight:600}dl.legend dd{margin:0}";
 
 /// `report.html`: one self-contained file (styles and figures inlined); `svgs` holds every
 /// figure's SVG text by its `svg` path.
@@ -1107,7 +1114,13 @@ fn html_front(s: &mut String, r: &Results) {
         "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{}</title>\n<style>\n{STYLE}\n</style></head><body>",
         h(&title(r))
     );
-    let _ = writeln!(s, "<h1>{}</h1>\n<p>{}</p>", h(&title(r)), inline(&intro(r)));
+    let _ = writeln!(
+        s,
+        "<h1>{}</h1>\n<p class=\"prose verdict\"><b>Verdict.</b> {}</p>\n<p>{}</p>",
+        h(&title(r)),
+        h(&crate::verdict::verdict(r)),
+        inline(&intro(r))
+    );
     if r.config.quick {
         s.push_str("<p class=\"note\"><b>Quick run</b>: a small budget for testing; the numbers are not comparable with the paper's.</p>\n");
     }
@@ -1118,6 +1131,11 @@ fn html_front(s: &mut String, r: &Results) {
     s.push_str("</ol></nav>\n");
     s.push_str("<h2 id=\"summary\">Summary</h2>\n");
     html_table(s, &summary(r));
+    s.push_str("<dl class=\"legend\">");
+    for (m, t) in crate::verdict::legend(true) {
+        let _ = write!(s, "<dt>{}</dt><dd>{}</dd>", h(m), h(t));
+    }
+    s.push_str("</dl>\n");
     if own_only(r) {
         let _ = writeln!(s, "<p>{}</p>", h(&own_rules()));
     } else {

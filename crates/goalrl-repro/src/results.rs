@@ -519,7 +519,9 @@ fn goal_result(
         reward: r.reward.label(),
         values: r.goal.clone(),
         learned: Learned {
-            paper: learned_by_reading(kind, steps, |m| paper.get(m.as_str()).map(|p| p.mean)),
+            // The paper's reading of its numbers, or its statement that the row was learned.
+            paper: learned_by_reading(kind, steps, |m| paper.get(m.as_str()).map(|p| p.mean))
+                .or_else(|| e.spec.paper_learned.contains(&r.name).then_some(true)),
             reading: learned_by_reading(kind, steps, |m| metrics.get(m.as_str()).map(|s| s.mean)),
             vs_baseline,
             learned,

@@ -100,6 +100,7 @@ impl Experiment {
         }
         spec.discussion = String::new();
         spec.explain.clear();
+        spec.paper_learned.clear();
         spec.paper_note = String::new();
         spec.figures.clear();
         spec.baseline = false;

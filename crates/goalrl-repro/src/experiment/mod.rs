@@ -18,6 +18,8 @@
 //! steps = 25000                # default
 //! seed = 1
 //! metrics = ["M1", "M2", "M3", "M4"]   # the columns the paper reports
+//! paper_learned = ["G5"]       # rows the paper says were learned without printing numbers
+//! discussion = "Agrees for {pattern} goals; G1 {G1.M1} against {G1.M1.paper}."  # crate::prose
 //! [reward_params]              # rho, sigma, phi, distance = { kind = "euclidean" } (the paper's defaults),
 //!                              # on = "learning-state" | "state-vector", events = "every" | "on-change"
 //! [learner]                    # alpha, gamma, planning_steps, epsilon = { kind = "linear", start = 0.15 }, …
@@ -324,6 +326,11 @@ pub struct ExperimentSpec {
     /// The paper's values: row → metric → `[mean]` or `[mean, spread]`.
     #[serde(default)]
     pub paper_values: BTreeMap<String, BTreeMap<String, Vec<f64>>>,
+    /// Rows the paper states were learned without printing their numbers (Section 4.1 says the
+    /// robot "learnt to attain G5 and G8" in the 0.25 m arena): their pattern is compared with
+    /// that statement (default: none).
+    #[serde(default)]
+    pub paper_learned: Vec<String>,
     /// Per-row explanations of differences from the paper, shown in the report.
     #[serde(default)]
     pub explain: BTreeMap<String, String>,

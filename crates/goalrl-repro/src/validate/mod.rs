@@ -277,6 +277,7 @@ fn results_json(spec: &ExperimentSpec) -> String {
     s.discussion.clear();
     s.explain.clear();
     s.paper_values.clear();
+    s.paper_learned.clear();
     s.metrics.clear();
     s.spread = Spread::default();
     for f in &mut s.figures {
@@ -669,11 +670,16 @@ fn key_hash(key: &impl serde::Serialize) -> u64 {
 /// runs).
 fn paper_values(spec: &ExperimentSpec, origin: &str, rows: &[Row], catalog: Option<&Catalog>) -> Result<()> {
     let in_catalog = |k: &str| catalog.is_some_and(|c| c.get(k).is_some());
-    for key in spec.paper_values.keys().chain(spec.explain.keys()) {
+    for key in spec
+        .paper_values
+        .keys()
+        .chain(spec.explain.keys())
+        .chain(&spec.paper_learned)
+    {
         if !rows.iter().any(|r| &r.name == key) && !in_catalog(key) {
             return Err(Error::invalid(
                 origin,
-                format!("paper_values / explain `{key}`"),
+                format!("paper_values / explain / paper_learned `{key}`"),
                 format!("`{key}` is neither a row of this experiment nor a goal of its catalog"),
                 "key the paper's values by row name (the goal id)",
             ));

@@ -254,7 +254,8 @@ fn class(header: &str, i: usize, cell: &str) -> &'static str {
         _ if header == "meaning" => "meaning",
         _ if header.starts_with("valid") => "narrow",
         _ if header.starts_with("learned") => "narrow learned",
-        _ if cell.contains(" ≠\n") => "num differ",
+        _ if cell.contains(" ≠\n") || cell.ends_with(" ≠") => "num differ",
+        _ if cell == "—" => "narrow",
         _ if cell.contains('\n') => "num",
         _ if cell.parse::<f64>().is_err() && !cell.starts_with(|c: char| c.is_ascii_digit()) => "text",
         _ => "num",
@@ -336,9 +337,11 @@ fn summary(r: &Results) -> Table {
         }
     };
     let cells = |label: String, a: &Agreement| {
+        // ≠: some goals' learned-or-not verdicts differ from the paper's (the verdict names them).
+        let differ = if a.pattern.agree < a.pattern.of { " ≠" } else { "" };
         vec![
             label,
-            count(&a.pattern),
+            count(&a.pattern) + differ,
             match a.numbers.share() {
                 Some(x) => format!("{}/{} ({:.0}%)", a.numbers.agree, a.numbers.of, 100.0 * x),
                 None => "—".into(),

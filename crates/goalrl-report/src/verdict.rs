@@ -79,6 +79,7 @@ pub fn legend(html: bool) -> Vec<(&'static str, &'static str)> {
     let mut v =
         vec![
         ("a/b", "of the b goals (or printed numbers) that can be compared, a agree"),
+        ("a/b ≠", "in the summary: some goals' learned-or-not verdicts differ from the paper's (the verdict above names them)"),
         (
             "—",
             "nothing to compare: the paper prints no number there, or a sensitivity run has no random baseline",
@@ -97,7 +98,10 @@ pub fn legend(html: bool) -> Vec<(&'static str, &'static str)> {
         ("vs random", "learned against the random policy (yes / no), with the random policy's mean and the p-value"),
     ];
     if html {
-        v.push(("orange cell", "a number of ours that does not match the paper's (≠)"));
+        v.push((
+            "orange cell",
+            "a number of ours that does not match the paper's, or a count with disagreements (≠)",
+        ));
         v.push((
             "red learned cell",
             "the paper and we disagree on whether the goal is learned (✗)",

@@ -2,8 +2,15 @@
 //! Python package's `render()` (an arena and the robot, drawn by [`crate::arena_svg`], as an
 //! `H × W × 3` array).
 //!
-//! Both go through one [`render`]: the SVG text is the single source of every picture, so a
-//! rendered frame is the same drawing as `goalrl arena draw` writes.
+//! Both go through one [`render_scaled`]: the SVG text is the single source of every picture, so
+//! a rendered frame is the same drawing as `goalrl arena draw` writes.
+//!
+//! Scale. An SVG's size is in CSS pixels (a figure 680 to 1,300 wide). PNGs for reports and
+//! print are rasterised at [`PRINT_SCALE`] = 2 device pixels per SVG pixel (1,360 to 2,600 px
+//! wide: 300 dpi at 11 to 22 cm), the vector shapes and text redrawn at that size, not
+//! upsampled; [`crate::png_scaled`] takes any other scale. Frames for `render()` stay at 1:
+//! a video frame of 800 px is what Gymnasium's recorders expect, and rasterising four times the
+//! pixels would slow every frame.
 
 use resvg::{tiny_skia, usvg};
 use std::sync::{Arc, OnceLock};
@@ -21,7 +28,18 @@ pub enum Error {
     /// PNG encoding failed.
     #[error("PNG encoding failed: {0}")]
     Png(String),
+    /// A scale that is not a finite number above 0, or one that makes the picture too large.
+    #[error(
+        "cannot rasterise at scale {0}: give a finite scale above 0 that keeps the picture under {MAX_PIXELS} pixels"
+    )]
+    Scale(f32),
 }
+
+/// Device pixels per SVG pixel of [`crate::png`]: twice the SVG's size (see the module).
+pub const PRINT_SCALE: f32 = 2.0;
+
+/// The most pixels one rasterised picture may have (a 2.6 × 1.2 kpx figure at scale 2 has 13 M).
+const MAX_PIXELS: u64 = 100_000_000;
 
 /// The fonts every drawing's text is set in: DejaVu Sans, regular and bold, embedded in the
 /// binary (the `dejavu` crate, DejaVu Fonts 2.37) and parsed once per process.
@@ -47,6 +65,15 @@ pub fn fonts() -> Arc<usvg::fontdb::Database> {
 
 /// Renders SVG text to a pixmap at its own size, its text in the embedded [`fonts`].
 pub(crate) fn render(svg: &str) -> Result<tiny_skia::Pixmap, Error> {
+    render_scaled(svg, 1.0)
+}
+
+/// Renders SVG text to a pixmap of `scale` device pixels per SVG pixel (each side rounded up),
+/// its text in the embedded [`fonts`].
+pub(crate) fn render_scaled(svg: &str, scale: f32) -> Result<tiny_skia::Pixmap, Error> {
+    if !(scale.is_finite() && scale > 0.0) {
+        return Err(Error::Scale(scale));
+    }
     let fonts = fonts();
     let opt = usvg::Options {
         fontdb: fonts,
@@ -54,9 +81,29 @@ pub(crate) fn render(svg: &str) -> Result<tiny_skia::Pixmap, Error> {
     };
     let tree = usvg::Tree::from_str(svg, &opt)?;
     let size = tree.size().to_int_size();
-    let mut pixmap = tiny_skia::Pixmap::new(size.width(), size.height()).ok_or(Error::Empty)?;
-    resvg::render(&tree, tiny_skia::Transform::identity(), &mut pixmap.as_mut());
+    let (w, h) = (
+        (size.width() as f32 * scale).ceil(),
+        (size.height() as f32 * scale).ceil(),
+    );
+    if f64::from(w) * f64::from(h) > MAX_PIXELS as f64 {
+        return Err(Error::Scale(scale));
+    }
+    let mut pixmap = tiny_skia::Pixmap::new(w as u32, h as u32).ok_or(Error::Empty)?;
+    resvg::render(
+        &tree,
+        tiny_skia::Transform::from_scale(scale, scale),
+        &mut pixmap.as_mut(),
+    );
     Ok(pixmap)
+}
+
+/// Rasterises an SVG to PNG at `scale` device pixels per SVG pixel (1: the SVG's own size;
+/// [`crate::png`] uses [`PRINT_SCALE`]), its text in the embedded DejaVu Sans ([`fonts`]): the
+/// same bytes on every machine.
+pub fn png_scaled(svg: &str, scale: f32) -> Result<Vec<u8>, Error> {
+    render_scaled(svg, scale)?
+        .encode_png()
+        .map_err(|e| Error::Png(e.to_string()))
 }
 
 /// Rasterises SVG text to `(height, width, pixels)`, the pixels row by row, three bytes (red,
@@ -116,5 +163,22 @@ mod tests {
             (h ^ u64::from(b)).wrapping_mul(0x100_0000_01b3)
         });
         assert_eq!(hash, 0xfa88_9422_981f_e2a5, "PNG hash {hash:#x}");
+    }
+
+    #[test]
+    fn print_pngs_are_twice_the_svg_s_size_and_the_same_bytes_each_time() {
+        let svg = r##"<svg xmlns="http://www.w3.org/2000/svg" width="120" height="41"><rect width="120" height="41" fill="#fff"/><text x="5" y="25" font-size="14">G1</text></svg>"##;
+        let size = |png: &[u8]| {
+            let n = |i: usize| u32::from_be_bytes(png[i..i + 4].try_into().unwrap());
+            (n(16), n(20))
+        };
+        let print = crate::png(svg).unwrap();
+        assert_eq!(size(&print), (240, 82));
+        assert_eq!(print, crate::png(svg).unwrap());
+        assert_eq!(size(&png_scaled(svg, 1.0).unwrap()), (120, 41));
+        assert_eq!(size(&png_scaled(svg, 1.5).unwrap()), (180, 62), "sides rounded up");
+        for bad in [0.0, -1.0, f32::NAN, f32::INFINITY, 1e6] {
+            assert!(matches!(png_scaled(svg, bad), Err(Error::Scale(_))), "{bad}");
+        }
     }
 }

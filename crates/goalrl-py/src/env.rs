@@ -304,17 +304,64 @@ impl EpuckCore {
         (r.x, r.y, r.theta)
     }
 
-    /// The arena and the robot (with the episode's trail when recorded), `(H, W, 3)` `uint8`.
-    fn render<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray3<u8>>> {
+    /// The arena and the robot (with the episode's trail when recorded), `(H, W, 3)` `uint8`;
+    /// with `goal`, under them a table of the (primitive) reward's desired goal beside the
+    /// achieved one (`goal_rows`).
+    #[pyo3(signature = (goal=false))]
+    fn render<'py>(&self, py: Python<'py>, goal: bool) -> PyResult<Bound<'py, PyArray3<u8>>> {
         let robot = *self.ep.env.robot();
         let trail = self.trail.clone().unwrap_or_default();
         let sim = &self.setup.sim;
+        let rows = if goal { Some(self.goal_rows()?) } else { None };
+        let names: Vec<String> = self.setup.space.attributes.iter().map(|a| a.name.clone()).collect();
+        let opts = goalrl_draw::SceneOptions {
+            goal: rows
+                .as_ref()
+                .map(|(heading, desired, achieved)| goalrl_draw::GoalTable {
+                    heading,
+                    names: &names,
+                    desired,
+                    achieved: Some(achieved),
+                }),
+        };
         let (h, w, px) = py
-            .detach(|| goalrl_draw::scene_rgb(sim, &robot, &trail))
+            .detach(|| goalrl_draw::scene_rgb_with(sim, &robot, &trail, &opts))
             .map_err(|e| raise("RenderError", e.to_string()))?;
         numpy::ndarray::Array3::from_shape_vec((h, w, 3), px)
             .map(|a| a.into_pyarray(py))
             .map_err(|e| raise("RenderError", e.to_string()))
+    }
+}
+
+impl EpuckCore {
+    /// The goal table of a frame: its heading (the goal type), the desired goal (`None` for a
+    /// free attribute) and the achieved goal — the observation, or for achievement the event of
+    /// the last step, as the goal-conditioned environment's `achieved_goal`.
+    fn goal_rows(&self) -> PyResult<(String, Vec<Option<f64>>, Vec<f64>)> {
+        let Some(Kind::Primitive(p)) = &self.setup.reward else {
+            return Err(config(
+                "render(goal=True): the environment has no primitive reward, so no goal to show",
+            ));
+        };
+        let achievement = p.ty == goalrl::learn::reward::GoalType::Achievement;
+        let heading = if achievement {
+            "desired goal G (achievement: an event, the change of the state over one step)".to_string()
+        } else {
+            format!("desired goal G ({})", p.ty.as_str())
+        };
+        let active = p.active();
+        let desired = (p.goal.iter().enumerate())
+            .map(|(i, &g)| active.contains(&i).then_some(g))
+            .collect();
+        let obs = self.ep.env.observation();
+        let achieved = if achievement {
+            let mut out = vec![0.0; p.goal.len()];
+            event_rows(p, &self.ep.prev, obs, &mut out);
+            out
+        } else {
+            obs.to_vec()
+        };
+        Ok((heading, desired, achieved))
     }
 }
 

@@ -94,3 +94,26 @@ def test_approach_without_the_previous_goal_is_refused():
     env.reset(seed=0)
     with pytest.raises(goalrl.ConfigError, match="prev_achieved_goal"):
         env.compute_reward(np.zeros(9), np.zeros(9), {})
+
+
+@pytest.mark.parametrize("goal_type", ["maintenance", "achievement"])
+def test_the_frame_shows_the_desired_goal(goal_type):
+    env = goalrl.EpuckGoalEnv(goal_type=goal_type, render_mode="rgb_array")
+    plain = goalrl.EpuckEnv(render_mode="rgb_array")
+    env.reset(seed=0, options={"goal": np.zeros(9)})
+    plain.reset(seed=0)
+    zero = env.render()
+    assert zero.shape[1] == plain.render().shape[1] and zero.shape[0] > plain.render().shape[0], \
+        "the goal's table is drawn under the arena"
+    env.reset(seed=0, options={"goal": np.full(9, 0.5)})
+    half = env.render()
+    assert half.shape == zero.shape
+    # The robot is where it was: only the table differs, and it does.
+    top = plain.render().shape[0]
+    assert np.array_equal(half[:top - 40], zero[:top - 40])
+    assert (half[top:] != zero[top:]).any(), "another desired goal, another frame"
+    for t in range(20):
+        env.step(t % 3)
+    assert env.render().shape == zero.shape, "every frame has the same size"
+    with pytest.raises(goalrl.ConfigError, match="no primitive reward"):
+        goalrl._goalrl.EpuckCore("open-5m", "section4", "section4", None, None, None, False, None).render(True)

@@ -108,8 +108,9 @@ class EpuckEnv(gym.Env):
         slip and sensor noise (both off by default, so that without them the seed changes
         nothing); ``None``: Webots' e-puck.
     render_mode:
-        ``None`` or ``"rgb_array"`` (the arena, the robot with its IR rays, and the episode's
-        trail).
+        ``None`` or ``"rgb_array"`` (the arena with axes in metres and a legend, the robot with
+        its IR rays ended at what they hit, and the episode's trail; in arenas too large for the
+        robot to read, an inset zooms on it; the goal-conditioned env adds its desired goal).
 
     There is no ``max_episode_steps`` here: ``gym.make`` wraps the environment in Gymnasium's
     ``TimeLimit`` (1,000 steps unless ``max_episode_steps=`` says otherwise); see the module.
@@ -296,6 +297,16 @@ class EpuckGoalEnv(EpuckEnv):
         self._achieved = self._achieved_now(obs)
         info["prev_achieved_goal"] = self._prev_achieved.copy()
         return self._obs(obs), r, term, trunc, info
+
+    def render(self) -> Optional[np.ndarray]:  # type: ignore[override]
+        """The arena and the robot as an ``(H, W, 3)`` ``uint8`` array (``rgb_array``), and under
+        them the episode's desired goal: one column per attribute with its desired value (``any``
+        for a free attribute) and the achieved goal's (the observation; for achievement the event
+        of the last step). Every frame of an environment has the same size."""
+        if self.render_mode is None:
+            gym.logger.warn("render() without render_mode: make the environment with render_mode='rgb_array'")
+            return None
+        return self._core.render(True)
 
     def compute_reward(self, achieved_goal: Any, desired_goal: Any, info: Any) -> Union[float, np.ndarray]:
         """The reward of achieving ``achieved_goal`` when ``desired_goal`` was wanted.

@@ -18,7 +18,7 @@
 //! ([`GoalTable`]): one column per attribute, the desired values and the achieved ones.
 
 use crate::legend::{Legend, Swatch};
-use crate::spatial::{arena_legend, metre_axes, path, scale_bar, tracks, walls, View, AXIS_BELOW, AXIS_LEFT};
+use crate::spatial::{arena_legend, metre_axes, path, scale_bar, tracks, walls, View, Window, AXIS_BELOW, AXIS_LEFT};
 use crate::text::{esc, fit, label, Font};
 use crate::{header, rgb, Error};
 use goalrl_sim::{RobotState, Simulator, Vec2};
@@ -227,11 +227,19 @@ fn inset_view(sim: &Simulator, robot: &RobotState, (left, top): (f64, f64)) -> V
     let reach = p.ir.mounts.iter().map(|m| m.pos.norm()).fold(p.body_radius, f64::max) + p.ir.max_range();
     // A quarter more: room beyond the rays' ends for their labels (30 px).
     let half = 1.25 * reach;
+    let lo = robot.position() - Vec2::new(half, half);
+    let scale = INSET_PX / (2.0 * half);
+    // What is drawn: the square and 10 px beyond it (the clip path trims those).
+    let margin = 10.0 / scale;
     View {
-        lo: robot.position() - Vec2::new(half, half),
-        scale: INSET_PX / (2.0 * half),
+        lo,
+        scale,
         left,
         bottom: top + INSET_PX,
+        window: Some(Window {
+            lo: lo - Vec2::new(margin, margin),
+            hi: lo + Vec2::new(2.0 * half + margin, 2.0 * half + margin),
+        }),
     }
 }
 
@@ -437,6 +445,40 @@ mod tests {
         moved.x = 0.2;
         let head = |s: &str| s[..s.find('>').unwrap()].to_string();
         assert_eq!(head(&svg), head(&arena_svg(&big, &moved, &[(0.2, 0.2)])));
+    }
+
+    #[test]
+    fn the_inset_draws_only_what_it_shows() {
+        // The 5 m walls and a long trail at the inset's zoom stay within its square and 10 px
+        // (else resvg rasterises a layer the size of the whole zoomed arena: 300 ms a frame).
+        let big = sim("circular-track");
+        let trail: Vec<(f64, f64)> = (0..500)
+            .map(|i| (0.5 + 0.3 * (i as f64 / 40.0).cos(), 0.5 + 0.3 * (i as f64 / 40.0).sin()))
+            .collect();
+        for sim in [sim("open-5m"), big] {
+            let svg = arena_svg(&sim, &sim.initial_state(), &trail);
+            let inset = &svg[svg.find(r#"<g clip-path="url(#inset)">"#).unwrap()..];
+            let inset = &inset[..inset.find("</g>").unwrap()];
+            let zoom = inset_view(&sim, &sim.initial_state(), (0.0, 0.0));
+            let left = svg[svg.find(r#"<clipPath id="inset"><rect x=""#).unwrap() + 30..]
+                .split('"')
+                .next()
+                .unwrap();
+            let left: f64 = left.parse().unwrap();
+            for num in inset
+                .split(['"', ' ', ',', 'M', 'L'])
+                .filter_map(|t| t.parse::<f64>().ok())
+            {
+                assert!(num.abs() < left + INSET_PX + 12.0 + 1000.0, "{num}");
+            }
+            for x in ["x1", "x2"] {
+                for part in inset.split(&format!(" {x}=\"")).skip(1) {
+                    let v: f64 = part.split('"').next().unwrap().parse().unwrap();
+                    assert!(v >= left - 10.5 && v <= left + INSET_PX + 10.5, "{x} = {v}");
+                }
+            }
+            assert!(zoom.window.is_some());
+        }
     }
 
     #[test]

@@ -43,6 +43,75 @@ pub(crate) struct View {
     /// Pixels: where `lo` is drawn.
     pub left: f64,
     pub bottom: f64,
+    /// When set, only what lies within this window is drawn (lines clipped to it): see
+    /// [`Window`].
+    pub window: Option<Window>,
+}
+
+/// A rectangle of the arena, metres, that a view draws within: an inset's.
+///
+/// Why the drawing code clips instead of leaving it to an SVG clip path alone: resvg rasterises
+/// a clipped group on a layer the size of the group's content, so the 5 m arena's walls at the
+/// inset's zoom (some 5,600 px long) made a layer of 5,600 px square and a frame took 300 ms
+/// instead of 10. Lines are cut to the window (a margin beyond it, so that their caps stay
+/// outside), circles outside it are left out and circular walls and tracks drawn as polylines;
+/// the SVG clip path then trims the margin.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Window {
+    pub lo: Vec2,
+    pub hi: Vec2,
+}
+
+impl Window {
+    /// The part of segment `a`–`b` within the window (Liang–Barsky), if any.
+    pub fn clip(&self, a: Vec2, b: Vec2) -> Option<(Vec2, Vec2)> {
+        let d = b - a;
+        let (mut t0, mut t1) = (0.0_f64, 1.0_f64);
+        for (p, q) in [
+            (-d.x, a.x - self.lo.x),
+            (d.x, self.hi.x - a.x),
+            (-d.y, a.y - self.lo.y),
+            (d.y, self.hi.y - a.y),
+        ] {
+            if p == 0.0 {
+                if q < 0.0 {
+                    return None;
+                }
+            } else if p < 0.0 {
+                t0 = t0.max(q / p);
+            } else {
+                t1 = t1.min(q / p);
+            }
+            if t0 > t1 {
+                return None;
+            }
+        }
+        // The ends themselves where they are inside (no rounding).
+        let p = if t0 > 0.0 { a + d * t0 } else { a };
+        let q = if t1 < 1.0 { a + d * t1 } else { b };
+        Some((p, q))
+    }
+
+    /// Whether a disc at `c` of radius `r` reaches into the window.
+    pub fn touches(&self, c: Vec2, r: f64) -> bool {
+        let dx = (self.lo.x - c.x).max(c.x - self.hi.x).max(0.0);
+        let dy = (self.lo.y - c.y).max(c.y - self.hi.y).max(0.0);
+        dx * dx + dy * dy <= r * r
+    }
+}
+
+/// Segments of a circle for drawing it within a [`Window`] (chords off it by under 0.01 mm for a
+/// radius of a metre).
+const CIRCLE_SEGMENTS: usize = 720;
+
+/// The circle at `c` of radius `r` as [`CIRCLE_SEGMENTS`] points, closed.
+fn circle_points(c: Vec2, r: f64) -> Vec<(f64, f64)> {
+    (0..=CIRCLE_SEGMENTS)
+        .map(|i| {
+            let a = std::f64::consts::TAU * i as f64 / CIRCLE_SEGMENTS as f64;
+            (c.x + r * a.cos(), c.y + r * a.sin())
+        })
+        .collect()
 }
 
 impl View {
@@ -52,6 +121,14 @@ impl View {
             self.left + (v.x - self.lo.x) * self.scale,
             self.bottom - (v.y - self.lo.y) * self.scale,
         )
+    }
+
+    /// Segment `a`–`b` as far as the view draws it: whole, or its part within the window.
+    pub fn visible(&self, a: Vec2, b: Vec2) -> Option<(Vec2, Vec2)> {
+        match &self.window {
+            None => Some((a, b)),
+            Some(w) => w.clip(a, b),
+        }
     }
 
     /// A view fitting `sim`'s arena in `size` pixels, its top left corner at `(left, top)`;
@@ -65,6 +142,7 @@ impl View {
             scale,
             left,
             bottom: top + h,
+            window: None,
         };
         (v, w, h)
     }
@@ -160,13 +238,28 @@ pub(crate) fn tracks(s: &mut String, sim: &Simulator, v: &View) {
         match t {
             Track::Polyline { segments, half_width } => {
                 for sg in segments {
-                    let ((x1, y1), (x2, y2)) = (v.p(sg.a), v.p(sg.b));
+                    let Some((p, q)) = v.visible(sg.a, sg.b) else { continue };
+                    let ((x1, y1), (x2, y2)) = (v.p(p), v.p(q));
                     let _ = writeln!(
                         s,
                         r##"<line x1="{x1:.2}" y1="{y1:.2}" x2="{x2:.2}" y2="{y2:.2}" stroke="{TRACK}" stroke-width="{:.2}" stroke-linecap="round"/>"##,
                         2.0 * half_width * scale
                     );
                 }
+            }
+            Track::Ring {
+                center,
+                radius,
+                half_width,
+            } if v.window.is_some() => {
+                path(
+                    s,
+                    v,
+                    &circle_points(*center, *radius),
+                    TRACK,
+                    2.0 * half_width * scale,
+                    1.0,
+                );
             }
             Track::Ring {
                 center,
@@ -189,13 +282,20 @@ pub(crate) fn tracks(s: &mut String, sim: &Simulator, v: &View) {
 pub(crate) fn walls(s: &mut String, sim: &Simulator, v: &View) {
     let a = sim.arena();
     for sg in &a.segments {
-        let ((x1, y1), (x2, y2)) = (v.p(sg.a), v.p(sg.b));
+        let Some((p, q)) = v.visible(sg.a, sg.b) else { continue };
+        let ((x1, y1), (x2, y2)) = (v.p(p), v.p(q));
         let _ = writeln!(
             s,
             r##"<line x1="{x1:.2}" y1="{y1:.2}" x2="{x2:.2}" y2="{y2:.2}" stroke="{WALL}" stroke-width="3" stroke-linecap="round"/>"##
         );
     }
     for b in &a.spec.boxes {
+        let reach = 0.5 * b.size[0].hypot(b.size[1]);
+        if v.window
+            .is_some_and(|w| !w.touches(Vec2::new(b.center[0], b.center[1]), reach))
+        {
+            continue;
+        }
         let (c, sn) = (b.angle_deg.to_radians().cos(), b.angle_deg.to_radians().sin());
         let (hx, hy) = (b.size[0] / 2.0, b.size[1] / 2.0);
         let centre = Vec2::new(b.center[0], b.center[1]);
@@ -207,6 +307,9 @@ pub(crate) fn walls(s: &mut String, sim: &Simulator, v: &View) {
         let _ = writeln!(s, r##"<polygon points="{}" fill="{WALL}"/>"##, pts.trim_end());
     }
     for c in &a.cylinders {
+        if v.window.is_some_and(|w| !w.touches(c.c, c.r)) {
+            continue;
+        }
         let (cx, cy) = v.p(c.c);
         let _ = writeln!(
             s,
@@ -215,6 +318,10 @@ pub(crate) fn walls(s: &mut String, sim: &Simulator, v: &View) {
         );
     }
     for e in &a.enclosures {
+        if v.window.is_some() {
+            path(s, v, &circle_points(e.c, e.r), WALL, 3.0, 1.0);
+            continue;
+        }
         let (cx, cy) = v.p(e.c);
         let _ = writeln!(
             s,
@@ -256,15 +363,43 @@ pub(crate) fn path(s: &mut String, v: &View, pts: &[(f64, f64)], colour: &str, w
         return;
     }
     let mut d = String::with_capacity(pts.len() * 14);
-    for (i, &(x, y)) in pts.iter().enumerate() {
-        let (px, py) = v.p(Vec2::new(x, y));
-        let _ = write!(d, "{}{px:.1},{py:.1} ", if i == 0 { "M" } else { "L" });
+    match v.window {
+        None => {
+            for (i, &(x, y)) in pts.iter().enumerate() {
+                let (px, py) = v.p(Vec2::new(x, y));
+                let _ = write!(d, "{}{px:.1},{py:.1} ", if i == 0 { "M" } else { "L" });
+            }
+        }
+        Some(w) => clipped_path(&mut d, v, &w, pts),
+    }
+    if d.is_empty() {
+        return;
     }
     let _ = writeln!(
         s,
         r##"<path d="{}" fill="none" stroke="{colour}" stroke-width="{width}" stroke-opacity="{opacity}" stroke-linejoin="round"/>"##,
         d.trim_end()
     );
+}
+
+/// The path data of `pts` within window `w`: each piece inside it, a new subpath where the
+/// path comes back in.
+fn clipped_path(d: &mut String, v: &View, w: &Window, pts: &[(f64, f64)]) {
+    let mut last: Option<Vec2> = None;
+    for pair in pts.windows(2) {
+        let (a, b) = (Vec2::new(pair[0].0, pair[0].1), Vec2::new(pair[1].0, pair[1].1));
+        let Some((p, q)) = w.clip(a, b) else {
+            last = None;
+            continue;
+        };
+        if last != Some(p) {
+            let (px, py) = v.p(p);
+            let _ = write!(d, "M{px:.1},{py:.1} ");
+        }
+        let (qx, qy) = v.p(q);
+        let _ = write!(d, "L{qx:.1},{qy:.1} ");
+        last = Some(q);
+    }
 }
 
 /// Time along a path as colour, `t` in [0, 1]: light blue at the start to dark blue at the end
@@ -697,6 +832,36 @@ mod tests {
         let short = trajectory_svg_with(&sim, &pts[..5], None, "s", &style);
         assert!(short.contains("step 0 → 25,000") && !short.contains("earlier path"));
         assert_eq!(recent_start(&f64pts[..5], 2.5), 0);
+    }
+
+    #[test]
+    fn a_window_cuts_lines_to_it_and_leaves_out_what_is_outside() {
+        let w = Window {
+            lo: Vec2::new(0.0, 0.0),
+            hi: Vec2::new(1.0, 1.0),
+        };
+        let (a, b) = w.clip(Vec2::new(-1.0, 0.5), Vec2::new(3.0, 0.5)).unwrap();
+        assert_eq!((a.x, a.y, b.x, b.y), (0.0, 0.5, 1.0, 0.5));
+        let inside = (Vec2::new(0.2, 0.3), Vec2::new(0.7, 0.9));
+        assert_eq!(w.clip(inside.0, inside.1), Some(inside));
+        assert_eq!(w.clip(Vec2::new(2.0, 0.0), Vec2::new(2.0, 5.0)), None);
+        assert_eq!(
+            w.clip(Vec2::new(-1.0, 0.5), Vec2::new(0.5, 3.0)),
+            None,
+            "passes by a corner"
+        );
+        assert!(w.touches(Vec2::new(1.5, 0.5), 0.6) && !w.touches(Vec2::new(1.5, 1.5), 0.6));
+        // A path leaving and coming back is two pieces.
+        let v = View {
+            lo: Vec2::new(0.0, 0.0),
+            scale: 100.0,
+            left: 0.0,
+            bottom: 100.0,
+            window: Some(w),
+        };
+        let mut d = String::new();
+        clipped_path(&mut d, &v, &w, &[(0.5, 0.5), (2.0, 0.5), (2.0, 0.8), (0.5, 0.8)]);
+        assert_eq!(d, "M50.0,50.0 L100.0,50.0 M100.0,20.0 L50.0,20.0 ");
     }
 
     #[test]

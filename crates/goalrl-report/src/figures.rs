@@ -111,8 +111,9 @@ fn draw_curves(
         let svg = draw::curves_svg(&titled(name, &e.spec.title), window, steps, trials, panels);
         let facts = format!(
             "One panel per row: the share of steps on which the row's reward was σ, in windows of {} steps; \
-             line and band: mean ± sd over {trials} trials of {} steps; dashed: the random policy. \
-             Each panel has its own y scale.",
+             line and band: mean ± sd over {trials} trials of {} steps (the band clipped to [0, 1]); dashed: \
+             the random policy. Each panel has its own y scale, and is titled with the row's goal and meaning, \
+             wrapped to two lines (the table gives every label in full).",
             goalrl_draw::thousands(window),
             goalrl_draw::thousands(steps)
         );
@@ -121,7 +122,7 @@ fn draw_curves(
         let svg = draw::curves_svg(&titled(name, &f.caption), window, steps, trials, panels);
         let facts = format!(
             "Share of steps on which the reward was σ, in windows of {} steps; mean ± sd over {trials} \
-             trials; dashed: the random policy.",
+             trials (the band clipped to [0, 1]); dashed: the random policy.",
             goalrl_draw::thousands(window)
         );
         (svg, facts)
@@ -137,14 +138,20 @@ fn draw_trajectory(
     steps: u64,
     long: bool,
 ) -> (String, String) {
-    let svg = draw::trajectory_svg(&row.sim, points, ends, &format!("{name}: row {}", row.name));
+    let style = draw::TrajectoryStyle { steps: Some(steps) };
+    let svg = draw::trajectory_svg_with(&row.sim, points, ends, &format!("{name}: row {}", row.name), &style);
     let which = if long { "one long run" } else { "trial 1" };
     let facts = format!(
-        "Drawn: {which} of row {}, {} steps ({:.0} s of robot time) in `{}`.",
+        "Drawn: {which} of row {}, {} steps ({:.0} s of robot time) in `{}`. Colour is time, light blue at the \
+         start to dark blue at the end; a path longer than {} arena widths is coloured over its last {} widths \
+         only, the rest faint grey. Circles: the robot to scale at the start (green) and the end (red). Axes in \
+         metres.",
         row.name,
         goalrl_draw::thousands(steps),
         steps as f64 * row.sim.params().dt,
-        row.arena
+        row.arena,
+        draw::RECENT_WIDTHS,
+        draw::RECENT_WIDTHS
     );
     (svg, facts)
 }
@@ -194,7 +201,7 @@ fn draw_opportunity(
          rewarded steps in {trials} trials of {} steps. The maps differ where the pattern can be read \
          but the learner never earned σ there (it did not go there, or not with the goal's wheel \
          speeds and heading), and where σ was earned although the exact pattern cannot be read \
-         (the reward's threshold ρ accepts states near the goal, Equation 4).",
+         (the reward's threshold ρ accepts states near the goal, Equation 4). Axes in metres; blank cells: 0.",
         100.0 * geometric.coverage,
         100.0 * geometric.state_probability,
         goalrl_draw::thousands(received as u64),

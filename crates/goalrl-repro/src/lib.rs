@@ -15,6 +15,8 @@
 //!   ([`agreement`]);
 //! - [`figures`] — what each figure draws, computed from the trials;
 //! - [`prose`] — the experiment files' discussions as templates filled from the results;
+//! - [`replay`] — one trial re-run step by step and recorded (pose, sensors, action, reward)
+//!   for an animated replay;
 //! - [`pipeline`] — all of it as one call: [`reproduce`] the paper, or [`run`] any experiments;
 //! - [`sweep`] — grids and lists of changes to an experiment, run locally, in shards, or as
 //!   batches in other processes (the Python package's Ray backend), with the same results;
@@ -40,6 +42,7 @@ pub mod journal;
 pub mod outputs;
 pub mod pipeline;
 pub mod prose;
+pub mod replay;
 pub mod results;
 pub mod runner;
 pub mod sweep;

@@ -67,7 +67,7 @@ use goalrl_sim::{EpuckParams, RobotState, Simulator, LEFT, RIGHT};
 
 use goalrl::error::{Error, Result};
 use goalrl::goals::opportunity::Grid;
-use goalrl::learn::agent::RandomAgent;
+use goalrl::learn::agent::{Agent, RandomAgent};
 use goalrl::learn::dynaq::{DynaQ, DynaQParams};
 use goalrl::learn::env::{ActionSet, Environment, EpuckEnv};
 use goalrl::learn::goal::GoalKind;
@@ -581,8 +581,25 @@ impl Experiment {
         rec: Recording,
         policy: Policy,
     ) -> Result<TrialRecord> {
+        self.run_row_trial_watched(row, trial, steps, start, rec, policy, |_| {})
+    }
+
+    /// [`Experiment::run_row_trial`], with `watch` called after every step with what the step
+    /// did ([`StepSeen`]): the same trial, step for step (the replay, `crate::replay`, records
+    /// it this way).
+    #[allow(clippy::too_many_arguments)]
+    pub fn run_row_trial_watched<W: FnMut(&StepSeen)>(
+        &self,
+        row: usize,
+        trial: TrialId,
+        steps: u64,
+        start: Option<&RobotState>,
+        rec: Recording,
+        policy: Policy,
+        mut watch: W,
+    ) -> Result<TrialRecord> {
         if policy == Policy::Random {
-            let mut recs = run_walk_trial(&[(self, row)], trial, steps, start)?;
+            let mut recs = run_walk_trial_watched(&[(self, row)], trial, steps, start, watch)?;
             return Ok(recs.remove(0));
         }
         let r = &self.rows[row];
@@ -591,19 +608,14 @@ impl Experiment {
         if let Some(s) = start {
             env.set_robot(*s);
         }
-        let mut agent = DynaQ::new(self.learner_params(), self.space.num_states(), env.num_actions())?;
+        let action = std::cell::Cell::new(0);
+        let dynaq = DynaQ::new(self.learner_params(), self.space.num_states(), env.num_actions())?;
+        let mut agent = Tap {
+            agent: dynaq,
+            action: &action,
+        };
         let mut rng = rng(derive_seed(seed, &[2]));
-        let stride = (steps / TRAJECTORY_POINTS).max(1);
-        let mut trajectory = Vec::new();
-        let grid = Grid::of(r.sim.arena());
-        let mut cells: BTreeMap<u32, u32> = BTreeMap::new();
-        if rec.trajectory {
-            let p = env.robot();
-            trajectory.push([p.x as f32, p.y as f32]);
-        }
-        let mut behaviour = Behaviour::default();
-        let mut last = env.robot().position();
-        let mut rules = RuleCounts::of(&r.reward);
+        let mut seen = Seen::new(self, row, steps, rec, env.robot());
         let res = run_trial(
             &mut env,
             &r.reward,
@@ -612,34 +624,136 @@ impl Experiment {
             self.spec.curve_window,
             &mut rng,
             |t, e: &EpuckEnv, o| {
-                let p = e.robot();
-                if rec.trajectory && (t + 1) % stride == 0 {
-                    trajectory.push([p.x as f32, p.y as f32]);
-                }
-                if rec.rewards && o.success {
-                    if let Some(c) = grid.cell_of(p.x, p.y) {
-                        *cells.entry(c).or_default() += 1;
-                    }
-                }
-                behaviour.observe(p, &mut last);
-                rules.count(e.observation(), o.success);
+                seen.step(t, e, std::slice::from_ref(o));
+                watch(&StepSeen {
+                    t,
+                    robot: e.robot(),
+                    action: action.get(),
+                    outcomes: std::slice::from_ref(o),
+                });
             },
         );
-        Ok(TrialRecord {
-            experiment: self.spec.id.clone(),
+        Ok(seen.record(self, row, trial, Policy::Learner, res, env.robot()))
+    }
+}
+
+/// What one step of a trial did, as [`Experiment::run_row_trial_watched`] shows it.
+#[derive(Debug, Clone, Copy)]
+pub struct StepSeen<'a> {
+    /// The step, 0-based.
+    pub t: u64,
+    /// The robot after the step.
+    pub robot: &'a RobotState,
+    /// The action taken.
+    pub action: usize,
+    /// The reward's outcome of the step: one for a learner's trial; for a walk, one per member
+    /// of the walk, in order.
+    pub outcomes: &'a [Outcome],
+}
+
+/// An agent whose every action is noted in a cell, for a trial's watcher; otherwise the agent
+/// itself (the same calls, the same random numbers).
+struct Tap<'a, A> {
+    agent: A,
+    action: &'a std::cell::Cell<usize>,
+}
+
+impl<A: Agent> Agent for Tap<'_, A> {
+    #[inline]
+    fn act(&mut self, state: u64, t: u64, steps: u64, rng: &mut goalrl::rng::Rng) -> usize {
+        let a = self.agent.act(state, t, steps, rng);
+        self.action.set(a);
+        a
+    }
+
+    #[inline]
+    fn learn(&mut self, state: u64, action: usize, reward: f64, next: u64, rng: &mut goalrl::rng::Rng) {
+        self.agent.learn(state, action, reward, next, rng)
+    }
+
+    fn reset(&mut self) {
+        self.agent.reset()
+    }
+}
+
+/// What a learner's trial records as it goes: the path and the rewarded cells when asked
+/// ([`Recording`]), the behaviour and the compound rules' counts.
+struct Seen<'a> {
+    rec: Recording,
+    steps: u64,
+    stride: u64,
+    trajectory: Vec<[f32; 2]>,
+    grid: Grid,
+    cells: BTreeMap<u32, u32>,
+    behaviour: Behaviour,
+    last: goalrl_sim::Vec2,
+    rules: RuleCounts<'a>,
+}
+
+impl<'a> Seen<'a> {
+    fn new(e: &'a Experiment, row: usize, steps: u64, rec: Recording, robot: &RobotState) -> Self {
+        let r = &e.rows[row];
+        let mut trajectory = Vec::new();
+        if rec.trajectory {
+            trajectory.push([robot.x as f32, robot.y as f32]);
+        }
+        Seen {
+            rec,
+            steps,
+            stride: (steps / TRAJECTORY_POINTS).max(1),
+            trajectory,
+            grid: Grid::of(r.sim.arena()),
+            cells: BTreeMap::new(),
+            behaviour: Behaviour::default(),
+            last: robot.position(),
+            rules: RuleCounts::of(&r.reward),
+        }
+    }
+
+    #[inline]
+    fn step(&mut self, t: u64, e: &EpuckEnv, o: &[Outcome]) {
+        let p = e.robot();
+        let success = o[0].success;
+        if self.rec.trajectory && (t + 1) % self.stride == 0 {
+            self.trajectory.push([p.x as f32, p.y as f32]);
+        }
+        if self.rec.rewards && success {
+            if let Some(c) = self.grid.cell_of(p.x, p.y) {
+                *self.cells.entry(c).or_default() += 1;
+            }
+        }
+        self.behaviour.observe(p, &mut self.last);
+        self.rules.count(e.observation(), success);
+    }
+
+    fn record(
+        self,
+        e: &Experiment,
+        row: usize,
+        trial: TrialId,
+        policy: Policy,
+        res: goalrl::learn::trial::TrialResult,
+        end: &RobotState,
+    ) -> TrialRecord {
+        let r = &e.rows[row];
+        TrialRecord {
+            experiment: e.spec.id.clone(),
             row: r.name.clone(),
             trial,
             policy,
-            behaviour,
-            rule_steps: rules.steps,
+            behaviour: self.behaviour,
+            rule_steps: self.rules.steps,
             fingerprint: r.fingerprint,
-            steps,
+            steps: self.steps,
             metrics: res.metrics,
             curve: res.curve,
-            end: *env.robot(),
-            trajectory: rec.trajectory.then_some(trajectory),
-            reward_cells: rec.rewards.then(|| cells.into_iter().map(|(c, n)| [c, n]).collect()),
-        })
+            end: *end,
+            trajectory: self.rec.trajectory.then_some(self.trajectory),
+            reward_cells: self
+                .rec
+                .rewards
+                .then(|| self.cells.into_iter().map(|(c, n)| [c, n]).collect()),
+        }
     }
 }
 
@@ -694,18 +808,22 @@ pub fn run_walk_trial(
     steps: u64,
     start: Option<&RobotState>,
 ) -> Result<Vec<TrialRecord>> {
+    run_walk_trial_watched(members, trial, steps, start, |_| {})
+}
+
+/// [`run_walk_trial`], with `watch` called after every step with what the step did
+/// ([`StepSeen`], an outcome per member).
+pub fn run_walk_trial_watched<W: FnMut(&StepSeen)>(
+    members: &[(&Experiment, usize)],
+    trial: TrialId,
+    steps: u64,
+    start: Option<&RobotState>,
+    mut watch: W,
+) -> Result<Vec<TrialRecord>> {
     let Some(&(e0, row0)) = members.first() else {
         return Ok(vec![]);
     };
-    let walk = e0.rows[row0].walk;
-    if let Some((e, row)) = members.iter().find(|(e, row)| e.rows[*row].walk != walk) {
-        return Err(Error::invalid(
-            &e.origin,
-            format!("row `{}`", e.rows[*row].name),
-            "has another environment than the walk it was given to share",
-            "report this: the runner groups rows by walk key",
-        ));
-    }
+    one_walk(members)?;
     let r0 = &e0.rows[row0];
     let seed = e0.walk_seed(row0, trial);
     let mut env = EpuckEnv::new(r0.sim.clone(), e0.space.clone(), e0.actions, derive_seed(seed, &[1]))?;
@@ -723,17 +841,28 @@ pub fn run_walk_trial(
         .collect();
     let mut behaviour = Behaviour::default();
     let mut last = env.robot().position();
+    let action = std::cell::Cell::new(0);
+    let mut agent = Tap {
+        agent: RandomAgent::new(e0.actions.len()),
+        action: &action,
+    };
     let results = run_walk(
         &mut env,
         &rewards,
-        &mut RandomAgent::new(e0.actions.len()),
+        &mut agent,
         steps,
         &mut rng,
-        |_, e: &EpuckEnv, outcomes| {
+        |t, e: &EpuckEnv, outcomes| {
             behaviour.observe(e.robot(), &mut last);
             for (k, o) in outcomes.iter().enumerate() {
                 rules[k].count(e.observation(), o.success);
             }
+            watch(&StepSeen {
+                t,
+                robot: e.robot(),
+                action: action.get(),
+                outcomes,
+            });
         },
     );
     Ok(members
@@ -759,6 +888,23 @@ pub fn run_walk_trial(
             }
         })
         .collect())
+}
+
+/// Refuses members (rows of experiments) that do not share one walk key ([`Row::walk`]).
+fn one_walk(members: &[(&Experiment, usize)]) -> Result<()> {
+    let Some(&(e0, row0)) = members.first() else {
+        return Ok(());
+    };
+    let walk = e0.rows[row0].walk;
+    match members.iter().find(|(e, row)| e.rows[*row].walk != walk) {
+        Some((e, row)) => Err(Error::invalid(
+            &e.origin,
+            format!("row `{}`", e.rows[*row].name),
+            "has another environment than the walk it was given to share",
+            "report this: the runner groups rows by walk key",
+        )),
+        None => Ok(()),
+    }
 }
 
 /// At most about this many points are kept of a trajectory.

@@ -15,6 +15,8 @@
 pub mod compare;
 mod raster;
 pub use raster::{fonts, rgb, Error};
+pub mod replay;
+pub use replay::{replay_html, replay_page, replay_svg};
 
 /// The arena with the robot at `robot` (its outline, IR rays and ground sensors, as
 /// [`arena_svg`] draws them) and an optional trail of positions, as RGB pixels ([`rgb`]).

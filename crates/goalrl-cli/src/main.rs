@@ -50,6 +50,9 @@ enum Cmd {
         #[command(flatten)]
         run: cmd::run::RunArgs,
     },
+    /// Re-run one trial of one row of an experiment and write it to watch: an animated SVG
+    /// (.svg), an HTML page with play/pause and a time slider (.html), or the recording (.json).
+    Replay(cmd::replay::ReplayArgs),
     /// Run a sweep file (a grid or list of changes to an experiment): here, as one shard
     /// (--shard K/N, joined by `goalrl sweep merge`), or on a Ray cluster (--backend ray).
     Sweep(cmd::sweep::SweepArgs),
@@ -80,6 +83,7 @@ fn main() {
         Cmd::Sim(args) => cmd::sim::run(args),
         Cmd::Reproduce { run } => cmd::run::reproduce(run),
         Cmd::Run { experiments, run } => cmd::run::run(experiments, run),
+        Cmd::Replay(args) => cmd::replay::run(args),
         Cmd::Sweep(args) => cmd::sweep::run(args),
         Cmd::Goals { cmd } => cmd::goals::run(cmd),
         Cmd::Rules { cmd } => cmd::rules::run(cmd),

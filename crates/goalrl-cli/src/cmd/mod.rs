@@ -4,6 +4,7 @@ pub mod allgoal;
 pub mod arena;
 pub mod bench;
 pub mod goals;
+pub mod replay;
 pub mod rules;
 pub mod run;
 pub mod sim;

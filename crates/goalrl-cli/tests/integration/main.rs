@@ -9,6 +9,7 @@ mod cli;
 mod fuzz;
 mod hardening;
 mod prose;
+mod replay_cli;
 mod reproduce;
 mod rules;
 mod sweep;

@@ -410,6 +410,19 @@ pub fn row_index(e: &Experiment, name: &str) -> Result<usize> {
     ))
 }
 
+/// The rows of `e` that a `[[figure]]` draws (a trajectory, an opportunity map or a row's
+/// curve), each once, in the order the figures first name them: the rows a report shows a
+/// replay of.
+pub fn figure_rows(e: &Experiment) -> Vec<usize> {
+    let mut rows: Vec<usize> = Vec::new();
+    for r in e.spec.figures.iter().filter_map(|f| e.row_index(&f.row)) {
+        if !rows.contains(&r) {
+            rows.push(r);
+        }
+    }
+    rows
+}
+
 /// Records the trial of row `row` (a name, see [`row_index`]) that `opts` names, at the budget
 /// `budget` (the run's, so that the trial is the run's): see the module docs.
 pub fn record(e: &Experiment, row: &str, budget: &BudgetOverrides, opts: &ReplayOptions) -> Result<Recording> {
@@ -691,12 +704,20 @@ mod tests {
     }
 
     #[test]
+    fn the_rows_with_figures_are_listed_once_in_figure_order() {
+        let e = Experiment::load("table1-maintenance").unwrap();
+        let names: Vec<&str> = figure_rows(&e).iter().map(|&r| e.rows[r].name.as_str()).collect();
+        assert_eq!(names, ["G1", "G3", "G12", "G5", "G8"]);
+        assert!(figure_rows(&mini()).is_empty());
+    }
+
+    #[test]
     fn a_bad_row_or_trial_is_refused_with_the_fix() {
         let e = mini();
         let b = BudgetOverrides::default();
         let err = record(&e, "G4", &b, &ReplayOptions::default()).unwrap_err().to_string();
         assert!(
-            err.contains("row = G4") && err.contains("did you mean `G1`?") || err.contains("did you mean `G3`?"),
+            err.starts_with("row = G4: experiment `mini` has no such row (did you mean `G"),
             "{err}"
         );
         assert!(err.contains("`G1` or `G3`"), "{err}");

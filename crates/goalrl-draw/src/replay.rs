@@ -22,8 +22,8 @@
 //!   whatever the sampling), with a cursor at the current frame.
 //! - **Small.** Positions and angles go as pixels and degrees with one decimal, each sensor as
 //!   one digit (its distance in ninths of the ray), rewards as an index into their few
-//!   distinct values: about 40 bytes a frame, ~100 kB for the default 2,000 frames with the
-//!   drawing. The animated SVG encodes colours and rays only where they change (SMIL
+//!   distinct values: 40–60 bytes a frame, 105–145 kB for the default (at most 2,000) frames
+//!   of a 25,000-step trial with the drawing. The animated SVG encodes colours and rays only where they change (SMIL
 //!   `keyTimes`), the pose at every frame.
 //! - **Time.** [`FPS`] frames a second (×1, faster with the speed menu); the SVG loops at the
 //!   same rate. Output is a pure function of the recording: the same bytes every time.

@@ -21,11 +21,12 @@
 //!   was σ. About 110 bytes in memory; the drawings quantise further.
 //! - **How many frames.** At most [`DEFAULT_FRAMES`] (2,000) by default: every `k`-th step with
 //!   `k = ⌈steps / 2,000⌉` (13 for the paper's 25,000-step trials). That is a minute of
-//!   animation at 30 frames a second, and an HTML replay of about 100 kB, small enough to embed
-//!   one per figure of a report (~15 for the reproduction). The robot moves at most about 1 cm
-//!   a step, so a frame every 13 steps is at most ~13 cm apart: smooth in the 5 m arena, jumpy
-//!   in the 25 cm one, where [`Keep::last`] (the last `N` steps, every step) shows the learned
-//!   behaviour at full resolution instead. [`Keep::every`] sets `k` directly; nothing keeps
+//!   animation at 30 frames a second, and an HTML replay of 105–145 kB (an animated SVG of
+//!   110–230 kB, the JSON ~0.5 MB), small enough to embed one per figure-bearing row of a
+//!   report (eleven in the reproduction). The robot drives at most π rad/s × 2 cm = 6.3 cm/s,
+//!   4 mm a step, so frames 13 steps apart are at most ~5 cm apart: smooth in the 5 m arena,
+//!   jumpy in the 25 cm one, where [`Keep::last`] (the last `N` steps, every step) shows the
+//!   learned behaviour at full resolution instead. [`Keep::every`] sets `k` directly; nothing keeps
 //!   more than [`MAX_FRAMES`].
 //! - **No reward lost to sampling.** Each frame also holds the share of steps rewarded σ since
 //!   the previous frame ([`Frame::share`]), so a reward strip drawn from the frames shows every

@@ -25,10 +25,13 @@ pub mod compare;
 mod curves;
 mod legend;
 mod raster;
+pub mod replay;
 mod scene;
 mod spatial;
 mod sweep;
 mod text;
+
+pub use replay::{replay_html, replay_page, replay_svg};
 
 pub use curves::{curves_svg, CurvePanel, BAND_LEGEND, MAX_CURVE_PANELS};
 pub use raster::{fonts, png_scaled, rgb, Error, PRINT_SCALE};

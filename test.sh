@@ -2,7 +2,8 @@
 # All the tests: the Rust workspace's (cargo test --release over the default members: the
 # simulator, the library, the drawings, the command line), then the Python package's: build its
 # wheel with maturin on the same release build, install it into a virtual environment under
-# target/, and run pytest; then the sweeps' Ray backend against a real Ray cluster started on
+# target/, and run pytest; then the replays in headless Chromium (.ci/browser-test: skipped, and
+# said so, without one); then the sweeps' Ray backend against a real Ray cluster started on
 # loopback for the purpose and stopped whatever happens (.ci/with-ray-cluster). Needs a Rust
 # toolchain and Python 3.9 or newer (python3, or $PYTHON); the Python packages (Ray among them)
 # come from PyPI into target/venv, at the versions pinned in crates/goalrl-py/constraints.txt
@@ -21,7 +22,7 @@ mkdir -p target
 python=${PYTHON:-python3}
 venv=target/venv
 constraints=crates/goalrl-py/constraints.txt
-packages=(maturin gymnasium numpy pytest pandas mypy)
+packages=(maturin gymnasium numpy pytest pandas mypy playwright)
 if [ "${GOALRL_SKIP_RAY:-0}" != 1 ]; then packages+=(ray); fi
 pip_install() { "$venv/bin/python" -m pip install --quiet --disable-pip-version-check "$@"; }
 # The Python packages download and install while cargo compiles and runs the Rust tests.
@@ -52,6 +53,9 @@ rm -rf target/wheels
 # The experiment test compares goalrl.run with this binary's results.json (built by cargo test).
 export GOALRL_CLI="$PWD/target/release/goalrl"
 "$venv/bin/python" -m pytest -q -m "not ray" crates/goalrl-py/tests
+# The replays (goalrl replay's page and animated SVG, and a report's replays) in a real headless
+# Chromium, Debian's, when one is installed; says so plainly when not (.ci/run installs it).
+.ci/browser-test
 
 if [ "${GOALRL_SKIP_RAY:-0}" != 1 ]; then
   # A local head node with 2 CPUs on 127.0.0.1; the tests run sweeps on it through Python and the

@@ -13,6 +13,7 @@
 //! - [`figures`] — the figures drawn from the run's figure data, as SVG and PNG, with the facts
 //!   of this run their captions carry;
 //! - [`allgoal`] — the Section 6.2 comparison's report, results and charts;
+//! - [`replays`] — the HTML report's replays of one recorded trial per figure-bearing row;
 //! - [`files`] — atomic writes (a temporary, then a rename; never through a link);
 //! - [`machine`] — the date and the machine, for the report's run details.
 //!
@@ -26,6 +27,7 @@ pub mod figures;
 pub mod files;
 pub mod machine;
 pub mod outdir;
+pub mod replays;
 pub mod report;
 pub mod run;
 pub mod verdict;

@@ -57,6 +57,8 @@ pub struct Extra<'a> {
     pub run: Option<&'a RunDetails>,
     /// Per figure (by its `svg` path), this run's facts for its caption.
     pub facts: &'a BTreeMap<String, String>,
+    /// Per experiment id, the replays `report.html` shows ([`crate::replays`]).
+    pub replays: &'a BTreeMap<String, Vec<crate::replays::Replay>>,
 }
 
 /// The definitions of the metrics and the rewards, as `(term, definition)`: the paper's Section 3,
@@ -1240,6 +1242,16 @@ fn html_experiment(
             h(&e.id),
             h(&f.id),
             inline(&figure_caption(e, f, extra)),
+        );
+    }
+    for r in extra.replays.get(&e.id).into_iter().flatten() {
+        let _ = writeln!(
+            s,
+            "<h3>Replay: row {}, {}</h3>\n<p>The robot's pose over the trial, its sensors lit by what they sense and \
+             each step's reward as colour (press play, or drag the slider).</p>\n{}",
+            h(&r.row),
+            h(&r.label),
+            r.html
         );
     }
 }

@@ -118,7 +118,7 @@ pub fn run_into(
     };
     progress.finish();
     let details = |stats: &RunStats| run_details(exps, opts, stats, t0.elapsed().as_secs_f64());
-    write_outputs(&dir, exps, &output, t0, details)?;
+    write_outputs(&dir, exps, &opts.budget, &output, t0, details)?;
     Ok(Finished {
         output,
         wall_seconds: t0.elapsed().as_secs_f64(),
@@ -126,12 +126,13 @@ pub fn run_into(
 }
 
 /// Writes a run's outputs into the locked folder `dir`: `results.json`, the tables, a sweep's
-/// tables and charts, the figures (SVG and PNG), `report.md`, `report.html` and
-/// `timing.json`. `details` gives the report's run details once the figures are drawn (so that
+/// tables and charts, the figures (SVG and PNG), `report.md`, `report.html` (with a replay of
+/// each figure-bearing row, recorded at `budget`) and `timing.json`. `details` gives the report's run details once the figures are drawn (so that
 /// their wall time is the whole call's, `t0` its start).
 pub fn write_outputs(
     dir: &OutDir,
     exps: &[Experiment],
+    budget: &BudgetOverrides,
     output: &RunOutput,
     t0: Instant,
     details: impl FnOnce(&RunStats) -> RunDetails,
@@ -155,7 +156,12 @@ pub fn write_outputs(
     let drawn = write_figures(dir, exps, figures)?;
     let t_fig = stats.figure_seconds + t1.elapsed().as_secs_f64();
     let details = details(stats);
-    write_reports(dir, results, drawn, sweep_svgs, &details)?;
+    let replays = if figures.is_empty() {
+        BTreeMap::new()
+    } else {
+        crate::replays::replays(exps, results, budget)?
+    };
+    write_reports(dir, results, drawn, sweep_svgs, &replays, &details)?;
     write_timing(dir, stats, t_fig, t0.elapsed().as_secs_f64())
 }
 
@@ -231,6 +237,7 @@ fn write_reports(
     results: &Results,
     drawn: Vec<Drawn>,
     sweep_svgs: Vec<(String, String)>,
+    replays: &BTreeMap<String, Vec<crate::replays::Replay>>,
     details: &RunDetails,
 ) -> Result<()> {
     let facts: BTreeMap<String, String> = drawn.iter().map(|d| (d.file.svg.clone(), d.facts.clone())).collect();
@@ -242,6 +249,7 @@ fn write_reports(
     let extra = report::Extra {
         run: Some(details),
         facts: &facts,
+        replays,
     };
     write_atomic(&dir.path("report.md")?, report::markdown(results, &extra).as_bytes())?;
     write_atomic(

@@ -104,3 +104,21 @@ def test_the_animated_svg_draws_another_picture_later(browser: Browser, outputs:
         shots.append(page.screenshot())
     assert shots[0] != shots[1]
     assert problems == []
+
+
+def test_the_reports_replays_play_one_at_a_time_on_one_page(browser: Browser, tmp_path: Path) -> None:
+    # Table 5's quick run draws three rows (fig7, fig8a, fig8b): three replays in one report.
+    cli = os.environ.get("GOALRL_CLI", "target/release/goalrl")
+    out = tmp_path / "t5"
+    subprocess.run([cli, "run", "table5-compound", "--quick", "--out", str(out)], check=True, capture_output=True)
+    page, problems = open_page(browser, out / "report.html")
+    sliders = page.locator("input[type=range][id$='-slider']")
+    assert sliders.count() >= 2, "one replay per figure-bearing row"
+    ids = [sliders.nth(i).get_attribute("id") for i in range(sliders.count())]
+    assert len(set(ids)) == len(ids), f"ids are unique on the page: {ids}"
+    first, second = ids[0][: -len("-slider")], ids[1][: -len("-slider")]
+    page.click(f"#{first}-play")
+    page.wait_for_function(f"+document.getElementById('{first}-slider').value >= 10", timeout=10_000)
+    page.click(f"#{first}-play")
+    assert page.locator(f"#{second}-slider").input_value() == "0", "playing one replay leaves the others"
+    assert problems == []

@@ -17,9 +17,14 @@ pub use goalrl_sim::input::closest;
 /// The parameters the libraries name that are this command line's flags (`steps` is
 /// `--steps`); other names in their errors (a worker's `jobs`, a merge's `shards`) are not flags
 /// and read as the library wrote them.
-const FLAGS: [&str; 10] = [
+const FLAGS: [&str; 15] = [
     "out",
     "force",
+    "row",
+    "trial",
+    "last",
+    "every",
+    "frames",
     "steps",
     "trials",
     "threads",

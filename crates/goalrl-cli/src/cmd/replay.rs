@@ -93,23 +93,6 @@ fn trial(text: &str) -> Result<TrialId> {
     }
 }
 
-/// A library error with its parameters worded as this command's flags (`--row G9`).
-fn worded(e: goalrl::Error) -> anyhow::Error {
-    const FLAGS: [&str; 7] = ["row", "trial", "trials", "steps", "last", "every", "frames"];
-    anyhow!(e.worded(|name, value| {
-        let head = if FLAGS.contains(&name) {
-            format!("--{name}")
-        } else {
-            name.to_string()
-        };
-        match value {
-            Some(v) if FLAGS.contains(&name) => format!("{head} {v}"),
-            Some(v) => format!("{head} = {v}"),
-            None => head,
-        }
-    }))
-}
-
 /// Runs `goalrl replay`.
 pub fn run(args: ReplayArgs) -> Result<()> {
     let format = Format::of(&args.out)?;
@@ -130,7 +113,7 @@ pub fn run(args: ReplayArgs) -> Result<()> {
     budget.trials = args.trials.or(budget.trials);
     budget.steps = args.steps.or(budget.steps);
     let e = Experiment::load(&args.experiment)?;
-    let rec = replay::record(&e, &args.row, &budget, &opts).map_err(worded)?;
+    let rec = replay::record(&e, &args.row, &budget, &opts)?;
     if let Some(path) = &args.check {
         check(&rec, path)?;
     }
@@ -198,10 +181,9 @@ mod tests {
     #[test]
     fn a_bad_row_is_refused_with_the_closest_and_every_row() {
         let e = Experiment::load("table1-maintenance").unwrap();
-        let err = replay::record(&e, "G99", &BudgetOverrides::QUICK, &ReplayOptions::default())
-            .map_err(worded)
-            .unwrap_err()
-            .to_string();
+        let err = replay::record(&e, "G99", &BudgetOverrides::QUICK, &ReplayOptions::default()).unwrap_err();
+        // As the command line prints it (main: `util::worded`).
+        let err = crate::util::worded(&anyhow::Error::from(err));
         assert!(
             err.starts_with("--row G99: experiment `table1-maintenance` has no such row (did you mean `G9`?)"),
             "{err}"

@@ -25,7 +25,7 @@ use std::collections::BTreeMap;
 use std::fmt::Write;
 
 use goalrl_repro::agreement::{matches, Agreement, Welch, ALPHA, READING, REL_TOLERANCE, SPREADS};
-use goalrl_repro::experiment::{FigureKind, Spread};
+use goalrl_repro::experiment::FigureKind;
 use goalrl_repro::outputs::FigureFile;
 use goalrl_repro::prose::{self, num, spread_label};
 use goalrl_repro::results::{ExperimentResult, Results, RowResult};
@@ -99,10 +99,7 @@ pub const DEFINITIONS: [(&str, &str); 12] = [
 /// Ours as `mean ± spread`, the spread of the paper's kind.
 fn ours(e: &ExperimentResult, g: &RowResult, m: &str) -> String {
     let s = &g.metrics[m];
-    let spread = match e.spread {
-        Spread::Sd => s.sd,
-        Spread::Ci95 => s.ci95,
-    };
+    let spread = prose::spread_of(s, e.spread);
     format!("{} ± {}", num(s.mean), num(spread))
 }
 
@@ -165,10 +162,7 @@ fn ratios(a: &Agreement) -> String {
 pub fn notable(e: &ExperimentResult, g: &RowResult, m: &str) -> Option<String> {
     let p = g.paper.get(m)?;
     let s = &g.metrics[m];
-    let ours_spread = match e.spread {
-        Spread::Sd => s.sd,
-        Spread::Ci95 => s.ci95,
-    };
+    let ours_spread = prose::spread_of(s, e.spread);
     if goalrl_repro::agreement::notable(p.mean, p.spread, s.mean, ours_spread) {
         let how = if p.mean.abs() > 1e-9 {
             format!("{:.2}× the paper's", s.mean / p.mean)
@@ -485,10 +479,7 @@ fn paper_cell(g: &RowResult, m: &str) -> String {
 /// spread and the ratio ours/paper below.
 fn ours_cell(e: &ExperimentResult, g: &RowResult, m: &str) -> String {
     let s = &g.metrics[m];
-    let spread = match e.spread {
-        Spread::Sd => s.sd,
-        Spread::Ci95 => s.ci95,
-    };
+    let spread = prose::spread_of(s, e.spread);
     match g.paper.get(m) {
         Some(p) => {
             let mark = if matches(p.mean, p.spread, s.mean) {

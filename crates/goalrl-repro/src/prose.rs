@@ -47,6 +47,14 @@ pub fn spread_label(s: Spread) -> &'static str {
     }
 }
 
+/// The spread of `s` of the kind `k` (the experiment's: what its tables and prose show).
+pub fn spread_of(s: &goalrl::learn::metrics::Summary, k: Spread) -> f64 {
+    match k {
+        Spread::Sd => s.sd,
+        Spread::Ci95 => s.ci95,
+    }
+}
+
 /// What a placeholder asks for.
 #[derive(Debug, Clone, PartialEq)]
 enum Field {
@@ -200,10 +208,7 @@ fn value(f: &Field, e: &ExperimentResult) -> String {
     let missing = || format!("(no {m} for {g})");
     match part.as_str() {
         "" => row.metrics.get(m).map_or_else(missing, |s| {
-            let spread = match e.spread {
-                Spread::Sd => s.sd,
-                Spread::Ci95 => s.ci95,
-            };
+            let spread = spread_of(s, e.spread);
             format!("{} ± {} ({})", num(s.mean), num(spread), spread_label(e.spread))
         }),
         "mean" => row.metrics.get(m).map_or_else(missing, |s| num(s.mean)),

@@ -53,20 +53,14 @@ pub struct Reward {
 
 /// A state space given as a preset name or as a dict of a `StateSpace` (`name`, `attributes`).
 pub fn space_from(obj: &Bound<'_, PyAny>) -> PyResult<StateSpace> {
-    let s: StateSpace = preset_or("space", obj, StateSpace::preset)?;
-    if s.attributes.is_empty() {
-        return Err(config("space: has no attributes; fix: give at least one attribute"));
-    }
-    for (i, a) in s.attributes.iter().enumerate() {
-        if let goalrl::learn::space::Binning::Uniform { min, max, bins } = a.binning {
-            if !(min.is_finite() && max.is_finite() && max > min && bins > 0) {
-                return Err(config(format!(
-                    "space: attribute {i} (`{}`) has bins ({min}, {max}, {bins}); fix: give finite min < max and at least one bin",
-                    a.name
-                )));
-            }
-        }
-    }
+    // A path object is a space file, as its text is.
+    let obj = match obj.hasattr("__fspath__")? {
+        true => &obj.call_method0("__fspath__")?,
+        false => obj,
+    };
+    let s: StateSpace = preset_or("space", obj, StateSpace::load)?;
+    // The checks of a space file (names observed, bins, size), worded as for a file.
+    s.validate("space").py()?;
     Ok(s)
 }
 

@@ -16,12 +16,11 @@
 use crate::learn::env::ActionSet;
 pub use crate::learn::goal::CATALOGS;
 pub use crate::learn::reward::compound::RULES;
-use crate::learn::space::StateSpace;
 use crate::names::keys;
 pub use crate::names::{one_of_names, Kind, Named};
 
-/// The state spaces (`learn::space::SPACES`, where their loader reads them).
-pub const SPACES: [Named<StateSpace>; 3] = crate::learn::space::SPACES;
+/// The state spaces' files (`learn::space::SPACES`, where their loader reads them).
+pub const SPACES: [(&str, &str); 3] = crate::learn::space::SPACES;
 
 /// The action sets (`learn::env::ACTION_SETS`).
 pub const ACTION_SETS: [Named<ActionSet>; 2] = crate::learn::env::ACTION_SETS;
@@ -42,10 +41,11 @@ pub fn is(kind: Kind, name: &str) -> bool {
     names(kind).contains(&name)
 }
 
-/// The TOML text of a built-in catalog or rule set, with the origin its errors name
+/// The TOML text of a built-in space, catalog or rule set, with the origin its errors name
 /// (`built-in catalog paper-table1`).
 pub fn text(kind: Kind, name: &str) -> Option<(&'static str, String)> {
     match kind {
+        Kind::Space => crate::names::text(&SPACES, kind, name),
         Kind::Catalog => crate::names::text(&CATALOGS, kind, name),
         Kind::Rules => crate::names::text(&RULES, kind, name),
         _ => None,
@@ -69,10 +69,17 @@ mod tests {
 
     #[test]
     fn every_built_in_loads() {
-        for (name, make) in SPACES {
-            assert_eq!(make().name, name);
-            assert_eq!(StateSpace::preset(name).unwrap(), make());
+        use crate::learn::space::StateSpace;
+        for (name, text) in SPACES {
+            let s = StateSpace::preset(name).unwrap();
+            assert_eq!(s.name, name);
+            // The file writes back to an equal space.
+            assert_eq!(StateSpace::from_toml(&s.to_toml(), name).unwrap(), s);
+            assert!(text.contains(&format!("name = \"{name}\"")));
         }
+        assert_eq!(StateSpace::section4(), StateSpace::preset("section4").unwrap());
+        assert_eq!(StateSpace::section4_lr(), StateSpace::preset("section4-lr").unwrap());
+        assert_eq!(StateSpace::section5(), StateSpace::preset("section5").unwrap());
         for (name, make) in ACTION_SETS {
             assert_eq!(ActionSet::preset(name).unwrap(), make());
         }
@@ -100,7 +107,9 @@ mod tests {
             misspelt(Kind::Rules, "my-rules.toml").is_none(),
             "far from every built-in: a file"
         );
-        let e = StateSpace::preset("section44").unwrap_err().to_string();
+        let e = crate::learn::space::StateSpace::preset("section44")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("(did you mean `section4`?)"), "{e}");
         let e = crate::learn::goal::Catalog::load("paper-tabel4")
             .unwrap_err()
@@ -112,6 +121,7 @@ mod tests {
     fn fixes_list_every_name() {
         assert_eq!(one_of(Kind::Space), "`section4`, `section4-lr` or `section5`");
         assert_eq!(one_of(Kind::ActionSet), "`section4` or `section5`");
-        assert!(text(Kind::Catalog, "paper-table1").is_some() && text(Kind::Space, "section4").is_none());
+        assert!(text(Kind::Catalog, "paper-table1").is_some() && text(Kind::ActionSet, "section4").is_none());
+        assert!(text(Kind::Space, "section4").is_some());
     }
 }

@@ -49,19 +49,22 @@ pub fn keys<T>(table: &[(&'static str, T)]) -> Vec<&'static str> {
 pub fn make<T>(table: &[Named<T>], kind: Kind, field: &str, name: &str, alternative: &str) -> Result<T> {
     match table.iter().find(|(n, _)| *n == name) {
         Some((_, make)) => Ok(make()),
-        None => {
-            let names = keys(table);
-            let guess = goalrl_sim::input::closest(name, &names)
-                .map(|c| format!(" (did you mean `{c}`?)"))
-                .unwrap_or_default();
-            Err(Error::invalid(
-                kind.noun(),
-                field,
-                format!("`{name}` is not a known {}{guess}", kind.noun()),
-                format!("use {}{alternative}", one_of_names(&names)),
-            ))
-        }
+        None => Err(unknown(table, kind, field, name, alternative)),
     }
+}
+
+/// The error for `name`, which is none of `table`'s built-ins: the closest one and the list.
+pub fn unknown<T>(table: &[(&'static str, T)], kind: Kind, field: &str, name: &str, alternative: &str) -> Error {
+    let names = keys(table);
+    let guess = goalrl_sim::input::closest(name, &names)
+        .map(|c| format!(" (did you mean `{c}`?)"))
+        .unwrap_or_default();
+    Error::invalid(
+        kind.noun(),
+        field,
+        format!("`{name}` is not a known {}{guess}", kind.noun()),
+        format!("use {}{alternative}", one_of_names(&names)),
+    )
 }
 
 /// The TOML text of the built-in of `table` (catalogs, rule sets) named `name`, with the origin

@@ -10,7 +10,7 @@
 //! title = "Maintenance goals in the 5 m arena"
 //! paper = "Table 1"
 //! arena = "open-5m"            # preset or arena file (relative to this file)
-//! space = "section4"           # default
+//! space = "section4"           # default; a space file, or { name = …, attributes = [...] }
 //! actions = "section4"         # default
 //! goals = "paper-table1"       # built-in catalog or catalog file
 //! reward = "maintenance"       # maintenance | approach | avoidance | achievement
@@ -74,7 +74,7 @@ use goalrl::learn::goal::GoalKind;
 use goalrl::learn::metrics::Metrics;
 use goalrl::learn::reward::compound::Compound;
 use goalrl::learn::reward::{AvoidanceMode, GoalType, Outcome, Primitive, RewardFunction, RewardParams, StateMemo};
-use goalrl::learn::space::StateSpace;
+use goalrl::learn::space::{SpaceRef, StateSpace};
 use goalrl::learn::trial::{run_trial, run_walk};
 use goalrl::rng::{derive_seed, hash_str, rng};
 
@@ -87,7 +87,7 @@ use goalrl::rng::{derive_seed, hash_str, rng};
 /// within about 10 s on two cores.
 pub const REPRODUCTION_VARIANTS: [&str; 2] = ["table2-approach", "table3-avoidance"];
 
-fn default_space() -> String {
+fn default_actions() -> String {
     "section4".into()
 }
 fn default_trials() -> u32 {
@@ -270,11 +270,13 @@ pub struct ExperimentSpec {
     /// A preset (`goalrl arena list`) or an arena file relative to this file (required unless every row names one).
     #[serde(default)]
     pub arena: Option<String>,
-    /// The state space: `section4` (default) or `section5`.
-    #[serde(default = "default_space")]
-    pub space: String,
+    /// The state space: a built-in (`section4`, the default; `section4-lr`; `section5`), a space
+    /// file relative to this file, or a table written in place (`goalrl::learn::space::SpaceRef`;
+    /// docs/DEFINITIONS.md, "State spaces").
+    #[serde(default)]
+    pub space: SpaceRef,
     /// The action set: `section4` (default) or `section5`.
-    #[serde(default = "default_space")]
+    #[serde(default = "default_actions")]
     pub actions: String,
     /// A goal catalog: a built-in name (`goalrl goals list`) or a file relative to this file (required unless rows are given).
     #[serde(default)]

@@ -54,7 +54,7 @@ use goalrl::rng::hash_str;
 pub(crate) fn compile(spec: ExperimentSpec, origin: &str, base: Option<&Path>) -> Result<Experiment> {
     header(&spec, origin)?;
     metrics(&spec, origin)?;
-    let (space, actions) = spaces(&spec, origin)?;
+    let (space, actions) = spaces(&spec, origin, base)?;
     parameters(&spec, origin, &space)?;
     let catalog = catalog(&spec, origin, base, &space)?;
     let row_specs = row_specs(&spec, origin, catalog.as_ref())?;
@@ -142,15 +142,32 @@ fn metrics(spec: &ExperimentSpec, origin: &str) -> Result<()> {
     Ok(())
 }
 
-/// `space` and `actions`: presets.
-fn spaces(spec: &ExperimentSpec, origin: &str) -> Result<(StateSpace, ActionSet)> {
-    let space = StateSpace::preset(&spec.space).map_err(|_| {
-        Error::invalid(
-            origin,
-            "space",
-            format!("`{}` is not a known state space", spec.space),
-            format!("use {}", one_of(Kind::Space)),
-        )
+/// `space` (a built-in, a space file relative to the experiment, or written in place) and
+/// `actions` (a preset).
+fn spaces(spec: &ExperimentSpec, origin: &str, base: Option<&Path>) -> Result<(StateSpace, ActionSet)> {
+    let space = spec.space.resolve(base).map_err(|e| {
+        let fix = format!(
+            "use {}, a space file or a `space = {{ name, attributes }}` table",
+            one_of(Kind::Space)
+        );
+        match e {
+            // A built-in misspelt, or a file that is not there: the experiment's own field.
+            Error::Misspelt { .. } | Error::Io { .. } => Error::invalid(
+                origin,
+                "space",
+                format!(
+                    "{} is neither a built-in state space nor a readable space file ({e})",
+                    spec.space.describe()
+                ),
+                fix,
+            ),
+            e => e.within(
+                origin,
+                "space",
+                &format!("the state space {}", spec.space.describe()),
+                &fix,
+            ),
+        }
     })?;
     let actions = ActionSet::preset(&spec.actions).map_err(|_| {
         Error::invalid(
@@ -339,6 +356,7 @@ fn rows(
             row: &name,
             arena: &arena_name,
             arena_spec: &arena_spec,
+            space,
             reward: RewardKey::of(&reward),
         });
         let walk = key_hash(&WalkKey {
@@ -592,6 +610,8 @@ struct RowKey<'a> {
     arena: &'a str,
     /// The arena's geometry and start pose, as its file (or preset) gives them.
     arena_spec: &'a goalrl_sim::ArenaSpec,
+    /// The state space as compiled: a space file's content, not only its name.
+    space: &'a StateSpace,
     reward: RewardKey<'a>,
 }
 

@@ -38,7 +38,7 @@ use crate::goals::opportunity::geometric_map;
 use crate::goals::sart::{Sart, SartParams};
 use crate::learn::env::{ActionSet, Environment, EpuckEnv};
 use crate::learn::goal::{Catalog, Goal, GoalKind, SpaceRef};
-use crate::learn::space::{Binning, StateSpace};
+use crate::learn::space::StateSpace;
 use crate::rng::{below, rng};
 
 /// The most clusters one clustering of [`generate`] may make.
@@ -124,14 +124,7 @@ pub fn gather(env: &mut EpuckEnv, steps: u64, seed: u64) -> Experience {
 
 /// The range of each attribute of `space`.
 fn ranges(space: &StateSpace) -> Vec<(f64, f64)> {
-    space
-        .attributes
-        .iter()
-        .map(|a| match a.binning {
-            Binning::Uniform { min, max, .. } => (min, max),
-            Binning::Binary => (0.0, 1.0),
-        })
-        .collect()
+    space.attributes.iter().map(|a| a.binning.range()).collect()
 }
 
 /// Snaps a centre to valid values: binary attributes to the nearest of 0/1 (states) or

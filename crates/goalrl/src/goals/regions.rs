@@ -169,19 +169,11 @@ impl Region {
     }
 }
 
-/// An attribute's span: its range, or 0 to 1 for a binary one.
-fn span(b: Binning) -> (f64, f64) {
-    match b {
-        Binning::Uniform { min, max, .. } => (min, max),
-        Binning::Binary => (0.0, 1.0),
-    }
-}
-
 /// Finds the regions of the experienced `states` (flat, `space.len()` values a row).
 pub fn find(states: &[f64], space: &StateSpace, p: &RegionParams) -> Result<Vec<Region>> {
     p.validate("regions", space)?;
     let attrs = p.attribute_indices(space, "regions")?;
-    let ranges: Vec<(f64, f64)> = attrs.iter().map(|&i| span(space.attributes[i].binning)).collect();
+    let ranges: Vec<(f64, f64)> = attrs.iter().map(|&i| space.attributes[i].binning.range()).collect();
     let total = states.chunks_exact(space.len()).len() as u64;
     // Steps 2–4 of the module docs.
     let sart = cluster(states, space.len(), &attrs, &ranges, p)?;
@@ -328,7 +320,8 @@ fn cluster_condition(m: &Members, j: usize, space: &StateSpace, attrs: &[usize],
                     fixed.push((i, 0.0));
                 }
             }
-            Binning::Uniform { min, max, .. } => {
+            ref b => {
+                let (min, max) = b.range();
                 let (a, b) = ((m.lo[j][q] * 10.0).floor() / 10.0, (m.hi[j][q] * 10.0).ceil() / 10.0);
                 let (a, b) = (a.max(min), b.min(max));
                 if b - a < 0.9 * (max - min) {

@@ -92,25 +92,9 @@ impl Goal {
     }
 }
 
-/// The space of a catalog: a preset name, or inline.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(untagged)]
-pub enum SpaceRef {
-    /// A built-in space by name.
-    Preset(String),
-    /// A space written in the catalog.
-    Inline(StateSpace),
-}
-
-impl SpaceRef {
-    /// The state space meant.
-    pub fn resolve(&self) -> Result<StateSpace> {
-        match self {
-            SpaceRef::Preset(n) => StateSpace::preset(n),
-            SpaceRef::Inline(s) => Ok(s.clone()),
-        }
-    }
-}
+/// The space of a catalog: a built-in name, a space file (relative to the catalog), or inline
+/// ([`crate::learn::space::SpaceRef`]).
+pub use crate::learn::space::SpaceRef;
 
 /// A set of goals in one state space.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -134,12 +118,27 @@ pub struct Catalog {
 }
 
 impl Catalog {
-    /// Parses and validates catalog text; `origin` names the file in errors.
+    /// Parses and validates catalog text; `origin` names the file in errors. A space file it
+    /// names is read (relative to `origin`'s folder) and kept in the catalog, inline.
     pub fn from_toml(text: &str, origin: &str) -> Result<Self> {
-        let c: Catalog = toml::from_str(text).map_err(|e| Error::Parse {
+        let mut c: Catalog = toml::from_str(text).map_err(|e| Error::Parse {
             origin: origin.to_string(),
             message: goalrl_sim::input::toml_message(origin, text, &e),
         })?;
+        if let SpaceRef::Preset(name) = &c.space {
+            if !crate::names::keys(&crate::learn::space::SPACES).contains(&name.as_str()) {
+                let base = Path::new(origin).parent();
+                let space = c.space.resolve(base).map_err(|e| {
+                    e.within(
+                        origin,
+                        "space",
+                        &format!("cannot load `{name}`"),
+                        "name a built-in space or a space file",
+                    )
+                })?;
+                c.space = SpaceRef::Inline(space);
+            }
+        }
         c.validate(origin)?;
         Ok(c)
     }
@@ -159,18 +158,17 @@ impl Catalog {
 
     /// Checks ids, lengths and values against the space.
     pub fn validate(&self, origin: &str) -> Result<()> {
-        let space = self.space.resolve().map_err(|_| {
+        let space = self.space.resolve(None).map_err(|_| {
             Error::invalid(
                 origin,
                 "space",
-                format!("{:?} is not a known state space", self.space),
+                format!("{} is not a known state space", self.space.describe()),
                 format!(
-                    "use {} or an inline [space] table",
+                    "use {}, a space file or an inline [space] table",
                     names::one_of_names(&keys(&crate::learn::space::SPACES))
                 ),
             )
         })?;
-        space.validate(origin)?;
         check_catalog_file(self, origin)?;
         let mut ids = std::collections::BTreeSet::new();
         for (i, g) in self.goals.iter().enumerate() {
@@ -197,7 +195,7 @@ impl Catalog {
 
     /// The resolved state space.
     pub fn state_space(&self) -> StateSpace {
-        self.space.resolve().expect("validated at load")
+        self.space.resolve(None).expect("validated at load")
     }
 
     /// The goal with id `id`.

@@ -195,7 +195,7 @@ impl View {
     /// with its binning in `space`.
     pub fn new(on: RewardOn, space: &StateSpace) -> Self {
         View {
-            bins: (on == RewardOn::LearningState).then(|| space.attributes.iter().map(|a| a.binning).collect()),
+            bins: (on == RewardOn::LearningState).then(|| space.attributes.iter().map(|a| a.binning.clone()).collect()),
         }
     }
 

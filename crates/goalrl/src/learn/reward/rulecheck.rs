@@ -91,13 +91,11 @@ enum Dom {
     Interval(Option<(f64, f64)>),
 }
 
-fn domain(b: Binning, on: RewardOn) -> Dom {
+fn domain(b: &Binning, on: RewardOn) -> Dom {
     match (b, on) {
         (Binning::Binary, _) => Dom::Finite(vec![0.0, 1.0]),
-        (Binning::Uniform { bins, .. }, RewardOn::LearningState) => {
-            Dom::Finite((0..bins).map(|k| b.representative(k)).collect())
-        }
-        (Binning::Uniform { min, max, .. }, RewardOn::StateVector) => Dom::Interval(Some((min, max))),
+        (_, RewardOn::LearningState) => Dom::Finite(b.representatives()),
+        (_, RewardOn::StateVector) => Dom::Interval(Some(b.range())),
     }
 }
 
@@ -341,7 +339,7 @@ fn candidates(dom: &Dom, i: usize, conds: &[&Condition]) -> Vec<f64> {
 /// Checks every rule of a compound reward (`rules`, in order, whose conditions read the state
 /// as `on` says), written in `space`.
 pub fn check(rules: &[Rule], on: RewardOn, space: &StateSpace) -> RulesReport {
-    let doms: Vec<Dom> = space.attributes.iter().map(|a| domain(a.binning, on)).collect();
+    let doms: Vec<Dom> = space.attributes.iter().map(|a| domain(&a.binning, on)).collect();
     let conds: Vec<&Condition> = rules.iter().map(|r| &r.condition).collect();
     // Attributes some condition mentions; the others do not change any truth value.
     let mut mentioned: Vec<usize> = conds

@@ -27,20 +27,31 @@
 //!   and is bounded by what one step can turn.
 
 use serde::{Deserialize, Serialize};
-use std::f64::consts::PI;
+use std::path::Path;
 
 use goalrl_sim::{LEFT, RIGHT};
 
 use crate::error::{Error, Result};
-use crate::names::{Kind, Named};
+use crate::names::Kind;
 
-/// The built-in state spaces, by name: Section 4's `[ωR, ωL, θ, six IR]`, the same with the
-/// wheels swapped (a sensitivity reading, docs/REPRODUCTION.md), and Section 5's binary space.
-pub const SPACES: [Named<StateSpace>; 3] = [
-    ("section4", StateSpace::section4),
-    ("section4-lr", StateSpace::section4_lr),
-    ("section5", StateSpace::section5),
+mod binning;
+mod file;
+
+pub use binning::{parse_pi, Binning, MAX_BINS};
+pub use file::SpaceRef;
+
+/// The built-in state spaces, by name, as the space files a user writes (`crates/goalrl/spaces/`,
+/// compiled in): Section 4's `[ωR, ωL, θ, six IR]`, the same with the wheels swapped (a
+/// sensitivity reading, docs/REPRODUCTION.md), and Section 5's binary space.
+pub const SPACES: [(&str, &str); 3] = [
+    ("section4", include_str!("../../../spaces/section4.toml")),
+    ("section4-lr", include_str!("../../../spaces/section4-lr.toml")),
+    ("section5", include_str!("../../../spaces/section5.toml")),
 ];
+
+/// The most discrete states a space may have: 2⁵³, so that every state's index is exact in an
+/// `f64` (Python, JSON) and the mixed-radix index cannot overflow.
+pub const MAX_STATES: u64 = 1 << 53;
 
 /// One attribute's part of the event `E_t = S_t − S_{t−1}` (Section 3.4): `cur − prev`, wrapped
 /// to `[-π, π]` when `wrap` is true (for an angle, when the caller wraps angles; see the module
@@ -104,75 +115,15 @@ impl Observable {
         })
     }
 
+    /// Every name understood by [`Observable::from_name`], one by one (for "did you mean").
+    pub const LIST: [&'static str; 24] = [
+        "wR", "wL", "wR_dir", "wL_dir", "theta", "sL", "sR", "sFL", "sFR", "sRL", "sRR", "ps0", "ps1", "ps2", "ps3",
+        "ps4", "ps5", "ps6", "ps7", "gL", "gC", "gR", "x", "y",
+    ];
+
     /// The names understood by [`Observable::from_name`].
     pub const NAMES: &'static str =
         "wR, wL, wR_dir, wL_dir, theta, sL, sR, sFL, sFR, sRL, sRR, ps0..ps7, gL, gC, gR, x, y";
-}
-
-/// How an attribute is discretised.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
-pub enum Binning {
-    /// `bins` equal bins over `[min, max]`; values outside fall in the end bins.
-    Uniform {
-        /// Lower end of the first bin.
-        min: f64,
-        /// Upper end of the last bin.
-        max: f64,
-        /// Number of bins.
-        bins: u32,
-    },
-    /// Two bins: `value >= 0.5` is 1.
-    Binary,
-}
-
-impl Binning {
-    /// Number of bins.
-    pub fn bins(&self) -> u32 {
-        match *self {
-            Binning::Uniform { bins, .. } => bins,
-            Binning::Binary => 2,
-        }
-    }
-
-    /// The bin of a value.
-    #[inline]
-    pub fn bin(&self, v: f64) -> u32 {
-        match *self {
-            Binning::Uniform { min, max, bins } => {
-                let f = (v - min) / (max - min) * bins as f64;
-                // NaN maps to bin 0 (`as` saturates); values at max fall in the last bin.
-                (f.max(0.0) as u32).min(bins - 1)
-            }
-            Binning::Binary => (v >= 0.5) as u32,
-        }
-    }
-
-    /// The value that stands for bin `k` in the learning state: the bin's centre for uniform
-    /// bins (`min + (k + ½)·width`; the centre is the one choice that is symmetric in the bin and
-    /// needs no data, where a mean of the experienced values would make the representative depend
-    /// on the run), and `k` itself (0 or 1) for binary attributes.
-    #[inline]
-    pub fn representative(&self, k: u32) -> f64 {
-        match *self {
-            Binning::Uniform { min, max, bins } => min + (k as f64 + 0.5) * (max - min) / bins as f64,
-            Binning::Binary => k as f64,
-        }
-    }
-
-    /// A value as the learning state sees it: its bin's [`representative`](Self::representative).
-    #[inline]
-    pub fn quantise(&self, v: f64) -> f64 {
-        self.representative(self.bin(v))
-    }
-
-    /// Width of one bin (1 for binary attributes).
-    pub fn granularity(&self) -> f64 {
-        match *self {
-            Binning::Uniform { min, max, bins } => (max - min) / bins as f64,
-            Binning::Binary => 1.0,
-        }
-    }
 }
 
 /// One named attribute of a state space.
@@ -233,65 +184,73 @@ pub struct StateSpace {
     pub attributes: Vec<Attribute>,
 }
 
-fn uniform(name: &str, angle: bool) -> Attribute {
-    Attribute {
-        name: name.into(),
-        binning: Binning::Uniform {
-            min: -PI,
-            max: PI,
-            bins: 9,
-        },
-        angle,
-    }
-}
-
-fn binary(name: &str) -> Attribute {
-    Attribute {
-        name: name.into(),
-        binning: Binning::Binary,
-        angle: false,
-    }
-}
-
 impl StateSpace {
     /// Section 4's space: `[ωR, ωL, θ, sL, sR, sFL, sFR, sRL, sRR]`, speeds and θ in 9 bins over
     /// `[-π, π]`, six binary proximity sensors: 9·9·9·2⁶ = 46,656 states.
     pub fn section4() -> Self {
-        let mut a = vec![uniform("wR", false), uniform("wL", false), uniform("theta", true)];
-        a.extend(["sL", "sR", "sFL", "sFR", "sRL", "sRR"].map(binary));
-        StateSpace {
-            name: "section4".into(),
-            attributes: a,
-        }
+        Self::builtin("section4")
     }
 
     /// Section 4's space with the wheels in the other order, `[ωL, ωR, θ, …]`: the reading under
     /// which the paper's event goals are physically consistent (docs/REPRODUCTION.md, "Wheel
     /// order"), for sensitivity runs.
     pub fn section4_lr() -> Self {
-        let mut s = Self::section4();
-        s.attributes.swap(0, 1);
-        s.name = "section4-lr".into();
-        s
+        Self::builtin("section4-lr")
     }
 
     /// Section 5's space: `[ωR-dir, ωL-dir, sL, sR, sFL, sFR, sRL, sRR, gL, gC, gR]`, all binary
     /// (wheel direction 1 = forward; ground 1 = dark): 2¹¹ = 2,048 states.
     pub fn section5() -> Self {
-        let a = [
-            "wR_dir", "wL_dir", "sL", "sR", "sFL", "sFR", "sRL", "sRR", "gL", "gC", "gR",
-        ]
-        .map(binary)
-        .to_vec();
-        StateSpace {
-            name: "section5".into(),
-            attributes: a,
-        }
+        Self::builtin("section5")
+    }
+
+    /// A built-in space's file, parsed (tested for every entry of [`SPACES`]).
+    fn builtin(name: &str) -> Self {
+        let (text, origin) = crate::names::text(&SPACES, Kind::Space, name).expect("a built-in space");
+        Self::from_toml(text, &origin).expect("built-in spaces parse")
     }
 
     /// A preset by name ([`SPACES`]: `section4`, `section4-lr`, `section5`).
     pub fn preset(name: &str) -> Result<Self> {
-        crate::names::make(&SPACES, Kind::Space, "space", name, ", or define the attributes inline")
+        match crate::names::text(&SPACES, Kind::Space, name) {
+            Some((text, origin)) => Self::from_toml(text, &origin),
+            None => Err(crate::names::unknown(
+                &SPACES,
+                Kind::Space,
+                "space",
+                name,
+                ", or a space file",
+            )),
+        }
+    }
+
+    /// Parses and validates a space file's text (docs/DEFINITIONS.md, "State spaces");
+    /// `origin` names the file in errors.
+    pub fn from_toml(text: &str, origin: &str) -> Result<Self> {
+        let s: StateSpace = toml::from_str(text).map_err(|e| Error::Parse {
+            origin: origin.to_string(),
+            message: goalrl_sim::input::toml_message(origin, text, &e),
+        })?;
+        s.validate(origin)?;
+        Ok(s)
+    }
+
+    /// A built-in space by name, or a space file (read with the input limits of every
+    /// configuration file).
+    pub fn load(name_or_path: &str) -> Result<Self> {
+        if crate::names::text(&SPACES, Kind::Space, name_or_path).is_some() {
+            return Self::preset(name_or_path);
+        }
+        if let Some(e) = crate::names::misspelt(Kind::Space.noun(), name_or_path, &crate::names::keys(&SPACES)) {
+            return Err(e);
+        }
+        let text = Error::read_config(Path::new(name_or_path))?;
+        Self::from_toml(&text, name_or_path)
+    }
+
+    /// The space's file text: what [`StateSpace::from_toml`] reads back to an equal space.
+    pub fn to_toml(&self) -> String {
+        toml::to_string(self).expect("spaces serialise")
     }
 
     /// Number of attributes.
@@ -364,7 +323,8 @@ impl StateSpace {
             .map(|(a, (&p, &c))| change(p, c, a.is_angle()))
     }
 
-    /// Checks bins and ranges; `origin` names the file in errors.
+    /// Checks the attributes (names the e-puck observes, each once) and their bins, and that
+    /// the number of states stays within [`MAX_STATES`]; `origin` names the file in errors.
     pub fn validate(&self, origin: &str) -> Result<()> {
         if self.attributes.is_empty() {
             return Err(Error::invalid(
@@ -375,32 +335,68 @@ impl StateSpace {
             ));
         }
         for (i, a) in self.attributes.iter().enumerate() {
-            if let Binning::Uniform { min, max, bins } = a.binning {
-                if !(min.is_finite() && max.is_finite() && max > min) {
-                    return Err(Error::invalid(
-                        origin,
-                        format!("attributes[{i}] ({})", a.name),
-                        format!("has range [{min}, {max}]"),
-                        "give finite min < max",
-                    ));
-                }
-                if bins == 0 {
-                    return Err(Error::invalid(
-                        origin,
-                        format!("attributes[{i}] ({}).bins", a.name),
-                        "is 0",
-                        "use at least one bin",
-                    ));
-                }
+            let field = format!("attributes[{i}]");
+            if a.observable().is_none() {
+                let guess = goalrl_sim::input::closest(&a.name, &Observable::LIST)
+                    .map(|c| format!(" (did you mean `{c}`?)"))
+                    .unwrap_or_default();
+                return Err(Error::invalid(
+                    origin,
+                    format!("{field}.name"),
+                    format!("`{}` is not something the e-puck observes{guess}", a.name),
+                    format!("use one of {}", Observable::NAMES),
+                ));
             }
+            if let Some(j) = self.attributes[..i].iter().position(|b| b.name == a.name) {
+                return Err(Error::invalid(
+                    origin,
+                    format!("{field}.name"),
+                    format!("`{}` is attributes[{j}] already", a.name),
+                    "name each attribute once",
+                ));
+            }
+            a.binning.validate(origin, &format!("{field} ({}).binning", a.name))?;
+        }
+        let states = self
+            .attributes
+            .iter()
+            .try_fold(1u64, |n, a| n.checked_mul(a.binning.bins() as u64))
+            .filter(|&n| n <= MAX_STATES);
+        if states.is_none() {
+            return Err(Error::invalid(
+                origin,
+                "attributes",
+                format!("together give more than 2^53 states ({})", self.size_text()),
+                "use fewer bins or fewer attributes",
+            ));
         }
         Ok(())
+    }
+
+    /// The bin counts as a product, `9 × 9 × 9 × 2⁶`: how the report and errors state a
+    /// space's size.
+    pub fn size_text(&self) -> String {
+        let mut parts: Vec<String> = Vec::new();
+        let mut binary = 0;
+        for a in &self.attributes {
+            match a.binning.bins() {
+                2 if a.is_binary() => binary += 1,
+                n => parts.push(n.to_string()),
+            }
+        }
+        match binary {
+            0 => {}
+            1 => parts.push("2".into()),
+            k => parts.push(format!("2^{k}")),
+        }
+        parts.join(" × ")
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::f64::consts::PI;
 
     #[test]
     fn section4_has_the_papers_size_and_a_dense_index() {
@@ -414,38 +410,74 @@ mod tests {
     }
 
     #[test]
-    fn nine_bins_have_the_papers_granularity() {
-        // Section 4.4: "the range of 2π radians into 9 buckets gives the granularity of 0.7".
-        let b = StateSpace::section4().attributes[0].binning;
-        assert!((b.granularity() - 0.698).abs() < 1e-3);
-        assert_eq!(b.bin(0.0), 4);
-        assert_eq!(b.bin(0.34), 4);
-        assert_eq!(b.bin(0.35), 5);
-        assert_eq!(b.bin(-10.0), 0);
-        assert_eq!(b.bin(f64::NAN), 0);
-    }
-
-    #[test]
-    fn representatives_are_bin_centres_and_edges_fall_in_the_upper_bin() {
-        let b = StateSpace::section4().attributes[0].binning;
+    fn the_learning_state_replaces_values_by_bin_centres() {
         let w = 2.0 * PI / 9.0;
-        // Bin 4 is [-w/2, w/2): its centre is 0; the measured full speed π is in bin 8.
-        assert_eq!(b.quantise(0.0), 0.0);
-        assert!((b.quantise(PI) - (PI - w / 2.0)).abs() < 1e-12);
-        assert!((b.quantise(-PI) - (-PI + w / 2.0)).abs() < 1e-12);
-        // At an edge the value belongs to the upper bin; just below it, to the lower one.
-        let edge = -PI + 5.0 * w;
-        assert!((b.quantise(edge) - (edge + w / 2.0)).abs() < 1e-12);
-        assert!((b.quantise(edge - 1e-9) - (edge - w / 2.0)).abs() < 1e-12);
-        // Out-of-range values fall in the end bins.
-        assert_eq!(b.quantise(10.0), b.quantise(PI));
-        assert_eq!(Binning::Binary.quantise(0.49), 0.0);
-        assert_eq!(Binning::Binary.quantise(0.5), 1.0);
         let s = StateSpace::section4();
         let v = s.learning_state(&[2.5, -1.6, 0.1, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0]);
         assert!((v[0] - (PI - w / 2.0)).abs() < 1e-12);
         assert!((v[1] - (-2.0 * w)).abs() < 1e-12, "{}", v[1]);
         assert_eq!(&v[2..], &[0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0]);
+    }
+
+    #[test]
+    fn a_space_of_ones_own_is_checked_where_it_is_written() {
+        let text = |attrs: &str| format!("name = \"mine\"\n{attrs}");
+        let one = |name: &str, binning: &str| format!("[[attributes]]\nname = \"{name}\"\nbinning = {binning}\n");
+        let fine = text(
+            &(one("wR", "{ kind = \"uniform\", min = \"-pi\", max = \"pi\", bins = 17 }")
+                + &one(
+                    "theta",
+                    "{ kind = \"centred\", min = \"-pi\", max = \"pi\", values = 33 }",
+                )
+                + &one("sFL", "{ kind = \"binary\" }")),
+        );
+        let s = StateSpace::from_toml(&fine, "mine.toml").unwrap();
+        assert_eq!(s.num_states(), 17 * 33 * 2);
+        assert_eq!(s.size_text(), "17 × 33 × 2");
+        assert_eq!(StateSpace::section4().size_text(), "9 × 9 × 9 × 2^6");
+        let cases = [
+            (text("attributes = []"), "field `attributes` is empty"),
+            (
+                text(&one("speed", "{ kind = \"binary\" }")),
+                "field `attributes[0].name` `speed` is not something the e-puck observes",
+            ),
+            (text(&one("thetta", "{ kind = \"binary\" }")), "(did you mean `theta`?)"),
+            (
+                text(&(one("wR", "{ kind = \"binary\" }") + &one("wR", "{ kind = \"binary\" }"))),
+                "field `attributes[1].name` `wR` is attributes[0] already",
+            ),
+            (
+                text(&one("wR", "{ kind = \"uniform\", min = 1, max = 0, bins = 3 }")),
+                "field `attributes[0] (wR).binning` has range [1, 0]",
+            ),
+            (
+                text(&one("wR", "{ kind = \"centred\", min = 0, max = 1, values = 1 }")),
+                "field `attributes[0] (wR).binning.values` is 1",
+            ),
+            (
+                text(&one("wR", "{ kind = \"edges\", edges = [0, 0] }")),
+                "field `attributes[0] (wR).binning.edges[1]`",
+            ),
+            (
+                text(&one(
+                    "wR",
+                    "{ kind = \"uniform\", min = 0, max = 1, bins = 9, step = 1 }",
+                )),
+                "unknown field `step`",
+            ),
+        ];
+        for (t, want) in cases {
+            let e = StateSpace::from_toml(&t, "mine.toml").unwrap_err().to_string();
+            assert!(e.starts_with("mine.toml") && e.contains(want), "{e}\nwanted: {want}");
+        }
+        // Too many states together: 2^16 bins on four attributes is 2^64.
+        let wide = "{ kind = \"uniform\", min = 0, max = 1, bins = 65536 }";
+        let t = text(&["wR", "wL", "x", "y"].map(|n| one(n, wide)).concat());
+        let e = StateSpace::from_toml(&t, "mine.toml").unwrap_err().to_string();
+        assert!(
+            e.contains("together give more than 2^53 states (65536 × 65536 × 65536 × 65536)"),
+            "{e}"
+        );
     }
 
     #[test]
@@ -470,6 +502,7 @@ mod tests {
             binning: Binning::Binary,
             angle: false,
         };
+        assert!(s.attributes[0].binning == Binning::NINE);
         assert_eq!(odd.observable(), None);
         assert!(!odd.is_sensor() && !odd.is_heading());
     }

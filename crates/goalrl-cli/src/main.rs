@@ -36,6 +36,11 @@ enum Cmd {
     /// Reproduce the paper: run every built-in experiment (Tables 1-5, Section 4.1's small
     /// arena, the figures) and write results.json, tables/, figures/, report.md and report.html.
     Reproduce {
+        /// Experiment files (or built-in ids) to run beside the reproduction, in the same report:
+        /// e.g. the sensitivity runs of experiments/sensitivity/granularity/ and nine-values/,
+        /// whose comparison of state spaces and claims need their defaults in the same run.
+        #[arg(long = "with", value_name = "EXPERIMENT", num_args = 1..)]
+        with: Vec<String>,
         #[command(flatten)]
         run: cmd::run::RunArgs,
     },
@@ -81,7 +86,7 @@ fn main() {
     let done = match cli.cmd {
         Cmd::Arena { cmd } => cmd::arena::run(cmd),
         Cmd::Sim(args) => cmd::sim::run(args),
-        Cmd::Reproduce { run } => cmd::run::reproduce(run),
+        Cmd::Reproduce { with, run } => cmd::run::reproduce(with, run),
         Cmd::Run { experiments, run } => cmd::run::run(experiments, run),
         Cmd::Replay(args) => cmd::replay::run(args),
         Cmd::Sweep(args) => cmd::sweep::run(args),

@@ -50,18 +50,8 @@ fn header(s: &mut String, w: f64, h: f64) {
     let _ = writeln!(s, r##"<rect x="0" y="0" width="100%" height="100%" fill="#fbfaf5"/>"##);
 }
 
-/// `12,345`.
-pub fn thousands(n: u64) -> String {
-    let d = n.to_string();
-    let mut s = String::new();
-    for (i, c) in d.chars().enumerate() {
-        if i > 0 && (d.len() - i) % 3 == 0 {
-            s.push(',');
-        }
-        s.push(c);
-    }
-    s
-}
+/// `12,345` (the prose's and the report's one way to write a count).
+pub use goalrl_repro::prose::thousands;
 
 /// A point of a sequential colour scale (viridis-like: dark blue, teal, green, yellow) at
 /// `t` in [0, 1]; perceptually ordered and readable in grey.

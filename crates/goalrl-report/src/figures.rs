@@ -55,6 +55,33 @@ pub fn write_sweep(dir: &OutDir, results: &goalrl_repro::results::Results) -> Re
     Ok(sweep_svgs)
 }
 
+/// The charts of the report's comparison of state spaces ([`crate::report::spaces`]), SVG and
+/// PNG; returns their `(file, SVG)` (none when the run compares no spaces).
+pub fn write_space_charts(
+    dir: &OutDir,
+    results: &goalrl_repro::results::Results,
+    extra: &crate::report::Extra,
+) -> Result<Vec<(String, String)>> {
+    if results.spaces.is_empty() {
+        return Ok(Vec::new());
+    }
+    let mut out = Vec::new();
+    let charts = crate::report::spaces::charts(results, extra);
+    for (chart, (file, what)) in charts.iter().zip(crate::report::spaces::CHARTS) {
+        let svg = draw::sweep_svg(&format!("{} by state space", capitalised(what)), chart);
+        let svg_file = format!("{file}.svg");
+        write_atomic(&dir.path(&svg_file)?, svg.as_bytes())?;
+        write_atomic(&dir.path(format!("{file}.png"))?, &png_of(&svg, &svg_file)?)?;
+        out.push((svg_file, svg));
+    }
+    Ok(out)
+}
+
+fn capitalised(s: &str) -> String {
+    let mut c = s.chars();
+    c.next().map_or_else(String::new, |f| f.to_uppercase().chain(c).collect())
+}
+
 /// A drawn figure: its file names, its SVG text, and what the report says below it besides the
 /// experiment file's caption (the run's own numbers: steps drawn, map totals).
 pub struct Drawn {

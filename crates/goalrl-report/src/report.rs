@@ -30,6 +30,8 @@ use goalrl_repro::outputs::FigureFile;
 use goalrl_repro::prose::{self, num, spread_label};
 use goalrl_repro::results::{ExperimentResult, Results, RowResult};
 
+pub mod spaces;
+
 /// How the run went, for the report only (never in `results.json`, which must not change from
 /// one run of the same configuration to the next).
 pub struct RunDetails {
@@ -49,6 +51,9 @@ pub struct RunDetails {
     pub resumed: u64,
     /// Each experiment's id and seed.
     pub seeds: Vec<(String, u64)>,
+    /// Per experiment, the learner's chain trials run in this call and their seconds
+    /// ([`goalrl_repro::pipeline::RunStats::learner_trials`]).
+    pub learner_trials: BTreeMap<String, (u64, f64)>,
 }
 
 /// What the reports show besides `results.json`.
@@ -726,6 +731,9 @@ fn contents(r: &Results) -> Vec<(String, String)> {
     if r.sweep.is_some() {
         c.push(("sweep".to_string(), "The sweep, per swept value".to_string()));
     }
+    if !r.spaces.is_empty() {
+        c.push((spaces::ANCHOR.0.to_string(), spaces::ANCHOR.1.to_string()));
+    }
     c.extend([
         ("run".to_string(), "Run details".to_string()),
         (
@@ -879,6 +887,7 @@ pub fn markdown(r: &Results, extra: &Extra) -> String {
     if let Some(sw) = &r.sweep {
         md_sweep(&mut s, sw);
     }
+    spaces::markdown(&mut s, r, extra);
     md_details(&mut s, r, extra);
     for e in &r.experiments {
         md_experiment(&mut s, e, r, extra);
@@ -1093,6 +1102,7 @@ pub fn html(r: &Results, svgs: &BTreeMap<String, String>, extra: &Extra) -> Stri
     if let Some(sw) = &r.sweep {
         html_sweep(&mut s, sw, svgs);
     }
+    spaces::html(&mut s, r, svgs, extra);
     html_details(&mut s, r, extra);
     for e in &r.experiments {
         html_experiment(&mut s, e, r, svgs, extra);

@@ -172,6 +172,11 @@ pub fn planned_files(exps: &[Experiment], sweep: Option<&Sweep>) -> Vec<String> 
         .map(String::from)
         .to_vec();
     planned.extend(exps.iter().flat_map(goalrl_repro::outputs::files));
+    // The comparison of state spaces' charts, written when the run has one (known only from
+    // its results), checked whatever.
+    for (file, _) in crate::report::spaces::CHARTS {
+        planned.extend(["svg", "png"].map(|x| format!("{file}.{x}")));
+    }
     if let Some(s) = sweep {
         planned.extend(["sweep.csv".to_string(), "summary.csv".to_string()]);
         for a in &s.axes {
@@ -227,6 +232,7 @@ fn run_details(exps: &[Experiment], opts: &RunOptions, stats: &RunStats, wall: f
         trials: stats.trials,
         resumed: stats.resumed,
         seeds: exps.iter().map(|e| (e.spec.id.clone(), e.spec.seed)).collect(),
+        learner_trials: stats.learner_trials.clone(),
     }
 }
 
@@ -241,7 +247,7 @@ fn write_reports(
     details: &RunDetails,
 ) -> Result<()> {
     let facts: BTreeMap<String, String> = drawn.iter().map(|d| (d.file.svg.clone(), d.facts.clone())).collect();
-    let svgs: BTreeMap<String, String> = drawn
+    let mut svgs: BTreeMap<String, String> = drawn
         .into_iter()
         .map(|d| (d.file.svg, d.svg))
         .chain(sweep_svgs)
@@ -251,6 +257,7 @@ fn write_reports(
         facts: &facts,
         replays,
     };
+    svgs.extend(crate::figures::write_space_charts(dir, results, &extra)?);
     write_atomic(&dir.path("report.md")?, report::markdown(results, &extra).as_bytes())?;
     write_atomic(
         &dir.path("report.html")?,

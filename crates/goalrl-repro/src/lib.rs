@@ -45,6 +45,7 @@ pub mod prose;
 pub mod replay;
 pub mod results;
 pub mod runner;
+pub mod spaces;
 pub mod sweep;
 pub mod validate;
 

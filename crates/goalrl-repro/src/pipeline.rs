@@ -65,6 +65,10 @@ pub struct RunStats {
     pub figure_seconds: f64,
     /// Per experiment, the seconds its trials took (the CPU time of the workers that ran them).
     pub trial_seconds: BTreeMap<String, f64>,
+    /// Per experiment, the learner's chain trials run in this call (not taken from the journal)
+    /// and the seconds they took: the time per learner trial the report's comparison of state
+    /// spaces shows.
+    pub learner_trials: BTreeMap<String, (u64, f64)>,
 }
 
 /// What a run returns: everything a report or a plot needs.
@@ -93,6 +97,7 @@ pub fn run(
     let budget = &params.budget;
     let resumed = AtomicU64::new(0);
     let per_exp = Mutex::new(BTreeMap::<String, f64>::new());
+    let learner = Mutex::new(BTreeMap::<String, (u64, f64)>::new());
     let t0 = Instant::now();
     let runs = pool.install(|| {
         run_all(exps, budget, store, |rec, was_resumed, secs| {
@@ -100,6 +105,13 @@ pub fn run(
                 resumed.fetch_add(1, Ordering::Relaxed);
             }
             *per_exp.lock().expect("lock").entry(rec.experiment.clone()).or_default() += secs;
+            let chain = matches!(rec.trial, crate::experiment::TrialId::Chain(_));
+            if !was_resumed && chain && rec.policy == crate::experiment::Policy::Learner {
+                let mut l = learner.lock().expect("lock");
+                let entry = l.entry(rec.experiment.clone()).or_default();
+                entry.0 += 1;
+                entry.1 += secs;
+            }
             on_trial(rec, was_resumed);
         })
     })?;
@@ -121,6 +133,7 @@ pub fn run(
         results_seconds,
         figure_seconds: t2.elapsed().as_secs_f64(),
         trial_seconds: per_exp.into_inner().expect("lock"),
+        learner_trials: learner.into_inner().expect("lock"),
     };
     Ok(RunOutput {
         results,

@@ -10,6 +10,7 @@
 //! | `{pattern}` | `agree of of`: goals on which the learned-or-not verdict agrees with the paper |
 //! | `{numbers}` | `agree of of`: the paper's printed numbers matched |
 //! | `{learned}` | `agree of of`: goals learned against the random policy |
+//! | `{space}` | the state space: `` `section4`, 9 × 9 × 9 × 2^6 = 46,656 states `` |
 //! | `{G.M}` | ours, `mean ± spread (sd)` or `(95 % CI)`, the experiment's spread, labelled |
 //! | `{G.M.mean}` | our mean alone |
 //! | `{G.M.paper}` | the paper's printed value (`mean ± spread` when it prints one) |
@@ -26,6 +27,19 @@
 use crate::agreement::Agreement;
 use crate::experiment::Spread;
 use crate::results::{ExperimentResult, Results};
+
+/// A count with thousands separated: `12,345`.
+pub fn thousands(n: u64) -> String {
+    let d = n.to_string();
+    let mut s = String::new();
+    for (i, c) in d.chars().enumerate() {
+        if i > 0 && (d.len() - i) % 3 == 0 {
+            s.push(',');
+        }
+        s.push(c);
+    }
+    s
+}
 
 /// A number as the report's tables write it: no decimals from 100 on (and for whole numbers),
 /// one from 10, two below.
@@ -61,6 +75,8 @@ enum Field {
     Pattern,
     Numbers,
     Learned,
+    /// The experiment's state space ([`crate::results::SpaceInfo::text`]).
+    Space,
     /// A row's metric: `(goal, metric, part)`, `part` one of "", "mean", "paper", "random".
     Metric(String, String, String),
 }
@@ -118,6 +134,7 @@ fn placeholder(inner: &str) -> Result<Placeholder, String> {
         "pattern" => Field::Pattern,
         "numbers" => Field::Numbers,
         "learned" => Field::Learned,
+        "space" => Field::Space,
         _ => {
             let parts: Vec<&str> = name.split('.').collect();
             let ok_metric =
@@ -129,7 +146,7 @@ fn placeholder(inner: &str) -> Result<Placeholder, String> {
                 }
                 _ => {
                     return Err(format!(
-                        "has the placeholder `{{{inner}}}`, which is none of {{pattern}}, {{numbers}}, {{learned}}, \
+                        "has the placeholder `{{{inner}}}`, which is none of {{pattern}}, {{numbers}}, {{learned}}, {{space}}, \
                          {{GOAL.M2}}, {{GOAL.M2.mean}}, {{GOAL.M2.paper}}, {{GOAL.M2.random}} (optionally after `ID:`)"
                     ))
                 }
@@ -200,6 +217,9 @@ fn count(a: &Agreement, f: &Field) -> String {
 /// A placeholder's value in experiment `e`.
 fn value(f: &Field, e: &ExperimentResult) -> String {
     let Field::Metric(g, m, part) = f else {
+        if *f == Field::Space {
+            return e.space.text();
+        }
         return count(&e.agreement, f);
     };
     let Some(row) = e.goals.iter().find(|r| &r.goal == g) else {

@@ -91,6 +91,10 @@ pub struct Results {
     /// absent for other runs.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sweep: Option<crate::sweep::SweepInfo>,
+    /// Experiments that vary only a default's state space, side by side
+    /// ([`crate::spaces::compare`]); absent when the run has none.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub spaces: Vec<crate::spaces::SpaceComparison>,
 }
 
 /// The settings of the run that wrote the file: the crate version and the budget overrides.
@@ -142,6 +146,13 @@ pub struct ExperimentResult {
     pub reward_on: String,
     /// A sensitivity run: not counted in the run's overall score.
     pub sensitivity: bool,
+    /// The experiment whose trial seeds this one uses (a sensitivity run beside its default);
+    /// absent when it uses its own.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seeds_from: Option<String>,
+    /// The state space learned in, and the Q-table it implies.
+    #[serde(default)]
+    pub space: SpaceInfo,
     /// The paper-agreement score of this table.
     pub agreement: Agreement,
     /// One entry per row (a goal, or a compound rule set), in the report's order.
@@ -153,6 +164,42 @@ pub struct ExperimentResult {
     /// (`figures/<id>/…`; [`crate::outputs`]).
     #[serde(default)]
     pub figures: Vec<FigureFile>,
+}
+
+/// An experiment's state space as the report states it ([`StateSpace::size_text`]).
+///
+/// [`StateSpace::size_text`]: goalrl::learn::space::StateSpace::size_text
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct SpaceInfo {
+    /// The space's name (`section4`, or a space file's `name`).
+    pub name: String,
+    /// The bin counts as a product: `9 × 9 × 9 × 2^6`.
+    pub size: String,
+    /// Number of discrete states.
+    pub states: u64,
+    /// Number of actions.
+    pub actions: u32,
+    /// Entries of a full Q-table: states × actions (a tabular learner allocates only the states
+    /// it visits; the rows' `states` say how many).
+    pub q_entries: u64,
+}
+
+impl SpaceInfo {
+    /// The space and action count of an experiment.
+    pub fn of(space: &goalrl::learn::space::StateSpace, actions: usize) -> Self {
+        SpaceInfo {
+            name: space.name.clone(),
+            size: space.size_text(),
+            states: space.num_states(),
+            actions: actions as u32,
+            q_entries: space.num_states().saturating_mul(actions as u64),
+        }
+    }
+
+    /// `` `section4`, 9 × 9 × 9 × 2^6 = 46,656 states `` (the `{space}` of the prose).
+    pub fn text(&self) -> String {
+        format!("`{}`, {} = {} states", self.name, self.size, crate::prose::thousands(self.states))
+    }
 }
 
 /// One row of an experiment: a goal (or a compound rule set), our metrics and the baseline's,
@@ -189,6 +236,12 @@ pub struct RowResult {
     /// cluster-size test): absent for compound rows.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub screening: Option<Verdict>,
+    /// Distinct learning states the learner visited per trial ([`TrialRecord::states`]); absent
+    /// in results written before it was recorded.
+    ///
+    /// [`TrialRecord::states`]: crate::experiment::TrialRecord::states
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub states: Option<Summary>,
     /// The random-policy baseline's metrics (same arena, start, steps and reward).
     pub baseline: BTreeMap<String, Summary>,
     /// The baseline's mean reward per `curve_window` steps.
@@ -423,6 +476,8 @@ pub fn assemble(exps: &[Experiment], runs: &[Vec<RowRun>], budget: &BudgetOverri
                 discussion: e.spec.discussion.trim().to_string(),
                 reward_on: e.spec.reward_params.on.as_str().to_string(),
                 sensitivity: e.spec.sensitivity,
+                seeds_from: e.spec.seeds_from.clone(),
+                space: SpaceInfo::of(&e.space, e.actions.len()),
                 agreement: agreement_of(&goals),
                 goals,
                 table: crate::outputs::table_file(&e.spec.id),
@@ -440,6 +495,7 @@ pub fn assemble(exps: &[Experiment], runs: &[Vec<RowRun>], budget: &BudgetOverri
             long_steps: budget.long_steps,
         },
         agreement: Agreement::total(experiments.iter().filter(|e| !e.sensitivity).map(|e| &e.agreement)),
+        spaces: crate::spaces::compare(&experiments),
         experiments,
         sweep: None,
     }
@@ -530,6 +586,10 @@ fn goal_result(
         paper,
         curve: run.mean_curve(),
         baseline_curve: run.baseline_curve(),
+        states: (!run.trials.is_empty()).then(|| {
+            let v: Vec<f64> = run.trials.iter().map(|t| t.states as f64).collect();
+            Summary::of(&v)
+        }),
         baseline,
         explain: e.spec.explain.get(&r.name).map(|s| s.trim().to_string()),
         catalog_valid: r.goal_meta.and_then(|m| m.1),

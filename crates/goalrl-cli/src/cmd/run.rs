@@ -92,22 +92,27 @@ impl RunArgs {
 /// thread), so more threads than cores only cost memory, and creating 100,000 of them hangs.
 pub const THREADS_PER_CORE: usize = 8;
 
-/// `goalrl reproduce`: the paper's experiments (and the state-vector sensitivity runs).
-pub fn reproduce(run: RunArgs) -> Result<()> {
+/// `goalrl reproduce`: the paper's experiments (and the state-vector sensitivity runs), with the
+/// experiments of `--with` beside them.
+pub fn reproduce(with: Vec<String>, run: RunArgs) -> Result<()> {
     let opts = run.options()?;
-    let exps = goalrl_repro::experiment::Experiment::reproduction()?;
+    let mut exps = goalrl_repro::experiment::Experiment::reproduction()?;
+    exps.extend(load_all(&with)?);
     execute::execute(&exps, &opts)
 }
 
 /// `goalrl run`: experiment files or built-in ids.
 pub fn run(experiments: Vec<String>, run: RunArgs) -> Result<()> {
     let opts = run.options()?;
-    // Validate every file before any work starts (a misspelt built-in id gets the library's
-    // "did you mean"); `execute` then refuses experiments that would write the same output
-    // file (two with one id), before anything is written.
-    let exps = experiments
+    execute::execute(&load_all(&experiments)?, &opts)
+}
+
+/// Every experiment file or id, validated before any work starts (a misspelt built-in id gets
+/// the library's "did you mean"); `execute` then refuses experiments that would write the same
+/// output file (two with one id), before anything is written.
+fn load_all(experiments: &[String]) -> Result<Vec<goalrl_repro::experiment::Experiment>> {
+    Ok(experiments
         .iter()
         .map(|p| goalrl_repro::experiment::Experiment::load(p))
-        .collect::<std::result::Result<Vec<_>, _>>()?;
-    execute::execute(&exps, &opts)
+        .collect::<std::result::Result<Vec<_>, _>>()?)
 }

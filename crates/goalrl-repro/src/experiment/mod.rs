@@ -749,6 +749,7 @@ impl<'a> Seen<'a> {
             steps: self.steps,
             metrics: res.metrics,
             curve: res.curve,
+            states: res.states,
             end: *end,
             trajectory: self.rec.trajectory.then_some(self.trajectory),
             reward_cells: self
@@ -884,6 +885,7 @@ pub fn run_walk_trial_watched<W: FnMut(&StepSeen)>(
                 steps,
                 metrics: res.metrics,
                 curve: res.curve,
+                states: res.states,
                 end: *env.robot(),
                 trajectory: None,
                 reward_cells: None,
@@ -947,6 +949,9 @@ pub struct TrialRecord {
     pub metrics: Metrics,
     /// Sum of rewards per window of the learning curve.
     pub curve: Vec<f64>,
+    /// Distinct learning states visited ([`goalrl::learn::trial::TrialResult::states`]).
+    #[serde(default)]
+    pub states: u64,
     /// The robot at the end: the start of the next trial.
     pub end: RobotState,
     /// The path, about [`TRAJECTORY_POINTS`] points, when recorded.

@@ -20,6 +20,9 @@ pub struct TrialResult {
     pub metrics: Metrics,
     /// Sum of rewards in consecutive windows of `curve_window` steps (the learning curve).
     pub curve: Vec<f64>,
+    /// Distinct learning states visited in the trial, its start state included: how much of the
+    /// space (and of a tabular learner's Q-table) the trial filled.
+    pub states: u64,
 }
 
 /// Runs `steps` steps. `agent` should be fresh (see [`Agent::reset`]); the environment goes on
@@ -45,7 +48,7 @@ where
     let mut score = Score::new(steps, curve_window);
     // Distances per learning state, when the reward offers to remember them (the same outcomes).
     let mut memo = reward.memo(env.space());
-    let mut ids = Ids::new(env.space(), memo.is_some());
+    let mut ids = Ids::new(env.space());
     let mut id = ids.of(s);
     for t in 0..steps {
         let a = agent.act(s, t, steps, rng);
@@ -64,7 +67,7 @@ where
         s = s2;
         on_step(t, env, &outcome);
     }
-    score.finish(steps)
+    score.finish(steps, ids.len())
 }
 
 /// Runs `steps` steps of a policy that learns nothing and reads no reward (a random walk), and
@@ -93,7 +96,7 @@ where
     let mut s = env.state_index();
     let mut scores: Vec<Score> = rewards.iter().map(|&(_, w)| Score::new(steps, w)).collect();
     let mut memos: Vec<_> = rewards.iter().map(|(r, _)| r.memo(env.space())).collect();
-    let mut ids = Ids::new(env.space(), memos.iter().any(Option::is_some));
+    let mut ids = Ids::new(env.space());
     let mut id = ids.of(s);
     let mut outcomes = vec![
         Outcome {
@@ -122,29 +125,35 @@ where
         s = s2;
         on_step(t, env, &outcomes);
     }
-    scores.into_iter().map(|sc| sc.finish(steps)).collect()
+    scores.into_iter().map(|sc| sc.finish(steps, ids.len())).collect()
 }
 
-/// Compact ids of a trial's learning states (first visit first), for the reward memos: a memo
-/// then holds one value per state visited. Nothing is interned when no memo is used.
+/// Compact ids of a trial's learning states (first visit first), for the reward memos (a memo
+/// then holds one value per state visited) and the count of states visited
+/// ([`TrialResult::states`]). Interned whether or not a memo is used: one load per step from a
+/// table of `num_states` `u32`s (187 KB for Section 4's space), beside a simulator step that
+/// costs far more.
 struct Ids {
-    map: Option<crate::learn::model::StateIds>,
+    map: crate::learn::model::StateIds,
     next: u32,
 }
 
 impl Ids {
-    fn new(space: &crate::learn::space::StateSpace, used: bool) -> Self {
+    fn new(space: &crate::learn::space::StateSpace) -> Self {
         Ids {
-            map: used.then(|| crate::learn::model::StateIds::new(space.num_states())),
+            map: crate::learn::model::StateIds::new(space.num_states()),
             next: 0,
         }
     }
 
+    /// States interned so far.
+    fn len(&self) -> u64 {
+        u64::from(self.next)
+    }
+
     #[inline]
     fn of(&mut self, s: u64) -> u64 {
-        let Some(map) = self.map.as_mut() else {
-            return s;
-        };
+        let map = &mut self.map;
         if let Some(id) = map.dense_hit(s) {
             return u64::from(id);
         }
@@ -183,13 +192,14 @@ impl Score {
         }
     }
 
-    fn finish(mut self, steps: u64) -> TrialResult {
+    fn finish(mut self, steps: u64, states: u64) -> TrialResult {
         if steps % self.window != 0 {
             self.curve.push(self.window_sum);
         }
         TrialResult {
             metrics: self.acc.finish(),
             curve: self.curve,
+            states,
         }
     }
 }
@@ -253,5 +263,9 @@ mod tests {
             assert_eq!(e.robot(), env.robot());
         }
         assert!(walk[1].metrics.m2 > 0.0 && walk[2].metrics.m2 > 0.0, "{walk:?}");
+        // States visited: more than one, at most one per step plus the start, and the same for
+        // every reward scored on the walk.
+        assert!(walk[0].states > 10 && walk[0].states <= 5_001, "{}", walk[0].states);
+        assert!(walk.iter().all(|w| w.states == walk[0].states));
     }
 }

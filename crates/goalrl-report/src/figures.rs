@@ -79,7 +79,8 @@ pub fn write_space_charts(
 
 fn capitalised(s: &str) -> String {
     let mut c = s.chars();
-    c.next().map_or_else(String::new, |f| f.to_uppercase().chain(c).collect())
+    c.next()
+        .map_or_else(String::new, |f| f.to_uppercase().chain(c).collect())
 }
 
 /// A drawn figure: its file names, its SVG text, and what the report says below it besides the

@@ -271,6 +271,9 @@ fn write_timing(dir: &OutDir, stats: &RunStats, t_fig: f64, wall: f64) -> Result
         "threads": stats.threads, "trials": stats.trials, "resumed_trials": stats.resumed,
         "run_seconds": stats.run_seconds, "results_seconds": stats.results_seconds, "figure_seconds": t_fig, "wall_seconds": wall,
         "trial_seconds_per_experiment": stats.trial_seconds,
+        "learner_trials_per_experiment": stats.learner_trials.iter()
+            .map(|(id, (n, s))| (id.clone(), serde_json::json!({"trials": n, "seconds": s})))
+            .collect::<serde_json::Map<String, serde_json::Value>>(),
     });
     let text = serde_json::to_string_pretty(&timing).expect("plain JSON") + "\n";
     write_atomic(&dir.path("timing.json")?, text.as_bytes())

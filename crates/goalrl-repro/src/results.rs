@@ -198,7 +198,12 @@ impl SpaceInfo {
 
     /// `` `section4`, 9 × 9 × 9 × 2^6 = 46,656 states `` (the `{space}` of the prose).
     pub fn text(&self) -> String {
-        format!("`{}`, {} = {} states", self.name, self.size, crate::prose::thousands(self.states))
+        format!(
+            "`{}`, {} = {} states",
+            self.name,
+            self.size,
+            crate::prose::thousands(self.states)
+        )
     }
 }
 

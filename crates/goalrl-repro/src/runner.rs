@@ -437,14 +437,49 @@ where
             },
             _ => e.recording(row, trial),
         };
-        let t0 = std::time::Instant::now();
+        let t0 = ThreadClock::start();
         let t = e.run_row_trial(row, trial, steps, start.as_ref(), rec, policy)?;
-        let secs = t0.elapsed().as_secs_f64();
+        let secs = t0.seconds();
         store.put(&t)?;
         on_trial(&t, false, secs);
         out.push(t);
     }
     Ok(out)
+}
+
+/// The CPU time of the calling thread, so that a trial's seconds do not grow when other work
+/// shares the cores (on a machine at load 7 with 2 cores, wall time per trial came out 1.7× its
+/// CPU time). Unix: `clock_gettime(CLOCK_THREAD_CPUTIME_ID)`; elsewhere the wall clock.
+struct ThreadClock(f64);
+
+impl ThreadClock {
+    fn start() -> Self {
+        ThreadClock(Self::now())
+    }
+
+    /// Seconds since [`ThreadClock::start`].
+    fn seconds(&self) -> f64 {
+        Self::now() - self.0
+    }
+
+    #[cfg(unix)]
+    fn now() -> f64 {
+        let mut ts = libc::timespec { tv_sec: 0, tv_nsec: 0 };
+        // SAFETY: `ts` is a valid, writable timespec; the call only writes it.
+        let ok = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) } == 0;
+        if ok {
+            ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9
+        } else {
+            0.0
+        }
+    }
+
+    #[cfg(not(unix))]
+    fn now() -> f64 {
+        use std::sync::OnceLock;
+        static T0: OnceLock<std::time::Instant> = OnceLock::new();
+        T0.get_or_init(std::time::Instant::now).elapsed().as_secs_f64()
+    }
 }
 
 /// A walk job: trial by trial, the members that still lack the trial get it from one walk (from
@@ -489,9 +524,9 @@ where
         if let Some(&first) = lacking.first() {
             let steps = exps[members[first].0].steps(budget);
             let who: Vec<(&Experiment, usize)> = lacking.iter().map(|&k| (&exps[members[k].0], members[k].1)).collect();
-            let t0 = std::time::Instant::now();
+            let t0 = ThreadClock::start();
             let recs = crate::experiment::run_walk_trial(&who, trial, steps, start.as_ref())?;
-            let secs = t0.elapsed().as_secs_f64() / recs.len().max(1) as f64;
+            let secs = t0.seconds() / recs.len().max(1) as f64;
             for (k, t) in lacking.into_iter().zip(recs) {
                 store.put(&t)?;
                 on_trial(&t, false, secs);

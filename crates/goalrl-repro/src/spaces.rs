@@ -99,8 +99,13 @@ pub fn compare(experiments: &[ExperimentResult]) -> Vec<SpaceComparison> {
 }
 
 fn member(e: &ExperimentResult) -> SpaceMember {
-    let visited: Vec<f64> = e.goals.iter().filter_map(|g| g.states.as_ref().map(|s| s.mean)).collect();
-    let mean = |m: &std::collections::BTreeMap<String, goalrl::learn::metrics::Summary>| m.get("M2").map_or(0.0, |s| s.mean);
+    let visited: Vec<f64> = e
+        .goals
+        .iter()
+        .filter_map(|g| g.states.as_ref().map(|s| s.mean))
+        .collect();
+    let mean =
+        |m: &std::collections::BTreeMap<String, goalrl::learn::metrics::Summary>| m.get("M2").map_or(0.0, |s| s.mean);
     SpaceMember {
         experiment: e.id.clone(),
         space: e.space.clone(),

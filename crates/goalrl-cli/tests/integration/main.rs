@@ -12,4 +12,5 @@ mod prose;
 mod replay_cli;
 mod reproduce;
 mod rules;
+mod spaces;
 mod sweep;

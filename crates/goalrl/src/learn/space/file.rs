@@ -49,7 +49,14 @@ impl SpaceRef {
         match self {
             SpaceRef::Preset(name) => {
                 let builtin = crate::names::text(&super::SPACES, crate::names::Kind::Space, name).is_some();
-                StateSpace::load(&crate::resolve_path(base, name, builtin))
+                let path = crate::resolve_path(base, name, builtin);
+                if !builtin && !Path::new(&path).exists() {
+                    let names = crate::names::keys(&super::SPACES);
+                    if let Some(e) = crate::names::misspelt(crate::names::Kind::Space.noun(), name, &names) {
+                        return Err(e);
+                    }
+                }
+                StateSpace::load(&path)
             }
             SpaceRef::Inline(s) => {
                 s.validate(&format!("space `{}`", s.name))?;

@@ -481,7 +481,8 @@ pub fn record_row(e: &Experiment, row: usize, budget: &BudgetOverrides, opts: &R
 }
 
 /// The trial's steps and start pose: for trial `n` of the chain, where trial `n − 1` ended
-/// (the trials before it are run, unrecorded); the long run starts at the arena's start pose.
+/// (the trials before it are run, unrecorded); the long run, and every trial of an experiment
+/// with `chain_trials = false`, starts at the arena's start pose.
 fn trial_start(
     e: &Experiment,
     row: usize,
@@ -517,6 +518,9 @@ fn trial_start(
     }
     let steps = e.steps(budget);
     let mut start = None;
+    if !e.spec.chain_trials {
+        return Ok((steps, start));
+    }
     for k in 0..n {
         let t = e.run_row_trial(
             row,

@@ -12,6 +12,7 @@
 //! arena = "open-5m"            # preset or arena file (relative to this file)
 //! space = "section4"           # default
 //! actions = "section4"         # default
+//! chain_trials = true          # default: a trial starts where the last ended (Section 4.1)
 //! goals = "paper-table1"       # built-in catalog or catalog file
 //! reward = "maintenance"       # maintenance | approach | avoidance | achievement
 //! trials = 10                  # default
@@ -24,6 +25,8 @@
 //!                              # on = "learning-state" | "state-vector", events = "every" | "on-change"
 //! [learner]                    # alpha, gamma, planning_steps, epsilon = { kind = "linear", start = 0.15 }, …
 //! [robot]                      # any e-puck parameter (defaults: Webots' e-puck)
+//! [action_speeds]              # delta, limit (section4) or forward, turn (section5), rad/s
+//!                              # (default: the action set's own)
 //! [paper_values]
 //! G1 = { M1 = [37, 8], M2 = [493, 91] }  # [mean] or [mean, ± spread]
 //! [[figure]]
@@ -69,7 +72,7 @@ use goalrl::error::{Error, Result};
 use goalrl::goals::opportunity::Grid;
 use goalrl::learn::agent::{Agent, RandomAgent};
 use goalrl::learn::dynaq::{DynaQ, DynaQParams};
-use goalrl::learn::env::{ActionSet, Environment, EpuckEnv};
+use goalrl::learn::env::{ActionSet, ActionSpeeds, Environment, EpuckEnv};
 use goalrl::learn::goal::GoalKind;
 use goalrl::learn::metrics::Metrics;
 use goalrl::learn::reward::compound::Compound;
@@ -276,6 +279,12 @@ pub struct ExperimentSpec {
     /// The action set: `section4` (default) or `section5`.
     #[serde(default = "default_space")]
     pub actions: String,
+    /// Speeds in place of the action set's own (`[action_speeds]`: `delta`, `limit` for
+    /// `section4`; `forward`, `turn` for `section5`; rad/s). Default: none, the preset's
+    /// (Section 4's δ = π/2 is the paper's; Section 5's speeds are not reported). A sensitivity
+    /// knob ([`ActionSet::with_speeds`] checks it).
+    #[serde(default, skip_serializing_if = "ActionSpeeds::is_empty")]
+    pub action_speeds: ActionSpeeds,
     /// A goal catalog: a built-in name (`goalrl goals list`) or a file relative to this file (required unless rows are given).
     #[serde(default)]
     pub goals: Option<String>,
@@ -299,6 +308,11 @@ pub struct ExperimentSpec {
     /// Trials per row (the paper: 10).
     #[serde(default = "default_trials")]
     pub trials: u32,
+    /// Whether each trial of a row starts where the previous one left the robot (default true:
+    /// the paper's protocol, Section 4.1 and 4.4); `false` starts every trial at the arena's
+    /// start pose, the random baseline's too. A sensitivity knob.
+    #[serde(default = "yes", skip_serializing_if = "is_true")]
+    pub chain_trials: bool,
     /// Steps per trial (the paper: 25,000).
     #[serde(default = "default_steps")]
     pub steps: u64,
@@ -357,6 +371,10 @@ pub struct ExperimentSpec {
 
 fn yes() -> bool {
     true
+}
+
+fn is_true(b: &bool) -> bool {
+    *b
 }
 
 /// The reward of a row.
@@ -563,13 +581,22 @@ impl Experiment {
         derive_seed(self.rows[row].walk, &[hash_str("random-walk"), trial.seed_index()])
     }
 
+    /// Where a trial handed `start` begins: there when the experiment chains its trials (the
+    /// default, Section 4.1: "the end position and orientation of the e-puck mobile robot became
+    /// the start position and orientation for the next trial"), at the arena's start pose
+    /// (`None`) when `chain_trials = false`. Applied inside the trial, so that every caller (the
+    /// runner, a resumed journal, a replay) starts it at the same place.
+    fn chained<'a>(&self, start: Option<&'a RobotState>) -> Option<&'a RobotState> {
+        start.filter(|_| self.spec.chain_trials)
+    }
+
     /// The learner's parameters (Dyna-Q as the experiment sets it).
     pub fn learner_params(&self) -> DynaQParams {
         self.spec.learner
     }
 
     /// Runs trial `trial` of row `row` with `policy` acting, from `start` (the arena's start
-    /// pose when `None`). (One trial of a compiled row; [`goalrl::learn::trial::run_trial`] is the
+    /// pose when `None`, or when the experiment does not chain its trials). (One trial of a compiled row; [`goalrl::learn::trial::run_trial`] is the
     /// loop it drives. The random policy's trial is the row's share of its walk,
     /// [`run_walk_trial`].)
     pub fn run_row_trial(
@@ -605,7 +632,7 @@ impl Experiment {
         let r = &self.rows[row];
         let seed = self.trial_seed(row, trial);
         let mut env = EpuckEnv::new(r.sim.clone(), self.space.clone(), self.actions, derive_seed(seed, &[1]))?;
-        if let Some(s) = start {
+        if let Some(s) = self.chained(start) {
             env.set_robot(*s);
         }
         let action = std::cell::Cell::new(0);
@@ -827,7 +854,8 @@ pub fn run_walk_trial_watched<W: FnMut(&StepSeen)>(
     let r0 = &e0.rows[row0];
     let seed = e0.walk_seed(row0, trial);
     let mut env = EpuckEnv::new(r0.sim.clone(), e0.space.clone(), e0.actions, derive_seed(seed, &[1]))?;
-    if let Some(s) = start {
+    // (Members share a walk only with the same `chain_trials`: it is part of the walk key.)
+    if let Some(s) = e0.chained(start) {
         env.set_robot(*s);
     }
     let mut rng = rng(derive_seed(seed, &[2]));
@@ -1031,6 +1059,66 @@ mod tests {
             )
             .unwrap();
         assert_ne!(a.end, c.end, "another start pose, another trial");
+    }
+
+    #[test]
+    fn unchained_trials_start_at_the_arenas_start_pose() {
+        // Default: trial n starts where it is handed (trial n − 1's end, Section 4.1).
+        let e = Experiment::from_toml(MINI, "mini.toml", None).unwrap();
+        assert!(e.spec.chain_trials);
+        let run = |e: &Experiment, start: Option<&RobotState>, policy| {
+            e.run_row_trial(0, TrialId::Chain(1), 300, start, Recording::default(), policy)
+                .unwrap()
+        };
+        let first = run(&e, None, Policy::Learner);
+        assert_ne!(run(&e, Some(&first.end), Policy::Learner), first);
+        // `chain_trials = false`: the start handed over is ignored, the learner's and the
+        // random walk's alike, and the walk key (so the walks' seeds) is another.
+        let u = Experiment::from_toml(&format!("{MINI}chain_trials = false\n"), "mini.toml", None).unwrap();
+        assert!(!u.spec.chain_trials);
+        let own = |r: TrialRecord| (r.metrics, r.end);
+        for policy in [Policy::Learner, Policy::Random] {
+            assert_eq!(
+                own(run(&u, Some(&first.end), policy)),
+                own(run(&u, None, policy)),
+                "{policy:?}"
+            );
+        }
+        assert_eq!(own(run(&u, None, Policy::Learner)), own(first));
+        assert_ne!(u.rows[0].walk, e.rows[0].walk);
+        assert_ne!(u.rows[0].fingerprint, e.rows[0].fingerprint);
+        // Written out as the default, it is the default: the same keys.
+        let t = Experiment::from_toml(&format!("{MINI}chain_trials = true\n"), "mini.toml", None).unwrap();
+        assert_eq!((t.rows[0].walk, t.rows[0].fingerprint), (e.rows[0].walk, e.rows[0].fingerprint));
+    }
+
+    #[test]
+    fn action_speeds_replace_the_presets_and_are_checked_at_load() {
+        let e = Experiment::from_toml(MINI, "mini.toml", None).unwrap();
+        assert_eq!(e.actions, ActionSet::section4());
+        let quarter = format!("{MINI}[action_speeds]\ndelta = 0.7853981633974483\n");
+        let q = Experiment::from_toml(&quarter, "mini.toml", None).unwrap();
+        assert_eq!(
+            q.actions,
+            ActionSet::WheelIncrements {
+                delta: std::f64::consts::FRAC_PI_4,
+                limit: std::f64::consts::PI
+            }
+        );
+        assert_ne!(q.rows[0].walk, e.rows[0].walk, "another action set, another walk");
+        // An empty table is the preset: the same keys.
+        let empty = Experiment::from_toml(&format!("{MINI}[action_speeds]\n"), "mini.toml", None).unwrap();
+        assert_eq!((empty.rows[0].walk, empty.rows[0].fingerprint), (e.rows[0].walk, e.rows[0].fingerprint));
+        for (bad, field) in [
+            ("forward = 1.0", "action_speeds.forward"),
+            ("delta = -1.0", "action_speeds.delta"),
+            ("speed = 1.0", "speed"),
+        ] {
+            let err = Experiment::from_toml(&format!("{MINI}[action_speeds]\n{bad}\n"), "mini.toml", None)
+                .unwrap_err()
+                .to_string();
+            assert!(err.starts_with("mini.toml") && err.contains(field), "{bad}: {err}");
+        }
     }
 
     #[test]

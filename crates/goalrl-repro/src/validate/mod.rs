@@ -12,6 +12,7 @@
 //! | scalar fields | `header` | `id` (a file name), the words (SVG/HTML text), `trials`, `steps`, `curve_window` |
 //! | `metrics` | `metrics` | names of M1–M7 |
 //! | `space`, `actions` | `spaces` | known presets |
+//! | `[action_speeds]` | `ActionSet::with_speeds` | the preset's kind of speeds, each > 0 |
 //! | `[learner]`, `[reward_params]`, `[robot]` | `parameters` | ranges; σ, φ, q_init within what `f32` holds |
 //! | `goals` | `catalog` | loads, fits the space |
 //! | `[[row]]` / `only` | `row_specs`, `rows` | arenas, goals, rules, reward types, unique file-name names, labels |
@@ -55,6 +56,7 @@ pub(crate) fn compile(spec: ExperimentSpec, origin: &str, base: Option<&Path>) -
     header(&spec, origin)?;
     metrics(&spec, origin)?;
     let (space, actions) = spaces(&spec, origin)?;
+    let actions = actions.with_speeds(&spec.action_speeds, origin)?;
     parameters(&spec, origin, &space)?;
     let catalog = catalog(&spec, origin, base, &space)?;
     let row_specs = row_specs(&spec, origin, catalog.as_ref())?;
@@ -348,6 +350,7 @@ fn rows(
             space,
             actions,
             seed: spec.seed,
+            chain_trials: spec.chain_trials,
         });
         rows.push(Row {
             name,
@@ -609,6 +612,14 @@ struct WalkKey<'a> {
     space: &'a StateSpace,
     actions: &'a goalrl::learn::env::ActionSet,
     seed: u64,
+    /// Left out when true (the default), so that the walks of experiments that do not set it
+    /// keep their keys, and so their seeds.
+    #[serde(skip_serializing_if = "is_true")]
+    chain_trials: bool,
+}
+
+fn is_true(b: &bool) -> bool {
+    *b
 }
 
 /// A reward's settings: every field of a compiled [`Primitive`] that its value depends on.

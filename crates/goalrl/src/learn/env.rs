@@ -177,6 +177,88 @@ impl ActionSet {
     }
 }
 
+/// Speeds that replace a preset action set's (an experiment's `[action_speeds]`), for sensitivity
+/// runs: the paper fixes Section 4's δ = π/2 but reports no speeds for Section 5's actions.
+/// Every field is optional and `None` keeps the preset's value, so an empty table is the preset
+/// itself ([`ActionSpeeds::is_empty`]). `delta` and `limit` belong to Section 4's
+/// [`ActionSet::WheelIncrements`], `forward` and `turn` to Section 5's [`ActionSet::Steering`];
+/// a field of the other kind is refused ([`ActionSet::with_speeds`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct ActionSpeeds {
+    /// Section 4: δ, the change of one wheel's target per action, rad/s (the paper: π/2).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub delta: Option<f64>,
+    /// Section 4: the largest target speed, rad/s (the paper: π).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub limit: Option<f64>,
+    /// Section 5: both wheels' speed driving forward, rad/s (the project's default: π).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub forward: Option<f64>,
+    /// Section 5: the wheels' speed turning in place, rad/s (the project's default: π/2).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub turn: Option<f64>,
+}
+
+impl ActionSpeeds {
+    /// Whether no speed is given (the preset unchanged).
+    pub fn is_empty(&self) -> bool {
+        *self == Self::default()
+    }
+}
+
+impl ActionSet {
+    /// This set with the speeds `s` gives in place of its own, checked: each given speed finite
+    /// and > 0 and of this set's kind. `origin` names the file for the message; the fields are
+    /// `action_speeds.<name>`.
+    pub fn with_speeds(&self, s: &ActionSpeeds, origin: &str) -> Result<Self> {
+        let kind = match self {
+            ActionSet::WheelIncrements { .. } => "section4's wheel increments (delta, limit)",
+            ActionSet::Steering { .. } => "section5's steering (forward, turn)",
+        };
+        let (mine, other): (&[(&str, Option<f64>)], &[(&str, Option<f64>)]) = match self {
+            ActionSet::WheelIncrements { .. } => (
+                &[("delta", s.delta), ("limit", s.limit)],
+                &[("forward", s.forward), ("turn", s.turn)],
+            ),
+            ActionSet::Steering { .. } => (
+                &[("forward", s.forward), ("turn", s.turn)],
+                &[("delta", s.delta), ("limit", s.limit)],
+            ),
+        };
+        if let Some((name, _)) = other.iter().find(|(_, v)| v.is_some()) {
+            return Err(Error::invalid(
+                origin,
+                format!("action_speeds.{name}"),
+                format!("is not a speed of the experiment's action set, {kind}"),
+                "give only the speeds of the experiment's `actions`, or remove the field",
+            ));
+        }
+        for (name, v) in mine {
+            if let Some(v) = *v {
+                if !(v.is_finite() && v > 0.0) {
+                    return Err(Error::invalid(
+                        origin,
+                        format!("action_speeds.{name}"),
+                        format!("must be a finite number > 0, got {v}"),
+                        "give a speed in rad/s, e.g. 1.5708 (π/2)",
+                    ));
+                }
+            }
+        }
+        Ok(match *self {
+            ActionSet::WheelIncrements { delta, limit } => ActionSet::WheelIncrements {
+                delta: s.delta.unwrap_or(delta),
+                limit: s.limit.unwrap_or(limit),
+            },
+            ActionSet::Steering { forward, turn } => ActionSet::Steering {
+                forward: s.forward.unwrap_or(forward),
+                turn: s.turn.unwrap_or(turn),
+            },
+        })
+    }
+}
+
 /// The e-puck in an arena, seen through a state space, driven by an action set.
 #[derive(Debug, Clone)]
 pub struct EpuckEnv {
@@ -299,6 +381,41 @@ mod tests {
         assert_eq!(t, [PI, 0.0]);
         assert_eq!(a.apply(4, t), t);
         assert_eq!(a.apply(3, t), [PI, -PI / 2.0]);
+    }
+
+    #[test]
+    fn speeds_replace_a_presets_own_and_are_checked() {
+        let none = ActionSpeeds::default();
+        assert!(none.is_empty());
+        // No speed given: the preset itself, for both kinds.
+        for a in [ActionSet::section4(), ActionSet::section5()] {
+            assert_eq!(a.with_speeds(&none, "x.toml").unwrap(), a);
+        }
+        let quarter = ActionSpeeds {
+            delta: Some(PI / 4.0),
+            ..none
+        };
+        let a = ActionSet::section4().with_speeds(&quarter, "x.toml").unwrap();
+        assert_eq!(a, ActionSet::WheelIncrements { delta: PI / 4.0, limit: PI });
+        assert_eq!(a.apply(0, [0.0, 0.0]), [PI / 4.0, 0.0]);
+        let slow = ActionSpeeds {
+            forward: Some(PI / 2.0),
+            turn: Some(PI),
+            ..none
+        };
+        let s = ActionSet::section5().with_speeds(&slow, "x.toml").unwrap();
+        assert_eq!(s.apply(1, [0.0; 2]), [PI / 2.0, PI / 2.0]);
+        assert_eq!(s.apply(0, [0.0; 2]), [-PI, PI]);
+        // A speed of the other kind, or not a positive number: the field and the fix.
+        let e = ActionSet::section4().with_speeds(&slow, "x.toml").unwrap_err().to_string();
+        assert!(e.contains("x.toml") && e.contains("action_speeds.forward") && e.contains("section4"), "{e}");
+        let e = ActionSet::section5().with_speeds(&quarter, "x.toml").unwrap_err().to_string();
+        assert!(e.contains("action_speeds.delta") && e.contains("section5"), "{e}");
+        for bad in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+            let s = ActionSpeeds { turn: Some(bad), ..none };
+            let e = ActionSet::section5().with_speeds(&s, "x.toml").unwrap_err().to_string();
+            assert!(e.contains("action_speeds.turn") && e.contains("> 0"), "{bad}: {e}");
+        }
     }
 
     #[test]

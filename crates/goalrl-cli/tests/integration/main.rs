@@ -8,6 +8,7 @@ mod allgoal_cli;
 mod cli;
 mod fuzz;
 mod hardening;
+mod knobs;
 mod prose;
 mod replay_cli;
 mod reproduce;

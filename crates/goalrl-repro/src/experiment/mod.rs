@@ -1089,7 +1089,10 @@ mod tests {
         assert_ne!(u.rows[0].fingerprint, e.rows[0].fingerprint);
         // Written out as the default, it is the default: the same keys.
         let t = Experiment::from_toml(&format!("{MINI}chain_trials = true\n"), "mini.toml", None).unwrap();
-        assert_eq!((t.rows[0].walk, t.rows[0].fingerprint), (e.rows[0].walk, e.rows[0].fingerprint));
+        assert_eq!(
+            (t.rows[0].walk, t.rows[0].fingerprint),
+            (e.rows[0].walk, e.rows[0].fingerprint)
+        );
     }
 
     #[test]
@@ -1108,7 +1111,10 @@ mod tests {
         assert_ne!(q.rows[0].walk, e.rows[0].walk, "another action set, another walk");
         // An empty table is the preset: the same keys.
         let empty = Experiment::from_toml(&format!("{MINI}[action_speeds]\n"), "mini.toml", None).unwrap();
-        assert_eq!((empty.rows[0].walk, empty.rows[0].fingerprint), (e.rows[0].walk, e.rows[0].fingerprint));
+        assert_eq!(
+            (empty.rows[0].walk, empty.rows[0].fingerprint),
+            (e.rows[0].walk, e.rows[0].fingerprint)
+        );
         for (bad, field) in [
             ("forward = 1.0", "action_speeds.forward"),
             ("delta = -1.0", "action_speeds.delta"),

@@ -212,19 +212,11 @@ impl ActionSet {
     /// and > 0 and of this set's kind. `origin` names the file for the message; the fields are
     /// `action_speeds.<name>`.
     pub fn with_speeds(&self, s: &ActionSpeeds, origin: &str) -> Result<Self> {
-        let kind = match self {
-            ActionSet::WheelIncrements { .. } => "section4's wheel increments (delta, limit)",
-            ActionSet::Steering { .. } => "section5's steering (forward, turn)",
-        };
-        let (mine, other): (&[(&str, Option<f64>)], &[(&str, Option<f64>)]) = match self {
-            ActionSet::WheelIncrements { .. } => (
-                &[("delta", s.delta), ("limit", s.limit)],
-                &[("forward", s.forward), ("turn", s.turn)],
-            ),
-            ActionSet::Steering { .. } => (
-                &[("forward", s.forward), ("turn", s.turn)],
-                &[("delta", s.delta), ("limit", s.limit)],
-            ),
+        let s4 = [("delta", s.delta), ("limit", s.limit)];
+        let s5 = [("forward", s.forward), ("turn", s.turn)];
+        let (kind, mine, other) = match self {
+            ActionSet::WheelIncrements { .. } => ("section4's wheel increments (delta, limit)", s4, s5),
+            ActionSet::Steering { .. } => ("section5's steering (forward, turn)", s5, s4),
         };
         if let Some((name, _)) = other.iter().find(|(_, v)| v.is_some()) {
             return Err(Error::invalid(
@@ -235,7 +227,7 @@ impl ActionSet {
             ));
         }
         for (name, v) in mine {
-            if let Some(v) = *v {
+            if let Some(v) = v {
                 if !(v.is_finite() && v > 0.0) {
                     return Err(Error::invalid(
                         origin,
@@ -396,7 +388,13 @@ mod tests {
             ..none
         };
         let a = ActionSet::section4().with_speeds(&quarter, "x.toml").unwrap();
-        assert_eq!(a, ActionSet::WheelIncrements { delta: PI / 4.0, limit: PI });
+        assert_eq!(
+            a,
+            ActionSet::WheelIncrements {
+                delta: PI / 4.0,
+                limit: PI
+            }
+        );
         assert_eq!(a.apply(0, [0.0, 0.0]), [PI / 4.0, 0.0]);
         let slow = ActionSpeeds {
             forward: Some(PI / 2.0),
@@ -407,12 +405,24 @@ mod tests {
         assert_eq!(s.apply(1, [0.0; 2]), [PI / 2.0, PI / 2.0]);
         assert_eq!(s.apply(0, [0.0; 2]), [-PI, PI]);
         // A speed of the other kind, or not a positive number: the field and the fix.
-        let e = ActionSet::section4().with_speeds(&slow, "x.toml").unwrap_err().to_string();
-        assert!(e.contains("x.toml") && e.contains("action_speeds.forward") && e.contains("section4"), "{e}");
-        let e = ActionSet::section5().with_speeds(&quarter, "x.toml").unwrap_err().to_string();
+        let e = ActionSet::section4()
+            .with_speeds(&slow, "x.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("x.toml") && e.contains("action_speeds.forward") && e.contains("section4"),
+            "{e}"
+        );
+        let e = ActionSet::section5()
+            .with_speeds(&quarter, "x.toml")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("action_speeds.delta") && e.contains("section5"), "{e}");
         for bad in [0.0, -1.0, f64::NAN, f64::INFINITY] {
-            let s = ActionSpeeds { turn: Some(bad), ..none };
+            let s = ActionSpeeds {
+                turn: Some(bad),
+                ..none
+            };
             let e = ActionSet::section5().with_speeds(&s, "x.toml").unwrap_err().to_string();
             assert!(e.contains("action_speeds.turn") && e.contains("> 0"), "{bad}: {e}");
         }

@@ -54,8 +54,9 @@
 //! ## Runner design (see [`crate::runner`])
 //!
 //! A *row* (one goal or one rule set) runs `trials` trials one after another, because the robot's
-//! pose at the end of a trial is the start of the next (Section 4.1); the Q-table and the model are
-//! fresh in each. Rows are independent, so the runner spreads rows (and the long figure runs) over
+//! pose at the end of a trial is the start of the next (Section 4.1; `chain_trials = false`, a
+//! sensitivity run, starts each at the arena's start pose instead, inside the trial, so that the
+//! runner, a resumed journal and a replay agree); the Q-table and the model are fresh in each. Rows are independent, so the runner spreads rows (and the long figure runs) over
 //! rayon's pool. Every trial's seed is [`derive_seed`]`(seed, [experiment, row, trial])`, and the
 //! simulator's noise generator is re-seeded from it at the start of every trial, so a trial's
 //! result depends only on its coordinates and its start pose: results are bit-identical whatever

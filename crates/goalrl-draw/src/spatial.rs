@@ -628,11 +628,12 @@ pub struct MapPanel<'a> {
 }
 
 /// Two maps of the same grid side by side, each with its own colour bar (0 to its maximum),
-/// axes in metres, a legend (walls, obstacles, blank cells) and a scale bar. Cells of 0 are
-/// left blank; cells are snapped to whole pixels and drawn with crisp edges, so that
-/// neighbouring cells neither overlap nor leave hairline gaps (the moiré of sub-pixel
+/// axes in metres, a legend (walls, obstacles, blank cells) and a scale bar; `note`, when not
+/// empty, is a line below them all (an opportunity figure says there how its two maps agree).
+/// Cells of 0 are left blank; cells are snapped to whole pixels and drawn with crisp edges, so
+/// that neighbouring cells neither overlap nor leave hairline gaps (the moiré of sub-pixel
 /// rectangles).
-pub fn heatmaps_svg(sim: &Simulator, grid: &Grid, title: &str, panels: [MapPanel; 2]) -> String {
+pub fn heatmaps_svg(sim: &Simulator, grid: &Grid, title: &str, panels: [MapPanel; 2], note: &str) -> String {
     let (lo, hi) = sim.arena().bounds;
     let size = 420.0;
     let top = 56.0;
@@ -644,8 +645,10 @@ pub fn heatmaps_svg(sim: &Simulator, grid: &Grid, title: &str, panels: [MapPanel
     legend.add(Swatch::Fill("#f2f0ea", 1.0, "#bbb"), "blank cell: 0");
     let legend_top = top + h + AXIS_BELOW + 8.0;
     let bar_y = legend_top + legend.height(width - 200.0) + 10.0;
+    let bottom = bar_y.max(legend_top + 28.0) + 12.0;
+    let note_h = if note.is_empty() { 0.0 } else { 22.0 };
     let mut s = String::new();
-    header(&mut s, width, bar_y.max(legend_top + 28.0) + 12.0);
+    header(&mut s, width, bottom + note_h);
     title_line(&mut s, title, "", width - 40.0);
     let mut view = None;
     for (k, p) in panels.iter().enumerate() {
@@ -657,6 +660,15 @@ pub fn heatmaps_svg(sim: &Simulator, grid: &Grid, title: &str, panels: [MapPanel
     legend.draw(&mut s, 20.0, legend_top, width - 200.0);
     if let Some(v) = view {
         scale_bar(&mut s, &v, hi.x - lo.x, width - 20.0, bar_y.max(legend_top + 28.0));
+    }
+    if !note.is_empty() {
+        let _ = writeln!(
+            s,
+            r##"<text x="20" y="{:.0}" font-size="12" fill="#222">{}{}</text>"##,
+            bottom + 10.0,
+            tooltip(note),
+            esc(&fit(note, width - 40.0, Font::regular(12.0)))
+        );
     }
     s.push_str("</svg>\n");
     s
@@ -871,5 +883,30 @@ mod tests {
             0.3 * r as f64 + 0.6 * g as f64 + 0.1 * b as f64
         };
         assert!((0..10).all(|i| lum(i as f64 / 10.0) > lum((i + 1) as f64 / 10.0)));
+    }
+
+    #[test]
+    fn maps_carry_their_note_below_everything_and_grow_to_hold_it() {
+        let sim = sim("small-25cm");
+        let grid = Grid::of(sim.arena());
+        let values = vec![1.0; grid.len()];
+        let panel = |values| MapPanel {
+            title: "t",
+            unit: "u",
+            values,
+            empty: "none",
+            decimals: 0,
+        };
+        let height = |svg: &str| attr(svg, 0, "height");
+        let plain = heatmaps_svg(&sim, &grid, "map", [panel(&values), panel(&values)], "");
+        let noted = heatmaps_svg(
+            &sim,
+            &grid,
+            "map",
+            [panel(&values), panel(&values)],
+            "12 of 20 cells & more",
+        );
+        assert!(noted.contains(">12 of 20 cells &amp; more</text>") && !plain.contains("12 of 20"));
+        assert_eq!(height(&noted), height(&plain) + 22.0);
     }
 }

@@ -10,7 +10,7 @@ use rayon::prelude::*;
 use goalrl::{Error, Result};
 use goalrl_draw as draw;
 use goalrl_repro::experiment::Experiment;
-use goalrl_repro::figures::{Figure, FigureData};
+use goalrl_repro::figures::{Figure, FigureData, MapComparison};
 use goalrl_repro::outputs::FigureFile;
 
 use crate::files::write_atomic;
@@ -84,9 +84,14 @@ pub fn draw_figure(exps: &[Experiment], f: &Figure) -> Drawn {
             let ends = ends.as_deref().map(|(a, b)| (a, b));
             draw_trajectory(&name, &e.rows[ri], points, ends, *steps, *long)
         }
-        (FigureData::Opportunity { geometric, rewarded }, Some(ri)) => {
-            draw_opportunity(&name, &e.rows[ri], geometric, rewarded, f.trials, f.steps)
-        }
+        (
+            FigureData::Opportunity {
+                geometric,
+                rewarded,
+                comparison,
+            },
+            Some(ri),
+        ) => draw_opportunity(&name, &e.rows[ri], geometric, rewarded, comparison, (f.trials, f.steps)),
         (_, None) => unreachable!("only the learning-curve chart draws no single row"),
     };
     Drawn {
@@ -163,8 +168,8 @@ fn draw_opportunity(
     row: &goalrl_repro::experiment::Row,
     geometric: &goalrl::goals::opportunity::GeometricMap,
     rewarded: &[f64],
-    trials: u32,
-    steps: u64,
+    comparison: &MapComparison,
+    (trials, steps): (u32, u64),
 ) -> (String, String) {
     let grid = &geometric.grid;
     let received: f64 = rewarded.iter().sum();
@@ -192,6 +197,7 @@ fn draw_opportunity(
                 decimals: 0,
             },
         ],
+        &agreement(comparison),
     );
     let facts = format!(
         "Left, geometry alone: per {cm:.0} cm cell, the share of sampled poses (positions in the cell, \
@@ -207,7 +213,28 @@ fn draw_opportunity(
         goalrl_draw::thousands(received as u64),
         goalrl_draw::thousands(steps)
     );
-    (svg, facts)
+    (svg, format!("{facts} {}.", agreement(comparison)))
+}
+
+/// How an opportunity figure's maps agree, in words: the two shares of [`MapComparison`] with
+/// the cell counts they are shares of (the caption's last sentence and the figure's note).
+pub fn agreement(c: &MapComparison) -> String {
+    let cells = |n: u64| format!("{} cell{}", goalrl_draw::thousands(n), if n == 1 { "" } else { "s" });
+    let received = match (c.rewarded_predicted_pct, c.rewarded_steps_predicted_pct) {
+        (Some(p), Some(st)) => format!(
+            "Of the {} where σ was received, the geometry predicts {p:.1}% ({st:.1}% of the rewarded steps)",
+            cells(c.rewarded_cells)
+        ),
+        _ => "σ was received in no cell".to_string(),
+    };
+    let predicted = match c.predicted_rewarded_pct {
+        Some(p) => format!(
+            "σ was received in {p:.1}% of the {} it predicts",
+            cells(c.predicted_cells)
+        ),
+        None => "the geometry predicts no cell".to_string(),
+    };
+    format!("{received}; {predicted}")
 }
 
 /// `name: text`, or `name` alone when there is no text.
@@ -215,5 +242,42 @@ fn titled(name: &str, text: &str) -> String {
     match text.trim() {
         "" => name.to_string(),
         t => format!("{name}: {t}"),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_agreement_reads_both_shares_and_says_when_one_has_nothing_to_count() {
+        let c = MapComparison {
+            cells: 4,
+            predicted_cells: 3,
+            rewarded_cells: 2,
+            both_cells: 1,
+            rewarded_predicted_pct: Some(50.0),
+            predicted_rewarded_pct: Some(100.0 / 3.0),
+            rewarded_steps_predicted_pct: Some(75.0),
+            coverage_pct: 21.875,
+            state_pct: 2.4,
+        };
+        assert_eq!(
+            agreement(&c),
+            "Of the 2 cells where σ was received, the geometry predicts 50.0% (75.0% of the rewarded steps); \
+             σ was received in 33.3% of the 3 cells it predicts"
+        );
+        let none = MapComparison {
+            rewarded_cells: 0,
+            predicted_cells: 0,
+            rewarded_predicted_pct: None,
+            predicted_rewarded_pct: None,
+            rewarded_steps_predicted_pct: None,
+            ..c
+        };
+        assert_eq!(
+            agreement(&none),
+            "σ was received in no cell; the geometry predicts no cell"
+        );
     }
 }

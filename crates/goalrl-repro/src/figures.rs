@@ -8,8 +8,10 @@
 //!   the learner's trials, with the random policy's mean beside it;
 //! - **trajectories** — the recorded path of trial 1 (or of the long run when the figure asks
 //!   for more steps), with the robot at the start and at the end;
-//! - **opportunity maps** — the geometric map of where the goal's sensor pattern can be read
-//!   ([`goalrl::goals::opportunity::geometric_map`]), beside where the learner received σ.
+//! - **opportunity maps** — the geometric map of where the goal can be met
+//!   ([`goalrl::goals::opportunity::geometric_map`]), beside where the learner received σ, and
+//!   how the two agree cell by cell ([`MapComparison`], stored in `results.json` as the
+//!   figure's `maps` by [`record`]).
 //!
 //! Design decision: shares rather than reward sums, so that rows with different σ and φ share
 //! one axis meaning; with σ > φ a window of `n` steps summing to `r` rewarded
@@ -19,6 +21,7 @@
 use goalrl::goals::opportunity::{geometric_map, GeometricMap, Grid};
 use goalrl_sim::RobotState;
 use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
 
 use crate::experiment::{BudgetOverrides, Experiment, FigureKind, TrialRecord};
 use crate::outputs::FigureFile;
@@ -68,7 +71,94 @@ pub enum FigureData {
         geometric: GeometricMap,
         /// Steps rewarded per cell of `geometric.grid`, over all the learner's trials.
         rewarded: Vec<f64>,
+        /// How the two maps agree ([`compare_maps`]).
+        comparison: MapComparison,
     },
+}
+
+/// How an opportunity figure's two maps agree, cell by cell: the geometric map's prediction
+/// (opportunity > 0) against where reward σ was received in the run (`results.json`: the
+/// figure's `maps`).
+///
+/// Design decision: cells, not values. The geometric map is a share of sampled poses and the
+/// measured map a count of steps; they have no common scale, but both say *where*. The two
+/// shares answer two questions: does the geometry explain where the learner was rewarded
+/// (`rewarded_predicted_pct`, which should be near 100% when the map matches the reward), and
+/// how much of the predicted region the learner used (`predicted_rewarded_pct`, which depends on
+/// where the learner went, not only on the map).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct MapComparison {
+    /// Cells of the grid.
+    pub cells: u64,
+    /// Cells the geometric map predicts: opportunity > 0.
+    pub predicted_cells: u64,
+    /// Cells where reward was received in some trial.
+    pub rewarded_cells: u64,
+    /// Cells both predicted and rewarded.
+    pub both_cells: u64,
+    /// `100 · both / rewarded`: % of the rewarded cells that the geometric map predicts;
+    /// absent when no cell was rewarded.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rewarded_predicted_pct: Option<f64>,
+    /// `100 · both / predicted`: % of the predicted cells where reward was received; absent
+    /// when the map predicts no cell.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub predicted_rewarded_pct: Option<f64>,
+    /// % of the rewarded steps that were received in predicted cells; absent when none was.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rewarded_steps_predicted_pct: Option<f64>,
+    /// The geometric map's coverage ([`GeometricMap::coverage`]), as a %.
+    pub coverage_pct: f64,
+    /// The chance of the whole goal state ([`GeometricMap::state_probability`]), as a %.
+    pub state_pct: f64,
+}
+
+/// Compares a geometric map with the measured map `rewarded` (steps rewarded per cell of the
+/// same grid; [`MapComparison`]).
+pub fn compare_maps(geometric: &GeometricMap, rewarded: &[f64]) -> MapComparison {
+    let predicted = |c: usize| geometric.value.get(c).is_some_and(|v| *v > 0.0);
+    let (mut n_pred, mut n_rew, mut both) = (0u64, 0u64, 0u64);
+    let (mut steps, mut steps_pred) = (0.0, 0.0);
+    for c in 0..geometric.value.len().max(rewarded.len()) {
+        let (p, r) = (predicted(c), rewarded.get(c).copied().unwrap_or(0.0));
+        n_pred += p as u64;
+        n_rew += (r > 0.0) as u64;
+        both += (p && r > 0.0) as u64;
+        steps += r;
+        if p {
+            steps_pred += r;
+        }
+    }
+    let pct = |a: f64, b: f64| (b > 0.0).then(|| 100.0 * a / b);
+    MapComparison {
+        cells: geometric.grid.len() as u64,
+        predicted_cells: n_pred,
+        rewarded_cells: n_rew,
+        both_cells: both,
+        rewarded_predicted_pct: pct(both as f64, n_rew as f64),
+        predicted_rewarded_pct: pct(both as f64, n_pred as f64),
+        rewarded_steps_predicted_pct: pct(steps_pred, steps),
+        coverage_pct: 100.0 * geometric.coverage,
+        state_pct: 100.0 * geometric.state_probability,
+    }
+}
+
+/// Writes every opportunity figure's [`MapComparison`] into `results` (the figure's `maps`,
+/// beside its files): figure data is computed after the results are assembled
+/// ([`crate::pipeline`]), so a run without figure data has no `maps`.
+pub fn record(results: &mut crate::results::Results, figures: &[Figure]) {
+    for f in figures {
+        let FigureData::Opportunity { comparison, .. } = &f.data else {
+            continue;
+        };
+        let entry = results
+            .experiments
+            .get_mut(f.experiment)
+            .and_then(|e| e.figures.iter_mut().find(|x| x.id == f.file.id));
+        if let Some(entry) = entry {
+            entry.maps = Some(*comparison);
+        }
+    }
 }
 
 /// One figure of a run: its files, whose it is, and what it draws.
@@ -204,8 +294,13 @@ fn figure(exps: &[Experiment], runs: &[Vec<RowRun>], budget: &BudgetOverrides, e
                 .expect("validated: an opportunity figure draws a goal row");
             let geometric = geometric_map(&row.sim, &e.space, goal, MAP_SAMPLES);
             let grid = Grid::of(row.sim.arena());
-            let rewarded = run.reward_map(grid.len()).into_iter().map(f64::from).collect();
-            FigureData::Opportunity { geometric, rewarded }
+            let rewarded: Vec<f64> = run.reward_map(grid.len()).into_iter().map(f64::from).collect();
+            let comparison = compare_maps(&geometric, &rewarded);
+            FigureData::Opportunity {
+                geometric,
+                rewarded,
+                comparison,
+            }
         }
         FigureKind::Curve => FigureData::Curves {
             panels: vec![curve_panel(e, ri, run)],
@@ -234,6 +329,52 @@ mod tests {
         // The last window is shorter: 5 steps, all rewarded.
         let s = shares(&[10.0, 5.0], 10, 15, 1.0, -1.0);
         assert_eq!(s, vec![1.0, 1.0]);
+    }
+
+    /// A 2 × 2 grid's geometric map with the given values (coverage their mean, the state
+    /// probability a ninth of it).
+    fn tiny(value: Vec<f64>) -> GeometricMap {
+        let coverage = value.iter().sum::<f64>() / value.len() as f64;
+        GeometricMap {
+            grid: Grid {
+                origin: (0.0, 0.0),
+                cell: 0.06,
+                nx: 2,
+                ny: 2,
+            },
+            value,
+            coverage,
+            state_probability: coverage / 9.0,
+        }
+    }
+
+    #[test]
+    fn the_maps_are_compared_cell_by_cell() {
+        // Predicted: cells 0, 1, 2; rewarded: cells 1 (3 steps) and 3 (1 step).
+        let c = compare_maps(&tiny(vec![0.5, 0.25, 0.125, 0.0]), &[0.0, 3.0, 0.0, 1.0]);
+        assert_eq!(
+            (c.cells, c.predicted_cells, c.rewarded_cells, c.both_cells),
+            (4, 3, 2, 1)
+        );
+        assert_eq!(c.rewarded_predicted_pct, Some(50.0), "cell 1 of cells 1 and 3");
+        assert_eq!(c.predicted_rewarded_pct, Some(100.0 / 3.0), "cell 1 of cells 0, 1, 2");
+        assert_eq!(c.rewarded_steps_predicted_pct, Some(75.0), "3 of the 4 steps");
+        assert_eq!(c.coverage_pct, 21.875);
+        // Nothing rewarded: the shares over rewarded cells are absent, not 0 or 100.
+        let none = compare_maps(&tiny(vec![1.0, 0.0, 0.0, 0.0]), &[0.0; 4]);
+        assert_eq!(
+            (none.rewarded_predicted_pct, none.rewarded_steps_predicted_pct),
+            (None, None)
+        );
+        assert_eq!(none.predicted_rewarded_pct, Some(0.0));
+        // Nothing predicted: every rewarded cell is unexplained.
+        let blind = compare_maps(&tiny(vec![0.0; 4]), &[0.0, 2.0, 0.0, 0.0]);
+        assert_eq!(
+            (blind.rewarded_predicted_pct, blind.predicted_rewarded_pct),
+            (Some(0.0), None)
+        );
+        let json = serde_json::to_value(blind).unwrap();
+        assert!(json.get("predicted_rewarded_pct").is_none() && json["rewarded_cells"] == 1);
     }
 
     #[test]

@@ -87,6 +87,10 @@ pub struct FigureFile {
     /// The experiment file's caption (empty when none).
     #[serde(default, skip_serializing_if = "String::is_empty")]
     pub caption: String,
+    /// An opportunity map's two maps compared ([`crate::figures::MapComparison`]); absent for
+    /// other figures and when the run computed no figure data ([`crate::figures::record`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub maps: Option<crate::figures::MapComparison>,
 }
 
 /// An experiment's figures, in the order of its file, then its learning-curve chart.
@@ -99,6 +103,7 @@ pub fn figures(e: &Experiment) -> Vec<FigureFile> {
         svg: figure_file(id, fig, "svg"),
         png: figure_file(id, fig, "png"),
         caption,
+        maps: None,
     };
     e.spec
         .figures

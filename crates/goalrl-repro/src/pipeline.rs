@@ -11,7 +11,8 @@
 //!    the store (the [`Journal`]) and adding new ones to it;
 //! 3. assemble `results.json`: metrics, the paper's values, the verdicts (learned, pattern,
 //!    matched numbers, the baseline test) and the agreement score ([`crate::results::assemble`]);
-//! 4. compute every figure's data ([`crate::figures::figures`]).
+//! 4. compute every figure's data ([`crate::figures::figures`]) and add to the results what is
+//!    measured from it (an opportunity map's two maps compared, [`crate::figures::record`]).
 //!
 //! Design decision: the pipeline writes no files but the journal. Rendering (SVG, PNG, reports)
 //! and the output folder's rules (locking, atomic writes, refusing another configuration's
@@ -105,7 +106,7 @@ pub fn run(
     })?;
     let run_seconds = t0.elapsed().as_secs_f64();
     let t1 = Instant::now();
-    let results = pool.install(|| crate::results::assemble(exps, &runs, budget, params.quick));
+    let mut results = pool.install(|| crate::results::assemble(exps, &runs, budget, params.quick));
     let results_seconds = t1.elapsed().as_secs_f64();
     let t2 = Instant::now();
     let figures = if params.figures {
@@ -113,6 +114,7 @@ pub fn run(
     } else {
         Vec::new()
     };
+    crate::figures::record(&mut results, &figures);
     let stats = RunStats {
         threads: pool.current_num_threads(),
         trials: count_trials(exps, budget),

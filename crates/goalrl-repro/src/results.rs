@@ -56,6 +56,14 @@
 //!   `rules` (per rule: `when`, `goal`, `type`, `active_pct`, `rewarded_pct`,
 //!   `baseline_active_pct`).
 //!
+//! Also added within version 1, per opportunity figure: `maps` (`{ "cells", "predicted_cells",
+//! "rewarded_cells", "both_cells", "rewarded_predicted_pct", "predicted_rewarded_pct",
+//! "rewarded_steps_predicted_pct", "coverage_pct", "state_pct" }`), how the geometric map and
+//! where reward was received agree cell by cell ([`crate::figures::MapComparison`]; a share is
+//! absent when what it is a share of is empty). It is measured from the figure data, so it is
+//! absent from a run that computed none (`RunParams::figures`, e.g. the Python package's runs
+//! without `out`).
+//!
 //! Also added within version 1: `sweep` (top level, after `experiments`), only in the results of
 //! `goalrl sweep`: the swept fields, each point's coordinates (each point is one entry of
 //! `experiments`) and a summary per swept value ([`crate::sweep`]).

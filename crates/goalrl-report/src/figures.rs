@@ -1,6 +1,7 @@
 //! Figures drawn from a run's figure data ([`goalrl_repro::figures`]) and written as SVG and
-//! PNG, with the facts of this run that their captions carry (steps drawn, map totals): the
-//! one place figures are drawn, for every front end and for sweeps' charts.
+//! PNG, with the facts of this run that their captions carry (steps drawn, map totals, how an
+//! opportunity figure's two maps agree): the one place figures are drawn, for every front end
+//! and for sweeps' charts.
 //!
 //! Titles inside the drawings are `<experiment> / <figure>`, so that a figure says whose it is
 //! wherever it is copied; the caption is the report's.
@@ -161,8 +162,9 @@ fn draw_trajectory(
     (svg, facts)
 }
 
-/// A row's opportunity maps, SVG and facts: where the goal's sensor pattern can be read
-/// (`geometric`) beside where the learner received σ (`rewarded`, over `trials` of `steps`).
+/// A row's opportunity maps, SVG and facts: where the goal can be met, from the geometry and
+/// the reward (`geometric`), beside where the learner received σ (`rewarded`, over `trials` of
+/// `steps`), and how the two agree (`comparison`).
 fn draw_opportunity(
     name: &str,
     row: &goalrl_repro::experiment::Row,
@@ -174,7 +176,7 @@ fn draw_opportunity(
     let grid = &geometric.grid;
     let received: f64 = rewarded.iter().sum();
     let cm = grid.cell * 100.0;
-    let unit_geo = "share of sampled poses reading the pattern".to_string();
+    let unit_geo = "share of sampled poses within ρ of the goal".to_string();
     let unit_rew = format!("steps rewarded per {cm:.0} cm cell, {trials} trials");
     let title_rew = format!("where reward σ was received (row {})", row.name);
     let svg = draw::heatmaps_svg(
@@ -183,10 +185,10 @@ fn draw_opportunity(
         &format!("{name}: row {}", row.name),
         [
             draw::MapPanel {
-                title: "where the goal's sensor pattern can be read",
+                title: "where the goal can be met (within ρ, from the geometry)",
                 unit: &unit_geo,
                 values: &geometric.value,
-                empty: "no pose reads this pattern",
+                empty: "no pose is within ρ of the goal",
                 decimals: 2,
             },
             draw::MapPanel {
@@ -199,21 +201,36 @@ fn draw_opportunity(
         ],
         &agreement(comparison),
     );
+    let on = match &row.reward {
+        goalrl_repro::experiment::RowReward::Primitive(p) => p.view().on().as_str().replace('-', " "),
+        goalrl_repro::experiment::RowReward::Compound(_) => {
+            unreachable!("validated: an opportunity map draws a goal row")
+        }
+    };
+    let state = match geometric.speed_buckets {
+        1 => String::new(),
+        k => format!(
+            ", and with one speed bucket in {k} (the paper's convention) the chance of the goal state is {:.4}%",
+            100.0 * geometric.state_probability
+        ),
+    };
     let facts = format!(
-        "Left, geometry alone: per {cm:.0} cm cell, the share of sampled poses (positions in the cell, \
-         headings in the goal's orientation bucket) at which the robot reads the goal's IR pattern; \
-         over the arena {:.3}% of placements do, and the chance of the whole goal state is {:.4}% \
-         (the paper's 9 × 9 orientation × speed buckets). Right, what the learner received: {} \
-         rewarded steps in {trials} trials of {} steps. The maps differ where the pattern can be read \
-         but the learner never earned σ there (it did not go there, or not with the goal's wheel \
-         speeds and heading), and where σ was earned although the exact pattern cannot be read \
-         (the reward's threshold ρ accepts states near the goal, Equation 4). Axes in metres; blank cells: 0.",
+        "Left, from the geometry and the reward: per {cm:.0} cm cell, the share of sampled poses (3 × 3 \
+         positions in the cell, {} headings over the whole circle) at which the robot, with the wheel speeds \
+         its actions reach nearest the goal's, would be within ρ of the goal (Equation 4, on the {on} as the \
+         rewards are; the sensors as the simulator reads them there). A match is possible at {} of the {} \
+         headings; over the arena {:.3}% of the poses match{}. Right, what the learner received: {} rewarded \
+         steps in {trials} trials of {} steps. {}. Axes in metres; blank cells: 0.",
+        geometric.headings,
+        geometric.possible_headings,
+        geometric.headings,
         100.0 * geometric.coverage,
-        100.0 * geometric.state_probability,
+        state,
         goalrl_draw::thousands(received as u64),
-        goalrl_draw::thousands(steps)
+        goalrl_draw::thousands(steps),
+        agreement(comparison)
     );
-    (svg, format!("{facts} {}.", agreement(comparison)))
+    (svg, facts)
 }
 
 /// How an opportunity figure's maps agree, in words: the two shares of [`MapComparison`] with

@@ -18,17 +18,18 @@
 //! `(r − nφ) / (n(σ − φ))` of its steps (compound rows give φ when no rule holds, so the same
 //! holds for them).
 
-use goalrl::goals::opportunity::{geometric_map, GeometricMap, Grid};
+use goalrl::goals::opportunity::{geometric_map, GeometricMap, Grid, WheelReach};
 use goalrl_sim::RobotState;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::experiment::{BudgetOverrides, Experiment, FigureKind, TrialRecord};
+use crate::experiment::{BudgetOverrides, Experiment, FigureKind, RowReward, TrialRecord};
 use crate::outputs::FigureFile;
 use crate::runner::RowRun;
 
-/// Orientation samples per cell of the geometric opportunity maps.
-pub const MAP_SAMPLES: u32 = 8;
+/// Orientations per position of the geometric opportunity maps, over the whole circle: 8 in
+/// each of Section 4's 9 θ bins (as many per bin as when only the goal's bin was sampled).
+pub const MAP_SAMPLES: u32 = 72;
 
 /// One panel of a learning-curve chart: a row's learning curve, as shares of steps rewarded per
 /// window.
@@ -288,11 +289,11 @@ fn figure(exps: &[Experiment], runs: &[Vec<RowRun>], budget: &BudgetOverrides, e
             }
         }
         FigureKind::Opportunity => {
-            let goal = row
-                .goal
-                .as_deref()
-                .expect("validated: an opportunity figure draws a goal row");
-            let geometric = geometric_map(&row.sim, &e.space, goal, MAP_SAMPLES);
+            let RowReward::Primitive(reward) = &row.reward else {
+                unreachable!("validated: an opportunity figure draws a goal row")
+            };
+            let reach = WheelReach::of(&e.actions, &row.sim.params().motor);
+            let geometric = geometric_map(&row.sim, &e.space, reward, &reach, MAP_SAMPLES);
             let grid = Grid::of(row.sim.arena());
             let rewarded: Vec<f64> = run.reward_map(grid.len()).into_iter().map(f64::from).collect();
             let comparison = compare_maps(&geometric, &rewarded);
@@ -345,6 +346,9 @@ mod tests {
             value,
             coverage,
             state_probability: coverage / 9.0,
+            speed_buckets: 9,
+            headings: 72,
+            possible_headings: 16,
         }
     }
 

@@ -211,6 +211,8 @@ fn the_quick_reproduction_matches_the_golden_files_and_does_not_depend_on_thread
         "numbers in the report's prose that are not in its results.json: {strangers:#?}"
     );
 
+    opportunity_maps_agree_with_the_reward(&r, &std::fs::read_to_string(b.join("report.md")).unwrap());
+
     let g = golden();
     if std::env::var_os("GOALRL_BLESS").is_some() {
         // Start from nothing, so that the golden files of a table no longer written go away.
@@ -247,6 +249,45 @@ fn the_quick_reproduction_matches_the_golden_files_and_does_not_depend_on_thread
             f.display()
         );
     }
+}
+
+/// Issue 28: every opportunity figure compares its two maps in `results.json` and in its
+/// caption, and the geometric map, which asks the reward's own distance, predicts every cell where
+/// a maintenance goal was rewarded (the map it replaced, the goal's own θ bin and exact pattern,
+/// predicted none of G5's at the paper's budget).
+fn opportunity_maps_agree_with_the_reward(r: &serde_json::Value, report: &str) {
+    let mut maps = 0;
+    for e in r["experiments"].as_array().unwrap() {
+        for f in e["figures"].as_array().unwrap() {
+            let m = &f["maps"];
+            if f["kind"] != "opportunity" {
+                assert!(m.is_null(), "{f}");
+                continue;
+            }
+            maps += 1;
+            let n = |k: &str| m[k].as_u64().unwrap();
+            assert!(n("both_cells") <= n("rewarded_cells").min(n("predicted_cells")), "{m}");
+            assert!(n("predicted_cells") <= n("cells"), "{m}");
+            assert_eq!(
+                n("both_cells"),
+                n("rewarded_cells"),
+                "{} {}: a rewarded cell the map missed: {m}",
+                e["id"],
+                f["id"]
+            );
+            if n("rewarded_cells") > 0 {
+                assert_eq!(m["rewarded_predicted_pct"].as_f64(), Some(100.0), "{m}");
+                assert!(report.contains(&format!(
+                    "Of the {} cell{} where σ was received, the geometry predicts 100.0%",
+                    n("rewarded_cells"),
+                    if n("rewarded_cells") == 1 { "" } else { "s" }
+                )));
+            } else {
+                assert!(m.get("rewarded_predicted_pct").is_none(), "{m}");
+            }
+        }
+    }
+    assert_eq!(maps, 4, "fig2c, fig4c, fig4c-G8 and the small arena's");
 }
 
 #[test]

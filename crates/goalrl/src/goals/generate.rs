@@ -34,7 +34,7 @@ use std::collections::BTreeMap;
 use goalrl_sim::Simulator;
 
 use crate::error::{Error, Result};
-use crate::goals::opportunity::geometric_map;
+use crate::goals::opportunity::pattern_map;
 use crate::goals::sart::{Sart, SartParams};
 use crate::learn::env::{ActionSet, Environment, EpuckEnv};
 use crate::learn::goal::{Catalog, Goal, GoalKind, SpaceRef};
@@ -284,7 +284,7 @@ fn screen(sc: &Screen, kind: GoalKind, values: &[f64], free: &[bool], cluster: u
             if !any_sensor {
                 return None;
             }
-            let map = geometric_map(sim, space, values, samples);
+            let map = pattern_map(sim, space, values, samples);
             (map.coverage == 0.0).then(|| {
                 format!(
                     "the sensor pattern ({}) cannot be read anywhere in arena `{}`",

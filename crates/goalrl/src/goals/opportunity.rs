@@ -8,21 +8,35 @@
 //! the expressions evaluate to 1.18% and 0.0145%, which is what this module reports. [`PaperCount`] computes that
 //! argument for any square arena.
 //!
-//! [`geometric_map`] does the same from the geometry instead of by hand: for every cell of a
-//! [`Grid`] it places the simulated robot at 3 × 3 positions in the cell at orientations within the goal's
-//! orientation bucket and asks the simulator whether the goal's sensor pattern is what the robot
-//! would read. The fraction of matching orientations is the cell's opportunity. Beside it the
-//! reproduction draws the *measured* map: where reward was actually received
-//! (`goalrl_repro::runner::RowRun::reward_map`).
+//! [`geometric_map`] asks the same question of the geometry and of the reward itself: for
+//! every cell of a [`Grid`] it places the simulated robot at 3 × 3 positions in the cell, at
+//! orientations spread over the whole circle, and asks whether the state it would have there is
+//! within ρ of the goal under the experiment's own distance (Equation 4's condition, computed by
+//! `Primitive::distance_to`, so on the learning state or the state vector as the rewards are).
+//! **The opportunity of a cell** is the share of those sampled poses at which the robot, with
+//! some wheel-speed combination its actions can reach ([`WheelReach`]), would be within ρ: θ
+//! (and a position, for spaces that have one) comes from the pose, the sensors from what the
+//! simulator reads there, the wheels are the reachable values nearest the goal.
 //!
-//! Which vector: the geometric map asks about binary sensors, which read the same on the state
-//! vector and on the learning state; its orientation bucket is the learning state's bin of the
-//! goal's θ. The measured map counts the steps rewarded in the run, on whichever vector the
-//! experiment computes rewards (`RewardParams::on`).
+//! Why not the goal's own θ bin and sensor pattern only, as the map first did: the reward is
+//! not that. On the learning state a state is rewarded when its bin representatives are within
+//! ρ = 0.9, and a neighbouring θ bin can be (docs/REPRODUCTION.md, "Distances behind the
+//! discussions", tabulates them for Table 1's goals): G5 was rewarded at the left wall where the
+//! old map read nothing. The wheels take part in the same distance: a goal whose wheels lie
+//! between two bin centres leaves less of ρ for θ. A sensor off by 1 alone puts a state 1 away,
+//! beyond the paper's ρ; this is not assumed but computed, so a larger ρ admits near patterns.
+//!
+//! The map of where reward was *received* (`goalrl_repro::runner::RowRun::reward_map`) is drawn
+//! beside it; `goalrl_repro::figures::MapComparison` says how much of one the other covers.
+//!
+//! [`pattern_map`] keeps the narrower question goal screening asks (`crate::goals::generate`):
+//! where the goal's exact sensor pattern is read at all, at any orientation.
 
 use goalrl_sim::{Simulator, Vec2};
 use serde::{Deserialize, Serialize};
 
+use crate::learn::env::ActionSet;
+use crate::learn::reward::{Primitive, RewardOn};
 use crate::learn::space::{Attribute, Binning, Observable, StateSpace};
 
 /// The cell size of the paper's counting argument: the e-puck's binary sensor range, 0.06 m.
@@ -41,8 +55,9 @@ pub struct Grid {
     pub ny: u32,
 }
 
-/// The most cells a grid has along a side. The geometric map places the robot 72 times a cell,
-/// so its cost grows with the number of cells: [`CELL`]-sized cells cover arenas up to
+/// The most cells a grid has along a side. The geometric map places the robot up to
+/// 9 × `samples` times a cell (3 × 3 positions, the headings that can match), so its cost grows
+/// with the number of cells: [`CELL`]-sized cells cover arenas up to
 /// `MAX_CELLS_PER_SIDE × CELL` ≈ 15 m (the paper's arenas are at most 5 m, 83 cells); larger
 /// arenas get larger cells, so a map costs at most 256² cells whatever the arena.
 pub const MAX_CELLS_PER_SIDE: u32 = 256;
@@ -129,59 +144,324 @@ impl PaperCount {
     }
 }
 
-/// The geometric opportunity of a state goal.
+/// The wheel speeds the robot's wheels can take, measured (the same for both wheels): what the
+/// geometric map may choose for the wheel attributes ([`geometric_map`]).
+#[derive(Debug, Clone, PartialEq)]
+pub enum WheelReach {
+    /// Every speed in `[lo, hi]`: a lagging motor passes through every speed between its
+    /// targets (the default first-order lag; docs/REPRODUCTION.md, "motor model").
+    Between(f64, f64),
+    /// Only these speeds: with the instantaneous motor and no speed noise the measured speed is
+    /// a target.
+    Only(Vec<f64>),
+}
+
+/// The most target speeds [`WheelReach::of`] lists one by one; an action set with more (a tiny
+/// δ) is treated as reaching every speed between its extremes.
+const MAX_TARGETS: usize = 4096;
+
+impl WheelReach {
+    /// The speeds `actions` can make a wheel reach under `motor`: the targets it can set from
+    /// the stopped start (Section 4: multiples of δ within `[-limit, limit]`; Section 5: the
+    /// forward and turning speeds), clamped to the motor's `max_speed`, and under a lag (or
+    /// with speed noise, widened by 3 sd) every speed between them.
+    pub fn of(actions: &ActionSet, motor: &goalrl_sim::MotorParams) -> Self {
+        let clamp = |v: f64| v.clamp(-motor.max_speed, motor.max_speed);
+        let targets: Vec<f64> = match *actions {
+            ActionSet::WheelIncrements { delta, limit } => {
+                let k = (limit / delta).ceil();
+                if !(k.is_finite() && 2.0 * k + 1.0 <= MAX_TARGETS as f64) {
+                    vec![clamp(-limit), clamp(limit)]
+                } else {
+                    let k = k as i64;
+                    (-k..=k)
+                        .map(|i| clamp((i as f64 * delta).clamp(-limit, limit)))
+                        .collect()
+                }
+            }
+            ActionSet::Steering { forward, turn } => [0.0, -turn, turn, forward].map(clamp).to_vec(),
+        };
+        let lo = targets.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = targets.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let sd = motor.speed_noise_sd;
+        match motor.model {
+            goalrl_sim::MotorModel::Instantaneous if sd == 0.0 && targets.len() < MAX_TARGETS => {
+                let mut t = targets;
+                t.sort_by(f64::total_cmp);
+                t.dedup();
+                WheelReach::Only(t)
+            }
+            _ => WheelReach::Between(lo - 3.0 * sd, hi + 3.0 * sd),
+        }
+    }
+
+    /// The values an attribute reading this wheel can take, as the reward reads them: on the
+    /// learning state (`binning` given) one value per bin reached, on the state vector the
+    /// speeds themselves (for an interval, the one nearest the goal's `g`). `dir`: the attribute
+    /// is the wheel's direction (1 = forward, speed ≥ 0).
+    fn values(&self, binning: Option<&Binning>, g: f64, dir: bool) -> Vec<f64> {
+        let (lo, hi) = match self {
+            WheelReach::Between(lo, hi) => (*lo, *hi),
+            WheelReach::Only(v) => (v[0], v[v.len() - 1]),
+        };
+        if dir {
+            return [(lo < 0.0, 0.0), (hi >= 0.0, 1.0)]
+                .into_iter()
+                .filter_map(|(reached, v)| reached.then_some(v))
+                .collect();
+        }
+        match (self, binning) {
+            (WheelReach::Only(v), _) => v.clone(),
+            (WheelReach::Between(..), None) => vec![g.clamp(lo, hi)],
+            (WheelReach::Between(..), Some(b)) => (b.bin(lo)..=b.bin(hi)).map(|k| b.representative(k)).collect(),
+        }
+    }
+}
+
+/// The geometric opportunity of a state goal: where in the arena the reward's own condition
+/// `d(S, G) < ρ` (Equation 4) can hold ([`geometric_map`]), or, for [`pattern_map`], where the
+/// goal's sensor pattern can be read.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct GeometricMap {
     /// The grid of the map.
     pub grid: Grid,
-    /// Per cell, the fraction of sampled poses (3 × 3 positions in the cell, orientations in the
-    /// goal's orientation bucket) at which
-    /// the robot would read the goal's sensor pattern; 0 where the robot does not fit.
+    /// Per cell, the cell's opportunity: the share of the sampled poses (3 × 3 positions in the
+    /// cell, `headings` orientations over the whole circle at each) that match (see
+    /// [`geometric_map`]); 0 where the robot does not fit.
     pub value: Vec<f64>,
-    /// Mean of `value` over all cells: the chance that a uniformly placed robot, at an
-    /// orientation in the goal's bucket, reads the goal's sensors.
+    /// Mean of `value` over all cells: the chance that a robot placed uniformly in the arena's
+    /// bounding box, at a uniformly random orientation, matches.
     pub coverage: f64,
-    /// `coverage` times the chance of the goal's orientation bucket and one speed bucket — the
-    /// paper's convention of 9 × 9 buckets (Section 4.1).
+    /// `coverage` times the chance of one speed bucket, `1 / speed_buckets` (the paper's
+    /// convention, Section 4.1); the orientation is in `coverage` already.
     pub state_probability: f64,
+    /// The bins of a wheel speed (the paper's 9 speed buckets); 1 in a space without wheel
+    /// speeds.
+    pub speed_buckets: u32,
+    /// Orientations sampled over the whole circle at each position.
+    pub headings: u32,
+    /// Of those, the orientations at which a match is possible at all (with the sensor reading
+    /// nearest the goal): only these are placed.
+    pub possible_headings: u32,
 }
 
-/// Computes the geometric opportunity of `goal` (a state in `space`) on `sim`'s arena, with
-/// `samples` orientations per cell.
-pub fn geometric_map(sim: &Simulator, space: &StateSpace, goal: &[f64], samples: u32) -> GeometricMap {
-    let grid = Grid::of(sim.arena());
-    let obs: Vec<Option<Observable>> = space.attributes.iter().map(Attribute::observable).collect();
-    let theta = obs.iter().position(|o| *o == Some(Observable::Theta));
-    let (lo, hi, theta_fraction) = match theta.map(|i| &space.attributes[i].binning) {
-        Some(Binning::Uniform { min, max, bins }) => {
-            let b = space.attributes[theta.unwrap()].binning.bin(goal[theta.unwrap()]);
-            let w = (max - min) / *bins as f64;
-            (min + b as f64 * w, min + (b + 1) as f64 * w, 1.0 / *bins as f64)
+/// How the robot's observables enter a placement's state vector.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Source {
+    /// From the placement: θ or a position.
+    Pose(Observable),
+    /// Read by the simulator at the placement: an IR or ground sensor.
+    Sensor(Observable),
+    /// Chosen: the value nearest the goal among those the attribute can take (wheels).
+    Chosen,
+}
+
+/// Computes the geometric opportunity of `reward`'s goal (a state in `space`) on `sim`'s
+/// arena, with `samples` orientations over the whole circle at each of 3 × 3 positions per cell.
+///
+/// A pose *matches* when the state the robot would have there is within ρ of the goal under
+/// the reward's own distance (`Primitive::distance_to`: its distance, its free attributes, on
+/// the learning state or the state vector as the experiment says, Equation 4's strict `< ρ`),
+/// where the state takes θ and positions from the pose, the sensors from what the simulator
+/// reads there, and the wheel attributes from the speeds the wheels can reach (`reach`): the
+/// reachable value (bin, on the learning state) nearest the goal, attribute by attribute.
+/// Attributes the e-puck does not observe take any of their bins (the goal's value on the state
+/// vector). A cell's opportunity is the share of its poses that match: the share of sampled
+/// placements at which the robot, with some reachable wheel-speed combination, would be within ρ.
+///
+/// Why the nearest wheels attribute by attribute: the distance is a monotone function of a sum of
+/// one term per attribute (`Distance::eval_with`), so the combination of bins nearest the goal is
+/// each attribute's nearest bin, and some combination is within ρ exactly when that one is. The
+/// same argument bounds a heading from below before anything is sensed (the sensors at the
+/// reading nearest the goal's values, positions at the goal's): orientations that cannot match
+/// are never placed, so only the headings that can cost ray casts (`possible_headings`).
+pub fn geometric_map(
+    sim: &Simulator,
+    space: &StateSpace,
+    reward: &Primitive,
+    reach: &WheelReach,
+    samples: u32,
+) -> GeometricMap {
+    debug_assert_eq!(reward.goal.len(), space.len());
+    let goal = &reward.goal;
+    let binned = reward.view().on() == RewardOn::LearningState;
+    let sources: Vec<Source> = space.attributes.iter().map(source).collect();
+    // The state with every chosen attribute at its value nearest the goal, the others at the
+    // goal's values for now.
+    let mut base = goal.clone();
+    for (i, (a, src)) in space.attributes.iter().zip(&sources).enumerate() {
+        let options: Vec<f64> = match (src, a.observable()) {
+            (Source::Chosen, Some(Observable::WheelSpeed(_))) => {
+                reach.values(binned.then_some(&a.binning), goal[i], false)
+            }
+            (Source::Chosen, Some(Observable::WheelDir(_))) => reach.values(None, goal[i], true),
+            (Source::Chosen, _) if binned => (0..a.binning.bins()).map(|k| a.binning.representative(k)).collect(),
+            _ => continue,
+        };
+        base[i] = nearest(reward, &base, i, &options).unwrap_or(f64::NAN);
+    }
+    // A lower bound for each heading: the sensors at the readable value nearest the goal's.
+    let mut best = base.clone();
+    for (i, src) in sources.iter().enumerate() {
+        if matches!(src, Source::Sensor(_)) {
+            best[i] = nearest(reward, &best, i, &[0.0, 1.0]).unwrap_or(f64::NAN);
         }
-        _ => (-std::f64::consts::PI, std::f64::consts::PI, 1.0),
-    };
-    let speed_fraction = space
+    }
+    let rho = reward.params.rho;
+    let theta = sources.iter().position(|s| *s == Source::Pose(Observable::Theta));
+    let n = samples.max(1);
+    let possible: Vec<bool> = (0..n)
+        .map(|k| {
+            if let Some(t) = theta {
+                best[t] = heading(k, n);
+            }
+            reward.distance_to(&best) < rho
+        })
+        .collect();
+    let sensing = sources
+        .iter()
+        .enumerate()
+        .any(|(i, s)| matches!(s, Source::Sensor(_)) && reward.active().contains(&i));
+    let mut memo = Memo::new(&sources, n);
+    let mut s = base;
+    let value = sample_poses(sim, n, &possible, sensing, |state, k| {
+        memo.get(state, k, || {
+            for (i, src) in sources.iter().enumerate() {
+                if let Source::Pose(o) | Source::Sensor(o) = src {
+                    s[i] = o.read(state);
+                }
+            }
+            reward.distance_to(&s) < rho
+        })
+    });
+    finish(sim, space, value, n, &possible)
+}
+
+/// Whether a pose matches, remembered by its heading and its sensors' reading: without
+/// position attributes that is all a match depends on (the wheels are fixed), so the distance is
+/// computed once per reading and heading seen instead of once per pose (it cost more than the
+/// ray casts: 60% of a map's time, measured with perf).
+struct Memo {
+    /// The sensors read, in attribute order.
+    sensors: Vec<Observable>,
+    /// Per heading and reading (bit `j`: sensor `j` on): 0 unknown, 1 no match, 2 match; empty
+    /// when not remembering (positions in the space, or more than [`Memo::MAX_SENSORS`]).
+    slots: Vec<u8>,
+}
+
+impl Memo {
+    /// The most sensors a reading is remembered for (2¹² readings per heading).
+    const MAX_SENSORS: usize = 12;
+
+    fn new(sources: &[Source], n: u32) -> Self {
+        let sensors: Vec<Observable> = sources
+            .iter()
+            .filter_map(|s| match s {
+                Source::Sensor(o) => Some(*o),
+                _ => None,
+            })
+            .collect();
+        let positions = sources
+            .iter()
+            .any(|s| matches!(s, Source::Pose(Observable::Position(_))));
+        let remember = !positions && sensors.len() <= Self::MAX_SENSORS;
+        let slots = if remember {
+            vec![0; (n as usize) << sensors.len()]
+        } else {
+            vec![]
+        };
+        Memo { sensors, slots }
+    }
+
+    /// Whether the pose `state` at heading `k` matches, `compute`d when not known.
+    #[inline]
+    fn get(&mut self, state: &goalrl_sim::RobotState, k: u32, compute: impl FnOnce() -> bool) -> bool {
+        if self.slots.is_empty() {
+            return compute();
+        }
+        let reading = self
+            .sensors
+            .iter()
+            .enumerate()
+            .fold(0usize, |b, (j, o)| b | (((o.read(state) != 0.0) as usize) << j));
+        let slot = &mut self.slots[((k as usize) << self.sensors.len()) | reading];
+        if *slot == 0 {
+            *slot = 1 + compute() as u8;
+        }
+        *slot == 2
+    }
+}
+
+/// The older question, for screening goals ([`crate::goals::generate`](mod@crate::goals::generate)): where the goal's
+/// sensor pattern (each sensor on when its value is ≥ 0.5) is read exactly, at `samples`
+/// orientations over the whole circle; θ, wheels and every other attribute are not asked about.
+pub fn pattern_map(sim: &Simulator, space: &StateSpace, goal: &[f64], samples: u32) -> GeometricMap {
+    let checks: Vec<(Observable, f64)> = space
         .attributes
         .iter()
-        .zip(&obs)
-        .find(|(_, o)| matches!(o, Some(Observable::WheelSpeed(_))))
-        .map(|(a, _)| 1.0 / a.binning.bins() as f64)
-        .unwrap_or(1.0);
-    let checks: Vec<(Observable, f64)> = obs
-        .iter()
         .zip(goal)
-        .filter_map(|(o, &g)| match o {
-            Some(o @ (Observable::Ir(_) | Observable::Ground(_))) => Some((*o, (g >= 0.5) as u8 as f64)),
+        .filter_map(|(a, &g)| match source(a) {
+            Source::Sensor(o) => Some((o, (g >= 0.5) as u8 as f64)),
             _ => None,
         })
         .collect();
+    let n = samples.max(1);
+    let possible = vec![true; n as usize];
+    let value = sample_poses(sim, n, &possible, true, |state, _| {
+        checks.iter().all(|(o, want)| o.read(state) == *want)
+    });
+    finish(sim, space, value, n, &possible)
+}
+
+/// Where attribute `a`'s value comes from in a placement's state.
+fn source(a: &Attribute) -> Source {
+    match a.observable() {
+        Some(o @ (Observable::Theta | Observable::Position(_))) => Source::Pose(o),
+        Some(o @ (Observable::Ir(_) | Observable::Ground(_))) => Source::Sensor(o),
+        _ => Source::Chosen,
+    }
+}
+
+/// Of `options` for attribute `i`, the one that puts `s` nearest the reward's goal (the first of
+/// equals), the other attributes as in `s`.
+fn nearest(reward: &Primitive, s: &[f64], i: usize, options: &[f64]) -> Option<f64> {
+    let mut s = s.to_vec();
+    let mut best: Option<(f64, f64)> = None;
+    for &v in options {
+        s[i] = v;
+        let d = reward.distance_to(&s);
+        if best.is_none_or(|(bd, _)| d < bd) {
+            best = Some((d, v));
+        }
+    }
+    best.map(|(_, v)| v)
+}
+
+/// The `k`-th of `n` orientations spread evenly over `[-π, π)`: `-π + 2π(k + ½)/n`. With
+/// `n` a multiple of the bins of a θ over `[-π, π]`, every bin holds `n / bins` of them at the
+/// same places in the bin.
+fn heading(k: u32, n: u32) -> f64 {
+    -std::f64::consts::PI + std::f64::consts::TAU * (k as f64 + 0.5) / n as f64
+}
+
+/// Per cell of the arena's grid, the share of its poses (3 × 3 positions, `n` headings) at
+/// which `matches(state, k)` holds (`k`: the heading's number), the robot placed (and, with
+/// `sensing`, its sensors read) there; the headings with `possible[k]` false count as not
+/// matching without being placed.
+fn sample_poses(
+    sim: &Simulator,
+    n: u32,
+    possible: &[bool],
+    sensing: bool,
+    mut matches: impl FnMut(&goalrl_sim::RobotState, u32) -> bool,
+) -> Vec<f64> {
+    let grid = Grid::of(sim.arena());
     let mut state = sim.initial_state();
     let mut rng = crate::rng::rng(0);
-    let n = samples.max(1);
-    // Positions on a SUB × SUB lattice inside each cell, `samples` orientations at each: a
-    // pattern such as "wall on the right only" holds in a band narrower than a cell.
+    // Positions on a SUB × SUB lattice inside each cell, `n` orientations at each: a pattern
+    // such as "wall on the right only" holds in a band narrower than a cell.
     const SUB: u32 = 3;
-    let value: Vec<f64> = (0..grid.len() as u32)
+    (0..grid.len() as u32)
         .map(|c| {
             let (cx, cy) = grid.centre(c);
             let mut hits = 0u32;
@@ -191,23 +471,37 @@ pub fn geometric_map(sim: &Simulator, space: &StateSpace, goal: &[f64], samples:
                 if sim.overlaps(Vec2::new(x, y)) {
                     continue;
                 }
-                for k in 0..n {
+                for k in (0..n).filter(|&k| possible[k as usize]) {
                     state.x = x;
                     state.y = y;
-                    state.theta = lo + (hi - lo) * (k as f64 + 0.5) / n as f64;
-                    sim.sense(&mut state, &mut rng);
-                    hits += checks.iter().all(|(o, want)| o.read(&state) == *want) as u32;
+                    state.theta = heading(k, n);
+                    if sensing {
+                        sim.sense(&mut state, &mut rng);
+                    }
+                    hits += matches(&state, k) as u32;
                 }
             }
             hits as f64 / (n * SUB * SUB) as f64
         })
-        .collect();
+        .collect()
+}
+
+/// The map of per-cell `value`s, with its coverage and the paper's state probability.
+fn finish(sim: &Simulator, space: &StateSpace, value: Vec<f64>, n: u32, possible: &[bool]) -> GeometricMap {
+    let speed_buckets = space
+        .attributes
+        .iter()
+        .find(|a| a.is_wheel_speed())
+        .map_or(1, |a| a.binning.bins());
     let coverage = value.iter().sum::<f64>() / value.len().max(1) as f64;
     GeometricMap {
-        grid,
+        grid: Grid::of(sim.arena()),
         value,
         coverage,
-        state_probability: coverage * theta_fraction * speed_fraction,
+        state_probability: coverage / speed_buckets as f64,
+        speed_buckets,
+        headings: n,
+        possible_headings: possible.iter().filter(|p| **p).count() as u32,
     }
 }
 
@@ -215,6 +509,7 @@ pub fn geometric_map(sim: &Simulator, space: &StateSpace, goal: &[f64], samples:
 mod tests {
     use super::*;
     use goalrl_sim::{Arena, EpuckParams};
+    use std::f64::consts::PI;
 
     #[test]
     fn big_arenas_get_bigger_cells_not_more_of_them() {
@@ -261,15 +556,224 @@ mod tests {
         assert_eq!(g.cell_of(100.0, 0.0), None);
     }
 
+    /// A 1 m box: 16 × 16 cells, the middle ones beyond the sensors' reach of every wall.
+    fn box_1m() -> Simulator {
+        let t = "name = 'box'\n[[rectangle]]\nmin = [0, 0]\nmax = [1, 1]\n[start]\nx = 0.5\ny = 0.5\n";
+        let a = goalrl_sim::ArenaSpec::from_toml(t, "box.toml")
+            .unwrap()
+            .compile("box.toml", 0.037)
+            .unwrap();
+        Simulator::new(a, EpuckParams::default()).unwrap()
+    }
+
+    /// A maintenance reward for `goal` on `space`, rewards on `on`, the paper's ρ = 0.9.
+    fn maintain(goal: &[f64], on: RewardOn, space: &StateSpace) -> Primitive {
+        let params = crate::learn::reward::RewardParams {
+            on,
+            ..Default::default()
+        };
+        Primitive::new(
+            crate::learn::reward::GoalType::Maintenance,
+            goal.to_vec(),
+            params,
+            space,
+        )
+        .unwrap()
+    }
+
+    /// The map of `goal` on Section 4's space with Section 4's actions, 72 headings.
+    fn section4_map(sim: &Simulator, goal: &[f64], on: RewardOn) -> GeometricMap {
+        let space = StateSpace::section4();
+        let reach = WheelReach::of(&ActionSet::section4(), &sim.params().motor);
+        geometric_map(sim, &space, &maintain(goal, on, &space), &reach, 72)
+    }
+
+    /// The opportunity of the cell at the middle of the arena (open space).
+    fn middle(sim: &Simulator, map: &GeometricMap) -> f64 {
+        let (lo, hi) = sim.arena().bounds;
+        map.value[map.grid.cell_of((lo.x + hi.x) / 2.0, (lo.y + hi.y) / 2.0).unwrap() as usize]
+    }
+
+    const W: f64 = std::f64::consts::TAU / 9.0;
+
+    #[test]
+    fn a_neighbouring_theta_bin_within_rho_is_counted() {
+        // θ just above the lower edge of bin 6 (bins of 2π/9 over [-π, π]): its own centre is
+        // 0.30 away, bin 5's centre 0.40 (within ρ = 0.9), bin 7's 1.00 (beyond).
+        let sim = box_1m();
+        let theta = -PI + 6.0 * W + 0.05;
+        let g = [0.0, 0.0, theta, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+        let map = section4_map(&sim, &g, RewardOn::LearningState);
+        assert_eq!(
+            (map.headings, map.possible_headings),
+            (72, 16),
+            "bins 5 and 6, 8 headings each"
+        );
+        assert_eq!(
+            middle(&sim, &map),
+            16.0 / 72.0,
+            "every pose in open space at those headings"
+        );
+        // The goal's bin alone, as the map used to count, would be half of it.
+        let own = [0.0, 0.0, -PI + 6.5 * W, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+        assert_eq!(section4_map(&sim, &own, RewardOn::LearningState).possible_headings, 24);
+    }
+
+    #[test]
+    fn a_theta_bin_beyond_rho_with_the_wheels_is_excluded() {
+        // θ 0.1 above bin 4's centre (0): bin 3's centre is 0.80 away, within ρ on θ alone.
+        let sim = box_1m();
+        let stopped = [0.0, 0.0, 0.1, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+        let map = section4_map(&sim, &stopped, RewardOn::LearningState);
+        assert_eq!(map.possible_headings, 24, "bins 3, 4 and 5");
+        // Wheels at 0.35 rad/s lie between the bin centres 0 and 0.70: each is 0.35 from the
+        // nearest, so the wheels add 2 × 0.35² = 0.24 and bin 3 is √(0.80² + 0.24) = 0.94 away.
+        let slow = [0.35, 0.35, 0.1, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+        let map = section4_map(&sim, &slow, RewardOn::LearningState);
+        assert_eq!(map.possible_headings, 16, "bins 4 and 5 only");
+        assert_eq!(middle(&sim, &map), 16.0 / 72.0);
+    }
+
+    #[test]
+    fn on_the_state_vector_the_heading_itself_is_measured() {
+        // θ = 0 and wheels that can stop: the headings within 0.9 rad of 0, 20 of the 72 (they
+        // are 2π/72 = 0.087 apart), against three whole bins (24) on the learning state.
+        let sim = box_1m();
+        let g = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+        let map = section4_map(&sim, &g, RewardOn::StateVector);
+        assert_eq!(map.possible_headings, 20);
+        assert_eq!(middle(&sim, &map), 20.0 / 72.0);
+        assert_eq!(section4_map(&sim, &g, RewardOn::LearningState).possible_headings, 24);
+        // G1's 2.5 rad/s is reached exactly on the state vector, so the headings within 0.9 of
+        // 1.8 (0.90 to 2.70) match, 21 of them; on the learning state full speed reads 2.79 and
+        // θ bins 1.40 and 2.09 only are within ρ (docs/REPRODUCTION.md, "Distances behind the
+        // discussions").
+        let g1 = [2.5, 2.5, 1.8, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+        assert_eq!(section4_map(&sim, &g1, RewardOn::LearningState).possible_headings, 16);
+        assert_eq!(section4_map(&sim, &g1, RewardOn::StateVector).possible_headings, 21);
+    }
+
+    #[test]
+    fn a_sensor_off_by_one_is_beyond_rho_so_a_wall_goal_needs_its_wall() {
+        // G5 (stopped, θ −2.8, only the right sensor on): with one sensor off the distance is
+        // at least 1, beyond ρ, so only cells where the right sensor sees a wall can match.
+        let sim = box_1m();
+        let g5 = [0.0, 0.0, -2.8, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0];
+        let map = section4_map(&sim, &g5, RewardOn::LearningState);
+        assert_eq!(map.possible_headings, 16, "θ bins −2.79 (0.01) and −2.09 (0.71)");
+        assert_eq!(middle(&sim, &map), 0.0);
+        assert!(map.coverage > 0.0);
+        for (c, v) in map.value.iter().enumerate() {
+            let (x, y) = map.grid.centre(c as u32);
+            let d = x.min(1.0 - x).min(y).min(1.0 - y);
+            assert!(*v == 0.0 || d < 0.037 + 0.06 + 0.06, "cell at ({x}, {y}): {v}");
+        }
+    }
+
+    #[test]
+    fn wheels_take_only_the_speeds_the_actions_reach() {
+        let motor = goalrl_sim::MotorParams::default();
+        assert_eq!(
+            WheelReach::of(&ActionSet::section4(), &motor),
+            WheelReach::Between(-PI, PI)
+        );
+        assert_eq!(
+            WheelReach::of(&ActionSet::section5(), &motor),
+            WheelReach::Between(-PI / 2.0, PI)
+        );
+        let instant = goalrl_sim::MotorParams {
+            model: goalrl_sim::MotorModel::Instantaneous,
+            ..motor
+        };
+        let only = WheelReach::of(&ActionSet::section4(), &instant);
+        assert_eq!(only, WheelReach::Only(vec![-PI, -PI / 2.0, 0.0, PI / 2.0, PI]));
+        // Instantaneous wheels read ±π/2 (bin centre ±1.40) or 0, never 0.70: G2's slow
+        // 0.4 rad/s is nearest 0, so G2 is 0.57 away on the wheels alone (as with a lag).
+        let space = StateSpace::section4();
+        let b = space.attributes[0].binning;
+        assert_eq!(only.values(Some(&b), 0.4, false).len(), 5);
+        let between = WheelReach::Between(-PI, PI).values(Some(&b), 0.4, false);
+        assert_eq!(between.len(), 9, "every bin of [-π, π]");
+        assert_eq!(
+            WheelReach::Between(0.0, PI).values(None, 0.0, true),
+            vec![1.0],
+            "forward only"
+        );
+    }
+
+    #[test]
+    fn section5s_wheel_directions_and_ground_sensors() {
+        // Section 5's binary space: forward (both directions 1) with a wall on the left.
+        let sim = box_1m();
+        let space = StateSpace::section5();
+        let mut g = [0.0; 11];
+        g[..3].copy_from_slice(&[1.0, 1.0, 1.0]);
+        let p = maintain(&g, RewardOn::LearningState, &space);
+        let reach = WheelReach::of(&ActionSet::section5(), &sim.params().motor);
+        let map = geometric_map(&sim, &space, &p, &reach, 72);
+        assert_eq!(map.possible_headings, 72, "no θ in the space: every heading can match");
+        assert!(map.coverage > 0.0 && middle(&sim, &map) == 0.0, "a wall on the left");
+        // Both wheels backward cannot be met by wheels that only go forward.
+        let mut back = g;
+        back[..2].copy_from_slice(&[0.0, 0.0]);
+        let p = maintain(&back, RewardOn::LearningState, &space);
+        let map = geometric_map(&sim, &space, &p, &WheelReach::Between(0.0, PI), 72);
+        assert_eq!((map.possible_headings, map.coverage), (0, 0.0));
+    }
+
+    #[test]
+    fn goals_without_sensors_or_theta_match_wherever_the_robot_fits() {
+        // The wheels alone: every pose where the robot fits matches, as every pose reads the
+        // empty sensor pattern.
+        let sim = box_1m();
+        let mut space = StateSpace::section4();
+        space.attributes.truncate(2);
+        let p = maintain(&[0.0, 0.0], RewardOn::LearningState, &space);
+        let map = geometric_map(&sim, &space, &p, &WheelReach::Between(-PI, PI), 8);
+        let fits = pattern_map(&sim, &space, &[0.0, 0.0], 8);
+        assert_eq!(map.possible_headings, 8);
+        assert!(map.coverage > 0.5 && map.value == fits.value, "{}", map.coverage);
+    }
+
+    #[test]
+    fn remembering_matches_by_reading_changes_no_value() {
+        // A free position attribute turns the memo off (positions vary within a reading); the
+        // values must be those of the same goal without it.
+        let sim = box_1m();
+        let g5 = [0.0, 0.0, -2.8, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0];
+        let remembered = section4_map(&sim, &g5, RewardOn::LearningState);
+        let mut space = StateSpace::section4();
+        space.attributes.push(Attribute {
+            name: "x".into(),
+            binning: Binning::Uniform {
+                min: 0.0,
+                max: 1.0,
+                bins: 4,
+            },
+            angle: false,
+        });
+        let mut free = [false; 10];
+        free[9] = true;
+        let mut g = g5.to_vec();
+        g.push(0.5);
+        let p = maintain(&g, RewardOn::LearningState, &space).with_free(&free);
+        let reach = WheelReach::of(&ActionSet::section4(), &sim.params().motor);
+        let computed = geometric_map(&sim, &space, &p, &reach, 72);
+        assert!(Memo::new(&space.attributes.iter().map(source).collect::<Vec<_>>(), 72)
+            .slots
+            .is_empty());
+        assert!(remembered.coverage > 0.0 && computed.value == remembered.value);
+    }
+
     #[test]
     fn open_goals_are_likely_and_wall_goals_rare_in_the_big_arena() {
         let sim = Simulator::new(Arena::preset("open-5m").unwrap(), EpuckParams::default()).unwrap();
-        let space = StateSpace::section4();
+        // G1 in two θ bins of 9 (1.40 and 2.09), anywhere away from the walls.
         let g1 = [2.5, 2.5, 1.8, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
-        let open = geometric_map(&sim, &space, &g1, 4);
-        assert!(open.coverage > 0.9, "{}", open.coverage);
+        let open = section4_map(&sim, &g1, RewardOn::LearningState);
+        assert!((open.coverage - 0.95 * 2.0 / 9.0).abs() < 0.01, "{}", open.coverage);
         let g5 = [0.0, 0.0, -2.8, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0];
-        let wall = geometric_map(&sim, &space, &g5, 4);
+        let wall = section4_map(&sim, &g5, RewardOn::LearningState);
         assert!(wall.coverage > 0.0 && wall.coverage < 0.02, "{}", wall.coverage);
         // Only cells next to a wall can show a sensor reading.
         let (lo, hi) = sim.arena().bounds;

@@ -1,6 +1,7 @@
 //! Figures drawn from a run's figure data ([`goalrl_repro::figures`]) and written as SVG and
-//! PNG, with the facts of this run that their captions carry (steps drawn, map totals): the
-//! one place figures are drawn, for every front end and for sweeps' charts.
+//! PNG, with the facts of this run that their captions carry (steps drawn, map totals, how an
+//! opportunity figure's two maps agree): the one place figures are drawn, for every front end
+//! and for sweeps' charts.
 //!
 //! Titles inside the drawings are `<experiment> / <figure>`, so that a figure says whose it is
 //! wherever it is copied; the caption is the report's.
@@ -10,7 +11,7 @@ use rayon::prelude::*;
 use goalrl::{Error, Result};
 use goalrl_draw as draw;
 use goalrl_repro::experiment::Experiment;
-use goalrl_repro::figures::{Figure, FigureData};
+use goalrl_repro::figures::{Figure, FigureData, MapComparison};
 use goalrl_repro::outputs::FigureFile;
 
 use crate::files::write_atomic;
@@ -112,9 +113,14 @@ pub fn draw_figure(exps: &[Experiment], f: &Figure) -> Drawn {
             let ends = ends.as_deref().map(|(a, b)| (a, b));
             draw_trajectory(&name, &e.rows[ri], points, ends, *steps, *long)
         }
-        (FigureData::Opportunity { geometric, rewarded }, Some(ri)) => {
-            draw_opportunity(&name, &e.rows[ri], geometric, rewarded, f.trials, f.steps)
-        }
+        (
+            FigureData::Opportunity {
+                geometric,
+                rewarded,
+                comparison,
+            },
+            Some(ri),
+        ) => draw_opportunity(&name, &e.rows[ri], geometric, rewarded, comparison, (f.trials, f.steps)),
         (_, None) => unreachable!("only the learning-curve chart draws no single row"),
     };
     Drawn {
@@ -184,20 +190,21 @@ fn draw_trajectory(
     (svg, facts)
 }
 
-/// A row's opportunity maps, SVG and facts: where the goal's sensor pattern can be read
-/// (`geometric`) beside where the learner received σ (`rewarded`, over `trials` of `steps`).
+/// A row's opportunity maps, SVG and facts: where the goal can be met, from the geometry and
+/// the reward (`geometric`), beside where the learner received σ (`rewarded`, over `trials` of
+/// `steps`), and how the two agree (`comparison`).
 fn draw_opportunity(
     name: &str,
     row: &goalrl_repro::experiment::Row,
     geometric: &goalrl::goals::opportunity::GeometricMap,
     rewarded: &[f64],
-    trials: u32,
-    steps: u64,
+    comparison: &MapComparison,
+    (trials, steps): (u32, u64),
 ) -> (String, String) {
     let grid = &geometric.grid;
     let received: f64 = rewarded.iter().sum();
     let cm = grid.cell * 100.0;
-    let unit_geo = "share of sampled poses reading the pattern".to_string();
+    let unit_geo = "share of sampled poses within ρ of the goal".to_string();
     let unit_rew = format!("steps rewarded per {cm:.0} cm cell, {trials} trials");
     let title_rew = format!("where reward σ was received (row {})", row.name);
     let svg = draw::heatmaps_svg(
@@ -206,10 +213,10 @@ fn draw_opportunity(
         &format!("{name}: row {}", row.name),
         [
             draw::MapPanel {
-                title: "where the goal's sensor pattern can be read",
+                title: "where the goal can be met (within ρ, from the geometry)",
                 unit: &unit_geo,
                 values: &geometric.value,
-                empty: "no pose reads this pattern",
+                empty: "no pose is within ρ of the goal",
                 decimals: 2,
             },
             draw::MapPanel {
@@ -220,22 +227,59 @@ fn draw_opportunity(
                 decimals: 0,
             },
         ],
+        &agreement(comparison),
     );
+    let on = match &row.reward {
+        goalrl_repro::experiment::RowReward::Primitive(p) => p.view().on().as_str().replace('-', " "),
+        goalrl_repro::experiment::RowReward::Compound(_) => {
+            unreachable!("validated: an opportunity map draws a goal row")
+        }
+    };
+    let state = match geometric.speed_buckets {
+        1 => String::new(),
+        k => format!(
+            ", and with one speed bucket in {k} (the paper's convention) the chance of the goal state is {:.4}%",
+            100.0 * geometric.state_probability
+        ),
+    };
     let facts = format!(
-        "Left, geometry alone: per {cm:.0} cm cell, the share of sampled poses (positions in the cell, \
-         headings in the goal's orientation bucket) at which the robot reads the goal's IR pattern; \
-         over the arena {:.3}% of placements do, and the chance of the whole goal state is {:.4}% \
-         (the paper's 9 × 9 orientation × speed buckets). Right, what the learner received: {} \
-         rewarded steps in {trials} trials of {} steps. The maps differ where the pattern can be read \
-         but the learner never earned σ there (it did not go there, or not with the goal's wheel \
-         speeds and heading), and where σ was earned although the exact pattern cannot be read \
-         (the reward's threshold ρ accepts states near the goal, Equation 4). Axes in metres; blank cells: 0.",
+        "Left, from the geometry and the reward: per {cm:.0} cm cell, the share of sampled poses (3 × 3 \
+         positions in the cell, {} headings over the whole circle) at which the robot, with the wheel speeds \
+         its actions reach nearest the goal's, would be within ρ of the goal (Equation 4, on the {on} as the \
+         rewards are; the sensors as the simulator reads them there). A match is possible at {} of the {} \
+         headings; over the arena {:.3}% of the poses match{}. Right, what the learner received: {} rewarded \
+         steps in {trials} trials of {} steps. {}. Axes in metres; blank cells: 0.",
+        geometric.headings,
+        geometric.possible_headings,
+        geometric.headings,
         100.0 * geometric.coverage,
-        100.0 * geometric.state_probability,
+        state,
         goalrl_draw::thousands(received as u64),
-        goalrl_draw::thousands(steps)
+        goalrl_draw::thousands(steps),
+        agreement(comparison)
     );
     (svg, facts)
+}
+
+/// How an opportunity figure's maps agree, in words: the two shares of [`MapComparison`] with
+/// the cell counts they are shares of (the caption's last sentence and the figure's note).
+pub fn agreement(c: &MapComparison) -> String {
+    let cells = |n: u64| format!("{} cell{}", goalrl_draw::thousands(n), if n == 1 { "" } else { "s" });
+    let received = match (c.rewarded_predicted_pct, c.rewarded_steps_predicted_pct) {
+        (Some(p), Some(st)) => format!(
+            "Of the {} where σ was received, the geometry predicts {p:.1}% ({st:.1}% of the rewarded steps)",
+            cells(c.rewarded_cells)
+        ),
+        _ => "σ was received in no cell".to_string(),
+    };
+    let predicted = match c.predicted_rewarded_pct {
+        Some(p) => format!(
+            "σ was received in {p:.1}% of the {} it predicts",
+            cells(c.predicted_cells)
+        ),
+        None => "the geometry predicts no cell".to_string(),
+    };
+    format!("{received}; {predicted}")
 }
 
 /// `name: text`, or `name` alone when there is no text.
@@ -243,5 +287,42 @@ fn titled(name: &str, text: &str) -> String {
     match text.trim() {
         "" => name.to_string(),
         t => format!("{name}: {t}"),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_agreement_reads_both_shares_and_says_when_one_has_nothing_to_count() {
+        let c = MapComparison {
+            cells: 4,
+            predicted_cells: 3,
+            rewarded_cells: 2,
+            both_cells: 1,
+            rewarded_predicted_pct: Some(50.0),
+            predicted_rewarded_pct: Some(100.0 / 3.0),
+            rewarded_steps_predicted_pct: Some(75.0),
+            coverage_pct: 21.875,
+            state_pct: 2.4,
+        };
+        assert_eq!(
+            agreement(&c),
+            "Of the 2 cells where σ was received, the geometry predicts 50.0% (75.0% of the rewarded steps); \
+             σ was received in 33.3% of the 3 cells it predicts"
+        );
+        let none = MapComparison {
+            rewarded_cells: 0,
+            predicted_cells: 0,
+            rewarded_predicted_pct: None,
+            predicted_rewarded_pct: None,
+            rewarded_steps_predicted_pct: None,
+            ..c
+        };
+        assert_eq!(
+            agreement(&none),
+            "σ was received in no cell; the geometry predicts no cell"
+        );
     }
 }

@@ -9,6 +9,7 @@
 //!   `flock` on Unix, `LockFileEx` on Windows), cleaned of what killed runs left, the only place
 //!   output paths are built; also the lock of a journal that a Python sweep takes;
 //! - [`report`] — the Markdown and HTML reports, built from `results.json`'s data;
+//! - [`claims`] — the reports' section on the paper's claims, tested on the run's results;
 //! - [`verdict`] — the run's verdict in a sentence or two, and the legend of the tables' marks;
 //! - [`figures`] — the figures drawn from the run's figure data, as SVG and PNG, with the facts
 //!   of this run their captions carry;
@@ -23,6 +24,7 @@
 #![warn(missing_docs)]
 
 pub mod allgoal;
+pub mod claims;
 pub mod figures;
 pub mod files;
 pub mod machine;

@@ -3,7 +3,8 @@
 //! stays a deterministic function of the configuration.
 //!
 //! A report opens with what a reader wants first: a table of contents, the summary (per table:
-//! pattern agreement, the paper-agreement score, learned versus random), the run details, and
+//! pattern agreement, the paper-agreement score, learned versus random), the paper's claims
+//! tested on this run ([`crate::claims`]), the run details, and
 //! the definitions of the metrics M1–M7 and of the rewards (Equations 4–7 of the paper). Then,
 //! per experiment, one table with the paper's value and ours side by side — ours with a ratio
 //! and a mark (✓ matched, ≠ not) when the paper prints a value, the spread in a smaller second
@@ -723,6 +724,9 @@ fn title(r: &Results) -> String {
 /// The sections of the table of contents: `(anchor, title)`.
 fn contents(r: &Results) -> Vec<(String, String)> {
     let mut c = vec![("summary".to_string(), "Summary".to_string())];
+    if !r.claims.is_empty() {
+        c.push((crate::claims::ANCHOR.0.to_string(), crate::claims::ANCHOR.1.to_string()));
+    }
     if r.sweep.is_some() {
         c.push(("sweep".to_string(), "The sweep, per swept value".to_string()));
     }
@@ -876,6 +880,7 @@ fn chart_caption(field: &str) -> String {
 pub fn markdown(r: &Results, extra: &Extra) -> String {
     let mut s = String::new();
     md_front(&mut s, r);
+    crate::claims::md(&mut s, r);
     if let Some(sw) = &r.sweep {
         md_sweep(&mut s, sw);
     }
@@ -1048,12 +1053,13 @@ fn intro(r: &Results) -> String {
     }
 }
 
-fn h(t: &str) -> String {
+/// `t` escaped for HTML.
+pub(crate) fn h(t: &str) -> String {
     goalrl_draw::esc(t)
 }
 
 /// Inline markdown (`**bold**` and `code`) to HTML, for the texts of the experiment files.
-fn inline(t: &str) -> String {
+pub(crate) fn inline(t: &str) -> String {
     let mut out = String::new();
     let mut bold = false;
     let mut code = false;
@@ -1083,13 +1089,16 @@ td.differ{background:#fdf0e6}tr.bad td.learned{color:#b00;font-weight:bold}\n\
 figure{margin:1.5em 0}figure svg{max-width:100%;height:auto;border:1px solid #eee}figcaption{font-size:0.9em;color:#444}\n\
 .note{background:#fff8e0;padding:0.5em 1em;border-left:4px solid #e0b000}nav ol{columns:2}dl.defs dt{font-weight:600;margin-top:0.4em}dl.defs dd{margin-left:1.5em}\n\
 table.details td{text-align:left}.verdict{font-size:1.1em;background:#eef4ff;padding:0.5em 1em;border-left:4px solid #3060c0}\n\
-dl.legend{display:grid;grid-template-columns:max-content 1fr;gap:0.1em 1em;font-size:0.9em}dl.legend dt{font-weight:600}dl.legend dd{margin:0}";
+dl.legend{display:grid;grid-template-columns:max-content 1fr;gap:0.1em 1em;font-size:0.9em}dl.legend dt{font-weight:600}dl.legend dd{margin:0}\n\
+table.claims td{text-align:left}table.claims td.quote{font-style:italic;min-width:16em;max-width:24em}td.claim-verdict{text-align:center;font-weight:600;white-space:nowrap}\n\
+td.supported{background:#e8f4e8}td.not-supported{background:#fdf0e6;color:#b00}td.not-testable{color:#777}";
 
 /// `report.html`: one self-contained file (styles and figures inlined); `svgs` holds every
 /// figure's SVG text by its `svg` path.
 pub fn html(r: &Results, svgs: &BTreeMap<String, String>, extra: &Extra) -> String {
     let mut s = String::new();
     html_front(&mut s, r);
+    crate::claims::html(&mut s, r);
     if let Some(sw) = &r.sweep {
         html_sweep(&mut s, sw, svgs);
     }

@@ -13,6 +13,8 @@
 //!   from the [`journal`];
 //! - [`results`] — `results.json`: metrics, verdicts against the paper and the baseline
 //!   ([`agreement`]);
+//! - [`claims`] — the paper's qualitative claims (Sections 3–6), each tested on the run's
+//!   results with a stated statistic: supported, not supported, or not testable here;
 //! - [`figures`] — what each figure draws, computed from the trials;
 //! - [`prose`] — the experiment files' discussions as templates filled from the results;
 //! - [`replay`] — one trial re-run step by step and recorded (pose, sensors, action, reward)
@@ -35,6 +37,7 @@
 pub mod agreement;
 pub mod allgoal;
 pub mod builtin;
+pub mod claims;
 pub mod experiment;
 pub mod figures;
 pub mod files;

@@ -56,6 +56,14 @@
 //!   `rules` (per rule: `when`, `goal`, `type`, `active_pct`, `rewarded_pct`,
 //!   `baseline_active_pct`).
 //!
+//! Also added within version 1, for the paper's claims ([`crate::claims`]): `claims` (top level,
+//! after `agreement`; absent when no claim has all the experiments it needs in the run): per
+//! claim `id`, `section`, `quote` (the paper's words), `test` (the statistic and the
+//! condition), `needs` (the experiment ids it needs; `prefix<bins>` for a family), `numbers`
+//! (`[{ "name", "value" }]`, absent when not testable), `verdict` (`supported`,
+//! `not-supported`, `not-testable`) and `reason`; and per experiment `curve_window`, the steps
+//! per window of the rows' curves.
+//!
 //! Also added within version 1: `sweep` (top level, after `experiments`), only in the results of
 //! `goalrl sweep`: the swept fields, each point's coordinates (each point is one entry of
 //! `experiments`) and a summary per swept value ([`crate::sweep`]).
@@ -68,6 +76,7 @@ use std::collections::BTreeMap;
 use std::fmt::Write as _;
 
 use crate::agreement::{judged_metric, learned_by_reading, welch, Agreement, Welch};
+use crate::claims::Claim;
 use crate::experiment::{BehaviourMeasure, BudgetOverrides, Experiment, Spread, TrialRecord};
 use crate::outputs::FigureFile;
 use crate::runner::RowRun;
@@ -85,6 +94,10 @@ pub struct Results {
     pub config: RunConfig,
     /// The paper-agreement score over every experiment that is not a sensitivity run.
     pub agreement: Agreement,
+    /// The paper's claims, each tested on this run's results ([`crate::claims`]); empty (absent
+    /// in the file) when no claim has all the experiments it needs in the run.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub claims: Vec<Claim>,
     /// One entry per experiment, in the order the experiments were given.
     pub experiments: Vec<ExperimentResult>,
     /// A sweep's axes, points and summary per swept value ([`crate::sweep::SweepInfo`]);
@@ -127,6 +140,10 @@ pub struct ExperimentResult {
     pub trials: u32,
     /// Steps run per trial (the file's, or the budget's override).
     pub steps: u64,
+    /// Steps per window of the rows' learning curves (`curve`, `baseline_curve`); 0 in files
+    /// written before the field was added.
+    #[serde(default)]
+    pub curve_window: u64,
     /// The metrics the paper's table prints (its columns); every row still carries M1–M7.
     pub metrics_shown: Vec<String>,
     /// How the paper's `±` figures read: `sd`, or `ci95` for Table 4.
@@ -417,6 +434,7 @@ pub fn assemble(exps: &[Experiment], runs: &[Vec<RowRun>], budget: &BudgetOverri
                 reward: joined(e.rows.iter().map(|r| r.reward.kind().as_str().to_string())),
                 trials: e.trials(budget),
                 steps,
+                curve_window: e.spec.curve_window,
                 metrics_shown: e.spec.metrics.clone(),
                 spread: e.spec.spread,
                 paper_note: e.spec.paper_note.trim().to_string(),
@@ -432,6 +450,7 @@ pub fn assemble(exps: &[Experiment], runs: &[Vec<RowRun>], budget: &BudgetOverri
         .collect();
     Results {
         version: VERSION,
+        claims: crate::claims::evaluate(&experiments),
         config: RunConfig {
             goalrl: env!("CARGO_PKG_VERSION").to_string(),
             quick,

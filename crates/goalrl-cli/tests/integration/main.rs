@@ -5,6 +5,7 @@
 mod common;
 
 mod allgoal_cli;
+mod claims_cli;
 mod cli;
 mod fuzz;
 mod hardening;

@@ -84,14 +84,21 @@ fn tables(out: &Path) -> Vec<PathBuf> {
 }
 
 /// The golden form of a file: `results.json` without the experiment files' prose (`discussion`,
-/// `paper_note`, `explain`, the figures' `caption`), which is edited as the analysis is, so that
-/// the golden files hold numbers and names only; the tables as they are.
+/// `paper_note`, `explain`, the figures' `caption`) and the claims' words (`quote`, `test`,
+/// `reason`), which are edited as the analysis is, so that the golden files hold numbers and
+/// names only (a claim's id, section, needs, numbers and verdict); the tables as they are.
 fn golden_form(out: &Path, f: &Path) -> String {
     let text = std::fs::read_to_string(out.join(f)).unwrap();
     if f != Path::new("results.json") {
         return text;
     }
     let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    for c in v.get_mut("claims").and_then(|c| c.as_array_mut()).into_iter().flatten() {
+        let c = c.as_object_mut().unwrap();
+        for k in ["quote", "test", "reason"] {
+            c.remove(k);
+        }
+    }
     for e in v["experiments"].as_array_mut().unwrap() {
         let e = e.as_object_mut().unwrap();
         e.remove("discussion");

@@ -74,19 +74,19 @@ pub fn md(s: &mut String, r: &Results) {
 
 /// One claim's row of `report.html`'s table.
 fn html_row(s: &mut String, c: &Claim) {
-    let inline = crate::report::inline;
+    let inline = crate::markup::inline;
     let _ = writeln!(
         s,
         "<tr id=\"claim-{id}\"><td class=\"text\"><b>{id}</b><span class=\"sd\">{}</span></td>\
          <td class=\"text quote\">“{}”</td><td class=\"text\">{}</td><td class=\"text\">{}</td>\
          <td class=\"claim-verdict {}\">{}</td></tr>",
-        crate::report::h(&c.section),
-        crate::report::h(&c.quote),
+        crate::markup::h(&c.section),
+        crate::markup::h(&c.quote),
         inline(&c.test),
         inline(&c.reason),
         class(c.verdict),
         c.verdict.words(),
-        id = crate::report::h(&c.id),
+        id = crate::markup::h(&c.id),
     );
 }
 
@@ -100,7 +100,7 @@ pub fn html(s: &mut String, r: &Results) {
         "<h2 id=\"{}\">{}</h2>\n<p>{}</p>\n<table class=\"claims\"><tr>",
         ANCHOR.0,
         ANCHOR.1,
-        crate::report::inline(&intro(r))
+        crate::markup::inline(&intro(r))
     );
     for h in HEADER {
         let _ = write!(s, "<th>{h}</th>");

@@ -28,6 +28,7 @@ pub mod claims;
 pub mod figures;
 pub mod files;
 pub mod machine;
+mod markup;
 pub mod outdir;
 pub mod replays;
 pub mod report;

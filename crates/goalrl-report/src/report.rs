@@ -31,6 +31,8 @@ use goalrl_repro::outputs::FigureFile;
 use goalrl_repro::prose::{self, num, spread_label};
 use goalrl_repro::results::{ExperimentResult, Results, RowResult};
 
+use crate::markup::{h, inline};
+
 /// How the run went, for the report only (never in `results.json`, which must not change from
 /// one run of the same configuration to the next).
 pub struct RunDetails {
@@ -1051,33 +1053,6 @@ fn intro(r: &Results) -> String {
             r.config.goalrl
         )
     }
-}
-
-/// `t` escaped for HTML.
-pub(crate) fn h(t: &str) -> String {
-    goalrl_draw::esc(t)
-}
-
-/// Inline markdown (`**bold**` and `code`) to HTML, for the texts of the experiment files.
-pub(crate) fn inline(t: &str) -> String {
-    let mut out = String::new();
-    let mut bold = false;
-    let mut code = false;
-    let esc = h(t);
-    let mut chars = esc.chars().peekable();
-    while let Some(c) = chars.next() {
-        if c == '*' && chars.peek() == Some(&'*') {
-            chars.next();
-            out.push_str(if bold { "</b>" } else { "<b>" });
-            bold = !bold;
-        } else if c == '`' {
-            out.push_str(if code { "</code>" } else { "<code>" });
-            code = !code;
-        } else {
-            out.push(c);
-        }
-    }
-    out
 }
 
 const STYLE: &str = "body{font-family:system-ui,sans-serif;max-width:1180px;margin:2em auto;padding:0 1em;color:#222;line-height:1.45}\n\

@@ -10,7 +10,8 @@
 //!    rayon pool of `threads` threads ([`crate::runner::run_all`]), taking finished trials from
 //!    the store (the [`Journal`]) and adding new ones to it;
 //! 3. assemble `results.json`: metrics, the paper's values, the verdicts (learned, pattern,
-//!    matched numbers, the baseline test) and the agreement score ([`crate::results::assemble`]);
+//!    matched numbers, the baseline test) and the agreement score ([`crate::results::assemble`]),
+//!    then the paper's claims tested on them ([`crate::claims::paper::evaluate`]);
 //! 4. compute every figure's data ([`crate::figures::figures`]).
 //!
 //! Design decision: the pipeline writes no files but the journal. Rendering (SVG, PNG, reports)
@@ -105,7 +106,8 @@ pub fn run(
     })?;
     let run_seconds = t0.elapsed().as_secs_f64();
     let t1 = Instant::now();
-    let results = pool.install(|| crate::results::assemble(exps, &runs, budget, params.quick));
+    let mut results = pool.install(|| crate::results::assemble(exps, &runs, budget, params.quick));
+    results.claims = crate::claims::paper::evaluate(&results.experiments);
     let results_seconds = t1.elapsed().as_secs_f64();
     let t2 = Instant::now();
     let figures = if params.figures {

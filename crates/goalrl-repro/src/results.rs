@@ -410,7 +410,9 @@ fn joined(items: impl Iterator<Item = String>) -> String {
     v.join(", ")
 }
 
-/// Assembles the results of finished runs.
+/// Assembles the results of finished runs; the paper's claims are added from them by the
+/// pipeline ([`crate::claims::paper::evaluate`], kept apart so that the claims, which read
+/// these results, are not a dependency of them).
 pub fn assemble(exps: &[Experiment], runs: &[Vec<RowRun>], budget: &BudgetOverrides, quick: bool) -> Results {
     let screening = screen_rows(exps);
     let experiments: Vec<ExperimentResult> = exps
@@ -450,7 +452,7 @@ pub fn assemble(exps: &[Experiment], runs: &[Vec<RowRun>], budget: &BudgetOverri
         .collect();
     Results {
         version: VERSION,
-        claims: crate::claims::evaluate(&experiments),
+        claims: Vec::new(),
         config: RunConfig {
             goalrl: env!("CARGO_PKG_VERSION").to_string(),
             quick,

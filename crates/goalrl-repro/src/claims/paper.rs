@@ -5,11 +5,12 @@
 //! types). Each test's condition is stated in its `test` text; docs/REPRODUCTION.md ("The
 //! paper's claims") gives the reasons for each choice.
 
-use super::stats::{kendall, mann_whitney, mann_whitney_min_p, upper_p, SignTest};
-use super::{
+use super::run::{
     and, lead_rank, mean, median, p_text, random, reachable, rows, small, steps_to_lead, verdicts, Need, Numbers,
     Outcome, Run, Spec,
 };
+use super::stats::{kendall, mann_whitney, mann_whitney_min_p, upper_p, SignTest};
+use super::Claim;
 use crate::agreement::{ALPHA, REL_TOLERANCE};
 use crate::prose::num;
 use crate::results::{ExperimentResult, RowResult};
@@ -36,6 +37,12 @@ run with `goalrl run` beside `table4-achievement`";
 const GRANULARITY1: &str = "the granularity sensitivity runs would test it: Table 1 again with finer wheel-speed and \
 orientation bins, experiment ids `granularity-table1-<bins>` (e.g. `granularity-table1-17`), run with `goalrl run` \
 beside `table1-maintenance`";
+
+/// Every claim of the paper tested on `exps` ([`super::run::evaluate`] of [`specs`]): what
+/// `results.json`'s `claims` holds.
+pub fn evaluate(exps: &[ExperimentResult]) -> Vec<Claim> {
+    super::run::evaluate(&specs(), exps)
+}
 
 /// Every claim, in the paper's order.
 pub fn specs() -> Vec<Spec> {

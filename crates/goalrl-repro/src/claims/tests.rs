@@ -2,10 +2,12 @@
 //! other, flip each verdict; missing experiments make a claim not testable, and adding them
 //! (the granularity runs) makes it testable.
 
+use super::paper::evaluate;
+use super::run::*;
 use super::*;
 use crate::agreement::Agreement;
 use crate::experiment::Spread;
-use crate::results::{Learned, Verdict};
+use crate::results::{ExperimentResult, Learned, RowResult, Verdict};
 use goalrl::learn::metrics::Summary;
 use std::collections::BTreeMap;
 

@@ -1065,7 +1065,7 @@ figure{margin:1.5em 0}figure svg{max-width:100%;height:auto;border:1px solid #ee
 .note{background:#fff8e0;padding:0.5em 1em;border-left:4px solid #e0b000}nav ol{columns:2}dl.defs dt{font-weight:600;margin-top:0.4em}dl.defs dd{margin-left:1.5em}\n\
 table.details td{text-align:left}.verdict{font-size:1.1em;background:#eef4ff;padding:0.5em 1em;border-left:4px solid #3060c0}\n\
 dl.legend{display:grid;grid-template-columns:max-content 1fr;gap:0.1em 1em;font-size:0.9em}dl.legend dt{font-weight:600}dl.legend dd{margin:0}\n\
-table.claims td{text-align:left}table.claims td.quote{font-style:italic;min-width:16em;max-width:24em}td.claim-verdict{text-align:center;font-weight:600;white-space:nowrap}\n\
+table.claims td{text-align:left}table.claims td.quote{font-style:italic;min-width:16em;max-width:24em}table.claims td.claim-verdict{text-align:center;font-weight:600;white-space:nowrap}\n\
 td.supported{background:#e8f4e8}td.not-supported{background:#fdf0e6;color:#b00}td.not-testable{color:#777}";
 
 /// `report.html`: one self-contained file (styles and figures inlined); `svgs` holds every

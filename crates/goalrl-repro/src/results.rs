@@ -63,6 +63,18 @@
 //! absent when what it is a share of is empty). It is measured from the figure data, so it is
 //! absent from a run that computed none (`RunParams::figures`, e.g. the Python package's runs
 //! without `out`).
+//! Also added within version 1, for the paper's claims ([`crate::claims`]): `claims` (top level,
+//! after `agreement`; absent when no claim has all the experiments it needs in the run): per
+//! claim `id`, `section`, `quote` (the paper's words), `test` (the statistic and the
+//! condition), `needs` (the experiment ids it needs; `prefix<bins>` for a family), `numbers`
+//! (`[{ "name", "value" }]`, absent when not testable), `verdict` (`supported`,
+//! `not-supported`, `not-testable`) and `reason`; and per experiment `curve_window`, the steps
+//! per window of the rows' curves.
+//! Also added within version 1, for state spaces of one's own: per experiment `seeds_from`
+//! (absent when its own) and `space` (`{ "name", "size", "states", "actions", "q_entries" }`),
+//! per row `states` (a summary of the distinct learning states the learner visited per trial),
+//! and top-level `spaces` (absent when empty): the comparisons of experiments that vary only a
+//! default's state space ([`crate::spaces`]).
 //!
 //! Also added within version 1: `sweep` (top level, after `experiments`), only in the results of
 //! `goalrl sweep`: the swept fields, each point's coordinates (each point is one entry of
@@ -76,6 +88,7 @@ use std::collections::BTreeMap;
 use std::fmt::Write as _;
 
 use crate::agreement::{judged_metric, learned_by_reading, welch, Agreement, Welch};
+use crate::claims::Claim;
 use crate::experiment::{BehaviourMeasure, BudgetOverrides, Experiment, Spread, TrialRecord};
 use crate::outputs::FigureFile;
 use crate::runner::RowRun;
@@ -93,6 +106,10 @@ pub struct Results {
     pub config: RunConfig,
     /// The paper-agreement score over every experiment that is not a sensitivity run.
     pub agreement: Agreement,
+    /// The paper's claims, each tested on this run's results ([`crate::claims`]); empty (absent
+    /// in the file) when no claim has all the experiments it needs in the run.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub claims: Vec<Claim>,
     /// One entry per experiment, in the order the experiments were given.
     pub experiments: Vec<ExperimentResult>,
     /// A sweep's axes, points and summary per swept value ([`crate::sweep::SweepInfo`]);
@@ -139,6 +156,10 @@ pub struct ExperimentResult {
     pub trials: u32,
     /// Steps run per trial (the file's, or the budget's override).
     pub steps: u64,
+    /// Steps per window of the rows' learning curves (`curve`, `baseline_curve`); 0 in files
+    /// written before the field was added.
+    #[serde(default)]
+    pub curve_window: u64,
     /// The metrics the paper's table prints (its columns); every row still carries M1–M7.
     pub metrics_shown: Vec<String>,
     /// How the paper's `±` figures read: `sd`, or `ci95` for Table 4.
@@ -459,7 +480,9 @@ fn joined(items: impl Iterator<Item = String>) -> String {
     v.join(", ")
 }
 
-/// Assembles the results of finished runs.
+/// Assembles the results of finished runs; the paper's claims are added from them by the
+/// pipeline ([`crate::claims::paper::evaluate`], kept apart so that the claims, which read
+/// these results, are not a dependency of them).
 pub fn assemble(exps: &[Experiment], runs: &[Vec<RowRun>], budget: &BudgetOverrides, quick: bool) -> Results {
     let screening = screen_rows(exps);
     let experiments: Vec<ExperimentResult> = exps
@@ -483,6 +506,7 @@ pub fn assemble(exps: &[Experiment], runs: &[Vec<RowRun>], budget: &BudgetOverri
                 reward: joined(e.rows.iter().map(|r| r.reward.kind().as_str().to_string())),
                 trials: e.trials(budget),
                 steps,
+                curve_window: e.spec.curve_window,
                 metrics_shown: e.spec.metrics.clone(),
                 spread: e.spec.spread,
                 paper_note: e.spec.paper_note.trim().to_string(),
@@ -500,6 +524,7 @@ pub fn assemble(exps: &[Experiment], runs: &[Vec<RowRun>], budget: &BudgetOverri
         .collect();
     Results {
         version: VERSION,
+        claims: Vec::new(),
         config: RunConfig {
             goalrl: env!("CARGO_PKG_VERSION").to_string(),
             quick,

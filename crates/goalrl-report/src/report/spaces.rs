@@ -14,7 +14,8 @@ use goalrl_repro::prose::{num, thousands};
 use goalrl_repro::spaces::{SpaceComparison, SpaceMember};
 use goalrl_repro::sweep::SweepChart;
 
-use super::{h, html_table, inline, md_table, Extra, Results, Table};
+use super::{html_table, md_table, Extra, Results, Table};
+use crate::markup::{h, inline};
 
 /// The anchor and title of the section.
 pub(super) const ANCHOR: (&str, &str) = ("spaces", "State spaces compared");

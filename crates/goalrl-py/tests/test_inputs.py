@@ -226,7 +226,7 @@ MISSPELT = [
     (lambda: goalrl.run("table1-maintanence", quick=True),
      "unknown experiment `table1-maintanence`: did you mean `table1-maintenance`?"),
     (lambda: goalrl.EpuckEnv(arena="open5m"), "unknown arena `open5m`: did you mean `open-5m`?"),
-    (lambda: goalrl.EpuckEnv(space="section44"), "`section44` is not a known state space (did you mean `section4`?)"),
+    (lambda: goalrl.EpuckEnv(space="section44"), "unknown state space `section44`: did you mean `section4`?"),
     (lambda: goalrl.EpuckEnv(actions="section55"), "is not a known action set (did you mean `section5`?)"),
     (lambda: goalrl.goals.load_catalog("paper-tabel1"), "unknown catalog `paper-tabel1`: did you mean `paper-table1`?"),
     (lambda: goalrl.rewards.Compound("wall-folowing"), "unknown rule set `wall-folowing`: did you mean `wall-following`?"),
@@ -384,3 +384,44 @@ def test_a_parameter_error_names_the_keyword_not_a_flag():
         goalrl.goals.generate(steps=20_000, vigilance=1.0)
     m = str(e.value)
     assert m.startswith("vigilance=1: the maintenance clustering made more than 2000 clusters") and "--" not in m, m
+
+
+# --- State spaces of one's own, as the experiment files write them (docs/DEFINITIONS.md) -----------
+
+def _space(kind_fields, name="mine"):
+    wheels = [{"name": n, "binning": dict(kind_fields)} for n in ("wR", "wL")]
+    theta = [{"name": "theta", "angle": True, "binning": dict(kind_fields)}]
+    sensors = [{"name": s, "binning": {"kind": "binary"}} for s in ("sL", "sR", "sFL", "sFR", "sRL", "sRR")]
+    return {"name": name, "attributes": wheels + theta + sensors}
+
+
+def test_a_space_of_ones_own_is_read_as_the_files_read_it(tmp_path):
+    centred = _space({"kind": "centred", "min": "-pi", "max": "pi", "values": 9})
+    s = _goalrl.state_space(centred)
+    assert s["attributes"][0]["binning"] == {"kind": "centred", "min": -np.pi, "max": np.pi, "values": 9}
+    env = goalrl.EpuckEnv(space=centred, goal=[0.0] * 9)
+    obs, _ = env.reset(seed=1)
+    assert obs.shape == (9,)
+    # The same space from a file, by path or pathlib.Path; the preset's file reads back equal.
+    f = tmp_path / "fine.toml"
+    lines = ['name = "fine"']
+    for a in ("wR", "wL", "theta"):
+        lines += ["[[attributes]]", f'name = "{a}"', 'binning = { kind = "uniform", min = "-pi", max = "pi", bins = 17 }']
+    for a in ("sL", "sR", "sFL", "sFR", "sRL", "sRR"):
+        lines += ["[[attributes]]", f'name = "{a}"', 'binning = { kind = "binary" }']
+    f.write_text("\n".join(lines) + "\n")
+    for arg in (str(f), f):
+        fine = _goalrl.state_space(arg)
+        assert fine["name"] == "fine" and fine["attributes"][2]["binning"]["bins"] == 17
+    goalrl.EpuckEnv(space=f, goal=[0.0] * 9).reset(seed=2)
+
+
+@pytest.mark.parametrize("binning,message", [
+    ({"kind": "edges", "edges": [0, 0]}, "space: field `attributes[0] (wR).binning.edges[1]` is 0 after 0"),
+    ({"kind": "centred", "min": 0, "max": 1, "values": 1}, "space: field `attributes[0] (wR).binning.values` is 1"),
+    ({"kind": "uniform", "min": "tau", "max": 1, "bins": 2}, "`tau` is not a number"),
+])
+def test_a_bad_binning_is_refused_as_the_command_line_refuses_it(binning, message):
+    with pytest.raises(goalrl.ConfigError) as e:
+        goalrl.EpuckEnv(space=_space(binning), goal=[0.0] * 9)
+    assert message in str(e.value) and "fix:" in str(e.value)

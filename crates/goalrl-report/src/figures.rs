@@ -56,19 +56,19 @@ pub fn write_sweep(dir: &OutDir, results: &goalrl_repro::results::Results) -> Re
     Ok(sweep_svgs)
 }
 
-/// The charts of the report's comparison of state spaces ([`crate::report::spaces`]), SVG and
+/// The charts of the report's comparison of state spaces ([`crate::spaces`]), SVG and
 /// PNG; returns their `(file, SVG)` (none when the run compares no spaces).
 pub fn write_space_charts(
     dir: &OutDir,
     results: &goalrl_repro::results::Results,
-    extra: &crate::report::Extra,
+    times: crate::spaces::Timings,
 ) -> Result<Vec<(String, String)>> {
     if results.spaces.is_empty() {
         return Ok(Vec::new());
     }
     let mut out = Vec::new();
-    let charts = crate::report::spaces::charts(results, extra);
-    for (chart, (file, what)) in charts.iter().zip(crate::report::spaces::CHARTS) {
+    let charts = crate::spaces::charts(results, times);
+    for (chart, (file, what)) in charts.iter().zip(crate::spaces::CHARTS) {
         let svg = draw::sweep_svg(&format!("{} by state space", capitalised(what)), chart);
         let svg_file = format!("{file}.svg");
         write_atomic(&dir.path(&svg_file)?, svg.as_bytes())?;

@@ -10,6 +10,7 @@
 //!   output paths are built; also the lock of a journal that a Python sweep takes;
 //! - [`report`] — the Markdown and HTML reports, built from `results.json`'s data;
 //! - [`claims`] — the reports' section on the paper's claims, tested on the run's results;
+//! - [`spaces`] — the report's comparison of state spaces and its two charts;
 //! - [`verdict`] — the run's verdict in a sentence or two, and the legend of the tables' marks;
 //! - [`figures`] — the figures drawn from the run's figure data, as SVG and PNG, with the facts
 //!   of this run their captions carry;
@@ -33,6 +34,8 @@ pub mod outdir;
 pub mod replays;
 pub mod report;
 pub mod run;
+pub mod spaces;
+mod table;
 pub mod verdict;
 
 pub use outdir::OutDir;

@@ -32,8 +32,7 @@ use goalrl_repro::prose::{self, num, spread_label};
 use goalrl_repro::results::{ExperimentResult, Results, RowResult};
 
 use crate::markup::{h, inline};
-
-pub mod spaces;
+use crate::table::{html_table, md_table, Table};
 
 /// How the run went, for the report only (never in `results.json`, which must not change from
 /// one run of the same configuration to the next).
@@ -204,98 +203,6 @@ fn verdict_rules() -> String {
         100.0 * ALPHA,
         100.0 * REL_TOLERANCE
     )
-}
-
-/// A table of strings. A cell's `\n` starts its smaller second line (see [`two`]); `groups`
-/// (label, columns spanned) is an optional header row above `header`, naming the metric over
-/// its paper and ours columns.
-struct Table {
-    header: Vec<String>,
-    rows: Vec<Vec<String>>,
-    groups: Vec<(String, usize)>,
-}
-
-impl Table {
-    fn new(header: Vec<String>, rows: Vec<Vec<String>>) -> Self {
-        Table {
-            header,
-            rows,
-            groups: Vec::new(),
-        }
-    }
-}
-
-fn md_table(s: &mut String, t: &Table) {
-    // Markdown has one header row: the group's name goes before each of its columns' names.
-    let mut header = t.header.clone();
-    let mut col = 0;
-    for (name, span) in &t.groups {
-        for c in header.iter_mut().skip(col).take(*span) {
-            if !name.is_empty() {
-                *c = format!("{name} {c}");
-            }
-        }
-        col += span;
-    }
-    let _ = writeln!(s, "| {} |", header.join(" | "));
-    let _ = writeln!(s, "|{}", "---|".repeat(t.header.len()));
-    for row in &t.rows {
-        let cells: Vec<String> = row
-            .iter()
-            .map(|c| match c.split_once('\n') {
-                Some((main, sub)) => format!("{main} ({sub})"),
-                None => c.clone(),
-            })
-            .collect();
-        let _ = writeln!(s, "| {} |", cells.join(" | "));
-    }
-}
-
-/// The CSS class of a cell in column `i` of a table headed `header`.
-fn class(header: &str, i: usize, cell: &str) -> &'static str {
-    match () {
-        _ if i == 0 || header == "rule: condition" || header == "reward" => "text",
-        _ if header == "meaning" => "meaning",
-        _ if header.starts_with("valid") => "narrow",
-        _ if header.starts_with("learned") => "narrow learned",
-        _ if cell.contains(" ≠\n") || cell.ends_with(" ≠") => "num differ",
-        _ if cell == "—" => "narrow",
-        _ if cell.contains('\n') => "num",
-        _ if cell.parse::<f64>().is_err() && !cell.starts_with(|c: char| c.is_ascii_digit()) => "text",
-        _ => "num",
-    }
-}
-
-fn html_table(s: &mut String, t: &Table) {
-    s.push_str("<table>");
-    if t.groups.iter().any(|(n, _)| !n.is_empty()) {
-        s.push_str("<tr>");
-        for (name, span) in &t.groups {
-            if *span > 0 {
-                let _ = write!(s, "<th class=\"group\" colspan=\"{span}\">{}</th>", h(name));
-            }
-        }
-        s.push_str("</tr>");
-    }
-    s.push_str("<tr>");
-    for c in &t.header {
-        let _ = write!(s, "<th>{}</th>", h(c));
-    }
-    s.push_str("</tr>\n");
-    for row in &t.rows {
-        let bad = row.iter().any(|c| c.ends_with('✗'));
-        let _ = write!(s, "<tr{}>", if bad { " class=\"bad\"" } else { "" });
-        for (i, c) in row.iter().enumerate() {
-            let head = t.header.get(i).map(String::as_str).unwrap_or("");
-            let body = match c.split_once('\n') {
-                Some((main, sub)) => format!("{}<span class=\"sd\">{}</span>", inline(main), inline(sub)),
-                None => inline(c),
-            };
-            let _ = write!(s, "<td class=\"{}\">{body}</td>", class(head, i, c));
-        }
-        s.push_str("</tr>\n");
-    }
-    s.push_str("</table>\n");
 }
 
 /// Whether no experiment of the run has a paper value (a run of one's own experiments).
@@ -738,7 +645,7 @@ fn contents(r: &Results) -> Vec<(String, String)> {
         c.push(("sweep".to_string(), "The sweep, per swept value".to_string()));
     }
     if !r.spaces.is_empty() {
-        c.push((spaces::ANCHOR.0.to_string(), spaces::ANCHOR.1.to_string()));
+        c.push((crate::spaces::ANCHOR.0.to_string(), crate::spaces::ANCHOR.1.to_string()));
     }
     c.extend([
         ("run".to_string(), "Run details".to_string()),
@@ -894,7 +801,7 @@ pub fn markdown(r: &Results, extra: &Extra) -> String {
     if let Some(sw) = &r.sweep {
         md_sweep(&mut s, sw);
     }
-    spaces::markdown(&mut s, r, extra);
+    crate::spaces::markdown(&mut s, r, extra.run.map(|d| &d.learner_trials));
     md_details(&mut s, r, extra);
     for e in &r.experiments {
         md_experiment(&mut s, e, r, extra);
@@ -1086,7 +993,7 @@ pub fn html(r: &Results, svgs: &BTreeMap<String, String>, extra: &Extra) -> Stri
     if let Some(sw) = &r.sweep {
         html_sweep(&mut s, sw, svgs);
     }
-    spaces::html(&mut s, r, svgs, extra);
+    crate::spaces::html(&mut s, r, svgs, extra.run.map(|d| &d.learner_trials));
     html_details(&mut s, r, extra);
     for e in &r.experiments {
         html_experiment(&mut s, e, r, svgs, extra);

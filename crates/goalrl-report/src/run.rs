@@ -174,7 +174,7 @@ pub fn planned_files(exps: &[Experiment], sweep: Option<&Sweep>) -> Vec<String> 
     planned.extend(exps.iter().flat_map(goalrl_repro::outputs::files));
     // The comparison of state spaces' charts, written when the run has one (known only from
     // its results), checked whatever.
-    for (file, _) in crate::report::spaces::CHARTS {
+    for (file, _) in crate::spaces::CHARTS {
         planned.extend(["svg", "png"].map(|x| format!("{file}.{x}")));
     }
     if let Some(s) = sweep {
@@ -257,7 +257,11 @@ fn write_reports(
         facts: &facts,
         replays,
     };
-    svgs.extend(crate::figures::write_space_charts(dir, results, &extra)?);
+    svgs.extend(crate::figures::write_space_charts(
+        dir,
+        results,
+        Some(&details.learner_trials),
+    )?);
     write_atomic(&dir.path("report.md")?, report::markdown(results, &extra).as_bytes())?;
     write_atomic(
         &dir.path("report.html")?,

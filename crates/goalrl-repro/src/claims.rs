@@ -79,9 +79,12 @@ pub struct Claim {
     pub id: String,
     /// Where the paper says it, e.g. "Section 4.1".
     pub section: String,
-    /// The paper's words.
+    /// The paper's words. (The words may be left out of a file read back, as the golden test's
+    /// files leave them: they follow from the id.)
+    #[serde(default)]
     pub quote: String,
     /// The test: the statistic and the condition for "supported".
+    #[serde(default)]
     pub test: String,
     /// The experiments the test needs (ids, or `prefix<bins>` for a family).
     pub needs: Vec<String>,
@@ -91,6 +94,7 @@ pub struct Claim {
     /// Supported, not supported, or not testable here.
     pub verdict: ClaimVerdict,
     /// The verdict's grounds in a sentence or two: this run's numbers, or what is missing.
+    #[serde(default)]
     pub reason: String,
 }
 

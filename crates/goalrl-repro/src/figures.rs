@@ -21,7 +21,6 @@
 use goalrl::goals::opportunity::{geometric_map, GeometricMap, Grid, WheelReach};
 use goalrl_sim::RobotState;
 use rayon::prelude::*;
-use serde::{Deserialize, Serialize};
 
 use crate::experiment::{BudgetOverrides, Experiment, FigureKind, RowReward, TrialRecord};
 use crate::outputs::FigureFile;
@@ -77,42 +76,7 @@ pub enum FigureData {
     },
 }
 
-/// How an opportunity figure's two maps agree, cell by cell: the geometric map's prediction
-/// (opportunity > 0) against where reward σ was received in the run (`results.json`: the
-/// figure's `maps`).
-///
-/// Design decision: cells, not values. The geometric map is a share of sampled poses and the
-/// measured map a count of steps; they have no common scale, but both say *where*. The two
-/// shares answer two questions: does the geometry explain where the learner was rewarded
-/// (`rewarded_predicted_pct`, which should be near 100% when the map matches the reward), and
-/// how much of the predicted region the learner used (`predicted_rewarded_pct`, which depends on
-/// where the learner went, not only on the map).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct MapComparison {
-    /// Cells of the grid.
-    pub cells: u64,
-    /// Cells the geometric map predicts: opportunity > 0.
-    pub predicted_cells: u64,
-    /// Cells where reward was received in some trial.
-    pub rewarded_cells: u64,
-    /// Cells both predicted and rewarded.
-    pub both_cells: u64,
-    /// `100 · both / rewarded`: % of the rewarded cells that the geometric map predicts;
-    /// absent when no cell was rewarded.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub rewarded_predicted_pct: Option<f64>,
-    /// `100 · both / predicted`: % of the predicted cells where reward was received; absent
-    /// when the map predicts no cell.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub predicted_rewarded_pct: Option<f64>,
-    /// % of the rewarded steps that were received in predicted cells; absent when none was.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub rewarded_steps_predicted_pct: Option<f64>,
-    /// The geometric map's coverage ([`GeometricMap::coverage`]), as a %.
-    pub coverage_pct: f64,
-    /// The chance of the whole goal state ([`GeometricMap::state_probability`]), as a %.
-    pub state_pct: f64,
-}
+pub use crate::outputs::MapComparison;
 
 /// Compares a geometric map with the measured map `rewarded` (steps rewarded per cell of the
 /// same grid; [`MapComparison`]).

@@ -11,7 +11,8 @@
 //!    the store (the [`Journal`]) and adding new ones to it;
 //! 3. assemble `results.json`: metrics, the paper's values, the verdicts (learned, pattern,
 //!    matched numbers, the baseline test) and the agreement score ([`crate::results::assemble`]),
-//!    then the paper's claims tested on them ([`crate::claims::paper::evaluate`]);
+//!    then the paper's claims tested on them ([`crate::claims::paper::evaluate`]) and the
+//!    experiments that vary a default's state space compared ([`crate::spaces::compare`]);
 //! 4. compute every figure's data ([`crate::figures::figures`]) and add to the results what is
 //!    measured from it (an opportunity map's two maps compared, [`crate::figures::record`]).
 //!
@@ -121,6 +122,7 @@ pub fn run(
     let t1 = Instant::now();
     let mut results = pool.install(|| crate::results::assemble(exps, &runs, budget, params.quick));
     results.claims = crate::claims::paper::evaluate(&results.experiments);
+    results.spaces = crate::spaces::compare::compare(&results.experiments);
     let results_seconds = t1.elapsed().as_secs_f64();
     let t2 = Instant::now();
     let figures = if params.figures {

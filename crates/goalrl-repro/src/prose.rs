@@ -75,7 +75,7 @@ enum Field {
     Pattern,
     Numbers,
     Learned,
-    /// The experiment's state space ([`crate::results::SpaceInfo::text`]).
+    /// The experiment's state space ([`crate::spaces::SpaceInfo`]).
     Space,
     /// A row's metric: `(goal, metric, part)`, `part` one of "", "mean", "paper", "random".
     Metric(String, String, String),
@@ -218,7 +218,8 @@ fn count(a: &Agreement, f: &Field) -> String {
 fn value(f: &Field, e: &ExperimentResult) -> String {
     let Field::Metric(g, m, part) = f else {
         if *f == Field::Space {
-            return e.space.text();
+            let s = &e.space;
+            return format!("`{}`, {} = {} states", s.name, s.size, thousands(s.states));
         }
         return count(&e.agreement, f);
     };

@@ -92,6 +92,7 @@ use crate::claims::Claim;
 use crate::experiment::{BehaviourMeasure, BudgetOverrides, Experiment, Spread, TrialRecord};
 use crate::outputs::FigureFile;
 use crate::runner::RowRun;
+use crate::spaces::{SpaceComparison, SpaceInfo};
 use goalrl::learn::metrics::{Summary, NAMES};
 
 /// Schema version of `results.json`.
@@ -117,9 +118,10 @@ pub struct Results {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sweep: Option<crate::sweep::SweepInfo>,
     /// Experiments that vary only a default's state space, side by side
-    /// ([`crate::spaces::compare`]); absent when the run has none.
+    /// ([`crate::spaces::compare::compare`], which the pipeline calls after [`assemble`]); absent
+    /// when the run has none.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub spaces: Vec<crate::spaces::SpaceComparison>,
+    pub spaces: Vec<SpaceComparison>,
 }
 
 /// The settings of the run that wrote the file: the crate version and the budget overrides.
@@ -193,47 +195,6 @@ pub struct ExperimentResult {
     /// (`figures/<id>/…`; [`crate::outputs`]).
     #[serde(default)]
     pub figures: Vec<FigureFile>,
-}
-
-/// An experiment's state space as the report states it ([`StateSpace::size_text`]).
-///
-/// [`StateSpace::size_text`]: goalrl::learn::space::StateSpace::size_text
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
-pub struct SpaceInfo {
-    /// The space's name (`section4`, or a space file's `name`).
-    pub name: String,
-    /// The bin counts as a product: `9 × 9 × 9 × 2^6`.
-    pub size: String,
-    /// Number of discrete states.
-    pub states: u64,
-    /// Number of actions.
-    pub actions: u32,
-    /// Entries of a full Q-table: states × actions (a tabular learner allocates only the states
-    /// it visits; the rows' `states` say how many).
-    pub q_entries: u64,
-}
-
-impl SpaceInfo {
-    /// The space and action count of an experiment.
-    pub fn of(space: &goalrl::learn::space::StateSpace, actions: usize) -> Self {
-        SpaceInfo {
-            name: space.name.clone(),
-            size: space.size_text(),
-            states: space.num_states(),
-            actions: actions as u32,
-            q_entries: space.num_states().saturating_mul(actions as u64),
-        }
-    }
-
-    /// `` `section4`, 9 × 9 × 9 × 2^6 = 46,656 states `` (the `{space}` of the prose).
-    pub fn text(&self) -> String {
-        format!(
-            "`{}`, {} = {} states",
-            self.name,
-            self.size,
-            crate::prose::thousands(self.states)
-        )
-    }
 }
 
 /// One row of an experiment: a goal (or a compound rule set), our metrics and the baseline's,
@@ -533,7 +494,7 @@ pub fn assemble(exps: &[Experiment], runs: &[Vec<RowRun>], budget: &BudgetOverri
             long_steps: budget.long_steps,
         },
         agreement: Agreement::total(experiments.iter().filter(|e| !e.sensitivity).map(|e| &e.agreement)),
-        spaces: crate::spaces::compare(&experiments),
+        spaces: Vec::new(),
         experiments,
         sweep: None,
     }

@@ -13,13 +13,16 @@
 //! the run that takes its trial seeds (`seeds_from`) with the same reward vector but another
 //! space: the same goals, seeds and budget, so the differences come from the space alone. Each
 //! member ran its own random-policy baseline in its own space, so "learned" is judged per space.
-//! The comparison is computed from `results.json`'s experiments alone; the time per trial,
+//! The comparison ([`compare::compare`], a module of its own so that these types, which
+//! `results.json` holds, import nothing of the results) is computed from `results.json`'s
+//! experiments alone; the time per trial,
 //! which depends on the machine, is the report's (`goalrl-report`), never here.
 
 use serde::{Deserialize, Serialize};
 
 use crate::agreement::Count;
-use crate::results::{ExperimentResult, SpaceInfo};
+
+pub mod compare;
 
 /// The goals Section 4.4 says the paper's 9 bins kept from being achieved.
 pub const GRANULARITY_GOALS: [&str; 5] = ["aG2", "aG3", "aG6", "aG7", "aG15"];
@@ -74,58 +77,33 @@ impl GoalAt {
     }
 }
 
-/// The comparisons among `experiments` (see the module docs), in the order of their defaults.
-pub fn compare(experiments: &[ExperimentResult]) -> Vec<SpaceComparison> {
-    experiments
-        .iter()
-        .filter(|b| b.seeds_from.is_none())
-        .filter_map(|b| {
-            let mut variants: Vec<&ExperimentResult> = experiments
-                .iter()
-                .filter(|e| e.seeds_from.as_deref() == Some(b.id.as_str()))
-                .filter(|e| e.reward_on == b.reward_on && e.space != b.space)
-                .collect();
-            if variants.is_empty() {
-                return None;
-            }
-            variants.sort_by(|x, y| (x.space.states, &x.id).cmp(&(y.space.states, &y.id)));
-            Some(SpaceComparison {
-                base: b.id.clone(),
-                paper: b.paper.clone(),
-                members: std::iter::once(b).chain(variants).map(member).collect(),
-            })
-        })
-        .collect()
+/// An experiment's state space as the report states it ([`StateSpace::size_text`]).
+///
+/// [`StateSpace::size_text`]: goalrl::learn::space::StateSpace::size_text
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct SpaceInfo {
+    /// The space's name (`section4`, or a space file's `name`).
+    pub name: String,
+    /// The bin counts as a product: `9 × 9 × 9 × 2^6`.
+    pub size: String,
+    /// Number of discrete states.
+    pub states: u64,
+    /// Number of actions.
+    pub actions: u32,
+    /// Entries of a full Q-table: states × actions (a tabular learner allocates only the states
+    /// it visits; the rows' `states` say how many).
+    pub q_entries: u64,
 }
 
-fn member(e: &ExperimentResult) -> SpaceMember {
-    let visited: Vec<f64> = e
-        .goals
-        .iter()
-        .filter_map(|g| g.states.as_ref().map(|s| s.mean))
-        .collect();
-    let mean =
-        |m: &std::collections::BTreeMap<String, goalrl::learn::metrics::Summary>| m.get("M2").map_or(0.0, |s| s.mean);
-    SpaceMember {
-        experiment: e.id.clone(),
-        space: e.space.clone(),
-        pattern: e.agreement.pattern,
-        numbers: e.agreement.numbers,
-        learned: e.agreement.learned,
-        states_visited: if visited.is_empty() {
-            0.0
-        } else {
-            visited.iter().sum::<f64>() / visited.len() as f64
-        },
-        goals: GRANULARITY_GOALS
-            .iter()
-            .filter_map(|id| e.goals.iter().find(|g| g.goal == *id))
-            .map(|g| GoalAt {
-                goal: g.goal.clone(),
-                m2: mean(&g.metrics),
-                random_m2: mean(&g.baseline),
-                learned: g.learned.learned,
-            })
-            .collect(),
+impl SpaceInfo {
+    /// The space and action count of an experiment.
+    pub fn of(space: &goalrl::learn::space::StateSpace, actions: usize) -> Self {
+        SpaceInfo {
+            name: space.name.clone(),
+            size: space.size_text(),
+            states: space.num_states(),
+            actions: actions as u32,
+            q_entries: space.num_states().saturating_mul(actions as u64),
+        }
     }
 }

@@ -143,7 +143,8 @@ fn a_bad_space_is_refused_before_any_work_naming_file_field_and_fix() {
             "",
             "{ name = \"w\", attributes = [ { name = \"speed\", binning = { kind = \"binary\" } } ] }",
             &[
-                "space `w`: field `attributes[0].name` `speed` is not something the e-puck observes",
+                "experiment.toml: field `space`",
+                "field `attributes[0].name` `speed` is not something the e-puck observes",
                 "fix: use one of wR, wL",
             ],
         ),

@@ -11,17 +11,20 @@ import numpy as np
 
 from .errors import ConfigError
 
-SpaceLike = Union[str, Mapping[str, Any]]
+SpaceLike = Union[str, "os.PathLike[str]", Mapping[str, Any]]
 
 
 def space_arg(space: SpaceLike) -> Union[str, dict]:
-    """A state space: a preset name (``section4``, ``section4-lr``, ``section5``) or a dict of
-    the ``StateSpace`` format (``name``, ``attributes``)."""
+    """A state space: a preset name (``section4``, ``section4-lr``, ``section5``), a space file
+    (a path), or a dict of the space file's format (``name``, ``attributes``; docs/DEFINITIONS.md,
+    "State spaces")."""
     if isinstance(space, str):
         return space
+    if isinstance(space, os.PathLike):
+        return os.fspath(space)
     if isinstance(space, Mapping):
         return dict(space)
-    raise ConfigError(f"space: {plain(space)} is neither a preset name nor a dict; fix: give e.g. 'section4'")
+    raise ConfigError(f"space: {plain(space)} is neither a preset name, a space file nor a dict; fix: give e.g. 'section4'")
 
 
 def generic_space(dim: int, bins: Optional[Sequence[Any]] = None, angles: Optional[Sequence[bool]] = None,

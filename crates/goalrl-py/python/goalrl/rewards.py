@@ -161,7 +161,7 @@ class Primitive(RewardFunction):
         else:
             if bins is not None or angles is not None or names is not None:
                 raise ConfigError("bins, angles, names: come from the state space when space= is given; fix: give one or the other")
-            sp = space if isinstance(space, str) else dict(space)
+            sp = space_arg(space)
             default_on = "learning-state"
         self._space = space_arg(sp)
         self._core = _goalrl.Reward.primitive(

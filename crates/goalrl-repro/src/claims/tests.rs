@@ -29,6 +29,7 @@ fn row(goal: &str, m: &[(&str, &[f64])], b: &[(&str, &[f64])], learned: bool) ->
         explain: None,
         catalog_valid: Some(true),
         screening: None,
+        states: None,
         baseline: sums(b),
         baseline_curve: vec![],
         learned: Learned {
@@ -58,6 +59,8 @@ fn exp(id: &str, goals: Vec<RowResult>) -> ExperimentResult {
         discussion: String::new(),
         reward_on: "learning-state".into(),
         sensitivity: false,
+        seeds_from: None,
+        space: Default::default(),
         agreement: Agreement::default(),
         goals,
         table: String::new(),

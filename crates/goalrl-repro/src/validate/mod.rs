@@ -171,6 +171,20 @@ fn spaces(spec: &ExperimentSpec, origin: &str, base: Option<&Path>) -> Result<(S
             ),
         }
     })?;
+    // The robot must observe every attribute it learns from; the error names the space file,
+    // or the experiment for a space written in it.
+    let space_origin = match &spec.space {
+        goalrl::learn::space::SpaceRef::Preset(n) => goalrl::resolve_path(base, n, is(Kind::Space, n)),
+        goalrl::learn::space::SpaceRef::Inline(_) => origin.to_string(),
+    };
+    space.check_observed(&space_origin).map_err(|e| {
+        e.within(
+            origin,
+            "space",
+            &format!("the state space {}", spec.space.describe()),
+            "use attributes the e-puck observes",
+        )
+    })?;
     let actions = ActionSet::preset(&spec.actions).map_err(|_| {
         Error::invalid(
             origin,

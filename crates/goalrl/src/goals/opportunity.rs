@@ -690,7 +690,7 @@ mod tests {
         // Instantaneous wheels read ±π/2 (bin centre ±1.40) or 0, never 0.70: G2's slow
         // 0.4 rad/s is nearest 0, so G2 is 0.57 away on the wheels alone (as with a lag).
         let space = StateSpace::section4();
-        let b = space.attributes[0].binning;
+        let b = space.attributes[0].binning.clone();
         assert_eq!(only.values(Some(&b), 0.4, false).len(), 5);
         let between = WheelReach::Between(-PI, PI).values(Some(&b), 0.4, false);
         assert_eq!(between.len(), 9, "every bin of [-π, π]");

@@ -7,6 +7,14 @@
 //! events and distances can be computed on either (`RewardParams::on`); on the learning state
 //! each attribute is replaced by its bin's representative value ([`Binning::representative`]).
 //!
+//! **Spaces are data.** A space is a list of attributes, each an [`Observable`] and a
+//! [`Binning`] (`binning.rs`: uniform, centred, edges, binary); the built-ins are space files
+//! compiled in (`crates/goalrl/spaces/`), and an experiment, a catalog or Python names a space
+//! by a built-in name, a file or a table written in place ([`SpaceRef`]). [`StateSpace::validate`]
+//! checks the structure; [`StateSpace::check_observed`] that the robot observes every attribute
+//! (what learning in the simulator needs; a space for rewards over vectors of one's own may
+//! name anything). docs/DEFINITIONS.md, "State spaces", gives the format.
+//!
 //! **What an attribute is** is decided here and nowhere else: whether it is an angle
 //! ([`Attribute::is_angle`], the `angle` flag of the file), binary ([`Attribute::is_binary`], its
 //! binning), and what it reads from the robot ([`Attribute::observable`], from its name:
@@ -26,7 +34,9 @@
 //!   bounds always wrap, so that a small turn across ±π clusters with the other small turns
 //!   and is bounded by what one step can turn.
 
-use serde::{Deserialize, Serialize};
+use serde::de::{self, MapAccess, Visitor};
+use serde::{Deserialize, Deserializer, Serialize};
+use std::fmt;
 use std::path::Path;
 
 use goalrl_sim::{LEFT, RIGHT};
@@ -35,10 +45,8 @@ use crate::error::{Error, Result};
 use crate::names::Kind;
 
 mod binning;
-mod file;
 
 pub use binning::{parse_pi, Binning, MAX_BINS};
-pub use file::SpaceRef;
 
 /// The built-in state spaces, by name, as the space files a user writes (`crates/goalrl/spaces/`,
 /// compiled in): Section 4's `[ωR, ωL, θ, six IR]`, the same with the wheels swapped (a
@@ -323,8 +331,29 @@ impl StateSpace {
             .map(|(a, (&p, &c))| change(p, c, a.is_angle()))
     }
 
-    /// Checks the attributes (names the e-puck observes, each once) and their bins, and that
-    /// the number of states stays within [`MAX_STATES`]; `origin` names the file in errors.
+    /// Checks that every attribute is something the e-puck observes ([`Observable`]): what a
+    /// space needs to be learned in by the simulated robot (an experiment's space). A space for
+    /// rewards over vectors of one's own (Python) may name anything; [`StateSpace::validate`]
+    /// checks the rest.
+    pub fn check_observed(&self, origin: &str) -> Result<()> {
+        for (i, a) in self.attributes.iter().enumerate() {
+            if a.observable().is_none() {
+                let guess = goalrl_sim::input::closest(&a.name, &Observable::LIST)
+                    .map(|c| format!(" (did you mean `{c}`?)"))
+                    .unwrap_or_default();
+                return Err(Error::invalid(
+                    origin,
+                    format!("attributes[{i}].name"),
+                    format!("`{}` is not something the e-puck observes{guess}", a.name),
+                    format!("use one of {}", Observable::NAMES),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// Checks the attributes (each named once) and their bins, and that the number of states
+    /// stays within [`MAX_STATES`]; `origin` names the file in errors.
     pub fn validate(&self, origin: &str) -> Result<()> {
         if self.attributes.is_empty() {
             return Err(Error::invalid(
@@ -336,17 +365,6 @@ impl StateSpace {
         }
         for (i, a) in self.attributes.iter().enumerate() {
             let field = format!("attributes[{i}]");
-            if a.observable().is_none() {
-                let guess = goalrl_sim::input::closest(&a.name, &Observable::LIST)
-                    .map(|c| format!(" (did you mean `{c}`?)"))
-                    .unwrap_or_default();
-                return Err(Error::invalid(
-                    origin,
-                    format!("{field}.name"),
-                    format!("`{}` is not something the e-puck observes{guess}", a.name),
-                    format!("use one of {}", Observable::NAMES),
-                ));
-            }
             if let Some(j) = self.attributes[..i].iter().position(|b| b.name == a.name) {
                 return Err(Error::invalid(
                     origin,
@@ -390,6 +408,93 @@ impl StateSpace {
             k => parts.push(format!("2^{k}")),
         }
         parts.join(" × ")
+    }
+}
+
+// Where a space comes from: a built-in name, a space file, or a table written in place.
+//
+// An experiment's `space`, a goal catalog's `space` and a Python `space=` argument all take
+// the same three forms, and all three are read by [`SpaceRef`]:
+//
+// ```toml
+// space = "section4"                          # a built-in (crates/goalrl/spaces/*.toml)
+// space = "spaces/fine-17.toml"               # a space file, relative to the file naming it
+// space = { name = "mine", attributes = [ { name = "wR", binning = { kind = "uniform", min = "-pi", max = "pi", bins = 17 } } ] }
+// ```
+//
+// A space file holds exactly the table of the third form (`name`, `[[attributes]]`); the
+// built-ins are written in it, so `crates/goalrl/spaces/section4.toml` is a template. The
+// deserialiser is written by hand rather than derived as an untagged enum: an untagged enum
+// reports any mistake inside a written space as "did not match any variant", where this one
+// passes the space's own error through (an unknown field with its closest known one, a bad
+// binning kind).
+
+/// A state space as a file or argument names it: a built-in or a space file by name, or
+/// written in place.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(untagged)]
+pub enum SpaceRef {
+    /// A built-in space (`section4`, `section4-lr`, `section5`) or the path of a space file.
+    Preset(String),
+    /// A space written in place: a table of `name` and `attributes`.
+    Inline(StateSpace),
+}
+
+impl Default for SpaceRef {
+    /// Section 4's space, the default of every experiment.
+    fn default() -> Self {
+        SpaceRef::Preset("section4".into())
+    }
+}
+
+impl SpaceRef {
+    /// The state space meant, validated; a file's relative path resolves against `base` (the
+    /// folder of the file that names it).
+    pub fn resolve(&self, base: Option<&Path>) -> Result<StateSpace> {
+        match self {
+            SpaceRef::Preset(name) => {
+                let builtin = crate::names::text(&SPACES, crate::names::Kind::Space, name).is_some();
+                let path = crate::resolve_path(base, name, builtin);
+                if !builtin && !Path::new(&path).exists() {
+                    let names = crate::names::keys(&SPACES);
+                    if let Some(e) = crate::names::misspelt(crate::names::Kind::Space.noun(), name, &names) {
+                        return Err(e);
+                    }
+                }
+                StateSpace::load(&path)
+            }
+            SpaceRef::Inline(s) => {
+                s.validate(&format!("space `{}`", s.name))?;
+                Ok(s.clone())
+            }
+        }
+    }
+
+    /// How errors name it: the name or path, or the written space's name.
+    pub fn describe(&self) -> String {
+        match self {
+            SpaceRef::Preset(name) => format!("`{name}`"),
+            SpaceRef::Inline(s) => format!("the space `{}` written in place", s.name),
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for SpaceRef {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        struct V;
+        impl<'de> Visitor<'de> for V {
+            type Value = SpaceRef;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str("a built-in space's name, a space file, or a table of `name` and `attributes`")
+            }
+            fn visit_str<E: de::Error>(self, v: &str) -> std::result::Result<SpaceRef, E> {
+                Ok(SpaceRef::Preset(v.to_string()))
+            }
+            fn visit_map<A: MapAccess<'de>>(self, m: A) -> std::result::Result<SpaceRef, A::Error> {
+                StateSpace::deserialize(de::value::MapAccessDeserializer::new(m)).map(SpaceRef::Inline)
+            }
+        }
+        d.deserialize_any(V)
     }
 }
 
@@ -438,11 +543,6 @@ mod tests {
         let cases = [
             (text("attributes = []"), "field `attributes` is empty"),
             (
-                text(&one("speed", "{ kind = \"binary\" }")),
-                "field `attributes[0].name` `speed` is not something the e-puck observes",
-            ),
-            (text(&one("thetta", "{ kind = \"binary\" }")), "(did you mean `theta`?)"),
-            (
                 text(&(one("wR", "{ kind = \"binary\" }") + &one("wR", "{ kind = \"binary\" }"))),
                 "field `attributes[1].name` `wR` is attributes[0] already",
             ),
@@ -470,6 +570,19 @@ mod tests {
             let e = StateSpace::from_toml(&t, "mine.toml").unwrap_err().to_string();
             assert!(e.starts_with("mine.toml") && e.contains(want), "{e}\nwanted: {want}");
         }
+        // A space of one's own may name anything; one the robot learns in names what it observes.
+        for (name, want) in [
+            (
+                "speed",
+                "field `attributes[0].name` `speed` is not something the e-puck observes",
+            ),
+            ("thetta", "(did you mean `theta`?)"),
+        ] {
+            let s = StateSpace::from_toml(&text(&one(name, "{ kind = \"binary\" }")), "mine.toml").unwrap();
+            let e = s.check_observed("mine.toml").unwrap_err().to_string();
+            assert!(e.starts_with("mine.toml") && e.contains(want), "{e}");
+        }
+        StateSpace::section4().check_observed("x").unwrap();
         // Too many states together: 2^16 bins on four attributes is 2^64.
         let wide = "{ kind = \"uniform\", min = 0, max = 1, bins = 65536 }";
         let t = text(&["wR", "wL", "x", "y"].map(|n| one(n, wide)).concat());
@@ -532,5 +645,79 @@ mod tests {
             assert!(!seen[idx]);
             seen[idx] = true;
         }
+    }
+}
+
+#[cfg(test)]
+mod space_ref_tests {
+    use super::*;
+    use crate::learn::space::Binning;
+
+    #[derive(Deserialize, Serialize)]
+    struct Holder {
+        space: SpaceRef,
+    }
+
+    #[test]
+    fn three_forms_read_and_write_back() {
+        let h: Holder = toml::from_str("space = \"section4\"").unwrap();
+        assert_eq!(h.space, SpaceRef::default());
+        assert_eq!(h.space.resolve(None).unwrap(), StateSpace::section4());
+        let text = "space = { name = \"mine\", attributes = [ { name = \"wR\", binning = { kind = \"centred\", min = \"-pi\", max = \"pi\", values = 9 } }, { name = \"sL\", binning = { kind = \"binary\" } } ] }";
+        let h: Holder = toml::from_str(text).unwrap();
+        let s = h.space.resolve(None).unwrap();
+        assert_eq!(s.names(), ["wR", "sL"]);
+        assert_eq!(s.num_states(), 18);
+        assert!(matches!(s.attributes[0].binning, Binning::Centred { values: 9, .. }));
+        let back: Holder = toml::from_str(&toml::to_string(&h).unwrap()).unwrap();
+        assert_eq!(back.space, h.space);
+    }
+
+    #[test]
+    fn a_mistake_inside_a_written_space_is_named() {
+        let e = toml::from_str::<Holder>("space = { name = \"m\", atributes = [] }")
+            .err()
+            .unwrap()
+            .to_string();
+        assert!(e.contains("unknown field `atributes`"), "{e}");
+        let e = toml::from_str::<Holder>(
+            "space = { name = \"m\", attributes = [ { name = \"wR\", binning = { kind = \"even\" } } ] }",
+        )
+        .err()
+        .unwrap()
+        .to_string();
+        assert!(e.contains("unknown variant `even`"), "{e}");
+        let h: Holder = toml::from_str(
+            "space = { name = \"m\", attributes = [ { name = \"speed\", binning = { kind = \"binary\" } } ] }",
+        )
+        .unwrap();
+        let s = h.space.resolve(None).unwrap();
+        let e = s.check_observed("space `m`").unwrap_err().to_string();
+        assert!(
+            e.contains("space `m`: field `attributes[0].name` `speed` is not something the e-puck observes"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn a_space_file_resolves_against_the_folder_that_names_it() {
+        let dir = std::env::temp_dir().join(format!("goalrl-space-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let mut s = StateSpace::section4();
+        s.name = "copy".into();
+        std::fs::write(dir.join("copy.toml"), s.to_toml()).unwrap();
+        let r = SpaceRef::Preset("copy.toml".into());
+        assert_eq!(r.resolve(Some(&dir)).unwrap(), s);
+        let e = SpaceRef::Preset("missing.toml".into())
+            .resolve(Some(&dir))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("missing.toml"), "{e}");
+        let e = SpaceRef::Preset("section44".into())
+            .resolve(None)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("did you mean `section4`?"), "{e}");
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 }

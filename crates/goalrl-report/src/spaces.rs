@@ -1,4 +1,4 @@
-//! The report's "State spaces compared": one table per default whose space other experiments of
+//! The report's "State spaces compared" (`report.md`, `report.html`): one table per default whose space other experiments of
 //! the run vary ([`goalrl_repro::spaces`]), and two charts over all of them — goals learned
 //! against the random policy, and the seconds a learner trial took — by space.
 //!
@@ -14,11 +14,17 @@ use goalrl_repro::prose::{num, thousands};
 use goalrl_repro::spaces::{SpaceComparison, SpaceMember};
 use goalrl_repro::sweep::SweepChart;
 
-use super::{html_table, md_table, Extra, Results, Table};
+use goalrl_repro::results::Results;
+
 use crate::markup::{h, inline};
+use crate::table::{html_table, md_table, Table};
+
+/// Per experiment, the learner's chain trials run in the call and their seconds
+/// ([`goalrl_repro::pipeline::RunStats::learner_trials`]); `None` when the run is not known.
+pub type Timings<'a> = Option<&'a BTreeMap<String, (u64, f64)>>;
 
 /// The anchor and title of the section.
-pub(super) const ANCHOR: (&str, &str) = ("spaces", "State spaces compared");
+pub const ANCHOR: (&str, &str) = ("spaces", "State spaces compared");
 
 /// The charts' files, relative to the output folder.
 pub const CHARTS: [(&str, &str); 2] = [
@@ -36,12 +42,12 @@ the slash) and the mark says whether it is learned against random (✓) or not (
 time per learner trial on the machine of the run details.";
 
 /// Seconds per learner trial of `experiment` in this run, if it ran any.
-fn seconds(extra: &Extra, experiment: &str) -> Option<f64> {
-    let (n, secs) = extra.run?.learner_trials.get(experiment)?;
+fn seconds(times: Timings, experiment: &str) -> Option<f64> {
+    let (n, secs) = times?.get(experiment)?;
     (*n > 0).then(|| secs / *n as f64)
 }
 
-fn table(c: &SpaceComparison, extra: &Extra) -> Table {
+fn table(c: &SpaceComparison, times: Timings) -> Table {
     let goals: Vec<String> = c
         .members
         .iter()
@@ -66,11 +72,11 @@ fn table(c: &SpaceComparison, extra: &Extra) -> Table {
     .map(String::from)
     .to_vec();
     header.extend(goals.iter().map(|g| format!("{g} M2")));
-    let rows = c.members.iter().map(|m| row(m, &goals, extra)).collect();
+    let rows = c.members.iter().map(|m| row(m, &goals, times)).collect();
     Table::new(header, rows)
 }
 
-fn row(m: &SpaceMember, goals: &[String], extra: &Extra) -> Vec<String> {
+fn row(m: &SpaceMember, goals: &[String], times: Timings) -> Vec<String> {
     let count = |c: goalrl_repro::agreement::Count| format!("{}/{}", c.agree, c.of);
     let mut row = vec![
         m.experiment.clone(),
@@ -81,7 +87,7 @@ fn row(m: &SpaceMember, goals: &[String], extra: &Extra) -> Vec<String> {
         count(m.pattern),
         count(m.numbers),
         count(m.learned),
-        seconds(extra, &m.experiment).map_or_else(|| "—".to_string(), |s| format!("{s:.2}")),
+        seconds(times, &m.experiment).map_or_else(|| "—".to_string(), |s| format!("{s:.2}")),
     ];
     row.extend(goals.iter().map(|id| match m.goals.iter().find(|g| &g.goal == id) {
         Some(g) => {
@@ -99,7 +105,7 @@ fn row(m: &SpaceMember, goals: &[String], extra: &Extra) -> Vec<String> {
 
 /// The two charts' data: per default (a line each), goals learned and seconds per trial at each
 /// space (x: the spaces' names, from the fewest states to the most).
-pub fn charts(r: &Results, extra: &Extra) -> Vec<SweepChart> {
+pub fn charts(r: &Results, times: Timings) -> Vec<SweepChart> {
     let mut spaces: Vec<(u64, String)> = r
         .spaces
         .iter()
@@ -121,7 +127,7 @@ pub fn charts(r: &Results, extra: &Extra) -> Vec<SweepChart> {
             .collect()
     };
     let learned = series(&|m| Some(m.learned.agree as f64));
-    let secs = series(&|m| seconds(extra, &m.experiment));
+    let secs = series(&|m| seconds(times, &m.experiment));
     [learned, secs]
         .into_iter()
         .zip(CHARTS)
@@ -135,7 +141,7 @@ pub fn charts(r: &Results, extra: &Extra) -> Vec<SweepChart> {
 }
 
 /// `report.md`'s section (nothing when the run compares no spaces).
-pub(super) fn markdown(s: &mut String, r: &Results, extra: &Extra) {
+pub fn markdown(s: &mut String, r: &Results, times: Timings) {
     if r.spaces.is_empty() {
         return;
     }
@@ -145,13 +151,13 @@ pub(super) fn markdown(s: &mut String, r: &Results, extra: &Extra) {
     }
     for c in &r.spaces {
         let _ = writeln!(s, "**{} (`{}`)**\n", c.paper, c.base);
-        md_table(s, &table(c, extra));
+        md_table(s, &table(c, times));
         let _ = writeln!(s);
     }
 }
 
 /// `report.html`'s section, with the charts' SVG from `svgs`.
-pub(super) fn html(s: &mut String, r: &Results, svgs: &BTreeMap<String, String>, extra: &Extra) {
+pub fn html(s: &mut String, r: &Results, svgs: &BTreeMap<String, String>, times: Timings) {
     if r.spaces.is_empty() {
         return;
     }
@@ -168,6 +174,6 @@ pub(super) fn html(s: &mut String, r: &Results, svgs: &BTreeMap<String, String>,
     }
     for c in &r.spaces {
         let _ = writeln!(s, "<h3>{} (<code>{}</code>)</h3>", h(&c.paper), h(&c.base));
-        html_table(s, &table(c, extra));
+        html_table(s, &table(c, times));
     }
 }

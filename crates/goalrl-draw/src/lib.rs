@@ -145,6 +145,7 @@ mod tests {
             field: "seed".into(),
             values,
             metric: "M2".into(),
+            axis: "M2, mean over the points".into(),
             series: (0..30).map(|r| (format!("G{r}"), vec![Some(1.0); 100_000])).collect(),
         };
         let svg = sweep_svg("t", &chart);

@@ -61,12 +61,12 @@ pub fn sweep_svg(title: &str, chart: &SweepChart) -> String {
     }
     let _ = writeln!(
         s,
-        r##"<text x="{:.1}" y="{:.1}" font-size="12" text-anchor="middle" fill="#444">{}</text><text transform="translate(18,{:.1}) rotate(-90)" font-size="12" text-anchor="middle" fill="#444">{}, mean over the points</text>"##,
+        r##"<text x="{:.1}" y="{:.1}" font-size="12" text-anchor="middle" fill="#444">{}</text><text transform="translate(18,{:.1}) rotate(-90)" font-size="12" text-anchor="middle" fill="#444">{}</text>"##,
         left + pw / 2.0,
         top + ph + 40.0,
         label(&chart.field),
         top + ph / 2.0,
-        label(&chart.metric)
+        label(&chart.axis)
     );
     s.push_str("</svg>\n");
     s

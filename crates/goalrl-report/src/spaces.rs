@@ -122,7 +122,7 @@ pub fn charts(r: &Results, times: Timings) -> Vec<SweepChart> {
                     .iter()
                     .map(|v| c.members.iter().find(|m| &m.space.name == v).and_then(f))
                     .collect();
-                (format!("{} ({})", c.paper, c.base), at)
+                (c.paper.clone(), at)
             })
             .collect()
     };
@@ -135,6 +135,7 @@ pub fn charts(r: &Results, times: Timings) -> Vec<SweepChart> {
             field: "state space".to_string(),
             values: values.clone(),
             metric: metric.to_string(),
+            axis: metric.to_string(),
             series,
         })
         .collect()

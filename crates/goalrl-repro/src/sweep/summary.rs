@@ -51,6 +51,8 @@ pub struct SweepChart {
     pub values: Vec<String>,
     /// The metric drawn (`M1`…`M7`).
     pub metric: String,
+    /// The y axis's label: for a sweep, the metric "mean over the points".
+    pub axis: String,
     /// Per row: its name and the metric's mean at each value (`None`: no point has it).
     pub series: Vec<(String, Vec<Option<f64>>)>,
 }
@@ -123,6 +125,7 @@ impl SweepInfo {
                     field: a.field.clone(),
                     values: a.values.iter().map(label).collect(),
                     metric: metric.clone(),
+                    axis: format!("{metric}, mean over the points"),
                     series,
                 }
             })

@@ -173,10 +173,7 @@ fn spaces(spec: &ExperimentSpec, origin: &str, base: Option<&Path>) -> Result<(S
     })?;
     // The robot must observe every attribute it learns from; the error names the space file,
     // or the experiment for a space written in it.
-    let space_origin = match &spec.space {
-        goalrl::learn::space::SpaceRef::Preset(n) => goalrl::resolve_path(base, n, is(Kind::Space, n)),
-        goalrl::learn::space::SpaceRef::Inline(_) => origin.to_string(),
-    };
+    let space_origin = spec.space.file(base).unwrap_or_else(|| origin.to_string());
     space.check_observed(&space_origin).map_err(|e| {
         e.within(
             origin,

@@ -252,8 +252,13 @@ impl StateSpace {
         if let Some(e) = crate::names::misspelt(Kind::Space.noun(), name_or_path, &crate::names::keys(&SPACES)) {
             return Err(e);
         }
-        let text = Error::read_config(Path::new(name_or_path))?;
-        Self::from_toml(&text, name_or_path)
+        Self::from_file(name_or_path)
+    }
+
+    /// A space file, read with the input limits of every configuration file.
+    fn from_file(path: &str) -> Result<Self> {
+        let text = Error::read_config(Path::new(path))?;
+        Self::from_toml(&text, path)
     }
 
     /// The space's file text: what [`StateSpace::from_toml`] reads back to an equal space.
@@ -452,21 +457,34 @@ impl SpaceRef {
     /// folder of the file that names it).
     pub fn resolve(&self, base: Option<&Path>) -> Result<StateSpace> {
         match self {
-            SpaceRef::Preset(name) => {
-                let builtin = crate::names::text(&SPACES, crate::names::Kind::Space, name).is_some();
-                let path = crate::resolve_path(base, name, builtin);
-                if !builtin && !Path::new(&path).exists() {
-                    let names = crate::names::keys(&SPACES);
-                    if let Some(e) = crate::names::misspelt(crate::names::Kind::Space.noun(), name, &names) {
-                        return Err(e);
+            SpaceRef::Preset(name) => match self.file(base) {
+                None => StateSpace::preset(name),
+                Some(path) => {
+                    // A name that is no file but close to a built-in is a misspelling of it.
+                    if !Path::new(&path).exists() {
+                        let names = crate::names::keys(&SPACES);
+                        if let Some(e) = crate::names::misspelt(Kind::Space.noun(), name, &names) {
+                            return Err(e);
+                        }
                     }
+                    StateSpace::from_file(&path)
                 }
-                StateSpace::load(&path)
-            }
+            },
             SpaceRef::Inline(s) => {
                 s.validate(&format!("space `{}`", s.name))?;
                 Ok(s.clone())
             }
+        }
+    }
+
+    /// The space file this names, resolved against `base`; `None` for a built-in or a space
+    /// written in place.
+    pub fn file(&self, base: Option<&Path>) -> Option<String> {
+        match self {
+            SpaceRef::Preset(name) if crate::names::text(&SPACES, Kind::Space, name).is_none() => {
+                Some(crate::resolve_path(base, name, false))
+            }
+            _ => None,
         }
     }
 
@@ -591,6 +609,17 @@ mod tests {
             e.contains("together give more than 2^53 states (65536 × 65536 × 65536 × 65536)"),
             "{e}"
         );
+    }
+
+    #[test]
+    fn the_list_of_observables_is_what_from_name_reads() {
+        // `Observable::LIST` (for "did you mean") beside `from_name`'s match: the same names.
+        let mut seen = std::collections::BTreeSet::new();
+        for n in Observable::LIST {
+            assert!(Observable::from_name(n).is_some(), "{n}");
+            assert!(seen.insert(n), "{n} twice");
+        }
+        assert!(Observable::from_name("ps8").is_none() && Observable::from_name("speed").is_none());
     }
 
     #[test]

@@ -22,6 +22,7 @@
 #![warn(missing_docs)]
 
 pub mod arena;
+mod broad;
 pub mod error;
 pub mod geometry;
 pub mod input;

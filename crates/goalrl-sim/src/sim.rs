@@ -29,6 +29,7 @@ use rand_distr::{Distribution, Normal};
 use serde::{Deserialize, Serialize};
 
 use crate::arena::Arena;
+use crate::broad::FreeGrid;
 use crate::error::SimError;
 use crate::geometry::{wrap_angle, Vec2};
 use crate::params::{EpuckParams, MotorModel};
@@ -149,6 +150,8 @@ pub struct Simulator {
     encoder_res: f64,
     /// `e^(−dt/τ)` of the first-order motor model.
     motor_decay: f64,
+    /// Where no collision and no IR reading can happen (the broad phase; `broad`).
+    grid: FreeGrid,
 }
 
 /// Mean and end speed of a wheel over a period of `dt` starting at `w0` with command `u`.
@@ -184,6 +187,24 @@ fn motor_response_with(model: MotorModel, decay: f64, w0: f64, u: f64, dt: f64) 
             }
         }
     }
+}
+
+/// `x.floor() as i64`, the same value for every `x` (NaN and the saturated ends included),
+/// without the call: on x86-64 without SSE4.1 (the default target) `f64::floor` is a library call,
+/// measured at 3 % of `goalrl bench sim` (AMD EPYC). Truncation rounds toward zero, so a negative
+/// non-integer is one above its floor.
+#[inline(always)]
+fn floor_i64(x: f64) -> i64 {
+    let t = x as i64;
+    t.saturating_sub(((t as f64) > x) as i64)
+}
+
+/// `x.ceil() as usize` for the sub-move count, by the same reasoning as [`floor_i64`]: the same
+/// value for every `x` (negative, NaN and huge ones saturate as `as` does).
+#[inline(always)]
+fn ceil_usize(x: f64) -> usize {
+    let t = x as usize;
+    t.saturating_add(((t as f64) < x) as usize)
 }
 
 /// Pose after moving for `dt` with constant wheel speeds: the exact unicycle arc.
@@ -299,7 +320,9 @@ impl Simulator {
             MotorModel::FirstOrder { tau } => (-params.dt / tau).exp(),
             _ => 0.0,
         };
+        let grid = FreeGrid::new(&arena, params.body_radius, mount_r + ray_max);
         Ok(Self {
+            grid,
             arena,
             motor_decay,
             sense_reach: mount_r + ray_max,
@@ -351,7 +374,7 @@ impl Simulator {
             w.speed = end;
             w.angle += mean * dt;
             if self.encoder_res > 0.0 {
-                let counts = (w.angle / self.encoder_res).floor() as i64;
+                let counts = floor_i64(w.angle / self.encoder_res);
                 w.measured = (counts - w.counts) as f64 * self.encoder_res / dt;
                 w.counts = counts;
             } else {
@@ -373,7 +396,7 @@ impl Simulator {
         // parameters keep a step under 100 radii (400 sub-moves, `EpuckParams::check`); the cap
         // keeps a wild noise sample from splitting one step into billions.
         let dist = (v * dt).abs();
-        let n_sub = ((dist / (0.25 * p.body_radius)).ceil() as usize).clamp(1, MAX_SUB_MOVES);
+        let n_sub = ceil_usize(dist / (0.25 * p.body_radius)).clamp(1, MAX_SUB_MOVES);
         let h = dt / n_sub as f64;
         let mut blocked = false;
         let (mut x, mut y) = (state.x, state.y);
@@ -382,7 +405,13 @@ impl Simulator {
         let turn = ArcTurn::new(w * h);
         for _ in 0..n_sub {
             let (nx, ny, nc, ns) = turn.apply(x, y, c, s, v * h);
-            let (q, hit) = self.resolve(Vec2::new(x, y), Vec2::new(nx, ny));
+            let to = Vec2::new(nx, ny);
+            // The broad phase (`broad`): where the grid proves no overlap, `resolve` returns `to`.
+            let (q, hit) = if self.grid.body_free(to) {
+                (to, false)
+            } else {
+                self.resolve(Vec2::new(x, y), to)
+            };
             blocked |= hit;
             x = q.x;
             y = q.y;
@@ -483,7 +512,10 @@ impl Simulator {
         let mut near_seg = [0u16; 64];
         let mut n_seg = 0;
         let mut all_seg = false;
-        for (i, sg) in a.segments.iter().enumerate() {
+        // The broad phase: where the grid proves nothing is within reach, the cull finds nothing.
+        let free = self.grid.sense_free(p);
+        let segments = if free { &a.segments[..0] } else { &a.segments[..] };
+        for (i, sg) in segments.iter().enumerate() {
             if sg.dist2(p) <= reach2 {
                 if n_seg == near_seg.len() {
                     all_seg = true;
@@ -493,14 +525,16 @@ impl Simulator {
                 n_seg += 1;
             }
         }
-        let near_cyl = a.cylinders.iter().any(|cy| {
-            let lim = self.sense_reach + cy.r;
-            (p - cy.c).norm2() <= lim * lim
-        });
-        let near_enc = a.enclosures.iter().any(|e| {
-            let lim = (e.r - self.sense_reach).max(0.0);
-            (p - e.c).norm2() >= lim * lim
-        });
+        let near_cyl = !free
+            && a.cylinders.iter().any(|cy| {
+                let lim = self.sense_reach + cy.r;
+                (p - cy.c).norm2() <= lim * lim
+            });
+        let near_enc = !free
+            && a.enclosures.iter().any(|e| {
+                let lim = (e.r - self.sense_reach).max(0.0);
+                (p - e.c).norm2() >= lim * lim
+            });
 
         let r = &mut state.readings;
         r.ir_binary = 0;
@@ -594,6 +628,71 @@ mod tests {
     fn sim_in(toml: &str, params: EpuckParams) -> Simulator {
         let spec = ArenaSpec::from_toml(toml, "test").unwrap();
         Simulator::new(spec.compile("test", params.body_radius).unwrap(), params).unwrap()
+    }
+
+    #[test]
+    fn the_inline_floor_and_ceil_are_the_library_ones() {
+        let mut rng = SimRng::seed_from_u64(9);
+        let mut xs = vec![
+            0.0, -0.0, 0.5, -0.5, 1.0, -1.0, 2.5e15, -2.5e15, 9.3e18, -9.3e18, 1e300, -1e300,
+        ];
+        xs.extend([
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::MIN_POSITIVE,
+            -f64::MIN_POSITIVE,
+        ]);
+        xs.extend((0..100_000).map(|_| rng.random_range(-1e6..1e6)));
+        xs.extend((0..100_000).map(|_| rng.random_range(-3i32..3) as f64 * 0.25));
+        for x in xs {
+            assert_eq!(floor_i64(x), x.floor() as i64, "floor {x:e}");
+            assert_eq!(ceil_usize(x), x.ceil() as usize, "ceil {x:e}");
+        }
+    }
+
+    #[test]
+    fn the_broad_phase_changes_no_byte_of_any_run() {
+        // Every preset, noise on, a robot that drives into the walls and along them: each step's
+        // whole state (pose, wheels, every reading) with the grid equals the state without it.
+        for (name, _) in crate::arena::PRESETS {
+            let mut params = EpuckParams::default();
+            params.ir.noise_rel_sd = 0.05;
+            params.motor.speed_noise_sd = 0.2;
+            let fast = Simulator::new(Arena::preset(name).unwrap(), params.clone()).unwrap();
+            let mut slow = fast.clone();
+            slow.grid = FreeGrid::nothing();
+            let (mut a, mut b) = (fast.initial_state(), slow.initial_state());
+            let (mut ra, mut rb) = (SimRng::seed_from_u64(3), SimRng::seed_from_u64(3));
+            let mut policy = SimRng::seed_from_u64(4);
+            let (mut skipped, mut contacts) = (0, 0);
+            for t in 0..60_000 {
+                let top = params.motor.max_speed;
+                let (l, r) = if policy.random_bool(0.6) {
+                    (top, top)
+                } else {
+                    (policy.random_range(-top..top), policy.random_range(-top..top))
+                };
+                skipped += fast.grid.sense_free(a.position()) as u32;
+                fast.step(&mut a, l, r, &mut ra);
+                slow.step(&mut b, l, r, &mut rb);
+                contacts += a.blocked as u32;
+                assert_eq!(a, b, "{name}: step {t} differs");
+            }
+            assert!(
+                contacts > 100,
+                "{name}: the test never reached a wall ({contacts} contacts)"
+            );
+            // The 25 cm arena has no free cell; the maze's corridors and the obstacles' gaps are
+            // narrow (seen: 20,468 steps skipped in the open arena, 667 in the maze, 197 among
+            // the obstacles).
+            let least = match name {
+                "small-25cm" => 0,
+                "open-5m" => 10_000,
+                _ => 100,
+            };
+            assert!(skipped >= least, "{name}: the grid skipped only {skipped} steps");
+        }
     }
 
     #[test]

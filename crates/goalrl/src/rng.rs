@@ -130,6 +130,10 @@ mod tests {
         // The rejection zone: for n = 3·2³⁰, x = 0 gives the low word 0 < 2³⁰ = (2³² − n) mod n.
         assert_eq!(lemire(0, 3 << 30), None);
         assert_eq!(lemire(u32::MAX, 7), Some(6));
+        // One choice is never rejected (the planner's sample relies on it: learn::model).
+        for x in [0, 1, 1 << 31, u32::MAX] {
+            assert_eq!(lemire(x, 1), Some(0));
+        }
     }
 
     #[test]

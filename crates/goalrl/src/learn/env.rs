@@ -36,6 +36,7 @@ pub trait Environment {
     /// too, so that a reset environment replays the same steps for the same actions).
     fn reset(&mut self);
     /// The discrete index of the current state (defaults to the space's mixed-radix index).
+    #[inline]
     fn state_index(&self) -> u64 {
         self.space().index(self.observation())
     }

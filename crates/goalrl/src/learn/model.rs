@@ -27,8 +27,18 @@
 //!
 //! **Storage.** Dense arrays per compact id: an entry is `[id * A + a]`, 8 bytes for DynaQ's
 //! `(f32, u32)` and 16 for the all-goal learner's `(u64, u32)`; an observed state is one 16-byte
-//! record (mask, first entry, action count), so a planning sample reads one record and no lookup
-//! table or multiply stands between drawing the state and loading its entry.
+//! record (mask, first entry, action count) and, with at most 8 actions (every action set of the
+//! paper), also one 8-byte word (first entry, the positions of the mask's set bits 3 bits each,
+//! action count) that is all a planning sample reads: no lookup table, no bit loop and no
+//! multiply between drawing the state and knowing its entry, and half the bytes, so that a
+//! 25,000-step trial's ~3,800 observed states (~30 KB) stay in L1.
+//!
+//! **Why prefetches.** Planning is bound by the latency of its loads (a trial's entries and
+//! Q-rows, ~150 KB and ~75 KB, live in L2), not by arithmetic. While a chunk is drawn, each
+//! sample's entry and Q-value are prefetched, so that the replay finds them in L1; the prefetch
+//! changes no value. Measured with `goalrl bench learn` (AMD EPYC, docs/PERFORMANCE.md): ~4 %
+//! faster; a second prefetch of the next state's row a few samples ahead gained nothing and was
+//! left out.
 
 use rand::RngExt;
 use serde::{Deserialize, Serialize};
@@ -231,22 +241,22 @@ pub(crate) fn nth_set_bit(mask: u64, k: u32) -> usize {
     unreachable!("k < popcount")
 }
 
-/// For an 8-bit mask: the positions of its set bits `[0..count]`, and its count at `[8]`.
-/// Replaces a bit loop in the planning sample (measured in `docs/PERFORMANCE.md`).
-const NTH_BIT: [[u8; 9]; 256] = {
-    let mut t = [[0u8; 9]; 256];
+/// The positions of the set bits of an 8-bit mask, 3 bits each from the lowest: the `k`-th set
+/// bit is `(POSITIONS[mask] >> 3k) & 7`. Written into an observed state's packed record when its
+/// mask changes, so that the planning sample finds the action without a table or a bit loop
+/// (measured in `docs/PERFORMANCE.md`).
+const POSITIONS: [u32; 256] = {
+    let mut t = [0u32; 256];
     let mut m = 0;
     while m < 256 {
-        let mut c = 0;
-        let mut b = 0;
+        let (mut c, mut b) = (0, 0);
         while b < 8 {
             if m >> b & 1 == 1 {
-                t[m][c] = b as u8;
+                t[m] |= (b as u32) << (3 * c);
                 c += 1;
             }
             b += 1;
         }
-        t[m][8] = c as u8;
         m += 1;
     }
     t
@@ -284,6 +294,11 @@ pub(crate) struct Model<P> {
     slot: Vec<u32>,
     /// States with at least one action taken, in order of first visit, with their action masks.
     observed: Vec<Observed>,
+    /// The same records in 8 bytes each when there are at most 8 actions (`base | positions << 32
+    /// | count << 56`, [`POSITIONS`] of the mask; empty otherwise): what the planning sample reads.
+    /// Half the bytes of `observed`, so that a trial's few thousand records stay in L1 (a
+    /// 25,000-step trial: ~31 KB), and the action is a shift away.
+    packed: Vec<u64>,
     /// Observed `(id * A + a)` pairs in order of first observation, for
     /// [`Planning::UniformPairs`] only (empty otherwise).
     pairs: Vec<u32>,
@@ -305,6 +320,7 @@ impl<P: Copy + Default> Model<P> {
             entries: Vec::with_capacity(reserve * num_actions),
             slot: Vec::with_capacity(reserve),
             observed: Vec::with_capacity(reserve),
+            packed: Vec::with_capacity(if num_actions <= 8 { reserve } else { 0 }),
             pairs: Vec::with_capacity(pairs),
         }
     }
@@ -315,6 +331,7 @@ impl<P: Copy + Default> Model<P> {
         self.entries.clear();
         self.slot.clear();
         self.observed.clear();
+        self.packed.clear();
         self.pairs.clear();
     }
 
@@ -358,21 +375,29 @@ impl<P: Copy + Default> Model<P> {
         let k = i as usize * self.num_actions + a;
         self.entries[k] = entry;
         let slot = self.slot[i as usize];
-        if slot == u32::MAX {
+        let o = if slot == u32::MAX {
             self.slot[i as usize] = self.observed.len() as u32;
             self.observed.push(Observed {
-                mask: 1 << a,
+                mask: 0,
                 base: i * self.num_actions as u32,
-                count: 1,
+                count: 0,
             });
-            self.new_pair(k);
-        } else {
-            let o = &mut self.observed[slot as usize];
-            if o.mask & (1 << a) == 0 {
-                o.mask |= 1 << a;
-                o.count += 1;
-                self.new_pair(k);
+            if self.num_actions <= 8 {
+                self.packed.push(0);
             }
+            self.observed.len() - 1
+        } else {
+            slot as usize
+        };
+        let rec = &mut self.observed[o];
+        if rec.mask & (1 << a) == 0 {
+            rec.mask |= 1 << a;
+            rec.count += 1;
+            if self.num_actions <= 8 {
+                let positions = POSITIONS[rec.mask as u8 as usize] as u64;
+                self.packed[o] = rec.base as u64 | positions << 32 | (rec.count as u64) << 56;
+            }
+            self.new_pair(k);
         }
     }
 
@@ -414,6 +439,7 @@ impl<P: Copy + Default> Model<P> {
             + n(self.entries.len(), self.entries.capacity()) * std::mem::size_of::<Entry<P>>()
             + n(self.slot.len(), self.slot.capacity()) * 4
             + n(self.observed.len(), self.observed.capacity()) * std::mem::size_of::<Observed>()
+            + n(self.packed.len(), self.packed.capacity()) * 8
             + n(self.pairs.len(), self.pairs.capacity()) * 4
     }
 
@@ -439,7 +465,10 @@ impl<P: Copy + Default> Model<P> {
         while done < n {
             let m = (n - done).min(CHUNK);
             for b in &mut buf[..m] {
-                *b = self.sample::<NA>(&mut local) as u32;
+                let k = self.sample::<NA>(&mut local);
+                prefetch(self.entries.as_ptr().wrapping_add(k));
+                prefetch(table.as_ptr().wrapping_add(k));
+                *b = k as u32;
             }
             replay(table, &self.entries, &buf[..m], alpha, &target);
             done += m;
@@ -471,23 +500,36 @@ impl<P: Copy + Default> Model<P> {
                 let x = rand::Rng::next_u64(rng);
                 let len = self.observed.len() as u32;
                 let si = lemire((x >> 32) as u32, len).unwrap_or_else(|| below(rng, len));
-                let Observed { mask, base, count } = self.observed[si as usize];
-                let chosen = if na <= 8 {
-                    let pick = if count > 1 {
-                        lemire(x as u32, count).unwrap_or_else(|| below(rng, count))
-                    } else {
-                        0
-                    };
-                    NTH_BIT[mask as u8 as usize][pick as usize] as usize
+                if na <= 8 {
+                    let rec = self.packed[si as usize];
+                    let (base, positions, count) = (rec as u32, (rec >> 32) as u32 & 0xff_ffff, (rec >> 56) as u32);
+                    // No test of `count > 1`: `lemire(x, 1)` is always `Some(0)` (its rejection
+                    // needs a remainder of 2³² mod 1 = 0), the pick the test gave, and the branch
+                    // it saves was unpredictable (states with one action and with several mix).
+                    let pick = lemire(x as u32, count).unwrap_or_else(|| below(rng, count));
+                    base as usize + (positions >> (3 * pick) & 7) as usize
                 } else {
+                    let Observed { mask, base, count } = self.observed[si as usize];
                     let pick = if count > 1 { below(rng, count) } else { 0 };
-                    nth_set_bit(mask, pick)
-                };
-                base as usize + chosen
+                    base as usize + nth_set_bit(mask, pick)
+                }
             }
             Planning::UniformPairs => self.pairs[below(rng, self.pairs.len() as u32) as usize] as usize,
         }
     }
+}
+
+/// Asks the processor to bring the cache line at `p` into L1 (no effect on results; any address
+/// is allowed).
+#[inline(always)]
+fn prefetch<T>(p: *const T) {
+    #[cfg(target_arch = "x86_64")]
+    // SAFETY: a prefetch reads nothing architecturally and cannot fault, whatever the address.
+    unsafe {
+        std::arch::x86_64::_mm_prefetch::<{ std::arch::x86_64::_MM_HINT_T0 }>(p as *const i8)
+    };
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = p;
 }
 
 /// Replays the entries `samples` into `table`: `table[k] ← table[k] + α (target(entry k, table)
@@ -523,10 +565,8 @@ mod tests {
     #[test]
     fn the_bit_table_agrees_with_the_bit_loop() {
         for m in 0..256u64 {
-            let count = NTH_BIT[m as usize][8] as u32;
-            assert_eq!(count, m.count_ones());
-            for k in 0..count {
-                assert_eq!(NTH_BIT[m as usize][k as usize] as usize, nth_set_bit(m, k));
+            for k in 0..m.count_ones() {
+                assert_eq!((POSITIONS[m as usize] >> (3 * k) & 7) as usize, nth_set_bit(m, k));
             }
         }
     }

@@ -1,0 +1,275 @@
+//! A broad phase for the stepper: a uniform grid over the arena that marks the cells where no
+//! collision and no IR reading can happen, so that [`Simulator::step`](crate::Simulator::step)
+//! skips the narrow phase there.
+//!
+//! **What a cell says.** A cell is *body-free* when a disc of the body's radius centred anywhere
+//! in it overlaps no wall, cylinder or enclosure, and *sense-free* when no shape lies within the
+//! sensors' reach (the farthest mount plus the longest ray) of anywhere in it. Both come from one
+//! number per cell: the arena's clearance at the cell's centre ([`Arena::clearance`], the distance
+//! to the nearest surface), which is 1-Lipschitz (a minimum of distances), so a point of the cell
+//! is at least `clearance(centre) − half diagonal` from every surface. A margin of 1 µm on top
+//! keeps rounding in the narrow phase's own tests from mattering.
+//!
+//! **Why the results are the same bytes.** In a body-free cell the collision loop's first pass
+//! finds no overlap and returns the move unchanged; in a sense-free cell the sensors' cull finds
+//! no shape within reach and every ray reads "nothing". The grid only skips work whose outcome it
+//! has proved, so every output is byte-identical with and without it (tested over every preset
+//! in `sim::tests`).
+//!
+//! **Why a grid and not a BVH (parry2d's, say).** The question per step is one point in one cell:
+//! an index computation and one byte, where a tree query costs a traversal. Measured with
+//! `goalrl bench sim --arena open-5m` (AMD EPYC, docs/PERFORMANCE.md): with the grid (and the
+//! inlined `floor`/`ceil` of `sim`) a step takes about a fifth less time in the open arena, where
+//! the robot is mostly far from the walls. The cells are a body radius across, and at most
+//! [`MAX_CELLS`] (larger arenas get larger cells): 18,225 bytes for the 5 m arena, built in about
+//! 0.4 ms, which is why built grids are kept by geometry for the process ([`FreeGrid::new`]):
+//! a run builds a simulator per trial and per screened goal set.
+
+use std::sync::{Arc, Mutex};
+
+use crate::arena::Arena;
+use crate::geometry::Vec2;
+
+/// The most cells a grid has; an arena that would need more gets cells larger than a body radius.
+pub const MAX_CELLS: usize = 1 << 18;
+
+/// Slack added to the proved clearance, metres (far above the narrow phase's rounding, far below
+/// any distance that matters).
+const MARGIN: f64 = 1e-6;
+
+const BODY_FREE: u8 = 1;
+const SENSE_FREE: u8 = 2;
+
+/// The grid of free cells (see the module docs). Cheap to clone: the cells are shared.
+#[derive(Debug, Clone)]
+pub(crate) struct FreeGrid {
+    origin: Vec2,
+    inv_cell: f64,
+    nx: usize,
+    ny: usize,
+    cells: Arc<[u8]>,
+}
+
+/// Grids built so far, by the exact bits of what they were built from ([`key`]); at most
+/// [`CACHED`], the oldest dropped first.
+static CACHE: Mutex<Vec<(Vec<u64>, FreeGrid)>> = Mutex::new(Vec::new());
+
+/// Grids kept in [`CACHE`]: more than the arenas of any one run (the reproduction uses five).
+const CACHED: usize = 32;
+
+/// Everything a grid depends on, as bits: the shapes, the bounds, the body radius and the reach.
+/// Equal keys are equal inputs, so a cached grid is the grid [`FreeGrid::build`] would give.
+fn key(arena: &Arena, body: f64, reach: f64) -> Vec<u64> {
+    let (lo, hi) = arena.bounds;
+    let mut k = vec![
+        body.to_bits(),
+        reach.to_bits(),
+        lo.x.to_bits(),
+        lo.y.to_bits(),
+        hi.x.to_bits(),
+        hi.y.to_bits(),
+    ];
+    k.push(arena.segments.len() as u64);
+    for sg in &arena.segments {
+        k.extend([sg.a.x, sg.a.y, sg.b.x, sg.b.y].map(f64::to_bits));
+    }
+    for (shapes, tag) in [(&arena.cylinders, 1u64), (&arena.enclosures, 2)] {
+        k.push(tag << 32 | shapes.len() as u64);
+        for c in shapes {
+            k.extend([c.c.x, c.c.y, c.r].map(f64::to_bits));
+        }
+    }
+    k
+}
+
+impl FreeGrid {
+    /// The grid of `arena` for a body of radius `body` whose sensors reach `reach` from its
+    /// centre: from the process's cache when the same geometry was seen before. Every
+    /// [`Simulator::new`](crate::Simulator::new) asks for one, and a run builds many simulators
+    /// of one arena (a sweep of 2,000 points at one step a trial spent half its time building
+    /// the 5 m arena's grid, 0.4 ms each, before the cache).
+    pub(crate) fn new(arena: &Arena, body: f64, reach: f64) -> Self {
+        let k = key(arena, body, reach);
+        let cache = || CACHE.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+        if let Some((_, g)) = cache().iter().find(|(c, _)| *c == k) {
+            return g.clone();
+        }
+        let g = Self::build(arena, body, reach);
+        let mut c = cache();
+        if !c.iter().any(|(ck, _)| *ck == k) {
+            if c.len() == CACHED {
+                c.remove(0);
+            }
+            c.push((k, g.clone()));
+        }
+        g
+    }
+
+    /// The grid, built (see the module docs).
+    fn build(arena: &Arena, body: f64, reach: f64) -> Self {
+        let (lo, hi) = arena.bounds;
+        let (w, h) = ((hi.x - lo.x).max(0.0), (hi.y - lo.y).max(0.0));
+        let mut cell = body.max(1e-3);
+        while (w / cell).ceil() * (h / cell).ceil() > MAX_CELLS as f64 {
+            cell *= 2.0;
+        }
+        let nx = ((w / cell).ceil() as usize).max(1);
+        let ny = ((h / cell).ceil() as usize).max(1);
+        let half_diag = cell * std::f64::consts::FRAC_1_SQRT_2;
+        let mut cells = vec![0u8; nx * ny];
+        for j in 0..ny {
+            for i in 0..nx {
+                let c = Vec2::new(lo.x + (i as f64 + 0.5) * cell, lo.y + (j as f64 + 0.5) * cell);
+                // No geometry at all: nothing to hit anywhere (clearance None).
+                let free = arena.clearance(c).map_or(f64::INFINITY, |d| d - half_diag - MARGIN);
+                let mut flags = 0;
+                if free >= body {
+                    flags |= BODY_FREE;
+                }
+                if free >= reach {
+                    flags |= SENSE_FREE;
+                }
+                cells[j * nx + i] = flags;
+            }
+        }
+        FreeGrid {
+            origin: lo,
+            inv_cell: 1.0 / cell,
+            nx,
+            ny,
+            cells: cells.into(),
+        }
+    }
+
+    /// A grid that proves nothing (every query says "not free"): the narrow phase everywhere.
+    #[cfg(test)]
+    pub(crate) fn nothing() -> Self {
+        FreeGrid {
+            origin: Vec2::new(0.0, 0.0),
+            inv_cell: 1.0,
+            nx: 0,
+            ny: 0,
+            cells: Vec::new().into(),
+        }
+    }
+
+    /// The flags of the cell holding `p`; 0 (nothing proved) outside the grid.
+    #[inline(always)]
+    fn flags(&self, p: Vec2) -> u8 {
+        let fx = (p.x - self.origin.x) * self.inv_cell;
+        let fy = (p.y - self.origin.y) * self.inv_cell;
+        // `!(f >= 0)` also catches NaN.
+        if !(fx >= 0.0 && fy >= 0.0) {
+            return 0;
+        }
+        let (i, j) = (fx as usize, fy as usize);
+        if i >= self.nx || j >= self.ny {
+            return 0;
+        }
+        self.cells[j * self.nx + i]
+    }
+
+    /// Whether the body centred at `p` surely overlaps nothing.
+    #[inline(always)]
+    pub(crate) fn body_free(&self, p: Vec2) -> bool {
+        self.flags(p) & BODY_FREE != 0
+    }
+
+    /// Whether surely no shape is within the sensors' reach of `p`.
+    #[inline(always)]
+    pub(crate) fn sense_free(&self, p: Vec2) -> bool {
+        self.flags(p) & SENSE_FREE != 0
+    }
+
+    /// Share of cells marked (body-free, sense-free), for the tests.
+    #[cfg(test)]
+    pub(crate) fn shares(&self) -> (f64, f64) {
+        let n = self.cells.len() as f64;
+        let count = |f: u8| self.cells.iter().filter(|&&c| c & f != 0).count() as f64 / n;
+        (count(BODY_FREE), count(SENSE_FREE))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{RngExt, SeedableRng};
+
+    #[test]
+    fn a_free_cell_is_free_everywhere_in_it() {
+        // Random points: wherever the grid claims freedom, the exact clearance agrees.
+        for (name, _) in crate::arena::PRESETS {
+            let arena = Arena::preset(name).unwrap();
+            let (body, reach) = (0.037, 0.107);
+            let g = FreeGrid::new(&arena, body, reach);
+            let (lo, hi) = arena.bounds;
+            let mut rng = crate::SimRng::seed_from_u64(5);
+            let mut claimed = 0;
+            for _ in 0..200_000 {
+                let p = Vec2::new(rng.random_range(lo.x..hi.x), rng.random_range(lo.y..hi.y));
+                let d = arena.clearance(p).unwrap_or(f64::INFINITY);
+                if g.body_free(p) {
+                    assert!(d >= body, "{name}: {p:?} claimed body-free at clearance {d}");
+                    claimed += 1;
+                }
+                if g.sense_free(p) {
+                    assert!(d >= reach, "{name}: {p:?} claimed sense-free at clearance {d}");
+                }
+            }
+            assert!(claimed > 0, "{name}: the grid proves nothing");
+        }
+    }
+
+    #[test]
+    fn a_cached_grid_is_the_grid_of_its_own_geometry() {
+        let same = |a: &FreeGrid, b: &FreeGrid| {
+            (a.origin, a.inv_cell.to_bits(), a.nx, a.ny, &a.cells[..])
+                == (b.origin, b.inv_cell.to_bits(), b.nx, b.ny, &b.cells[..])
+        };
+        let arena = Arena::preset("obstacles").unwrap();
+        let first = FreeGrid::new(&arena, 0.037, 0.107);
+        let again = FreeGrid::new(&arena, 0.037, 0.107);
+        assert!(
+            Arc::ptr_eq(&first.cells, &again.cells),
+            "the second grid was built again"
+        );
+        assert!(same(&again, &FreeGrid::build(&arena, 0.037, 0.107)));
+        // A cylinder moved by a micrometre, another reach, another body: other keys, their own
+        // grids.
+        let mut moved = arena.clone();
+        moved.cylinders[0].c.x += 1e-6;
+        assert_ne!(key(&moved, 0.037, 0.107), key(&arena, 0.037, 0.107));
+        assert!(same(
+            &FreeGrid::new(&moved, 0.037, 0.107),
+            &FreeGrid::build(&moved, 0.037, 0.107)
+        ));
+        for (body, reach) in [(0.037, 0.2), (0.05, 0.107)] {
+            let g = FreeGrid::new(&arena, body, reach);
+            assert!(!Arc::ptr_eq(&g.cells, &first.cells));
+            assert!(same(&g, &FreeGrid::build(&arena, body, reach)));
+        }
+    }
+
+    #[test]
+    fn most_of_the_open_arena_is_free_and_outside_is_not() {
+        let arena = Arena::preset("open-5m").unwrap();
+        let g = FreeGrid::new(&arena, 0.037, 0.107);
+        let (body, sense) = g.shares();
+        assert!(body > 0.9 && sense > 0.85, "{body} {sense}");
+        for p in [Vec2::new(-1.0, 2.0), Vec2::new(2.0, 7.0), Vec2::new(f64::NAN, 1.0)] {
+            assert!(!g.body_free(p) && !g.sense_free(p), "{p:?}");
+        }
+    }
+
+    #[test]
+    fn a_huge_arena_gets_larger_cells_not_more() {
+        let spec = "name = \"big\"\n[[rectangle]]\nmin = [0.0, 0.0]\nmax = [900.0, 900.0]\n[start]\nx = 1.0\ny = 1.0\n";
+        let arena = crate::ArenaSpec::from_toml(spec, "big")
+            .unwrap()
+            .compile("big", 0.037)
+            .unwrap();
+        let g = FreeGrid::new(&arena, 0.037, 0.107);
+        assert!(g.cells.len() <= MAX_CELLS, "{}", g.cells.len());
+        assert!(g.body_free(Vec2::new(450.0, 450.0)));
+    }
+}

@@ -30,6 +30,7 @@
 
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
+use std::sync::Mutex;
 
 use goalrl_sim::Simulator;
 
@@ -159,7 +160,34 @@ impl EventBounds {
     /// through every sequence "hold action a (40 steps), hold b (40 steps), hold c (10 steps)"
     /// and recording the largest one-step change of every continuous attribute, plus one
     /// encoder count per control period of measurement slack.
+    ///
+    /// The bounds depend on the robot's parameters, the space and the action set only, and a
+    /// run asks for the same ones many times (each experiment's screening, each sweep point's
+    /// goal generation: a 2,000-point sweep spent about a third of its set-up measuring the one
+    /// robot again); the process keeps what it measured, by those three written out exactly.
     pub fn measure(sim: &Simulator, space: &StateSpace, actions: ActionSet) -> Result<Self> {
+        static MEASURED: Mutex<Vec<(String, EventBounds)>> = Mutex::new(Vec::new());
+        // serde_json writes every f64 so that it reads back to the same bits: equal keys are
+        // equal inputs.
+        let key = serde_json::to_string(&(sim.params(), space, actions)).map_err(|e| Error::Parse {
+            origin: "event bounds".to_string(),
+            message: e.to_string(),
+        })?;
+        let memo = || MEASURED.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+        if let Some((_, b)) = memo().iter().find(|(k, _)| *k == key) {
+            return Ok(b.clone());
+        }
+        let b = Self::measure_once(sim, space, actions)?;
+        let mut m = memo();
+        if m.len() == 16 {
+            m.remove(0);
+        }
+        m.push((key, b.clone()));
+        Ok(b)
+    }
+
+    /// [`EventBounds::measure`] without the memo.
+    fn measure_once(sim: &Simulator, space: &StateSpace, actions: ActionSet) -> Result<Self> {
         let arena = goalrl_sim::Arena::preset("open-5m")?;
         let free = Simulator::new(arena, sim.params().clone())?;
         let n = actions.len();
@@ -692,6 +720,28 @@ mod tests {
             e.max_change[0] < b.max_change[0] && e.max_change[0] > 1.0,
             "{e:?} {b:?}"
         );
+    }
+
+    #[test]
+    fn remembered_event_bounds_are_the_measured_ones() {
+        // Each robot, space and action set measured afresh and through the memo, twice over
+        // (the second time from the memo): the same bounds, and other inputs get their own.
+        let s = StateSpace::section4();
+        let mut slow = EpuckParams::default();
+        slow.motor.max_speed = 3.0;
+        let mut seen = Vec::new();
+        for p in [EpuckParams::default(), slow] {
+            let sim = Simulator::new(Arena::preset("open-5m").unwrap(), p).unwrap();
+            for actions in [ActionSet::section4(), ActionSet::section5()] {
+                let fresh = EventBounds::measure_once(&sim, &s, actions).unwrap();
+                for _ in 0..2 {
+                    assert_eq!(EventBounds::measure(&sim, &s, actions).unwrap(), fresh);
+                }
+                seen.push(fresh);
+            }
+        }
+        assert_ne!(seen[0], seen[2], "the top speed changed nothing");
+        assert_ne!(seen[0], seen[1], "the action set changed nothing");
     }
 
     #[test]

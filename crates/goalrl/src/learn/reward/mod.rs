@@ -65,7 +65,26 @@ impl Distance {
         g: &[f64],
         angles: &[bool],
     ) -> f64 {
-        self.combine(idx.into_iter().map(|i| self.term(i, x(i) - g[i], angles[i])).sum())
+        // The kind of distance decided once, not per attribute: each arm sums that kind's
+        // [`term`](Self::term) in the same order.
+        #[inline(always)]
+        fn sum(
+            idx: impl IntoIterator<Item = usize>,
+            x: impl Fn(usize) -> f64,
+            g: &[f64],
+            term: impl Fn(usize, f64) -> f64,
+        ) -> f64 {
+            idx.into_iter().map(|i| term(i, x(i) - g[i])).sum()
+        }
+        self.combine(match self {
+            Distance::Euclidean => sum(idx, x, g, |_, d| d * d),
+            Distance::Manhattan => sum(idx, x, g, |_, d| d.abs()),
+            Distance::Weighted { weights } => sum(idx, x, g, |i, d| weights[i] * (d * d)),
+            Distance::AngleAware => sum(idx, x, g, |i, d| {
+                let d = if angles[i] { wrap(d) } else { d };
+                d * d
+            }),
+        })
     }
 
     /// One attribute's share of the distance before the outer root: `(x − g)²` (weighted, or
@@ -583,10 +602,17 @@ impl Primitive {
     /// `d(S, G)` for a state as this reward reads it (masked, on its [`View`]).
     #[inline]
     pub fn distance_to(&self, s: &[f64]) -> f64 {
-        let v = &self.view;
-        self.params
-            .distance
-            .eval_with(self.active.iter().copied(), |i| v.get(s, i), &self.goal, &self.angles)
+        let (d, idx, g, angles) = (
+            &self.params.distance,
+            self.active.iter().copied(),
+            &self.goal,
+            &self.angles,
+        );
+        // The view decided once, not per attribute ([`View::get`] is the same choice).
+        match &self.view.bins {
+            None => d.eval_with(idx, |i| s[i], g, angles),
+            Some(bins) => d.eval_with(idx, |i| bins[i].quantise(s[i]), g, angles),
+        }
     }
 
     /// How the transition `prev → cur` stands against the goal (Equations 4–7).
@@ -610,15 +636,21 @@ impl Primitive {
     /// reward reads them) and whether the event counts ([`EventSteps`]).
     #[inline]
     fn event(&self, prev: &[f64], cur: &[f64]) -> (f64, bool) {
-        let (p, v) = (&self.params, &self.view);
-        let d = p.distance.event_with(
-            self.active.iter().copied(),
-            |i| v.get(prev, i),
-            |i| v.get(cur, i),
-            &self.goal,
-            &self.angles,
-        );
-        let changed = p.events == EventSteps::Every || (0..cur.len()).any(|i| v.get(prev, i) != v.get(cur, i));
+        // The view decided once, not per attribute ([`View::get`] is the same choice).
+        match &self.view.bins {
+            None => self.event_of(cur.len(), |i| prev[i], |i| cur[i]),
+            Some(bins) => self.event_of(cur.len(), |i| bins[i].quantise(prev[i]), |i| bins[i].quantise(cur[i])),
+        }
+    }
+
+    /// [`Primitive::event`] over `n` attributes read through `prev` and `cur`.
+    #[inline(always)]
+    fn event_of(&self, n: usize, prev: impl Fn(usize) -> f64, cur: impl Fn(usize) -> f64) -> (f64, bool) {
+        let p = &self.params;
+        let d = p
+            .distance
+            .event_with(self.active.iter().copied(), &prev, &cur, &self.goal, &self.angles);
+        let changed = p.events == EventSteps::Every || (0..n).any(|i| prev(i) != cur(i));
         (d, changed)
     }
 }
@@ -908,6 +940,68 @@ mod tests {
             ..Default::default()
         });
         assert!(e.contains("weights"), "{e}");
+    }
+
+    #[test]
+    fn distances_decided_once_are_the_per_attribute_ones_bit_for_bit() {
+        // distance_to and event choose the view and the kind of distance once; the reference
+        // asks View::get and Distance::term per attribute. Random vectors of Section 4's space
+        // (and out of range), every kind of distance, both views, goals with free attributes.
+        use rand::RngExt;
+        let space = StateSpace::section4();
+        let mut rng = crate::rng::rng(4);
+        let kinds = [
+            Distance::Euclidean,
+            Distance::Manhattan,
+            Distance::Weighted {
+                weights: (0..9).map(|i| 0.5 + i as f64).collect(),
+            },
+            Distance::AngleAware,
+        ];
+        for distance in kinds {
+            for on in [RewardOn::StateVector, RewardOn::LearningState] {
+                for events in [EventSteps::Every, EventSteps::OnChange] {
+                    let params = RewardParams {
+                        distance: distance.clone(),
+                        on,
+                        events,
+                        ..RewardParams::default()
+                    };
+                    let goal = vec![1.6, -0.7, 0.5, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0];
+                    let free = [false, true, false, false, true, false, false, false, false];
+                    let r = Primitive::new(GoalType::Achievement, goal, params.clone(), &space)
+                        .unwrap()
+                        .with_free(&free);
+                    let (v, d) = (&r.view, &params.distance);
+                    for _ in 0..2_000 {
+                        let mut draw = || -> Vec<f64> { (0..9).map(|_| rng.random_range(-4.0..4.0)).collect() };
+                        let (a, mut b) = (draw(), draw());
+                        if rng.random_bool(0.3) {
+                            b.clone_from(&a);
+                        }
+                        let sum = |x: &dyn Fn(usize) -> f64| -> f64 {
+                            d.combine(r.active.iter().map(|&i| d.term(i, x(i) - r.goal[i], r.angles[i])).sum())
+                        };
+                        let want = sum(&|i| v.get(&b, i));
+                        assert_eq!(r.distance_to(&b).to_bits(), want.to_bits(), "{d:?} {on:?}");
+                        let want = sum(&|i| {
+                            change(
+                                v.get(&a, i),
+                                v.get(&b, i),
+                                matches!(d, Distance::AngleAware) && r.angles[i],
+                            )
+                        });
+                        let changed = events == EventSteps::Every || (0..9).any(|i| v.get(&a, i) != v.get(&b, i));
+                        let (got, got_changed) = r.event(&a, &b);
+                        assert_eq!(
+                            (got.to_bits(), got_changed),
+                            (want.to_bits(), changed),
+                            "{d:?} {on:?} {events:?}"
+                        );
+                    }
+                }
+            }
+        }
     }
 
     #[test]

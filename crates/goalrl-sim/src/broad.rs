@@ -25,10 +25,11 @@
 //! 0.4 ms, which is why built grids are kept by geometry for the process ([`FreeGrid::new`]):
 //! a run builds a simulator per trial and per screened goal set.
 
-use std::sync::{Arc, Mutex};
+use std::sync::Arc;
 
 use crate::arena::Arena;
 use crate::geometry::Vec2;
+use crate::memo::Memo;
 
 /// The most cells a grid has; an arena that would need more gets cells larger than a body radius.
 pub const MAX_CELLS: usize = 1 << 18;
@@ -50,12 +51,9 @@ pub(crate) struct FreeGrid {
     cells: Arc<[u8]>,
 }
 
-/// Grids built so far, by the exact bits of what they were built from ([`key`]); at most
-/// [`CACHED`], the oldest dropped first.
-static CACHE: Mutex<Vec<(Vec<u64>, FreeGrid)>> = Mutex::new(Vec::new());
-
-/// Grids kept in [`CACHE`]: more than the arenas of any one run (the reproduction uses five).
-const CACHED: usize = 32;
+/// Grids built so far, by the exact bits of what they were built from ([`key`]); at most 32
+/// (more than the arenas of any one run: the reproduction uses five), the oldest dropped first.
+static GRIDS: Memo<Vec<u64>, FreeGrid> = Memo::new(32);
 
 /// Everything a grid depends on, as bits: the shapes, the bounds, the body radius and the reach.
 /// Equal keys are equal inputs, so a cached grid is the grid [`FreeGrid::build`] would give.
@@ -89,20 +87,7 @@ impl FreeGrid {
     /// of one arena (a sweep of 2,000 points at one step a trial spent half its time building
     /// the 5 m arena's grid, 0.4 ms each, before the cache).
     pub(crate) fn new(arena: &Arena, body: f64, reach: f64) -> Self {
-        let k = key(arena, body, reach);
-        let cache = || CACHE.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
-        if let Some((_, g)) = cache().iter().find(|(c, _)| *c == k) {
-            return g.clone();
-        }
-        let g = Self::build(arena, body, reach);
-        let mut c = cache();
-        if !c.iter().any(|(ck, _)| *ck == k) {
-            if c.len() == CACHED {
-                c.remove(0);
-            }
-            c.push((k, g.clone()));
-        }
-        g
+        GRIDS.get_or_make(key(arena, body, reach), || Self::build(arena, body, reach))
     }
 
     /// The grid, built (see the module docs).

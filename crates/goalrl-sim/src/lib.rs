@@ -26,6 +26,7 @@ mod broad;
 pub mod error;
 pub mod geometry;
 pub mod input;
+pub mod memo;
 pub mod params;
 pub mod sim;
 

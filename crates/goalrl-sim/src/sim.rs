@@ -666,8 +666,8 @@ mod tests {
             let (mut ra, mut rb) = (SimRng::seed_from_u64(3), SimRng::seed_from_u64(3));
             let mut policy = SimRng::seed_from_u64(4);
             let (mut skipped, mut contacts) = (0, 0);
+            let top = params.motor.max_speed;
             for t in 0..60_000 {
-                let top = params.motor.max_speed;
                 let (l, r) = if policy.random_bool(0.6) {
                     (top, top)
                 } else {

@@ -30,8 +30,8 @@
 
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
-use std::sync::Mutex;
 
+use goalrl_sim::memo::Memo;
 use goalrl_sim::Simulator;
 
 use crate::error::{Error, Result};
@@ -166,24 +166,14 @@ impl EventBounds {
     /// goal generation: a 2,000-point sweep spent about a third of its set-up measuring the one
     /// robot again); the process keeps what it measured, by those three written out exactly.
     pub fn measure(sim: &Simulator, space: &StateSpace, actions: ActionSet) -> Result<Self> {
-        static MEASURED: Mutex<Vec<(String, EventBounds)>> = Mutex::new(Vec::new());
+        static MEASURED: Memo<String, EventBounds> = Memo::new(16);
         // serde_json writes every f64 so that it reads back to the same bits: equal keys are
         // equal inputs.
         let key = serde_json::to_string(&(sim.params(), space, actions)).map_err(|e| Error::Parse {
             origin: "event bounds".to_string(),
             message: e.to_string(),
         })?;
-        let memo = || MEASURED.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
-        if let Some((_, b)) = memo().iter().find(|(k, _)| *k == key) {
-            return Ok(b.clone());
-        }
-        let b = Self::measure_once(sim, space, actions)?;
-        let mut m = memo();
-        if m.len() == 16 {
-            m.remove(0);
-        }
-        m.push((key, b.clone()));
-        Ok(b)
+        MEASURED.get_or_try(key, || Self::measure_once(sim, space, actions))
     }
 
     /// [`EventBounds::measure`] without the memo.

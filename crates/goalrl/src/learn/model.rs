@@ -57,6 +57,9 @@ pub(crate) const UNSEEN: u32 = u32::MAX - 1;
 /// Planning samples drawn before they are replayed (see the module docs).
 const CHUNK: usize = 32;
 
+/// The most actions whose positions fit an observed state's packed word (3 bits each in 24).
+const PACKED_ACTIONS: usize = 8;
+
 /// How planning picks the `(S, A)` to replay.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "kebab-case")]
@@ -320,7 +323,7 @@ impl<P: Copy + Default> Model<P> {
             entries: Vec::with_capacity(reserve * num_actions),
             slot: Vec::with_capacity(reserve),
             observed: Vec::with_capacity(reserve),
-            packed: Vec::with_capacity(if num_actions <= 8 { reserve } else { 0 }),
+            packed: Vec::with_capacity(if num_actions <= PACKED_ACTIONS { reserve } else { 0 }),
             pairs: Vec::with_capacity(pairs),
         }
     }
@@ -382,7 +385,7 @@ impl<P: Copy + Default> Model<P> {
                 base: i * self.num_actions as u32,
                 count: 0,
             });
-            if self.num_actions <= 8 {
+            if self.num_actions <= PACKED_ACTIONS {
                 self.packed.push(0);
             }
             self.observed.len() - 1
@@ -393,7 +396,7 @@ impl<P: Copy + Default> Model<P> {
         if rec.mask & (1 << a) == 0 {
             rec.mask |= 1 << a;
             rec.count += 1;
-            if self.num_actions <= 8 {
+            if self.num_actions <= PACKED_ACTIONS {
                 let positions = POSITIONS[rec.mask as u8 as usize] as u64;
                 self.packed[o] = rec.base as u64 | positions << 32 | (rec.count as u64) << 56;
             }
@@ -500,7 +503,7 @@ impl<P: Copy + Default> Model<P> {
                 let x = rand::Rng::next_u64(rng);
                 let len = self.observed.len() as u32;
                 let si = lemire((x >> 32) as u32, len).unwrap_or_else(|| below(rng, len));
-                if na <= 8 {
+                if na <= PACKED_ACTIONS {
                     let rec = self.packed[si as usize];
                     let (base, positions, count) = (rec as u32, (rec >> 32) as u32 & 0xff_ffff, (rec >> 56) as u32);
                     // No test of `count > 1`: `lemire(x, 1)` is always `Some(0)` (its rejection

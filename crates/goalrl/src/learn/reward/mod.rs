@@ -65,25 +65,15 @@ impl Distance {
         g: &[f64],
         angles: &[bool],
     ) -> f64 {
-        // The kind of distance decided once, not per attribute: each arm sums that kind's
-        // [`term`](Self::term) in the same order.
-        #[inline(always)]
-        fn sum(
-            idx: impl IntoIterator<Item = usize>,
-            x: impl Fn(usize) -> f64,
-            g: &[f64],
-            term: impl Fn(usize, f64) -> f64,
-        ) -> f64 {
-            idx.into_iter().map(|i| term(i, x(i) - g[i])).sum()
-        }
+        let sum = || -> f64 { idx.into_iter().map(|i| self.term(i, x(i) - g[i], angles[i])).sum() };
+        // The same sum in every arm: matching first lets the compiler take the kind of distance
+        // as known inside the loop ([`term`](Self::term)'s own match folds away) instead of
+        // testing it once per attribute.
         self.combine(match self {
-            Distance::Euclidean => sum(idx, x, g, |_, d| d * d),
-            Distance::Manhattan => sum(idx, x, g, |_, d| d.abs()),
-            Distance::Weighted { weights } => sum(idx, x, g, |i, d| weights[i] * (d * d)),
-            Distance::AngleAware => sum(idx, x, g, |i, d| {
-                let d = if angles[i] { wrap(d) } else { d };
-                d * d
-            }),
+            Distance::Euclidean => sum(),
+            Distance::Manhattan => sum(),
+            Distance::Weighted { .. } => sum(),
+            Distance::AngleAware => sum(),
         })
     }
 

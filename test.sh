@@ -25,15 +25,22 @@ constraints=crates/goalrl-py/constraints.txt
 packages=(maturin gymnasium numpy pytest pandas mypy playwright)
 if [ "${GOALRL_SKIP_RAY:-0}" != 1 ]; then packages+=(ray); fi
 pip_install() { "$venv/bin/python" -m pip install --quiet --disable-pip-version-check "$@"; }
+if [ ! -x "$venv/bin/python" ]; then "$python" -m venv "$venv"; fi
 # The Python packages download and install while cargo compiles and runs the Rust tests.
-(
-  if [ ! -x "$venv/bin/python" ]; then "$python" -m venv "$venv"; fi
-  pip_install -c "$constraints" "${packages[@]}"
-) > target/pip-install.log 2>&1 &
+pip_install -c "$constraints" "${packages[@]}" > target/pip-install.log 2>&1 &
 pip_pid=$!
 
+# One cargo build compiles the test targets, the examples and goalrl-py's cdylib side by side
+# (the cdylib's PyO3 and numpy fill the cores while the big test binaries compile), so that maturin
+# below finds the cdylib built. PyO3's build scripts get the interpreter as maturin gives it to
+# them (PYO3_PYTHON, PYO3_ENVIRONMENT_SIGNATURE: implementation, version, pointer width);
+# .ci/check-shared-build --wheel fails if maturin compiles anything after this.
+PYO3_PYTHON="$PWD/$venv/bin/python"
+PYO3_ENVIRONMENT_SIGNATURE=$("$PYO3_PYTHON" -c 'import sys; print(f"{sys.implementation.name}-{sys.version_info[0]}.{sys.version_info[1]}-{64 if sys.maxsize > 2**32 else 32}bit")')
+export PYO3_PYTHON PYO3_ENVIRONMENT_SIGNATURE
 status=0
-cargo test --release || status=$?
+cargo build --release --workspace --exclude goalrl-bench --lib --bins --tests --examples || status=$?
+[ "$status" = 0 ] && { cargo test --release || status=$?; }
 if ! wait "$pip_pid"; then
   cat target/pip-install.log >&2
   echo "test.sh: installing the Python packages failed (log above)" >&2
@@ -43,8 +50,9 @@ fi
 
 rm -rf target/wheels
 # -i: the venv's Python, so that PyO3's build scripts see the same interpreter every time.
+mkdir -p target/shared-build
 "$venv/bin/maturin" build --release -i "$venv/bin/python" --manifest-path crates/goalrl-py/Cargo.toml \
-  --out target/wheels
+  --out target/wheels 2>&1 | tee target/shared-build/maturin.log
 "$venv/bin/python" -m pip install --quiet --disable-pip-version-check --force-reinstall --no-deps target/wheels/goalrl-*.whl
 # The native module's hand-written stub (_goalrl.pyi) against the module itself: a Rust signature
 # changed without the stub fails here (mypy's stubtest; run outside the source tree so that it

@@ -5,7 +5,7 @@
 //! Each is a handful of multiplications for segments and circles, the only shapes arenas are made
 //! of (boxes and rectangles are compiled to segments). A general collision library is built for
 //! arbitrary shapes, broad phases and contact manifolds; here it would cost more than the work.
-//! Measured on this project's machine (`cargo bench -p goalrl-sim --bench sim`, group
+//! Measured on this project's machine (`cargo bench -p goalrl-bench --bench sim`, group
 //! `geometry`): a ray against four wall segments costs ~9.6 ns and against one circle ~2.5 ns
 //! hand-rolled; the project brief's measurement of parry2d 0.31 on the same machine gave
 //! ~120–190 ns for the four segments and ~25 ns for the circle. At 8 rays per step and a budget

@@ -61,7 +61,7 @@ pub fn lemire(x: u32, n: u32) -> Option<u32> {
 
 /// A uniform integer in `0..n` (`n > 0`), unbiased: [`lemire`] on fresh 32-bit draws until one
 /// is accepted. Hand-rolled because it is the planning loop's inner draw (two per planning
-/// update): measured with `cargo bench -p goalrl --bench learn`, replacing `rand`'s
+/// update): measured with `cargo bench -p goalrl-bench --bench learn`, replacing `rand`'s
 /// `random_range` with it took a 25,000-step trial from ~16.0 ms to the figure in
 /// `docs/PERFORMANCE.md`.
 #[inline]

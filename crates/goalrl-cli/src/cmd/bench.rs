@@ -145,7 +145,7 @@ fn learn(arena: &str, steps: u64, trials: u64) -> Result<()> {
         );
     }
     let sim = Simulator::new(load_arena(arena)?, EpuckParams::default())?;
-    // The criterion bench's workload (`cargo bench -p goalrl --bench learn`), timed once.
+    // The criterion bench's workload (`cargo bench -p goalrl-bench --bench learn`), timed once.
     let mut bench = goalrl::check::bench::LearnBench::new(sim, steps)?;
     let t0 = Instant::now();
     let c = bench.run(trials);

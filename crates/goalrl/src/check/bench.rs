@@ -1,7 +1,7 @@
 //! The learning-speed workload, defined once: Dyna-Q (n = 25) on Section 4's space driving the
 //! e-puck with a maintenance goal (Table 1's G1), the inner loop of every experiment.
 //!
-//! `cargo bench -p goalrl --bench learn` (criterion) and `goalrl bench learn` (one JSON line)
+//! `cargo bench -p goalrl-bench --bench learn` (criterion) and `goalrl bench learn` (one JSON line)
 //! both run [`LearnBench`], so that the two measure the same thing: the criterion bench one
 //! trial per iteration, the command line as many trials as asked. Timing is the caller's; the
 //! workload returns what it did ([`LearnCounts`]), so that rates can be computed from it.

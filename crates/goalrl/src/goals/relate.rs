@@ -244,16 +244,50 @@ impl Bits {
 /// Each candidate's rewarded steps over the experience `states` (flat, `space.len()` a row):
 /// bit `t` is set when the transition `(S_{t−1}, S_t)` is rewarded. Computed in parallel, the
 /// same whatever the thread count.
+///
+/// The state goals' distances `d(S_t, G)` are computed once per goal and step: maintenance,
+/// approach and avoidance of one goal read the same series ([`Primitive::same_distance`]), and a
+/// step's `d(S_t, G)` is the next step's `d(S_{t−1}, G)` (Equations 4–6). The judgement is the
+/// one [`Primitive::judge`] makes on the same two distances, so the bits are the same; computing
+/// the distances per candidate and transition made `goalrl rules generate` spend half its time
+/// in them.
 pub fn rewarded(candidates: &[Candidate], states: &[f64], space: &StateSpace) -> Vec<Bits> {
     let dim = space.len();
     let steps = states.len() / dim;
+    let state = |t: usize| &states[t * dim..(t + 1) * dim];
+    let measures_states = |c: &Candidate| c.reward.ty != GoalType::Achievement;
+    // For each candidate, the first candidate whose distance series it shares.
+    let series_of: Vec<usize> = (0..candidates.len())
+        .map(|i| {
+            let c = &candidates[i];
+            (0..i)
+                .find(|&j| {
+                    measures_states(c)
+                        && measures_states(&candidates[j])
+                        && candidates[j].reward.same_distance(&c.reward)
+                })
+                .unwrap_or(i)
+        })
+        .collect();
+    let series: Vec<Option<Vec<f64>>> = candidates
+        .par_iter()
+        .enumerate()
+        .map(|(i, c)| {
+            (measures_states(c) && series_of[i] == i)
+                .then(|| (0..steps).map(|t| c.reward.distance_to(state(t))).collect())
+        })
+        .collect();
     candidates
         .par_iter()
-        .map(|c| {
+        .zip(&series_of)
+        .map(|(c, &shared)| {
             let mut b = Bits::new(steps);
             for t in 1..steps {
-                let (prev, cur) = (&states[(t - 1) * dim..t * dim], &states[t * dim..(t + 1) * dim]);
-                if c.reward.judge(prev, cur).success {
+                let success = match &series[shared] {
+                    Some(d) => c.reward.judge_distances(d[t - 1], d[t]).success,
+                    None => c.reward.judge(state(t - 1), state(t)).success,
+                };
+                if success {
                     b.set(t);
                 }
             }
@@ -481,6 +515,53 @@ mod tests {
         let a = one.install(|| relate(&v, &p).unwrap());
         let b = four.install(|| relate(&v, &p).unwrap());
         assert_eq!(format!("{a:?}"), format!("{b:?}"));
+    }
+
+    #[test]
+    fn shared_distance_series_give_the_bits_of_judging_each_transition() {
+        use crate::learn::reward::RewardOn;
+        use rand::RngExt;
+        let catalogs = [
+            Catalog::load("section5-goals").unwrap(),
+            Catalog::load("section5-events").unwrap(),
+        ];
+        let space = catalogs[0].state_space();
+        let mut rng = crate::rng::rng(7);
+        // Random states with long runs of repeats, so that distances below rho, rising and
+        // falling, and unchanged states (events) all occur.
+        let mut states = Vec::new();
+        let mut s: Vec<f64> = vec![0.0; space.len()];
+        for t in 0..3_000 {
+            if t % 3 == 0 {
+                let i = rng.random_range(0..space.len());
+                s[i] = rng.random_range(-1.5..1.5);
+            }
+            states.extend_from_slice(&s);
+        }
+        for on in [RewardOn::LearningState, RewardOn::StateVector] {
+            let params = RewardParams {
+                on,
+                ..RewardParams::default()
+            };
+            let cands = candidates(&catalogs, &params).unwrap();
+            assert!(cands.iter().any(|c| c.ty == GoalType::Achievement));
+            let fast = rewarded(&cands, &states, &space);
+            let dim = space.len();
+            let mut rewarded_somewhere = 0;
+            for (c, bits) in cands.iter().zip(&fast) {
+                for t in 1..states.len() / dim {
+                    let (prev, cur) = (&states[(t - 1) * dim..t * dim], &states[t * dim..(t + 1) * dim]);
+                    assert_eq!(
+                        bits.get(t),
+                        c.reward.judge(prev, cur).success,
+                        "{} at step {t}",
+                        c.label()
+                    );
+                }
+                rewarded_somewhere += usize::from(bits.count() > 0);
+            }
+            assert!(rewarded_somewhere >= 3, "{rewarded_somewhere} candidates rewarded");
+        }
     }
 
     #[test]

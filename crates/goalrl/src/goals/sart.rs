@@ -244,7 +244,7 @@ impl Sart {
         let best = match self.params.similarity {
             // Both similarities fall strictly as the squared distance grows, so the best match is
             // the nearest prototype: search on d², with no root or exponential per prototype.
-            // Measured with `cargo bench -p goalrl --bench sart` (10⁶ vectors) in
+            // Measured with `cargo bench -p goalrl-bench --bench sart` (10⁶ vectors) in
             // docs/PERFORMANCE.md.
             Similarity::Euclidean | Similarity::Gaussian { .. } => self.nearest(x, |a, b| (a - b) * (a - b)),
             Similarity::Manhattan => self.nearest(x, |a, b| (a - b).abs()),

@@ -145,7 +145,7 @@ impl StateIds {
 /// Q-values are never NaN (parameters and rewards are checked finite and within what `f32`
 /// holds), so a plain `>` comparison does (a row holding NaN anyway is handled by
 /// [`greedy_nan`]); for the paper's 5- and 3-action sets a fixed-size tree of comparisons
-/// replaces the serial fold. Measured with `cargo bench -p goalrl --bench learn`: the NaN-aware
+/// replaces the serial fold. Measured with `cargo bench -p goalrl-bench --bench learn`: the NaN-aware
 /// `f32::max` fold took ~45% of a trial's time; this brings the whole trial from 1.17 M to the
 /// figure in `docs/PERFORMANCE.md`.
 #[inline(always)]

@@ -25,7 +25,7 @@
 //! **Cost model** (Q-updates per real step, `G` goals, `n` planning steps): `G` direct updates,
 //! plus `n` ([`PlanFor::Pursued`]), `n · G` ([`PlanFor::All`]) or `n + k`
 //! ([`PlanFor::Rotating`]); plus `G + n` updates of the reach tables when they are kept
-//! ([`AllGoalParams::reach`]). Measured in `cargo bench -p goalrl --bench allgoal`.
+//! ([`AllGoalParams::reach`]). Measured in `cargo bench -p goalrl-bench --bench allgoal`.
 //!
 //! **Reach tables** (optional). For the opportunity-aware goal choice
 //! ([`select`](super::select)), each goal can also keep `P_g(S, A)`: the discounted chance of a

@@ -589,6 +589,21 @@ impl Primitive {
         self
     }
 
+    /// Whether `other` measures `d(S, G)` exactly as this reward does ([`Primitive::distance_to`]:
+    /// the same goal, attributes, view, angles and kind of distance), whatever the goal types:
+    /// maintenance, approach and avoidance of one goal share their distances.
+    pub fn same_distance(&self, other: &Primitive) -> bool {
+        // Bit for bit, so that goals with NaN entries compare too.
+        self.goal
+            .iter()
+            .map(|g| g.to_bits())
+            .eq(other.goal.iter().map(|g| g.to_bits()))
+            && self.active == other.active
+            && self.view == other.view
+            && self.angles == other.angles
+            && self.params.distance == other.params.distance
+    }
+
     /// `d(S, G)` for a state as this reward reads it (masked, on its [`View`]).
     #[inline]
     pub fn distance_to(&self, s: &[f64]) -> f64 {
@@ -649,7 +664,7 @@ impl Primitive {
     /// Equations 4–6 from the distances `d0 = d(S_{t−1}, G)` and `d = d(S_t, G)` (maintenance
     /// reads `d` only). Not for achievement, which measures the event.
     #[inline]
-    fn judge_distances(&self, d0: f64, d: f64) -> Judgement {
+    pub(crate) fn judge_distances(&self, d0: f64, d: f64) -> Judgement {
         let rho = self.params.rho;
         match self.ty {
             GoalType::Maintenance => Judgement::new(d < rho, d < rho), // Eq. 4

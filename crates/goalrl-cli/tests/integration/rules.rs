@@ -57,24 +57,25 @@ fn the_committed_generated_rules_are_what_their_command_lines_write() {
     let tmp = std::env::temp_dir().join(format!("goalrl-rules-regen-{}", std::process::id()));
     // Each file in a scratch folder of its own, with the recorded (relative) --out, so the header
     // is the same; as many commands at once as there are cores (each takes about a second).
-    let jobs: Vec<(&PathBuf, Vec<String>, PathBuf)> = files
+    let jobs: Vec<(&PathBuf, Vec<String>, PathBuf, PathBuf)> = files
         .iter()
         .enumerate()
         .map(|(i, f)| {
             let text = std::fs::read_to_string(f).unwrap();
             let args = recorded_args(&text);
-            let out = args[args.iter().position(|a| a == "--out").unwrap() + 1].clone();
-            assert_eq!(Path::new(&out).file_name(), f.file_name());
+            let out = PathBuf::from(&args[args.iter().position(|a| a == "--out").unwrap() + 1]);
+            assert_eq!(out.file_name(), f.file_name());
             let scratch = tmp.join(i.to_string());
             std::fs::create_dir_all(&scratch).unwrap();
-            (f, args, scratch)
+            let written = scratch.join(out.parent().unwrap());
+            (f, args, scratch, written)
         })
         .collect();
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     for chunk in jobs.chunks(cores) {
         let running: Vec<_> = chunk
             .iter()
-            .map(|(_, args, scratch)| {
+            .map(|(_, args, scratch, _)| {
                 goalrl()
                     .args(args)
                     .current_dir(scratch)
@@ -84,10 +85,9 @@ fn the_committed_generated_rules_are_what_their_command_lines_write() {
                     .unwrap()
             })
             .collect();
-        for ((f, args, scratch), child) in chunk.iter().zip(running) {
+        for ((f, args, _, written), child) in chunk.iter().zip(running) {
             let st = child.wait_with_output().unwrap();
             assert!(st.status.success(), "{}", String::from_utf8_lossy(&st.stderr));
-            let out = &args[args.iter().position(|a| a == "--out").unwrap() + 1];
             let stem = f.file_stem().unwrap().to_str().unwrap();
             for name in [
                 format!("{stem}.toml"),
@@ -95,7 +95,7 @@ fn the_committed_generated_rules_are_what_their_command_lines_write() {
                 format!("{stem}-events.toml"),
             ] {
                 let committed = std::fs::read(dir.join(&name)).unwrap();
-                let again = std::fs::read(scratch.join(Path::new(out).parent().unwrap()).join(&name)).unwrap();
+                let again = std::fs::read(written.join(&name)).unwrap();
                 assert!(
                     committed == again,
                     "{name}: regenerating with `goalrl {}` gives other bytes",

@@ -248,7 +248,8 @@ impl Bits {
 /// The state goals' distances `d(S_t, G)` are computed once per goal and step: maintenance,
 /// approach and avoidance of one goal read the same series ([`Primitive::same_distance`]), and a
 /// step's `d(S_t, G)` is the next step's `d(S_{t−1}, G)` (Equations 4–6). The judgement is the
-/// one [`Primitive::judge`] makes on the same two distances, so the bits are the same; computing
+/// one [`Primitive::judge`] makes on the same two distances (maintenance reads only `d(S_t, G)`),
+/// so the bits are the same; computing
 /// the distances per candidate and transition made `goalrl rules generate` spend half its time
 /// in them.
 pub fn rewarded(candidates: &[Candidate], states: &[f64], space: &StateSpace) -> Vec<Bits> {
@@ -256,17 +257,18 @@ pub fn rewarded(candidates: &[Candidate], states: &[f64], space: &StateSpace) ->
     let steps = states.len() / dim;
     let state = |t: usize| &states[t * dim..(t + 1) * dim];
     let measures_states = |c: &Candidate| c.reward.ty != GoalType::Achievement;
-    // For each candidate, the first candidate whose distance series it shares.
-    let series_of: Vec<usize> = (0..candidates.len())
-        .map(|i| {
-            let c = &candidates[i];
-            (0..i)
-                .find(|&j| {
-                    measures_states(c)
-                        && measures_states(&candidates[j])
-                        && candidates[j].reward.same_distance(&c.reward)
-                })
-                .unwrap_or(i)
+    // For each candidate, the first candidate whose distance series it shares (itself for an
+    // achievement goal, which has none).
+    let series_of: Vec<usize> = candidates
+        .iter()
+        .enumerate()
+        .map(|(i, c)| {
+            let shares = |o: &Candidate| measures_states(o) && o.reward.same_distance(&c.reward);
+            if measures_states(c) {
+                candidates[..i].iter().position(shares).unwrap_or(i)
+            } else {
+                i
+            }
         })
         .collect();
     let series: Vec<Option<Vec<f64>>> = candidates

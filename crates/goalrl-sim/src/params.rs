@@ -175,19 +175,30 @@ impl IrParams {
         table.max(self.binary_range)
     }
 
-    /// Raw value at a distance, by linear interpolation in the lookup table.
+    /// Raw value at a distance, by linear interpolation in the lookup table (checked: distances
+    /// strictly increasing); the first value at or before the table's first distance, the last
+    /// beyond its end (NaN too).
+    ///
+    /// The entry that ends the distance's interval is found by counting the entries before it,
+    /// a compare and an add per entry, rather than by a loop that stops there: which entry that
+    /// is changes from ray to ray, so the loop's exit was a mispredicted branch. Measured with
+    /// `goalrl bench learn` (AMD EPYC, docs/PERFORMANCE.md): 7 % of the step without planning
+    /// before. The same interpolation, so the same value bit for bit (tested against the loop).
+    #[inline]
     pub fn raw_value(&self, dist: f64) -> f64 {
         let t = &self.lookup;
-        if dist <= t[0].0 {
+        if dist.is_nan() {
+            return t[t.len() - 1].1;
+        }
+        let j = t.iter().map(|r| (r.0 < dist) as usize).sum::<usize>();
+        if j == 0 {
             return t[0].1;
         }
-        for w in t.windows(2) {
-            let ((d0, v0), (d1, v1)) = (w[0], w[1]);
-            if dist <= d1 {
-                return v0 + (v1 - v0) * (dist - d0) / (d1 - d0);
-            }
+        if j == t.len() {
+            return t[j - 1].1;
         }
-        t[t.len() - 1].1
+        let ((d0, v0), (d1, v1)) = (t[j - 1], t[j]);
+        v0 + (v1 - v0) * (dist - d0) / (d1 - d0)
     }
 }
 
@@ -377,6 +388,40 @@ mod tests {
         assert_eq!(ir.raw_value(0.07), 67.0);
         assert_eq!(ir.raw_value(1.0), 67.0);
         assert!((ir.max_range() - 0.07).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_counted_lookup_is_the_loop_bit_for_bit() {
+        // The loop raw_value replaced, kept here as the reference.
+        fn by_loop(t: &[(f64, f64)], dist: f64) -> f64 {
+            if dist <= t[0].0 {
+                return t[0].1;
+            }
+            for w in t.windows(2) {
+                let ((d0, v0), (d1, v1)) = (w[0], w[1]);
+                if dist <= d1 {
+                    return v0 + (v1 - v0) * (dist - d0) / (d1 - d0);
+                }
+            }
+            t[t.len() - 1].1
+        }
+        use rand::{RngExt, SeedableRng};
+        let mut rng = crate::SimRng::seed_from_u64(3);
+        let short = IrParams {
+            lookup: vec![(0.01, 5.0)],
+            ..IrParams::default()
+        };
+        for ir in [IrParams::default(), short] {
+            let t = &ir.lookup;
+            let mut ds: Vec<f64> = vec![f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 0.0, -0.0, -1.0];
+            for &(d, _) in t {
+                ds.extend([d, f64::from_bits(d.to_bits() + 1), d - 1e-18, d + 1e-18]);
+            }
+            ds.extend((0..100_000).map(|_| rng.random_range(-0.01..0.09)));
+            for d in ds {
+                assert_eq!(ir.raw_value(d).to_bits(), by_loop(t, d).to_bits(), "distance {d}");
+            }
+        }
     }
 
     #[test]

@@ -12,7 +12,18 @@
 //! 2. **Kinematics.** The unicycle model is integrated exactly over the period: with constant
 //!    wheel speeds the body follows a circular arc (a straight line when the speeds are equal).
 //!    The period's mean wheel speeds are used, which is exact for the instantaneous motor and the
-//!    odometry a real robot would compute otherwise.
+//!    odometry a real robot would compute otherwise. The heading's unit vector is rotated by the
+//!    period's turn and carried in the state ([`ArcTurn`], [`Heading`]).
+//!
+//! **Why the step divides nothing and calls no `sin_cos`.** The step is one link in a serial
+//! chain (step → state → action → step), so the latency of its operations is the trial's time.
+//! Its divisions (the motor's mean, the turn rate, the series' coefficients, the sub-move count)
+//! are multiplications by constants computed once (`StepConstants`) or a comparison, and the
+//! heading is carried instead of recomputed: `goalrl bench sim` runs about 1.5× as many steps per
+//! second as before (AMD EPYC, docs/PERFORMANCE.md). The encoder still divides, because its
+//! counts have exact boundaries that commanded speeds hit. The values differ from the divided
+//! ones in the last bit at most; the reproduction's Tables 1–4 are byte-identical, while the
+//! rows whose rewards read the continuous state vector take other paths (docs/PERFORMANCE.md).
 //! 3. **Collisions.** The disc is pushed out of every wall and obstacle it overlaps, along the
 //!    contact normal, so it slides along surfaces; pushing straight into a wall leaves it in place
 //!    while the wheels (and the encoders) keep turning. Moves longer than a quarter of the radius
@@ -125,6 +136,83 @@ pub struct RobotState {
     pub blocked: bool,
     /// Number of steps taken.
     pub steps: u64,
+    /// The heading's unit vector as the last step left it (see [`Heading`]); serialised, so
+    /// that a restored state steps as the original would.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    heading: Option<Heading>,
+}
+
+/// The heading's unit vector `(sin θ, cos θ)` carried from one step to the next, valid for the θ
+/// it was rotated to (a state without one, e.g. restored from a file written before there was
+/// one, computes it).
+///
+/// Why: the step rotates the heading's unit vector by its turn ([`ArcTurn`]) and needs it again
+/// at the start of the next step. Computing it again from θ took one `sin_cos` per step, 12.6 %
+/// of `goalrl bench sim` (AMD EPYC, docs/PERFORMANCE.md). The carried vector is the rotated one,
+/// within rounding of `(sin θ, cos θ)` (tested over 10⁶ steps); whoever sets `theta` (a user
+/// placing the robot, a pose restored without it) invalidates it, because it is used only while
+/// `theta` is bit for bit the one it was stored with.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
+pub struct Heading {
+    /// The θ the vector belongs to (NaN: none).
+    theta: f64,
+    sin: f64,
+    cos: f64,
+}
+
+/// Bit for bit (so that a state with a NaN heading still equals its copy).
+impl PartialEq for Heading {
+    fn eq(&self, o: &Self) -> bool {
+        [self.theta, self.sin, self.cos].map(f64::to_bits) == [o.theta, o.sin, o.cos].map(f64::to_bits)
+    }
+}
+
+impl Heading {
+    /// The vector of `theta` (`(sin, cos)`), computed or rotated to it.
+    #[inline]
+    fn new(theta: f64, (sin, cos): (f64, f64)) -> Self {
+        Heading { theta, sin, cos }
+    }
+
+    /// `(sin θ, cos θ)`: the carried vector when it belongs to `theta`, else computed.
+    #[inline]
+    fn of(carried: Option<Heading>, theta: f64) -> (f64, f64) {
+        match carried {
+            Some(h) if h.theta.to_bits() == theta.to_bits() => (h.sin, h.cos),
+            _ => theta.sin_cos(),
+        }
+    }
+}
+
+/// Constants of [`Simulator::step`] computed once from the parameters, so that the step
+/// multiplies where the formulas divide (except where a division's exact boundary matters: the
+/// encoder's counts).
+#[derive(Debug, Clone, Copy)]
+struct StepConstants {
+    /// `τ/dt · (1 − e^(−dt/τ))`: the first-order motor's mean over a period is
+    /// `u + (ω0 − u)` times this.
+    motor_mean: f64,
+    /// `r / 2`: the body's speed per sum of wheel speeds.
+    half_radius: f64,
+    /// `r / L`: the body's turn rate per difference of wheel speeds.
+    turn_per_speed: f64,
+    /// The longest sub-move, a quarter of the body radius.
+    quarter_radius: f64,
+}
+
+impl StepConstants {
+    fn new(p: &EpuckParams, decay: f64) -> Self {
+        let motor_mean = match p.motor.model {
+            MotorModel::FirstOrder { tau } => tau / p.dt * (1.0 - decay),
+            _ => 0.0,
+        };
+        StepConstants {
+            motor_mean,
+            half_radius: p.wheel_radius / 2.0,
+            turn_per_speed: p.wheel_radius / p.axle_length,
+            quarter_radius: 0.25 * p.body_radius,
+        }
+    }
 }
 
 impl RobotState {
@@ -150,6 +238,8 @@ pub struct Simulator {
     encoder_res: f64,
     /// `e^(−dt/τ)` of the first-order motor model.
     motor_decay: f64,
+    /// The step's constants, computed once (see `StepConstants`).
+    k: StepConstants,
     /// Where no collision and no IR reading can happen (the broad phase; `broad`).
     grid: FreeGrid,
 }
@@ -237,10 +327,11 @@ pub fn arc(x: f64, y: f64, theta: f64, v: f64, w: f64, dt: f64) -> (f64, f64, f6
 /// the reproduction put `sincos` at 13 % of its time (three per step: two in the arc, one for the
 /// sensors). The heading's unit vector is rotated instead, and the functions of the small turn
 /// (|φ| ≤ 0.31 rad in a 64 ms step at full speed) come from their Taylor series, which
-/// converge to rounding (the first omitted term below 1e-17 for |φ| ≤ 0.5) and need no division
-/// by `w`, so straight motion is no special case. Larger turns (long control periods) use
-/// `sin_cos`. One `sin_cos` of the stored heading remains per step, so a step depends only on
-/// the state it starts from (a resumed run is the same run).
+/// converge to rounding (the first omitted term below 1e-16 for |φ| ≤ 0.5), with the series'
+/// coefficients as constants (no division at all) and need no division by `w`, so straight
+/// motion is no special case. Larger turns (long control periods) use `sin_cos`. The rotated
+/// vector is carried to the next step in the state ([`Heading`]), so a step needs no `sin_cos`
+/// at all and still depends only on the state it starts from (a resumed run is the same run).
 #[derive(Debug, Clone, Copy)]
 pub struct ArcTurn {
     sinc: f64,
@@ -256,18 +347,32 @@ impl ArcTurn {
         let a = phi.abs();
         if a <= 0.5 {
             let x2 = phi * phi;
-            // sin x / x = 1 − x²/3! + x⁴/5! − …  (to x¹²/13!)
-            let sinc = 1.0
-                - x2 / 6.0
-                    * (1.0
-                        - x2 / 20.0 * (1.0 - x2 / 42.0 * (1.0 - x2 / 72.0 * (1.0 - x2 / 110.0 * (1.0 - x2 / 156.0)))));
-            // (1 − cos x) / x² = 1/2! − x²/4! + x⁴/6! − …  (to x¹²/14!)
-            let vers = 0.5
-                * (1.0
-                    - x2 / 12.0
-                        * (1.0
-                            - x2 / 30.0
-                                * (1.0 - x2 / 56.0 * (1.0 - x2 / 90.0 * (1.0 - x2 / 132.0 * (1.0 - x2 / 182.0))))));
+            let x4 = x2 * x2;
+            // sin x / x = Σ (−1)^k x^2k / (2k+1)!, k = 0..6; (1 − cos x) / x² = Σ (−1)^k x^2k /
+            // (2k+2)!, k = 0..6: the coefficients as constants (no division), summed in powers
+            // of x⁴ so that the two chains are short.
+            const S: [f64; 7] = [
+                1.0,
+                -1.0 / 6.0,
+                1.0 / 120.0,
+                -1.0 / 5_040.0,
+                1.0 / 362_880.0,
+                -1.0 / 39_916_800.0,
+                1.0 / 6_227_020_800.0,
+            ];
+            const V: [f64; 7] = [
+                1.0 / 2.0,
+                -1.0 / 24.0,
+                1.0 / 720.0,
+                -1.0 / 40_320.0,
+                1.0 / 3_628_800.0,
+                -1.0 / 479_001_600.0,
+                1.0 / 87_178_291_200.0,
+            ];
+            let series =
+                |c: &[f64; 7]| (c[0] + c[1] * x2) + x4 * ((c[2] + c[3] * x2) + x4 * ((c[4] + c[5] * x2) + x4 * c[6]));
+            let sinc = series(&S);
+            let vers = series(&V);
             ArcTurn {
                 sinc,
                 cosc: -vers * phi,
@@ -321,7 +426,9 @@ impl Simulator {
             _ => 0.0,
         };
         let grid = FreeGrid::new(&arena, params.body_radius, mount_r + ray_max);
+        let k = StepConstants::new(&params, motor_decay);
         Ok(Self {
+            k,
             grid,
             arena,
             motor_decay,
@@ -355,7 +462,9 @@ impl Simulator {
             readings: Readings::default(),
             blocked: false,
             steps: 0,
+            heading: None,
         };
+        s.heading = Some(Heading::new(s.theta, s.theta.sin_cos()));
         self.sense_noiseless(&mut s);
         s
     }
@@ -364,44 +473,30 @@ impl Simulator {
     /// limit). `rng` is drawn from only when noise is enabled.
     pub fn step<R: Rng + ?Sized>(&self, state: &mut RobotState, left: f64, right: f64, rng: &mut R) {
         let p = &self.params;
+        let k = &self.k;
         let dt = p.dt;
-        let max = p.motor.max_speed;
-        let mut ground_speed = [0.0; 2];
-        for (i, cmd) in [left, right].into_iter().enumerate() {
-            let w = &mut state.wheels[i];
-            w.target = if cmd.is_nan() { 0.0 } else { cmd.clamp(-max, max) };
-            let (mean, end) = motor_response_with(p.motor.model, self.motor_decay, w.speed, w.target, dt);
-            w.speed = end;
-            w.angle += mean * dt;
-            if self.encoder_res > 0.0 {
-                let counts = floor_i64(w.angle / self.encoder_res);
-                w.measured = (counts - w.counts) as f64 * self.encoder_res / dt;
-                w.counts = counts;
-            } else {
-                w.measured = mean;
-            }
-            ground_speed[i] = mean;
-        }
-        if p.motor.speed_noise_sd > 0.0 {
-            let n = Normal::new(0.0, p.motor.speed_noise_sd).expect("checked sd");
-            for g in &mut ground_speed {
-                *g += n.sample(rng);
-            }
-        }
-        let r = p.wheel_radius;
-        let v = r * (ground_speed[RIGHT] + ground_speed[LEFT]) / 2.0;
-        let w = r * (ground_speed[RIGHT] - ground_speed[LEFT]) / p.axle_length;
+        let ground_speed = self.motors(state, left, right, rng);
+        let v = k.half_radius * (ground_speed[RIGHT] + ground_speed[LEFT]);
+        let w = k.turn_per_speed * (ground_speed[RIGHT] - ground_speed[LEFT]);
 
         // Split long moves so that no sub-move exceeds a quarter of the body radius. Checked
         // parameters keep a step under 100 radii (400 sub-moves, `EpuckParams::check`); the cap
         // keeps a wild noise sample from splitting one step into billions.
         let dist = (v * dt).abs();
-        let n_sub = ceil_usize(dist / (0.25 * p.body_radius)).clamp(1, MAX_SUB_MOVES);
-        let h = dt / n_sub as f64;
+        // One sub-move unless the path is longer than a quarter radius: `dist ≤ q` is exactly
+        // `⌈dist / q⌉ ≤ 1` (division rounds monotonically and q / q = 1), so the usual step
+        // skips the division and every step gets the count the division gives.
+        let n_sub = if dist <= k.quarter_radius {
+            1
+        } else {
+            ceil_usize(dist / k.quarter_radius).clamp(1, MAX_SUB_MOVES)
+        };
+        let h = if n_sub == 1 { dt } else { dt / n_sub as f64 };
         let mut blocked = false;
         let (mut x, mut y) = (state.x, state.y);
-        // One sin_cos per step (see ArcTurn): the heading's unit vector is rotated per sub-move.
-        let (mut s, mut c) = state.theta.sin_cos();
+        // The heading's unit vector: carried from the last step when θ is the one it was
+        // rotated to (no sin_cos), else computed from θ (see `Heading`); rotated per sub-move.
+        let (mut s, mut c) = Heading::of(state.heading, state.theta);
         let turn = ArcTurn::new(w * h);
         for _ in 0..n_sub {
             let (nx, ny, nc, ns) = turn.apply(x, y, c, s, v * h);
@@ -420,9 +515,54 @@ impl Simulator {
         state.x = x;
         state.y = y;
         state.theta = wrap_angle(state.theta + w * h * n_sub as f64);
+        state.heading = Some(Heading::new(state.theta, (s, c)));
         state.blocked = blocked;
         state.steps += 1;
         self.read_sensors(state, (s, c), Some(rng));
+    }
+
+    /// Step 1, the motors: each wheel's target (clamped), true speed and encoder over the period;
+    /// the mean speeds that move the body (with the slip noise, when enabled).
+    #[inline(always)]
+    fn motors<R: Rng + ?Sized>(&self, state: &mut RobotState, left: f64, right: f64, rng: &mut R) -> [f64; 2] {
+        let p = &self.params;
+        let k = &self.k;
+        let dt = p.dt;
+        let max = p.motor.max_speed;
+        let mut ground_speed = [0.0; 2];
+        for (i, cmd) in [left, right].into_iter().enumerate() {
+            let w = &mut state.wheels[i];
+            w.target = if cmd.is_nan() { 0.0 } else { cmd.clamp(-max, max) };
+            let (mean, end) = match p.motor.model {
+                // ω(t) = u + (ω0 − u)·e^(−t/τ) (see `motor_response_with`), with its two
+                // constants precomputed.
+                MotorModel::FirstOrder { .. } => {
+                    let gap = w.speed - w.target;
+                    (w.target + gap * k.motor_mean, w.target + gap * self.motor_decay)
+                }
+                model => motor_response_with(model, self.motor_decay, w.speed, w.target, dt),
+            };
+            w.speed = end;
+            w.angle += mean * dt;
+            if self.encoder_res > 0.0 {
+                // Divided, not multiplied by an inverse: a wheel commanded to a simple fraction
+                // of π lands exactly on a count (π/2 rad/s for 64 ms: 16 counts of 2π/1000),
+                // and `angle · (1/res)` rounds that to 15.999….
+                let counts = floor_i64(w.angle / self.encoder_res);
+                w.measured = (counts - w.counts) as f64 * self.encoder_res / dt;
+                w.counts = counts;
+            } else {
+                w.measured = mean;
+            }
+            ground_speed[i] = mean;
+        }
+        if p.motor.speed_noise_sd > 0.0 {
+            let n = Normal::new(0.0, p.motor.speed_noise_sd).expect("checked sd");
+            for g in &mut ground_speed {
+                *g += n.sample(rng);
+            }
+        }
+        ground_speed
     }
 
     /// Pushes a disc moved from `from` (free) to `to` out of all geometry; returns the free
@@ -493,7 +633,8 @@ impl Simulator {
 
     /// Reads all sensors at the current pose (noise drawn from `rng` when enabled).
     pub fn sense<R: Rng + ?Sized>(&self, state: &mut RobotState, rng: &mut R) {
-        self.read_sensors(state, state.theta.sin_cos(), Some(rng));
+        // The heading the last step read its sensors with, when it carried one for this θ.
+        self.read_sensors(state, Heading::of(state.heading, state.theta), Some(rng));
     }
 
     /// Reads the sensors with the heading's `(sin θ, cos θ)` given (the step has it already).
@@ -736,14 +877,19 @@ mod tests {
     #[test]
     fn a_million_steps_stay_on_the_exact_arc() {
         // A free robot (no walls: the kinematics alone) driven by random wheel speeds for 10⁶
-        // steps of 64 ms: the pose integrated as Simulator::step does (one sin_cos of the stored
-        // heading per step, the heading's unit vector rotated per sub-move) against the exact
-        // arc. Rounding accumulates only linearly: under 1e-8 m after 10⁶ steps (~1.6 km).
+        // steps of 64 ms: the pose integrated as Simulator::step does (the heading's unit vector
+        // carried from step to step and rotated per sub-move, no sin_cos) against the exact arc
+        // (two sin_cos per sub-move, of θ). Rounding accumulates only slowly: under 1e-8 m after
+        // 10⁶ steps (~1.6 km), and the carried vector within 1e-12 of (sin θ, cos θ) and of
+        // unit length.
         let mut rng = crate::SimRng::seed_from_u64(5);
         let (mut xa, mut ya, mut ta) = (0.0f64, 0.0f64, 0.0f64);
         let (mut xb, mut yb, mut tb) = (0.0f64, 0.0f64, 0.0f64);
+        let (mut s, mut c) = tb.sin_cos();
         let (dt, n_sub) = (0.064, 2);
         let h = dt / n_sub as f64;
+        let mut off_unit: f64 = 0.0;
+        let mut off_theta: f64 = 0.0;
         for _ in 0..1_000_000 {
             let (l, r): (f64, f64) = (rng.random_range(-PI..PI), rng.random_range(-PI..PI));
             let v = 0.02 * (l + r) / 2.0;
@@ -752,17 +898,116 @@ mod tests {
                 (xa, ya, ta) = arc(xa, ya, ta, v, w, h);
             }
             ta = wrap_angle(ta);
-            let (mut s, mut c) = tb.sin_cos();
             let turn = ArcTurn::new(w * h);
             for _ in 0..n_sub {
                 (xb, yb, c, s) = turn.apply(xb, yb, c, s, v * h);
             }
-            let _ = (c, s);
             tb = wrap_angle(tb + w * h * n_sub as f64);
+            off_unit = off_unit.max((s.hypot(c) - 1.0).abs());
+            off_theta = off_theta.max((s - tb.sin()).abs()).max((c - tb.cos()).abs());
         }
         let err = (xa - xb).abs().max((ya - yb).abs());
         assert!(err < 1e-8, "pose differs by {err:e} m after 10^6 steps");
         assert!((ta - tb).abs() < 1e-8 || (ta - tb).abs() > 2.0 * PI - 1e-8);
+        assert!(off_unit < 1e-12, "the carried heading's length is off by {off_unit:e}");
+        assert!(
+            off_theta < 1e-12,
+            "the carried heading is off (sin θ, cos θ) by {off_theta:e}"
+        );
+    }
+
+    #[test]
+    fn the_carried_heading_is_used_only_for_its_own_theta() {
+        // A walk in the open arena, stepped twice: as the simulator does (the heading carried),
+        // and with the carried heading dropped before every step (so sin_cos(θ) each time, the
+        // stepper before the heading was carried). They agree to rounding; a state whose θ was
+        // set by hand steps as one that never carried a heading.
+        let sim = Simulator::new(Arena::preset("open-5m").unwrap(), EpuckParams::default()).unwrap();
+        let mut rng = SimRng::seed_from_u64(21);
+        let (mut a, mut b) = (sim.initial_state(), sim.initial_state());
+        let mut worst: f64 = 0.0;
+        for _ in 0..100_000 {
+            let (l, r) = (rng.random_range(-6.0..6.3), rng.random_range(-6.0..6.3));
+            sim.step(&mut a, l, r, &mut rng.clone());
+            b.heading = None;
+            sim.step(&mut b, l, r, &mut rng.clone());
+            worst = worst.max((a.x - b.x).abs()).max((a.y - b.y).abs());
+            (b.x, b.y, b.theta) = (a.x, a.y, a.theta); // compare single steps, not drift
+        }
+        assert!(
+            worst < 1e-12,
+            "one step with and without the carried heading: {worst:e} m"
+        );
+        let (mut placed, mut fresh) = (a, a);
+        placed.theta = 1.0;
+        fresh.theta = 1.0;
+        fresh.heading = None;
+        sim.step(&mut placed, 3.0, 2.0, &mut rng.clone());
+        sim.step(&mut fresh, 3.0, 2.0, &mut rng.clone());
+        assert_eq!(placed, fresh, "θ set by hand: the carried heading is not used");
+        let back: RobotState = serde_json::from_str(&serde_json::to_string(&a).unwrap()).unwrap();
+        assert_eq!(back, a, "the carried heading survives JSON");
+    }
+
+    #[test]
+    fn a_wheel_at_a_simple_fraction_of_pi_turns_whole_counts() {
+        // π/2 rad/s for 64 ms is exactly 16 counts of 2π/1000: the encoder divides (an inverse
+        // multiplied gave 15).
+        let sim = Simulator::new(Arena::preset("open-5m").unwrap(), instant_encoded()).unwrap();
+        let mut s = sim.initial_state();
+        sim.step(&mut s, PI / 2.0, PI, &mut SimRng::seed_from_u64(1));
+        assert_eq!((s.wheels[LEFT].counts, s.wheels[RIGHT].counts), (16, 32));
+        assert_eq!(s.wheels[LEFT].measured, 16.0 * (std::f64::consts::TAU / 1000.0) / 0.064);
+    }
+
+    fn instant_encoded() -> EpuckParams {
+        EpuckParams {
+            motor: MotorParams {
+                model: MotorModel::Instantaneous,
+                ..MotorParams::default()
+            },
+            ..EpuckParams::default()
+        }
+    }
+
+    #[test]
+    fn the_steps_constants_give_the_motor_models_and_the_encoder() {
+        // The step multiplies by constants where motor_response and the encoder divide: every
+        // model, random speeds and targets, the same to rounding.
+        let mut rng = SimRng::seed_from_u64(8);
+        for model in [
+            MotorModel::Instantaneous,
+            MotorModel::FirstOrder { tau: 0.1 },
+            MotorModel::FirstOrder { tau: 0.37 },
+            MotorModel::AccelLimited { max_accel: 40.0 },
+        ] {
+            let params = EpuckParams {
+                motor: MotorParams {
+                    model,
+                    ..MotorParams::default()
+                },
+                ..EpuckParams::default()
+            };
+            let sim = Simulator::new(Arena::preset("open-5m").unwrap(), params.clone()).unwrap();
+            let res = std::f64::consts::TAU / params.motor.encoder_steps_per_rev as f64;
+            let mut s = sim.initial_state();
+            for _ in 0..20_000 {
+                let max = params.motor.max_speed;
+                let (l, r) = (rng.random_range(-max..max), rng.random_range(-max..max));
+                let before = s.wheels;
+                sim.step(&mut s, l, r, &mut rng);
+                for (i, u) in [l, r].into_iter().enumerate() {
+                    let (mean, end) = motor_response(model, before[i].speed, u, params.dt);
+                    let w = s.wheels[i];
+                    assert!((w.speed - end).abs() < 1e-12, "{model:?}: end {} vs {end}", w.speed);
+                    assert!((w.angle - (before[i].angle + mean * params.dt)).abs() < 1e-12);
+                    let counts = (w.angle / res).floor() as i64;
+                    assert_eq!(w.counts, counts, "{model:?}: encoder counts");
+                    let measured = (w.counts - before[i].counts) as f64 * res / params.dt;
+                    assert!((w.measured - measured).abs() < 1e-12);
+                }
+            }
+        }
     }
 
     #[test]

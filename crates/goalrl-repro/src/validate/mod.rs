@@ -364,7 +364,7 @@ fn rows(
         let mut arena_spec = sim.arena().spec.clone();
         arena_spec.description.clear();
         let fingerprint = key_hash(&RowKey {
-            version: env!("CARGO_PKG_VERSION"),
+            version: RESULTS_VERSION,
             experiment: &spec_json,
             row: &name,
             arena: &arena_name,
@@ -373,7 +373,7 @@ fn rows(
             reward: RewardKey::of(&reward),
         });
         let walk = key_hash(&WalkKey {
-            version: env!("CARGO_PKG_VERSION"),
+            version: WALK_KEY_VERSION,
             arena_spec: &arena_spec,
             robot: &spec.robot,
             space,
@@ -609,6 +609,20 @@ fn load_rules(
     let c = Compound::from_spec(&spec, &origin, dir, params)?;
     Ok((c, StateSpace::preset(&spec.space).ok()))
 }
+
+/// The program's version in the journal's keys, with the results epoch: raised whenever the
+/// program deliberately computes other numbers from the same settings, so that a journal written
+/// by an earlier build is not resumed into a run of this one (`r2`: the simulator's step carries
+/// its heading and multiplies by precomputed constants, docs/PERFORMANCE.md, 2026-12-17).
+const RESULTS_VERSION: &str = concat!(env!("CARGO_PKG_VERSION"), "+r2");
+
+/// The `version` of every [`WalkKey`]: fixed, not the package's version, because the walk key
+/// also seeds the baseline walks ([`Experiment::walk_seed`]), and a release must not redraw every
+/// baseline. (It was the package version, 0.1.0, when the walks were first shared; the journal
+/// tells builds apart by the rows' fingerprints, which carry [`RESULTS_VERSION`].)
+///
+/// [`Experiment::walk_seed`]: crate::experiment::Experiment::walk_seed
+const WALK_KEY_VERSION: &str = "0.1.0";
 
 /// What determines a row's results, serialised (JSON) and hashed into the fingerprint the
 /// journal keys its trials by. Built from the compiled row's own fields, never from `Debug`

@@ -28,7 +28,7 @@ use rand::RngExt;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
-use crate::learn::model::{backup, greedy, td_target, Entry, Model, TERMINAL};
+use crate::learn::model::{backup, greedy, td_target, td_target_unchecked, Entry, Model, TERMINAL};
 use crate::rng::Rng;
 
 pub use crate::learn::model::{Planning, DENSE_LIMIT};
@@ -283,7 +283,12 @@ impl DynaQ {
     fn plan<const NA: usize>(&mut self, n: usize, rng: &mut Rng) {
         let (alpha, gamma) = (self.params.alpha as f32, self.params.gamma as f32);
         let na = if NA > 0 { NA } else { self.num_actions };
-        let target = |e: Entry<f32>, q: &[f32]| td_target(e.payload, e.next, q, na, gamma);
+        // A row per interned state, so that every recorded entry's next row is in the table.
+        assert_eq!(self.q.len(), self.model.states_seen() * na);
+        // SAFETY: the planner hands the target only recorded entries with this table, whose next
+        // is TERMINAL or an interned state (`Model::record` asserts it), and the table holds a
+        // row per interned state (asserted above).
+        let target = |e: Entry<f32>, q: &[f32]| unsafe { td_target_unchecked(e.payload, e.next, q, na, gamma) };
         self.model.plan::<NA>(&mut self.q, n, alpha, target, rng);
         self.updates += n as u64;
     }

@@ -39,6 +39,16 @@
 //! changes no value. Measured with `goalrl bench learn` (AMD EPYC, docs/PERFORMANCE.md): ~4 %
 //! faster; a second prefetch of the next state's row a few samples ahead gained nothing and was
 //! left out.
+//!
+//! **Why unchecked reads.** A planning update reads an observed state's word, its entry, the
+//! next state's row and the value it updates; with bounds checks that is four compare-and-branch
+//! pairs per update on the latency chain. Each index is in bounds by construction, so the planner
+//! checks what that rests on once per call instead (`check_sampling`, the table's length) and
+//! once per real step ([`Model::record`]: the action is below the action count and the next
+//! state is terminal or interned), and reads without checks in the loop
+//! ([`td_target_unchecked`], `replay_unchecked`). Measured with `goalrl bench learn` (AMD EPYC,
+//! docs/PERFORMANCE.md): ~6 % more steps per second, almost all of it the next state's row.
+//! `replay`, which the all-goal learner calls with samples it holds, checks its samples first.
 
 use rand::RngExt;
 use serde::{Deserialize, Serialize};
@@ -223,6 +233,25 @@ pub(crate) fn bootstrap(next: u32, table: &[f32], na: usize, gamma: f32) -> f32 
     gamma * max_row(&table[next as usize * na..next as usize * na + na])
 }
 
+/// [`td_target`] without the bounds check of the next state's row, for the planner's hot loop
+/// (the check was ~6 % of `goalrl bench learn`, docs/PERFORMANCE.md).
+///
+/// # Safety
+///
+/// `next` is [`TERMINAL`] or `(next + 1) · na ≤ table.len()`. A recorded model entry's `next` is
+/// one of these for its learner's table ([`Model::record`] asserts that it is `TERMINAL` or an
+/// interned state, and a learner keeps a row per interned state).
+#[inline(always)]
+pub(crate) unsafe fn td_target_unchecked(r: f32, next: u32, table: &[f32], na: usize, gamma: f32) -> f32 {
+    if next == TERMINAL {
+        return r;
+    }
+    let start = next as usize * na;
+    debug_assert!(start + na <= table.len());
+    // SAFETY: the caller's contract.
+    r + gamma * max_row(unsafe { table.get_unchecked(start..start + na) })
+}
+
 /// One update of a value toward its target: `v ← v + α (target − v)` (S&B Eq. 6.8 with the
 /// target of [`td_target`], or the reach tables' target).
 #[inline(always)]
@@ -375,6 +404,12 @@ impl<P: Copy + Default> Model<P> {
     /// first time `a` is taken in `i` it joins the observed states' actions.
     #[inline(always)]
     pub(crate) fn record(&mut self, i: u32, a: usize, entry: Entry<P>) {
+        // What the planner's unchecked reads rely on ([`td_target_unchecked`], `Model::plan`).
+        assert!(a < self.num_actions, "action {a} of {}", self.num_actions);
+        assert!(
+            entry.next == TERMINAL || (entry.next as usize) < self.slot.len(),
+            "a model entry to a state never interned"
+        );
         let k = i as usize * self.num_actions + a;
         self.entries[k] = entry;
         let slot = self.slot[i as usize];
@@ -462,6 +497,7 @@ impl<P: Copy + Default> Model<P> {
     ) {
         let mut buf = [0u32; CHUNK];
         let mut done = 0;
+        self.check_sampling::<NA>(n);
         // A local copy of the generator's state stays in registers; through `&mut` it would be
         // stored to memory after every draw.
         let mut local = rng.clone();
@@ -473,7 +509,11 @@ impl<P: Copy + Default> Model<P> {
                 prefetch(table.as_ptr().wrapping_add(k));
                 *b = k as u32;
             }
-            replay(table, &self.entries, &buf[..m], alpha, &target);
+            assert!(self.entries.len() <= table.len(), "a table shorter than the model");
+            // SAFETY: every sample is an entry of the model (`sample`: an observed state's first
+            // entry plus an action taken in it, below the action count that `record` asserts),
+            // and the table is at least as long as the entries (asserted above).
+            unsafe { replay_unchecked(table, &self.entries, &buf[..m], alpha, &target) };
             done += m;
         }
         *rng = local;
@@ -484,11 +524,25 @@ impl<P: Copy + Default> Model<P> {
     #[inline(always)]
     pub(crate) fn sample_into<const NA: usize>(&self, out: &mut Vec<u32>, n: usize, rng: &mut Rng) {
         out.clear();
+        self.check_sampling::<NA>(n);
         let mut local = rng.clone();
         for _ in 0..n {
             out.push(self.sample::<NA>(&mut local) as u32);
         }
         *rng = local;
+    }
+
+    /// What [`Model::sample`]'s unchecked read of `packed` relies on, checked once per call of
+    /// the planner instead of once per sample: `NA` is the model's own action count (or 0), the
+    /// packed words are there for every observed state, and there is a state to draw.
+    #[inline(always)]
+    fn check_sampling<const NA: usize>(&self, n: usize) {
+        assert!(NA == 0 || NA == self.num_actions, "planning compiled for {NA} actions");
+        assert!(self.num_actions > PACKED_ACTIONS || self.packed.len() == self.observed.len());
+        assert!(
+            n == 0 || self.planning == Planning::UniformPairs || !self.observed.is_empty(),
+            "nothing observed to plan from"
+        );
     }
 
     /// A previously observed `(S, A)` entry, as [`Planning`] says.
@@ -504,7 +558,10 @@ impl<P: Copy + Default> Model<P> {
                 let len = self.observed.len() as u32;
                 let si = lemire((x >> 32) as u32, len).unwrap_or_else(|| below(rng, len));
                 if na <= PACKED_ACTIONS {
-                    let rec = self.packed[si as usize];
+                    // SAFETY: si < observed.len() (Lemire's pick is below its bound), and `packed`
+                    // holds a word per observed state whenever na ≤ PACKED_ACTIONS (`record`;
+                    // `plan` and `sample_into` assert that NA is the model's own count).
+                    let rec = unsafe { *self.packed.get_unchecked(si as usize) };
                     let (base, positions, count) = (rec as u32, (rec >> 32) as u32 & 0xff_ffff, (rec >> 56) as u32);
                     // No test of `count > 1`: `lemire(x, 1)` is always `Some(0)` (its rejection
                     // needs a remainder of 2³² mod 1 = 0), the pick the test gave, and the branch
@@ -545,9 +602,37 @@ pub(crate) fn replay<P: Copy>(
     alpha: f32,
     target: &impl Fn(Entry<P>, &[f32]) -> f32,
 ) {
+    // One check of every index up front, so that the loop needs none.
+    assert!(entries.len() <= table.len(), "a table shorter than the model");
+    assert!(
+        samples.iter().all(|&k| (k as usize) < entries.len()),
+        "a sample outside the model"
+    );
+    // SAFETY: both conditions of `replay_unchecked`, asserted above.
+    unsafe { replay_unchecked(table, entries, samples, alpha, target) }
+}
+
+/// [`replay`] without its checks.
+///
+/// # Safety
+///
+/// Every sample is below `entries.len()`, and `entries.len() <= table.len()`.
+#[inline(always)]
+unsafe fn replay_unchecked<P: Copy>(
+    table: &mut [f32],
+    entries: &[Entry<P>],
+    samples: &[u32],
+    alpha: f32,
+    target: &impl Fn(Entry<P>, &[f32]) -> f32,
+) {
     for &k in samples {
-        let t = target(entries[k as usize], table);
-        backup(&mut table[k as usize], alpha, t);
+        let k = k as usize;
+        debug_assert!(k < entries.len() && entries.len() <= table.len());
+        // SAFETY: the caller's contract.
+        let e = unsafe { *entries.get_unchecked(k) };
+        let t = target(e, table);
+        // SAFETY: the caller's contract.
+        backup(unsafe { table.get_unchecked_mut(k) }, alpha, t);
     }
 }
 

@@ -62,7 +62,7 @@ where
         };
         id = id2;
         agent.learn(s, a, outcome.reward, s2, rng);
-        score.push(t, &outcome);
+        score.push(&outcome);
         prev.copy_from_slice(cur);
         s = s2;
         on_step(t, env, &outcome);
@@ -117,7 +117,7 @@ where
                 Some(m) => r.evaluate_at(m, &prev, cur, id, id2),
                 None => r.evaluate(&prev, cur),
             };
-            scores[k].push(t, &o);
+            scores[k].push(&o);
             outcomes[k] = o;
         }
         id = id2;
@@ -167,6 +167,10 @@ impl Ids {
 struct Score {
     acc: MetricsAccumulator,
     window: u64,
+    /// Steps until the current window closes: a countdown instead of `(t + 1) % window` per
+    /// step, a 64-bit division that a shared walk paid once per row it scores (58 in the
+    /// reproduction's open arena).
+    left: u64,
     curve: Vec<f64>,
     window_sum: f64,
 }
@@ -177,18 +181,21 @@ impl Score {
         Score {
             acc: MetricsAccumulator::default(),
             window,
+            left: window,
             curve: Vec::with_capacity((steps / window + 1) as usize),
             window_sum: 0.0,
         }
     }
 
     #[inline]
-    fn push(&mut self, t: u64, o: &Outcome) {
+    fn push(&mut self, o: &Outcome) {
         self.acc.push(o.success, o.within);
         self.window_sum += o.reward;
-        if (t + 1) % self.window == 0 {
+        self.left -= 1;
+        if self.left == 0 {
             self.curve.push(self.window_sum);
             self.window_sum = 0.0;
+            self.left = self.window;
         }
     }
 

@@ -189,9 +189,8 @@ impl Heading {
 /// encoder's counts).
 #[derive(Debug, Clone, Copy)]
 struct StepConstants {
-    /// `τ/dt · (1 − e^(−dt/τ))`: the first-order motor's mean over a period is
-    /// `u + (ω0 − u)` times this.
-    motor_mean: f64,
+    /// The first-order motor's two factors for one period.
+    motor: MotorConstants,
     /// `r / 2`: the body's speed per sum of wheel speeds.
     half_radius: f64,
     /// `r / L`: the body's turn rate per difference of wheel speeds.
@@ -201,13 +200,9 @@ struct StepConstants {
 }
 
 impl StepConstants {
-    fn new(p: &EpuckParams, decay: f64) -> Self {
-        let motor_mean = match p.motor.model {
-            MotorModel::FirstOrder { tau } => tau / p.dt * (1.0 - decay),
-            _ => 0.0,
-        };
+    fn new(p: &EpuckParams) -> Self {
         StepConstants {
-            motor_mean,
+            motor: MotorConstants::new(p.motor.model, p.dt),
             half_radius: p.wheel_radius / 2.0,
             turn_per_speed: p.wheel_radius / p.axle_length,
             quarter_radius: 0.25 * p.body_radius,
@@ -236,8 +231,6 @@ pub struct Simulator {
     raw_far: f64,
     /// Encoder resolution, rad per count (0: not quantised).
     encoder_res: f64,
-    /// `e^(−dt/τ)` of the first-order motor model.
-    motor_decay: f64,
     /// The step's constants, computed once (see `StepConstants`).
     k: StepConstants,
     /// Where no collision and no IR reading can happen (the broad phase; `broad`).
@@ -247,23 +240,41 @@ pub struct Simulator {
 /// Mean and end speed of a wheel over a period of `dt` starting at `w0` with command `u`.
 #[cfg(test)]
 fn motor_response(model: MotorModel, w0: f64, u: f64, dt: f64) -> (f64, f64) {
-    let decay = match model {
-        MotorModel::FirstOrder { tau } => (-dt / tau).exp(),
-        _ => 0.0,
-    };
-    motor_response_with(model, decay, w0, u, dt)
+    motor_response_with(model, MotorConstants::new(model, dt), w0, u, dt)
 }
 
-/// [`motor_response`] with the first-order model's `e^(−dt/τ)` precomputed.
+/// The first-order motor's factors for a period `dt`, computed once so that a step multiplies:
+/// `e^(−dt/τ)` and `τ/dt · (1 − e^(−dt/τ))` (both 0 for the other models).
+#[derive(Debug, Clone, Copy)]
+struct MotorConstants {
+    decay: f64,
+    mean: f64,
+}
+
+impl MotorConstants {
+    fn new(model: MotorModel, dt: f64) -> Self {
+        match model {
+            MotorModel::FirstOrder { tau } => {
+                let decay = (-dt / tau).exp();
+                MotorConstants {
+                    decay,
+                    mean: tau / dt * (1.0 - decay),
+                }
+            }
+            _ => MotorConstants { decay: 0.0, mean: 0.0 },
+        }
+    }
+}
+
+/// [`motor_response`] with the first-order model's factors precomputed ([`MotorConstants`]).
 #[inline]
-fn motor_response_with(model: MotorModel, decay: f64, w0: f64, u: f64, dt: f64) -> (f64, f64) {
+fn motor_response_with(model: MotorModel, c: MotorConstants, w0: f64, u: f64, dt: f64) -> (f64, f64) {
     match model {
         MotorModel::Instantaneous => (u, u),
-        MotorModel::FirstOrder { tau } => {
+        MotorModel::FirstOrder { .. } => {
             // ω(t) = u + (ω0 − u)·e^(−t/τ); the mean over [0, dt] is u + (ω0 − u)·τ/dt·(1 − e^(−dt/τ)).
-            let e = decay;
-            let mean = u + (w0 - u) * tau / dt * (1.0 - e);
-            (mean, u + (w0 - u) * e)
+            let gap = w0 - u;
+            (u + gap * c.mean, u + gap * c.decay)
         }
         MotorModel::AccelLimited { max_accel } => {
             let gap = u - w0;
@@ -421,17 +432,12 @@ impl Simulator {
         } else {
             0.0
         };
-        let motor_decay = match params.motor.model {
-            MotorModel::FirstOrder { tau } => (-params.dt / tau).exp(),
-            _ => 0.0,
-        };
         let grid = FreeGrid::new(&arena, params.body_radius, mount_r + ray_max);
-        let k = StepConstants::new(&params, motor_decay);
+        let k = StepConstants::new(&params);
         Ok(Self {
             k,
             grid,
             arena,
-            motor_decay,
             sense_reach: mount_r + ray_max,
             ray_max,
             raw_far,
@@ -533,15 +539,7 @@ impl Simulator {
         for (i, cmd) in [left, right].into_iter().enumerate() {
             let w = &mut state.wheels[i];
             w.target = if cmd.is_nan() { 0.0 } else { cmd.clamp(-max, max) };
-            let (mean, end) = match p.motor.model {
-                // ω(t) = u + (ω0 − u)·e^(−t/τ) (see `motor_response_with`), with its two
-                // constants precomputed.
-                MotorModel::FirstOrder { .. } => {
-                    let gap = w.speed - w.target;
-                    (w.target + gap * k.motor_mean, w.target + gap * self.motor_decay)
-                }
-                model => motor_response_with(model, self.motor_decay, w.speed, w.target, dt),
-            };
+            let (mean, end) = motor_response_with(p.motor.model, k.motor, w.speed, w.target, dt);
             w.speed = end;
             w.angle += mean * dt;
             if self.encoder_res > 0.0 {
@@ -972,8 +970,9 @@ mod tests {
 
     #[test]
     fn the_steps_constants_give_the_motor_models_and_the_encoder() {
-        // The step multiplies by constants where motor_response and the encoder divide: every
-        // model, random speeds and targets, the same to rounding.
+        // The step's wheels against motor_response (whose formulas the next test checks against
+        // closed forms) and the encoder's counts and measured speed as written: every model,
+        // random speeds and targets, the same to rounding.
         let mut rng = SimRng::seed_from_u64(8);
         for model in [
             MotorModel::Instantaneous,

@@ -67,7 +67,7 @@ where
         s = s2;
         on_step(t, env, &outcome);
     }
-    score.finish(steps, ids.len())
+    score.finish(ids.len())
 }
 
 /// Runs `steps` steps of a policy that learns nothing and reads no reward (a random walk), and
@@ -125,7 +125,7 @@ where
         s = s2;
         on_step(t, env, &outcomes);
     }
-    scores.into_iter().map(|sc| sc.finish(steps, ids.len())).collect()
+    scores.into_iter().map(|sc| sc.finish(ids.len())).collect()
 }
 
 /// Compact ids of a trial's learning states (first visit first), for the reward memos (a memo
@@ -199,8 +199,9 @@ impl Score {
         }
     }
 
-    fn finish(mut self, steps: u64, states: u64) -> TrialResult {
-        if steps % self.window != 0 {
+    fn finish(mut self, states: u64) -> TrialResult {
+        // A window begun and not closed: the last, shorter point of the curve.
+        if self.left != self.window {
             self.curve.push(self.window_sum);
         }
         TrialResult {
@@ -219,6 +220,26 @@ mod tests {
     use crate::learn::reward::{GoalType, Primitive, RewardOn, RewardParams};
     use crate::learn::space::StateSpace;
     use goalrl_sim::{Arena, EpuckParams, Simulator};
+
+    #[test]
+    fn a_curve_sums_whole_windows_and_then_the_rest() {
+        // Rewards 1, 2, …, 10 in windows of 3: 1+2+3, 4+5+6, 7+8+9, then the partial 10.
+        for (steps, want) in [
+            (10, vec![6.0, 15.0, 24.0, 10.0]),
+            (9, vec![6.0, 15.0, 24.0]),
+            (0, vec![]),
+        ] {
+            let mut sc = Score::new(steps, 3);
+            for t in 0..steps {
+                sc.push(&Outcome {
+                    reward: (t + 1) as f64,
+                    success: false,
+                    within: false,
+                });
+            }
+            assert_eq!(sc.finish(0).curve, want, "{steps} steps");
+        }
+    }
 
     #[test]
     fn one_walk_scored_for_many_rewards_is_each_rewards_own_trial() {

@@ -1,6 +1,6 @@
 //! SVG drawings of arenas, the robot, its sensors, trajectories, opportunity maps, learning
 //! curves and sweeps. Plain SVG text: no fonts or system libraries needed, opens in any
-//! browser; [`png`] rasterises the same text (at [`PRINT_SCALE`], for print), [`rgb`] the frames
+//! browser; [`png()`] rasterises the same text (at [`PRINT_SCALE`], for print), [`rgb`] the frames
 //! of the Python environments.
 //!
 //! What a reviewer should read off each figure without the text around it decides the design:

@@ -71,39 +71,184 @@ pub(crate) fn render(svg: &str) -> Result<tiny_skia::Pixmap, Error> {
 /// Renders SVG text to a pixmap of `scale` device pixels per SVG pixel (each side rounded up),
 /// its text in the embedded [`fonts`].
 pub(crate) fn render_scaled(svg: &str, scale: f32) -> Result<tiny_skia::Pixmap, Error> {
-    if !(scale.is_finite() && scale > 0.0) {
-        return Err(Error::Scale(scale));
-    }
-    let fonts = fonts();
-    let opt = usvg::Options {
-        fontdb: fonts,
-        ..usvg::Options::default()
-    };
-    let tree = usvg::Tree::from_str(svg, &opt)?;
-    let size = tree.size().to_int_size();
-    let (w, h) = (
-        (size.width() as f32 * scale).ceil(),
-        (size.height() as f32 * scale).ceil(),
-    );
-    if f64::from(w) * f64::from(h) > MAX_PIXELS as f64 {
-        return Err(Error::Scale(scale));
-    }
-    let mut pixmap = tiny_skia::Pixmap::new(w as u32, h as u32).ok_or(Error::Empty)?;
-    resvg::render(
-        &tree,
-        tiny_skia::Transform::from_scale(scale, scale),
-        &mut pixmap.as_mut(),
-    );
-    Ok(pixmap)
+    let d = Drawing::parse(svg, scale)?;
+    d.rows(0, d.height)
 }
+
+/// A parsed drawing and the size of its picture at `scale`.
+struct Drawing {
+    tree: usvg::Tree,
+    scale: f32,
+    width: u32,
+    height: u32,
+}
+
+impl Drawing {
+    /// Parses `svg` (text in the embedded [`fonts`]) for rasterising at `scale`.
+    fn parse(svg: &str, scale: f32) -> Result<Self, Error> {
+        if !(scale.is_finite() && scale > 0.0) {
+            return Err(Error::Scale(scale));
+        }
+        let opt = usvg::Options {
+            fontdb: fonts(),
+            ..usvg::Options::default()
+        };
+        let tree = usvg::Tree::from_str(svg, &opt)?;
+        let size = tree.size().to_int_size();
+        let (w, h) = (
+            (size.width() as f32 * scale).ceil(),
+            (size.height() as f32 * scale).ceil(),
+        );
+        if f64::from(w) * f64::from(h) > MAX_PIXELS as f64 {
+            return Err(Error::Scale(scale));
+        }
+        if w < 1.0 || h < 1.0 {
+            return Err(Error::Empty);
+        }
+        Ok(Drawing {
+            tree,
+            scale,
+            width: w as u32,
+            height: h as u32,
+        })
+    }
+
+    /// The picture's rows `top .. top + rows`: the drawing moved up by `top` device pixels onto
+    /// a pixmap `rows` high (from row 0, the whole picture's transform exactly).
+    fn rows(&self, top: u32, rows: u32) -> Result<tiny_skia::Pixmap, Error> {
+        let mut pixmap = tiny_skia::Pixmap::new(self.width, rows).ok_or(Error::Empty)?;
+        let s = self.scale;
+        let transform = if top == 0 {
+            tiny_skia::Transform::from_scale(s, s)
+        } else {
+            tiny_skia::Transform::from_row(s, 0.0, 0.0, s, 0.0, -(top as f32))
+        };
+        resvg::render(&self.tree, transform, &mut pixmap.as_mut());
+        Ok(pixmap)
+    }
+}
+
+/// Rows of a PNG's picture rasterised at a time ([`png_scaled`]).
+const STRIP_ROWS: u32 = 256;
+
+/// Rows rasterised above and below a strip and dropped, so that what straddles the strip's
+/// edges is drawn as in the whole picture (without them, the anti-aliased rows at each edge
+/// differed from the whole picture's by up to 54 of 255 in a learning-curve figure; with 8, not
+/// at all in that figure).
+const STRIP_MARGIN: u32 = 8;
 
 /// Rasterises an SVG to PNG at `scale` device pixels per SVG pixel (1: the SVG's own size;
 /// [`crate::png`] uses [`PRINT_SCALE`]), its text in the embedded DejaVu Sans ([`fonts`]): the
 /// same bytes on every machine.
+///
+/// **In strips.** The picture is rasterised 256 rows at a time (each with 8 rows more above and
+/// below, dropped) and each strip's rows are filtered and compressed as they come, so that memory
+/// does not grow with the picture. A report's tallest figure at [`PRINT_SCALE`] is 2,596 × 2,480
+/// pixels, 25.8 MB as one pixmap; drawn whole and copied once more to be encoded (tiny-skia's
+/// `encode_png`), it took a reproduction to 103–121 MB resident (77 MB of heap, heaptrack)
+/// against 16–18 MB while its trials ran; in strips the reproduction peaks at 44 MB.
+///
+/// A picture of at most 256 rows is one strip: tiny-skia's own pixels and bytes. A taller one is
+/// drawn with the drawing moved up by each strip's first row, and the shapes' coordinates then
+/// round differently in the last bit: of a reproduction's 25 figures, 0.005 % of the pixel bytes
+/// differ from the whole picture's (at most 0.12 % of one figure's, a trajectory of many short
+/// segments), each by at most 57 of 255, at anti-aliased edges (docs/PERFORMANCE.md).
 pub fn png_scaled(svg: &str, scale: f32) -> Result<Vec<u8>, Error> {
-    render_scaled(svg, scale)?
-        .encode_png()
-        .map_err(|e| Error::Png(e.to_string()))
+    let d = Drawing::parse(svg, scale)?;
+    let row_bytes = d.width as usize * 4;
+    let mut out = Vec::new();
+    let mut png = PngRows::new(&mut out, d.width, d.height)?;
+    let mut top = 0;
+    while top < d.height {
+        let rows = STRIP_ROWS.min(d.height - top);
+        let above = STRIP_MARGIN.min(top);
+        let below = STRIP_MARGIN.min(d.height - top - rows);
+        // (A picture of one strip: `above` and `below` are 0, the whole picture's transform.)
+        let mut strip = d.rows(top - above, above + rows + below)?;
+        demultiply(&mut strip);
+        let first = above as usize * row_bytes;
+        png.write(&strip.data()[first..first + rows as usize * row_bytes])?;
+        top += rows;
+    }
+    png.finish()?;
+    Ok(out)
+}
+
+/// Premultiplied pixels to straight ones, in place, by tiny-skia's own formula
+/// (`PremultipliedColorU8::demultiply`, which its `encode_png` applies to a copy of the whole
+/// pixmap); opaque pixels (every drawing has an opaque background) are left as they are.
+fn demultiply(pixmap: &mut tiny_skia::Pixmap) {
+    for px in pixmap.data_mut().chunks_exact_mut(4) {
+        let alpha = px[3];
+        if alpha != 255 {
+            let a = alpha as f64 / 255.0;
+            for c in &mut px[..3] {
+                *c = (*c as f64 / a + 0.5) as u8;
+            }
+        }
+    }
+}
+
+/// A PNG written row by row: straight RGBA, 8 bits a channel, each row with the `Sub` filter and
+/// compressed by fdeflate into one `IDAT` chunk, which is what the png crate's
+/// `Writer::write_image_data` writes with its default options (tiny-skia's `encode_png`), and the
+/// same bytes (tested), without holding the image.
+///
+/// Why not the png crate's own `StreamWriter`: it compresses with flate2 instead of fdeflate,
+/// which took 2.1× the time for a reproduction's 25 figures (0.34 s against 0.16 s, AMD EPYC,
+/// docs/PERFORMANCE.md), for files 44 % smaller.
+struct PngRows<'a> {
+    writer: png::Writer<&'a mut Vec<u8>>,
+    zlib: fdeflate::Compressor<std::io::Cursor<Vec<u8>>>,
+    row_bytes: usize,
+    filtered: Vec<u8>,
+}
+
+impl<'a> PngRows<'a> {
+    /// A PNG of `width × height` pixels, its header written to `out`.
+    fn new(out: &'a mut Vec<u8>, width: u32, height: u32) -> Result<Self, Error> {
+        let mut encoder = png::Encoder::new(out, width, height);
+        encoder.set_color(png::ColorType::Rgba);
+        encoder.set_depth(png::BitDepth::Eight);
+        let writer = encoder.write_header().map_err(png_error)?;
+        let zlib = fdeflate::Compressor::new(std::io::Cursor::new(Vec::new())).map_err(io_error)?;
+        let row_bytes = width as usize * 4;
+        Ok(PngRows {
+            writer,
+            zlib,
+            row_bytes,
+            filtered: vec![0; row_bytes + 1],
+        })
+    }
+
+    /// Appends whole rows of straight RGBA pixels.
+    fn write(&mut self, rows: &[u8]) -> Result<(), Error> {
+        for row in rows.chunks_exact(self.row_bytes) {
+            // The filter type byte (1: Sub), then each byte less the one a pixel before it.
+            self.filtered[0] = 1;
+            self.filtered[1..5].copy_from_slice(&row[..4]);
+            for (out, (cur, prev)) in self.filtered[5..].iter_mut().zip(row[4..].iter().zip(row)) {
+                *out = cur.wrapping_sub(*prev);
+            }
+            self.zlib.write_data(&self.filtered).map_err(io_error)?;
+        }
+        Ok(())
+    }
+
+    /// Writes the compressed rows and the end of the file.
+    fn finish(mut self) -> Result<(), Error> {
+        let data = self.zlib.finish().map_err(io_error)?.into_inner();
+        self.writer.write_chunk(png::chunk::IDAT, &data).map_err(png_error)?;
+        self.writer.finish().map_err(png_error)
+    }
+}
+
+fn png_error(e: png::EncodingError) -> Error {
+    Error::Png(e.to_string())
+}
+
+fn io_error(e: std::io::Error) -> Error {
+    Error::Png(e.to_string())
 }
 
 /// Rasterises SVG text to `(height, width, pixels)`, the pixels row by row, three bytes (red,
@@ -125,6 +270,85 @@ mod tests {
     use super::*;
     use crate::scene_rgb;
     use goalrl_sim::{Arena, EpuckParams, Simulator};
+
+    /// The maze with a long winding path on it: many short anti-aliased segments.
+    fn a_drawing_with_a_long_path() -> String {
+        let sim = Simulator::new(Arena::preset("maze").unwrap(), EpuckParams::default()).unwrap();
+        let path: Vec<(f64, f64)> = (0..3_000)
+            .map(|k| {
+                let t = k as f64 * 0.01;
+                (
+                    0.9 + 0.7 * (3.0 * t).sin() * t.cos(),
+                    0.9 + 0.7 * (2.0 * t).cos() * t.sin(),
+                )
+            })
+            .collect();
+        crate::arena_svg(&sim, &sim.initial_state(), &path)
+    }
+
+    /// A PNG's pixels (straight RGBA) and size.
+    fn decode(png: &[u8]) -> (u32, u32, Vec<u8>) {
+        let mut r = png::Decoder::new(std::io::Cursor::new(png)).read_info().unwrap();
+        let mut buf = vec![0; r.output_buffer_size()];
+        let info = r.next_frame(&mut buf).unwrap();
+        assert_eq!(
+            (info.color_type, info.bit_depth),
+            (png::ColorType::Rgba, png::BitDepth::Eight)
+        );
+        (info.width, info.height, buf)
+    }
+
+    #[test]
+    fn a_picture_of_one_strip_is_tiny_skias_bytes() {
+        // Translucent and transparent pixels (no background) at two scales, and an opaque
+        // drawing small enough for one strip: the bytes of tiny-skia's own encoder.
+        let translucent = "<svg xmlns='http://www.w3.org/2000/svg' width='60' height='40'>\
+            <circle cx='20' cy='20' r='15' fill='#c03' fill-opacity='0.4'/>\
+            <rect x='30' y='5' width='25' height='30' fill='#28f' opacity='0.7'/></svg>";
+        let alphas: std::collections::BTreeSet<u8> = render(translucent)
+            .unwrap()
+            .pixels()
+            .iter()
+            .map(|p| p.alpha())
+            .collect();
+        assert!(
+            alphas.contains(&0) && alphas.iter().any(|&a| a > 0 && a < 255),
+            "{alphas:?}"
+        );
+        let opaque = a_drawing_with_a_long_path();
+        for (svg, scale) in [(translucent, 1.0), (translucent, 2.0), (opaque.as_str(), 0.25)] {
+            let pixmap = render_scaled(svg, scale).unwrap();
+            assert!(pixmap.height() <= STRIP_ROWS);
+            assert_eq!(
+                png_scaled(svg, scale).unwrap(),
+                pixmap.encode_png().unwrap(),
+                "scale {scale}"
+            );
+        }
+    }
+
+    #[test]
+    fn a_picture_drawn_in_strips_is_the_whole_picture_to_within_rounding() {
+        // Many strips: the pixels of the whole picture, but for the last-bit rounding of shapes
+        // moved up by a strip's first row (see `png_scaled`): few bytes, never by much.
+        let svg = a_drawing_with_a_long_path();
+        let mut whole = render_scaled(&svg, 2.0).unwrap();
+        assert!(whole.height() > 4 * STRIP_ROWS, "{} rows", whole.height());
+        assert!(whole.pixels().iter().all(|p| p.alpha() == 255));
+        let (w, h, strips) = decode(&png_scaled(&svg, 2.0).unwrap());
+        assert_eq!((w, h), (whole.width(), whole.height()));
+        demultiply(&mut whole);
+        let differ: Vec<u8> = whole
+            .data()
+            .iter()
+            .zip(&strips)
+            .filter(|(a, b)| a != b)
+            .map(|(a, b)| a.abs_diff(*b))
+            .collect();
+        let share = differ.len() as f64 / strips.len() as f64;
+        assert!(share < 1e-3, "{} of {} bytes differ", differ.len(), strips.len());
+        assert!(differ.iter().all(|&d| d <= 64), "by up to {:?}", differ.iter().max());
+    }
 
     #[test]
     fn a_scene_is_an_opaque_picture_with_the_robot_on_it() {

@@ -34,7 +34,7 @@ pub use arena::{Arena, ArenaSpec, Track, PRESETS};
 pub use error::SimError;
 pub use geometry::{wrap_angle, Circle, Segment, Vec2};
 pub use params::{EpuckParams, IrMount, IrParams, MotorModel, MotorParams};
-pub use sim::{arc, Readings, RobotState, Simulator, Wheel, LEFT, RIGHT};
+pub use sim::{arc, Heading, Readings, RobotState, Simulator, Wheel, LEFT, RIGHT};
 
 /// The project's one random generator: xoshiro256++ from `rand_xoshiro`, pinned by version so
 /// that seeded runs stay bit-identical. The simulator is the lowest layer, so the type is

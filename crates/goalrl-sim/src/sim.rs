@@ -174,6 +174,17 @@ impl Heading {
         Heading { theta, sin, cos }
     }
 
+    /// The heading `theta`, its vector computed once (`theta.sin_cos()`), for placing the robot
+    /// at it many times ([`RobotState::place`]) without computing it again.
+    pub fn at(theta: f64) -> Self {
+        Heading::new(theta, theta.sin_cos())
+    }
+
+    /// The angle, rad.
+    pub fn theta(&self) -> f64 {
+        self.theta
+    }
+
     /// `(sin θ, cos θ)`: the carried vector when it belongs to `theta`, else computed.
     #[inline]
     fn of(carried: Option<Heading>, theta: f64) -> (f64, f64) {
@@ -214,6 +225,18 @@ impl RobotState {
     /// The robot's centre `(x, y)`.
     pub fn position(&self) -> Vec2 {
         Vec2::new(self.x, self.y)
+    }
+
+    /// Puts the robot at `(x, y)` facing `heading`, keeping its vector: the same state as setting
+    /// `x`, `y` and `theta` by hand, but [`Simulator::sense`] and [`Simulator::step`] then read
+    /// the vector instead of computing `sin_cos` again (a map that places the robot at the same
+    /// few headings millions of times, `goalrl::goals::opportunity`, spent a tenth of its time
+    /// there).
+    pub fn place(&mut self, x: f64, y: f64, heading: Heading) {
+        self.x = x;
+        self.y = y;
+        self.theta = heading.theta;
+        self.heading = Some(heading);
     }
 }
 
@@ -945,6 +968,31 @@ mod tests {
         assert_eq!(placed, fresh, "θ set by hand: the carried heading is not used");
         let back: RobotState = serde_json::from_str(&serde_json::to_string(&a).unwrap()).unwrap();
         assert_eq!(back, a, "the carried heading survives JSON");
+    }
+
+    #[test]
+    fn a_placed_robot_senses_and_steps_as_one_set_by_hand() {
+        // `place` keeps the heading's vector computed once; the state then reads and steps bit
+        // for bit as one whose θ was set by hand (which computes sin_cos itself), near walls
+        // and obstacles, at headings all round the circle.
+        let sim = Simulator::new(Arena::preset("obstacles").unwrap(), EpuckParams::default()).unwrap();
+        let (lo, hi) = sim.arena().bounds;
+        let mut rng = SimRng::seed_from_u64(5);
+        for k in 0..2_000 {
+            let theta = -PI + 2.0 * PI * (k as f64 + 0.5) / 2_000.0;
+            let h = Heading::at(theta);
+            assert_eq!(h.theta().to_bits(), theta.to_bits());
+            let (x, y) = (rng.random_range(lo.x..hi.x), rng.random_range(lo.y..hi.y));
+            let (mut placed, mut by_hand) = (sim.initial_state(), sim.initial_state());
+            placed.place(x, y, h);
+            (by_hand.x, by_hand.y, by_hand.theta) = (x, y, theta);
+            sim.sense(&mut placed, &mut rng.clone());
+            sim.sense(&mut by_hand, &mut rng.clone());
+            assert_eq!(placed.readings, by_hand.readings, "at ({x}, {y}, {theta})");
+            sim.step(&mut placed, 2.0, -1.0, &mut rng.clone());
+            sim.step(&mut by_hand, 2.0, -1.0, &mut rng.clone());
+            assert_eq!(placed, by_hand, "a step from ({x}, {y}, {theta})");
+        }
     }
 
     #[test]

@@ -35,7 +35,7 @@ use goalrl_sim::memo::Memo;
 use goalrl_sim::Simulator;
 
 use crate::error::{Error, Result};
-use crate::goals::opportunity::pattern_map;
+use crate::goals::opportunity::pattern_found;
 use crate::goals::sart::{Sart, SartParams};
 use crate::learn::env::{ActionSet, Environment, EpuckEnv};
 use crate::learn::goal::{Catalog, Goal, GoalKind, SpaceRef};
@@ -295,8 +295,7 @@ fn screen(sc: &Screen, kind: GoalKind, values: &[f64], free: &[bool], cluster: u
             if !any_sensor {
                 return None;
             }
-            let map = pattern_map(sim, space, values, samples);
-            (map.coverage == 0.0).then(|| {
+            (!pattern_found(sim, space, values, samples)).then(|| {
                 format!(
                     "the sensor pattern ({}) cannot be read anywhere in arena `{}`",
                     sensor_words(space, values).unwrap_or_else(|| "no obstacle".into()),

@@ -18,5 +18,5 @@ pub mod rulegen;
 pub mod sart;
 
 pub use generate::{generate, Experience, GenerateParams};
-pub use opportunity::{geometric_map, pattern_map, GeometricMap, Grid, WheelReach};
+pub use opportunity::{geometric_map, pattern_found, pattern_map, GeometricMap, Grid, WheelReach};
 pub use sart::{Sart, SartParams};

@@ -32,8 +32,9 @@
 //! [`pattern_map`] keeps the narrower question goal screening asks (`crate::goals::generate`):
 //! where the goal's exact sensor pattern is read at all, at any orientation.
 
-use goalrl_sim::{Simulator, Vec2};
+use goalrl_sim::{Heading, Simulator, Vec2};
 use serde::{Deserialize, Serialize};
+use std::ops::ControlFlow;
 
 use crate::learn::env::ActionSet;
 use crate::learn::reward::{Primitive, RewardOn};
@@ -396,7 +397,38 @@ impl Memo {
 /// sensor pattern (each sensor on when its value is ≥ 0.5) is read exactly, at `samples`
 /// orientations over the whole circle; θ, wheels and every other attribute are not asked about.
 pub fn pattern_map(sim: &Simulator, space: &StateSpace, goal: &[f64], samples: u32) -> GeometricMap {
-    let checks: Vec<(Observable, f64)> = space
+    let checks = pattern(space, goal);
+    let n = samples.max(1);
+    let possible = vec![true; n as usize];
+    let value = sample_poses(sim, n, &possible, true, |state, _| reads(&checks, state));
+    finish(sim, space, value, n, &possible)
+}
+
+/// Whether the goal's sensor pattern is read anywhere: exactly `pattern_map(..).coverage > 0`,
+/// but it stops at the first pose that reads it, the poses visited in the map's order (so with
+/// noise on, each reads what it reads in the map). Screening asks only this; a readable pattern
+/// is usually found in the first cells (a whole map of the 5 m arena places the robot
+/// 6,889 × 9 × `samples` times).
+pub fn pattern_found(sim: &Simulator, space: &StateSpace, goal: &[f64], samples: u32) -> bool {
+    let checks = pattern(space, goal);
+    let n = samples.max(1);
+    let possible = vec![true; n as usize];
+    let mut found = false;
+    visit_poses(sim, n, &possible, true, |_, state, _| {
+        found = reads(&checks, state);
+        if found {
+            ControlFlow::Break(())
+        } else {
+            ControlFlow::Continue(())
+        }
+    });
+    found
+}
+
+/// The sensors a goal's pattern asks about and the reading it wants of each (on when the goal's
+/// value is ≥ 0.5).
+fn pattern(space: &StateSpace, goal: &[f64]) -> Vec<(Observable, f64)> {
+    space
         .attributes
         .iter()
         .zip(goal)
@@ -404,13 +436,12 @@ pub fn pattern_map(sim: &Simulator, space: &StateSpace, goal: &[f64], samples: u
             Source::Sensor(o) => Some((o, (g >= 0.5) as u8 as f64)),
             _ => None,
         })
-        .collect();
-    let n = samples.max(1);
-    let possible = vec![true; n as usize];
-    let value = sample_poses(sim, n, &possible, true, |state, _| {
-        checks.iter().all(|(o, want)| o.read(state) == *want)
-    });
-    finish(sim, space, value, n, &possible)
+        .collect()
+}
+
+/// Whether `state`'s sensors read `checks` exactly.
+fn reads(checks: &[(Observable, f64)], state: &goalrl_sim::RobotState) -> bool {
+    checks.iter().all(|(o, want)| o.read(state) == *want)
 }
 
 /// Where attribute `a`'s value comes from in a placement's state.
@@ -456,34 +487,59 @@ fn sample_poses(
     mut matches: impl FnMut(&goalrl_sim::RobotState, u32) -> bool,
 ) -> Vec<f64> {
     let grid = Grid::of(sim.arena());
+    let mut hits = vec![0u32; grid.len()];
+    visit_poses(sim, n, possible, sensing, |c, state, k| {
+        hits[c as usize] += matches(state, k) as u32;
+        ControlFlow::Continue(())
+    });
+    hits.iter().map(|&h| h as f64 / (n * SUB * SUB) as f64).collect()
+}
+
+/// Positions on a `SUB × SUB` lattice inside each cell, `n` orientations at each: a pattern such
+/// as "wall on the right only" holds in a band narrower than a cell.
+const SUB: u32 = 3;
+
+/// Places the robot at every pose of every cell of the arena's grid in turn (cell by cell; in a
+/// cell, the `SUB × SUB` positions where the body fits, at each the headings `k` with
+/// `possible[k]`), reads its sensors there when `sensing` (noise drawn from one generator seeded
+/// 0, in this order), and calls `visit(cell, state, k)` until it breaks.
+///
+/// The `n` headings' vectors are computed once ([`Heading::at`], placed with
+/// [`goalrl_sim::RobotState::place`]) instead of once per pose: the same readings, bit for bit,
+/// without a `sin_cos` per placement (a tenth of a map's time).
+fn visit_poses(
+    sim: &Simulator,
+    n: u32,
+    possible: &[bool],
+    sensing: bool,
+    mut visit: impl FnMut(u32, &goalrl_sim::RobotState, u32) -> ControlFlow<()>,
+) {
+    let grid = Grid::of(sim.arena());
     let mut state = sim.initial_state();
     let mut rng = crate::rng::rng(0);
-    // Positions on a SUB × SUB lattice inside each cell, `n` orientations at each: a pattern
-    // such as "wall on the right only" holds in a band narrower than a cell.
-    const SUB: u32 = 3;
-    (0..grid.len() as u32)
-        .map(|c| {
-            let (cx, cy) = grid.centre(c);
-            let mut hits = 0u32;
-            for (i, j) in (0..SUB).flat_map(|i| (0..SUB).map(move |j| (i, j))) {
-                let x = cx + grid.cell * ((i as f64 + 0.5) / SUB as f64 - 0.5);
-                let y = cy + grid.cell * ((j as f64 + 0.5) / SUB as f64 - 0.5);
-                if sim.overlaps(Vec2::new(x, y)) {
-                    continue;
+    let headings: Vec<(u32, Heading)> = (0..n)
+        .filter(|&k| possible[k as usize])
+        .map(|k| (k, Heading::at(heading(k, n))))
+        .collect();
+    for c in 0..grid.len() as u32 {
+        let (cx, cy) = grid.centre(c);
+        for (i, j) in (0..SUB).flat_map(|i| (0..SUB).map(move |j| (i, j))) {
+            let x = cx + grid.cell * ((i as f64 + 0.5) / SUB as f64 - 0.5);
+            let y = cy + grid.cell * ((j as f64 + 0.5) / SUB as f64 - 0.5);
+            if sim.overlaps(Vec2::new(x, y)) {
+                continue;
+            }
+            for &(k, h) in &headings {
+                state.place(x, y, h);
+                if sensing {
+                    sim.sense(&mut state, &mut rng);
                 }
-                for k in (0..n).filter(|&k| possible[k as usize]) {
-                    state.x = x;
-                    state.y = y;
-                    state.theta = heading(k, n);
-                    if sensing {
-                        sim.sense(&mut state, &mut rng);
-                    }
-                    hits += matches(&state, k) as u32;
+                if visit(c, &state, k).is_break() {
+                    return;
                 }
             }
-            hits as f64 / (n * SUB * SUB) as f64
-        })
-        .collect()
+        }
+    }
 }
 
 /// The map of per-cell `value`s, with its coverage and the paper's state probability.
@@ -719,6 +775,31 @@ mod tests {
         let p = maintain(&back, RewardOn::LearningState, &space);
         let map = geometric_map(&sim, &space, &p, &WheelReach::Between(0.0, PI), 72);
         assert_eq!((map.possible_headings, map.coverage), (0, 0.0));
+    }
+
+    #[test]
+    fn a_pattern_is_found_exactly_where_its_map_has_coverage() {
+        // Every one of the 64 patterns of Section 4's six sensors in a 1 m box: screening's
+        // early stop says "readable" exactly when the whole map covers something. Some patterns
+        // (a wall on the left and on the right at once) are readable nowhere in the box.
+        let sim = box_1m();
+        let space = StateSpace::section4();
+        let (mut found, mut missing) = (0, 0);
+        for bits in 0..64u32 {
+            let mut goal = vec![0.0; space.len()];
+            for (j, g) in goal[3..].iter_mut().enumerate() {
+                *g = (bits >> j & 1) as f64;
+            }
+            let map = pattern_map(&sim, &space, &goal, 8);
+            let f = pattern_found(&sim, &space, &goal, 8);
+            assert_eq!(f, map.coverage > 0.0, "pattern {bits:06b}: coverage {}", map.coverage);
+            if f {
+                found += 1;
+            } else {
+                missing += 1;
+            }
+        }
+        assert!(found > 1 && missing > 1, "{found} found, {missing} missing");
     }
 
     #[test]

@@ -118,7 +118,10 @@ pub fn run_into(
     };
     progress.finish();
     let details = |stats: &RunStats| run_details(exps, opts, stats, t0.elapsed().as_secs_f64());
-    write_outputs(&dir, exps, &opts.budget, &output, t0, details)?;
+    // The figures and replays are drawn on as many threads as the trials ran on (`--threads`),
+    // not on rayon's global pool of one thread per core.
+    let pool = goalrl_repro::pipeline::pool(opts.threads)?;
+    pool.install(|| write_outputs(&dir, exps, &opts.budget, &output, t0, details))?;
     Ok(Finished {
         output,
         wall_seconds: t0.elapsed().as_secs_f64(),

@@ -2,8 +2,10 @@
 //! Python package's `render()` (an arena and the robot, drawn by [`crate::arena_svg`], as an
 //! `H × W × 3` array).
 //!
-//! Both go through one [`render_scaled`]: the SVG text is the single source of every picture, so
-//! a rendered frame is the same drawing as `goalrl arena draw` writes.
+//! Both go through one `Drawing` (the SVG parsed, its picture's size at a scale) and its `rows`:
+//! the SVG text is the single source of every picture, so a rendered frame is the same drawing
+//! as `goalrl arena draw` writes. Frames are drawn whole; PNGs in strips of rows, encoded as they
+//! are drawn, so that a PNG's memory does not grow with its height ([`png_scaled`]).
 //!
 //! Scale. An SVG's size is in CSS pixels (a figure 680 to 1,300 wide). PNGs for reports and
 //! print are rasterised at [`PRINT_SCALE`] = 2 device pixels per SVG pixel (1,360 to 2,600 px

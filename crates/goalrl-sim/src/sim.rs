@@ -493,7 +493,7 @@ impl Simulator {
             steps: 0,
             heading: None,
         };
-        s.heading = Some(Heading::new(s.theta, s.theta.sin_cos()));
+        s.heading = Some(Heading::at(s.theta));
         self.sense_noiseless(&mut s);
         s
     }
@@ -649,7 +649,12 @@ impl Simulator {
     }
 
     fn sense_noiseless(&self, state: &mut RobotState) {
-        self.read_sensors(state, state.theta.sin_cos(), None::<&mut crate::SimRng>);
+        // As `sense` reads the heading: the carried vector when it is this θ's.
+        self.read_sensors(
+            state,
+            Heading::of(state.heading, state.theta),
+            None::<&mut crate::SimRng>,
+        );
     }
 
     /// Reads all sensors at the current pose (noise drawn from `rng` when enabled).

@@ -498,6 +498,8 @@ impl<P: Copy + Default> Model<P> {
         let mut buf = [0u32; CHUNK];
         let mut done = 0;
         self.check_sampling::<NA>(n);
+        // Neither the model nor the table's length changes while planning: checked once.
+        assert!(self.entries.len() <= table.len(), "a table shorter than the model");
         // A local copy of the generator's state stays in registers; through `&mut` it would be
         // stored to memory after every draw.
         let mut local = rng.clone();
@@ -509,10 +511,9 @@ impl<P: Copy + Default> Model<P> {
                 prefetch(table.as_ptr().wrapping_add(k));
                 *b = k as u32;
             }
-            assert!(self.entries.len() <= table.len(), "a table shorter than the model");
             // SAFETY: every sample is an entry of the model (`sample`: an observed state's first
             // entry plus an action taken in it, below the action count that `record` asserts),
-            // and the table is at least as long as the entries (asserted above).
+            // and the table is at least as long as the entries (asserted before the loop).
             unsafe { replay_unchecked(table, &self.entries, &buf[..m], alpha, &target) };
             done += m;
         }

@@ -1,14 +1,14 @@
 #!/usr/bin/env bash
 # All the tests: the Rust workspace's (cargo test --release over the default members: the
-# simulator, the library, the drawings, the command line), then the Python package's: build its
-# wheel with maturin on the same release build, install it into a virtual environment under
-# target/, and run pytest; then the replays in headless Chromium (.ci/browser-test: skipped, and
-# said so, without one); then the sweeps' Ray backend against a real Ray cluster started on
-# loopback for the purpose and stopped whatever happens (.ci/with-ray-cluster). Needs a Rust
-# toolchain and Python 3.9 or newer (python3, or $PYTHON); the Python packages (Ray among them)
-# come from PyPI into target/venv, at the versions pinned in crates/goalrl-py/constraints.txt
-# (how to refresh it: its first lines). GOALRL_SKIP_RAY=1 leaves the Ray part out. Between the
-# wheel and pytest, mypy's stubtest checks the native module's stub against the module.
+# simulator, the library, the drawings, the command line) and, beside them, the Python package's:
+# its wheel built with maturin on the same release build and installed into a virtual environment
+# under target/, mypy's stubtest of the native module's stub, pytest, and the replays in headless
+# Chromium (.ci/browser-test: skipped, and said so, without one); then the sweeps' Ray backend
+# against a real Ray cluster started on loopback for the purpose and stopped whatever happens
+# (.ci/with-ray-cluster). Needs a Rust toolchain and Python 3.9 or newer (python3, or $PYTHON);
+# the Python packages (Ray among them) come from PyPI into target/venv, at the versions pinned in
+# crates/goalrl-py/constraints.txt (how to refresh it: its first lines). GOALRL_SKIP_RAY=1 leaves
+# the Ray part out.
 #
 # One build serves everything: the workspace-hack crate (crates/goalrl-hack) gives the main
 # command, the tests and the wheel one feature set, so after `cargo run --release -p goalrl-cli`
@@ -40,7 +40,6 @@ PYO3_ENVIRONMENT_SIGNATURE=$("$PYO3_PYTHON" -c 'import sys; print(f"{sys.impleme
 export PYO3_PYTHON PYO3_ENVIRONMENT_SIGNATURE
 status=0
 cargo build --release --workspace --exclude goalrl-bench --lib --bins --tests --examples || status=$?
-[ "$status" = 0 ] && { cargo test --release || status=$?; }
 if ! wait "$pip_pid"; then
   cat target/pip-install.log >&2
   echo "test.sh: installing the Python packages failed (log above)" >&2
@@ -54,16 +53,32 @@ mkdir -p target/shared-build
 "$venv/bin/maturin" build --release -i "$venv/bin/python" --manifest-path crates/goalrl-py/Cargo.toml \
   --out target/wheels 2>&1 | tee target/shared-build/maturin.log
 "$venv/bin/python" -m pip install --quiet --disable-pip-version-check --force-reinstall --no-deps target/wheels/goalrl-*.whl
-# The native module's hand-written stub (_goalrl.pyi) against the module itself: a Rust signature
-# changed without the stub fails here (mypy's stubtest; run outside the source tree so that it
-# imports the installed wheel).
-(cd target && "$PWD/venv/bin/python" -m mypy.stubtest goalrl._goalrl)
-# The experiment test compares goalrl.run with this binary's results.json (built by cargo test).
+
+# The Python checks below run beside the Rust tests: those leave a core idle for a third of
+# their time (long tests alone at the end of a binary), and the checks are single-threaded. Their
+# output is kept in target/python-tests.log and printed after the Rust tests' (a failure of
+# either fails this script).
+python_checks() {
+  # The native module's hand-written stub (_goalrl.pyi) against the module itself: a Rust
+  # signature changed without the stub fails here (mypy's stubtest; run outside the source tree
+  # so that it imports the installed wheel).
+  (cd target && "$PWD/venv/bin/python" -m mypy.stubtest goalrl._goalrl)
+  "$venv/bin/python" -m pytest -q -m "not ray" crates/goalrl-py/tests
+  # The replays (goalrl replay's page and animated SVG, and a report's replays) in a real headless
+  # Chromium, Debian's, when one is installed; says so plainly when not (.ci/run installs it).
+  .ci/browser-test
+}
+# The experiment tests compare goalrl.run with this build's binary's results.json.
 export GOALRL_CLI="$PWD/target/release/goalrl"
-"$venv/bin/python" -m pytest -q -m "not ray" crates/goalrl-py/tests
-# The replays (goalrl replay's page and animated SVG, and a report's replays) in a real headless
-# Chromium, Debian's, when one is installed; says so plainly when not (.ci/run installs it).
-.ci/browser-test
+(set -e; python_checks) > target/python-tests.log 2>&1 &
+python_pid=$!
+cargo test --release || status=$?
+python_status=0
+wait "$python_pid" || python_status=$?
+echo "--- Python: stubtest, pytest, browser test (target/python-tests.log)"
+cat target/python-tests.log
+[ "$status" = 0 ] || exit "$status"
+[ "$python_status" = 0 ] || { echo "test.sh: the Python checks failed (above)" >&2; exit "$python_status"; }
 
 if [ "${GOALRL_SKIP_RAY:-0}" != 1 ]; then
   # A local head node with 2 CPUs on 127.0.0.1; the tests run sweeps on it through Python and the

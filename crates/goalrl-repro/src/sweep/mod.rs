@@ -1000,6 +1000,14 @@ reward_params.rho = [0.1, 0.2]
             big.join(",")
         ));
         assert!(e.contains("more than 20000 points"), "{e}");
+        let e = err("id = \"s\"\nbase = \"table1-maintenance\"\n[grid]\nsteps = [100, 0]\n");
+        assert!(e.contains("point 2: steps = 0"), "{e}");
+    }
+
+    // A test of its own (8,333 points compiled before the refusal, ~5 s) so that the test
+    // threads run it beside the others.
+    #[test]
+    fn a_sweep_over_the_row_limit_is_refused_at_the_point_that_crosses_it() {
         // 10,000 points of table1's 12 rows: refused as the rows reach 100,000 (point 8,333).
         let big: Vec<String> = (0..10_000).map(|i| i.to_string()).collect();
         let e = err(&format!(
@@ -1010,7 +1018,5 @@ reward_params.rho = [0.1, 0.2]
             e.contains("more than 100000 rows in all") && e.contains("point 8333"),
             "{e}"
         );
-        let e = err("id = \"s\"\nbase = \"table1-maintenance\"\n[grid]\nsteps = [100, 0]\n");
-        assert!(e.contains("point 2: steps = 0"), "{e}");
     }
 }

@@ -54,10 +54,11 @@ mkdir -p target/shared-build
   --out target/wheels 2>&1 | tee target/shared-build/maturin.log
 "$venv/bin/python" -m pip install --quiet --disable-pip-version-check --force-reinstall --no-deps target/wheels/goalrl-*.whl
 
-# The Python checks below run beside the Rust tests: those leave a core idle for a third of
-# their time (long tests alone at the end of a binary), and the checks are single-threaded. Their
-# output is kept in target/python-tests.log and printed after the Rust tests' (a failure of
-# either fails this script).
+# The Python checks below run beside the Rust tests, which leave a core idle for much of their
+# time (long tests alone at the end of a binary); at `nice 10`, so that they take the idle core
+# and not the time of the Rust tests that bound a command's run time (hardening.rs, fuzz.rs).
+# Their output is kept in target/python-tests.log and printed after the Rust tests' (a failure
+# of either fails this script).
 python_checks() {
   # The native module's hand-written stub (_goalrl.pyi) against the module itself: a Rust
   # signature changed without the stub fails here (mypy's stubtest; run outside the source tree
@@ -70,7 +71,7 @@ python_checks() {
 }
 # The experiment tests compare goalrl.run with this build's binary's results.json.
 export GOALRL_CLI="$PWD/target/release/goalrl"
-(set -e; python_checks) > target/python-tests.log 2>&1 &
+(set -e; renice -n 10 -p "$BASHPID" >/dev/null 2>&1 || true; python_checks) > target/python-tests.log 2>&1 &
 python_pid=$!
 cargo test --release || status=$?
 python_status=0

@@ -24,7 +24,9 @@ venv=target/venv
 constraints=crates/goalrl-py/constraints.txt
 packages=(maturin gymnasium numpy pytest pandas mypy playwright)
 if [ "${GOALRL_SKIP_RAY:-0}" != 1 ]; then packages+=(ray); fi
-pip_install() { "$venv/bin/python" -m pip install --quiet --disable-pip-version-check "$@"; }
+# --no-compile: no .pyc files written ahead for the packages' 6,800 modules (pip took 13 s of CPU
+# instead of 29 s, taken from the cargo build beside it); Python compiles what it imports.
+pip_install() { "$venv/bin/python" -m pip install --quiet --disable-pip-version-check --no-compile "$@"; }
 if [ ! -x "$venv/bin/python" ]; then "$python" -m venv "$venv"; fi
 # The Python packages download and install while cargo compiles and runs the Rust tests.
 pip_install -c "$constraints" "${packages[@]}" > target/pip-install.log 2>&1 &

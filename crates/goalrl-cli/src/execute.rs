@@ -118,8 +118,12 @@ fn on_interrupt(out: &Path) {
 
 fn summary(r: &goalrl_repro::results::Results, out: &Path, total: u64, resumed: u64, threads: usize, wall: f64) {
     eprintln!(
-        "{} trials ({} from the journal) on {} threads in {:.1} s",
-        total, resumed, threads, wall
+        "{} trials ({} from the journal) on {} thread{} in {:.1} s",
+        total,
+        resumed,
+        threads,
+        if threads == 1 { "" } else { "s" },
+        wall
     );
     let width = r.experiments.iter().map(|e| e.id.len()).max().unwrap_or(0).max(24);
     // A sweep may have thousands of points: the first ten, then a count (all are in the report).

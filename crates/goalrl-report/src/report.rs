@@ -717,11 +717,12 @@ fn run_rows(r: &Results, run: Option<&RunDetails>) -> Vec<(String, String)> {
             (
                 "wall time".to_string(),
                 format!(
-                    "{:.1} s for {} trials ({} from the journal) on {} threads",
+                    "{:.1} s for {} trials ({} from the journal) on {} thread{}",
                     d.wall_seconds,
                     goalrl_draw::thousands(d.trials),
                     goalrl_draw::thousands(d.resumed),
-                    d.threads
+                    d.threads,
+                    if d.threads == 1 { "" } else { "s" }
                 ),
             ),
             ("machine".to_string(), d.machine.clone()),

@@ -167,6 +167,11 @@ fn the_quick_reproduction_matches_the_golden_files_and_does_not_depend_on_thread
         err.contains("table1-maintenance") && err.contains("report.html"),
         "{err}"
     );
+    // The run's details say how many threads, in the singular for one.
+    for (d, says) in [(&a, ") on 1 thread\n"), (&b, ") on 2 threads\n")] {
+        let report = std::fs::read_to_string(d.join("report.md")).unwrap();
+        assert!(report.contains(says), "report.md does not say `{says}`");
+    }
     for f in deterministic_files(&a) {
         let (x, y) = (stable(&a, &f), stable(&b, &f));
         assert!(x == y, "{} differs between --threads 1 and --threads 2", f.display());

@@ -157,7 +157,7 @@ const STRIP_MARGIN: u32 = 8;
 /// segments), each by at most 57 of 255, at anti-aliased edges (docs/PERFORMANCE.md).
 pub fn png_scaled(svg: &str, scale: f32) -> Result<Vec<u8>, Error> {
     let d = Drawing::parse(svg, scale)?;
-    let row_bytes = d.width as usize * 4;
+    let width = d.width as usize;
     let mut out = Vec::new();
     let mut png = PngRows::new(&mut out, d.width, d.height)?;
     let mut top = 0;
@@ -166,32 +166,18 @@ pub fn png_scaled(svg: &str, scale: f32) -> Result<Vec<u8>, Error> {
         let above = STRIP_MARGIN.min(top);
         let below = STRIP_MARGIN.min(d.height - top - rows);
         // (A picture of one strip: `above` and `below` are 0, the whole picture's transform.)
-        let mut strip = d.rows(top - above, above + rows + below)?;
-        demultiply(&mut strip);
-        let first = above as usize * row_bytes;
-        png.write(&strip.data()[first..first + rows as usize * row_bytes])?;
+        let strip = d.rows(top - above, above + rows + below)?;
+        let first = above as usize * width;
+        png.write(&strip.pixels()[first..first + rows as usize * width])?;
         top += rows;
     }
     png.finish()?;
     Ok(out)
 }
 
-/// Premultiplied pixels to straight ones, in place, by tiny-skia's own formula
-/// (`PremultipliedColorU8::demultiply`, which its `encode_png` applies to a copy of the whole
-/// pixmap); opaque pixels (every drawing has an opaque background) are left as they are.
-fn demultiply(pixmap: &mut tiny_skia::Pixmap) {
-    for px in pixmap.data_mut().chunks_exact_mut(4) {
-        let alpha = px[3];
-        if alpha != 255 {
-            let a = alpha as f64 / 255.0;
-            for c in &mut px[..3] {
-                *c = (*c as f64 / a + 0.5) as u8;
-            }
-        }
-    }
-}
-
-/// A PNG written row by row: straight RGBA, 8 bits a channel, each row with the `Sub` filter and
+/// A PNG written row by row from tiny-skia's premultiplied pixels: each made straight by
+/// tiny-skia's own `PremultipliedColorU8::demultiply` (what its `encode_png` applies to a copy of
+/// the whole pixmap), RGBA, 8 bits a channel, each row with the `Sub` filter and
 /// compressed by fdeflate into one `IDAT` chunk, which is what the png crate's
 /// `Writer::write_image_data` writes with its default options (tiny-skia's `encode_png`), and the
 /// same bytes (tested), without holding the image.
@@ -202,7 +188,10 @@ fn demultiply(pixmap: &mut tiny_skia::Pixmap) {
 struct PngRows<'a> {
     writer: png::Writer<&'a mut Vec<u8>>,
     zlib: fdeflate::Compressor<std::io::Cursor<Vec<u8>>>,
-    row_bytes: usize,
+    width: usize,
+    /// One row of straight RGBA bytes.
+    straight: Vec<u8>,
+    /// The filter type byte, then the row filtered.
     filtered: Vec<u8>,
 }
 
@@ -218,14 +207,20 @@ impl<'a> PngRows<'a> {
         Ok(PngRows {
             writer,
             zlib,
-            row_bytes,
+            width: width as usize,
+            straight: vec![0; row_bytes],
             filtered: vec![0; row_bytes + 1],
         })
     }
 
-    /// Appends whole rows of straight RGBA pixels.
-    fn write(&mut self, rows: &[u8]) -> Result<(), Error> {
-        for row in rows.chunks_exact(self.row_bytes) {
+    /// Appends whole rows of pixels.
+    fn write(&mut self, rows: &[tiny_skia::PremultipliedColorU8]) -> Result<(), Error> {
+        for pixels in rows.chunks_exact(self.width) {
+            for (px, p) in self.straight.chunks_exact_mut(4).zip(pixels) {
+                let c = p.demultiply();
+                px.copy_from_slice(&[c.red(), c.green(), c.blue(), c.alpha()]);
+            }
+            let row = &self.straight;
             // The filter type byte (1: Sub), then each byte less the one a pixel before it.
             self.filtered[0] = 1;
             self.filtered[1..5].copy_from_slice(&row[..4]);
@@ -334,12 +329,12 @@ mod tests {
         // Many strips: the pixels of the whole picture, but for the last-bit rounding of shapes
         // moved up by a strip's first row (see `png_scaled`): few bytes, never by much.
         let svg = a_drawing_with_a_long_path();
-        let mut whole = render_scaled(&svg, 2.0).unwrap();
+        let whole = render_scaled(&svg, 2.0).unwrap();
         assert!(whole.height() > 4 * STRIP_ROWS, "{} rows", whole.height());
+        // Opaque: its premultiplied bytes are the straight ones the PNG holds.
         assert!(whole.pixels().iter().all(|p| p.alpha() == 255));
         let (w, h, strips) = decode(&png_scaled(&svg, 2.0).unwrap());
         assert_eq!((w, h), (whole.width(), whole.height()));
-        demultiply(&mut whole);
         let differ: Vec<u8> = whole
             .data()
             .iter()

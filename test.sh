@@ -28,7 +28,7 @@ if [ "${GOALRL_SKIP_RAY:-0}" != 1 ]; then packages+=(ray); fi
 # instead of 29 s, taken from the cargo build beside it); Python compiles what it imports.
 pip_install() { "$venv/bin/python" -m pip install --quiet --disable-pip-version-check --no-compile "$@"; }
 if [ ! -x "$venv/bin/python" ]; then "$python" -m venv "$venv"; fi
-# The Python packages download and install while cargo compiles and runs the Rust tests.
+# The Python packages download and install while cargo compiles.
 pip_install -c "$constraints" "${packages[@]}" > target/pip-install.log 2>&1 &
 pip_pid=$!
 
@@ -54,7 +54,7 @@ rm -rf target/wheels
 mkdir -p target/shared-build
 "$venv/bin/maturin" build --release -i "$venv/bin/python" --manifest-path crates/goalrl-py/Cargo.toml \
   --out target/wheels 2>&1 | tee target/shared-build/maturin.log
-"$venv/bin/python" -m pip install --quiet --disable-pip-version-check --force-reinstall --no-deps target/wheels/goalrl-*.whl
+pip_install --force-reinstall --no-deps target/wheels/goalrl-*.whl
 
 # The Python checks below run beside the Rust tests, which leave a core idle for much of their
 # time (long tests alone at the end of a binary); at `nice 10`, so that they take the idle core
@@ -73,7 +73,7 @@ python_checks() {
 }
 # The experiment tests compare goalrl.run with this build's binary's results.json.
 export GOALRL_CLI="$PWD/target/release/goalrl"
-(set -e; renice -n 10 -p "$BASHPID" >/dev/null 2>&1 || true; python_checks) > target/python-tests.log 2>&1 &
+(renice -n 10 -p "$BASHPID" >/dev/null 2>&1 || true; python_checks) > target/python-tests.log 2>&1 &
 python_pid=$!
 cargo test --release || status=$?
 python_status=0

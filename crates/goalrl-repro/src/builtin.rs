@@ -35,13 +35,4 @@ pub fn experiment(id: &str) -> Option<(&'static str, String)> {
         .map(|(n, t)| (*t, format!("built-in experiment {n}")))
 }
 
-#[cfg(test)]
-mod tests {
-    #[test]
-    fn every_built_in_experiment_has_its_id() {
-        for (id, _) in super::EXPERIMENTS {
-            let e = crate::experiment::Experiment::load(id).unwrap();
-            assert_eq!(e.spec.id, id);
-        }
-    }
-}
+// The tests of this module: tests/integration/builtin.rs.

@@ -108,5 +108,4 @@ pub fn tally(claims: &[Claim]) -> [usize; 3] {
     ]
 }
 
-#[cfg(test)]
-mod tests;
+// The tests of this module: tests/integration/claims.rs.

@@ -194,29 +194,4 @@ pub fn reproduce(params: &RunParams, journal_dir: Option<&Path>) -> Result<RunOu
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn a_run_is_the_same_on_one_thread_and_on_two() {
-        let exps = vec![Experiment::load("table2-approach").unwrap()];
-        let params = |threads| RunParams {
-            budget: BudgetOverrides {
-                trials: Some(2),
-                steps: Some(600),
-                long_steps: Some(600),
-            },
-            quick: false,
-            threads: Some(threads),
-            figures: true,
-        };
-        let one = run(&exps, &params(1), &crate::runner::NoStore, |_, _| {}).unwrap();
-        let two = run(&exps, &params(2), &crate::runner::NoStore, |_, _| {}).unwrap();
-        let json = |o: &RunOutput| serde_json::to_string(&o.results).unwrap();
-        assert_eq!(json(&one), json(&two));
-        assert_eq!(one.stats.trials, two.stats.trials);
-        assert_eq!(one.figures.len(), two.figures.len());
-        assert!(one.stats.trials > 0 && one.stats.resumed == 0);
-    }
-}
+// The tests of this module: tests/integration/pipeline.rs.

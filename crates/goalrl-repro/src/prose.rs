@@ -71,9 +71,12 @@ pub fn spread_of(s: &goalrl::learn::metrics::Summary, k: Spread) -> f64 {
 
 /// What a placeholder asks for.
 #[derive(Debug, Clone, PartialEq)]
-enum Field {
+pub enum Field {
+    /// `{pattern}`: how many of the paper's patterns agree ("a of b").
     Pattern,
+    /// `{numbers}`: how many of the paper's printed numbers agree.
     Numbers,
+    /// `{learned}`: how many rows learned (beat the random policy).
     Learned,
     /// The experiment's state space ([`crate::spaces::SpaceInfo`]).
     Space,
@@ -83,21 +86,25 @@ enum Field {
 
 /// A parsed placeholder: its experiment (`None`: the text's own) and field.
 #[derive(Debug, Clone, PartialEq)]
-struct Placeholder {
-    experiment: Option<String>,
-    field: Field,
+pub struct Placeholder {
+    /// The experiment named before a `:`, if any.
+    pub experiment: Option<String>,
+    /// What is asked for.
+    pub field: Field,
 }
 
 /// A piece of a template: text, or a placeholder.
 #[derive(Debug, Clone, PartialEq)]
-enum Piece {
+pub enum Piece {
+    /// Text as written (`{{` and `}}` already made single braces).
     Text(String),
+    /// A placeholder to fill.
     Hole(Placeholder),
 }
 
 /// Splits a template into text and placeholders; an unclosed brace or an unknown name is an
 /// error (its message, without the origin).
-fn parse(text: &str) -> Result<Vec<Piece>, String> {
+pub fn parse(text: &str) -> Result<Vec<Piece>, String> {
     let mut pieces = Vec::new();
     let mut rest = text;
     let mut plain = String::new();
@@ -241,44 +248,4 @@ fn value(f: &Field, e: &ExperimentResult) -> String {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn templates_parse_and_bad_ones_are_refused_with_the_fix() {
-        let p = parse("Agrees for {pattern} goals; aG5 {aG5.M2} ({aG5.M2.paper} in the paper), {{x}}.").unwrap();
-        assert_eq!(p.len(), 7);
-        assert_eq!(p[6], Piece::Text(" in the paper), {x}.".into()));
-        assert!(
-            matches!(&p[3], Piece::Hole(Placeholder { field: Field::Metric(g, m, s), .. }) if g == "aG5" && m == "M2" && s.is_empty())
-        );
-        let x = parse("{table4-state-vector:aG5.M2.mean}").unwrap();
-        assert!(matches!(&x[1], Piece::Hole(Placeholder { experiment: Some(id), .. }) if id == "table4-state-vector"));
-        for bad in [
-            "{patern}",
-            "{aG5.M9}",
-            "{aG5.M2.median}",
-            "open {aG5.M2",
-            "close }",
-            "{.M2}",
-        ] {
-            let e = parse(bad).unwrap_err();
-            assert!(e.contains("placeholder") || e.contains("brace"), "{bad}: {e}");
-        }
-        assert!(check("{aG5.M2}", &["aG1", "aG5"]).is_ok());
-        let e = check("{aG50.M2}", &["aG1", "aG5"]).unwrap_err();
-        assert!(e.contains("aG50") && e.contains("aG1, aG5"), "{e}");
-        // Another experiment's goals are checked when it is filled, not here.
-        assert!(check("{other:G9.M2}", &["aG1"]).is_ok());
-    }
-
-    #[test]
-    fn numbers_are_written_as_the_tables_write_them() {
-        assert_eq!(num(4387.4), "4387");
-        assert_eq!(num(34.14), "34.1");
-        assert_eq!(num(0.051), "0.05");
-        assert_eq!(num(12.0), "12");
-        assert_eq!(spread_label(Spread::Ci95), "95 % CI");
-    }
-}
+// The tests of this module: tests/integration/prose.rs.

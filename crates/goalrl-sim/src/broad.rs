@@ -43,12 +43,12 @@ const SENSE_FREE: u8 = 2;
 
 /// The grid of free cells (see the module docs). Cheap to clone: the cells are shared.
 #[derive(Debug, Clone)]
-pub(crate) struct FreeGrid {
-    origin: Vec2,
-    inv_cell: f64,
-    nx: usize,
-    ny: usize,
-    cells: Arc<[u8]>,
+pub struct FreeGrid {
+    pub origin: Vec2,
+    pub inv_cell: f64,
+    pub nx: usize,
+    pub ny: usize,
+    pub cells: Arc<[u8]>,
 }
 
 /// Grids built so far, by the exact bits of what they were built from ([`key`]); at most 32
@@ -57,7 +57,7 @@ static GRIDS: Memo<Vec<u64>, FreeGrid> = Memo::new(32);
 
 /// Everything a grid depends on, as bits: the shapes, the bounds, the body radius and the reach.
 /// Equal keys are equal inputs, so a cached grid is the grid [`FreeGrid::build`] would give.
-fn key(arena: &Arena, body: f64, reach: f64) -> Vec<u64> {
+pub fn key(arena: &Arena, body: f64, reach: f64) -> Vec<u64> {
     let (lo, hi) = arena.bounds;
     let mut k = vec![
         body.to_bits(),
@@ -86,12 +86,12 @@ impl FreeGrid {
     /// [`Simulator::new`](crate::Simulator::new) asks for one, and a run builds many simulators
     /// of one arena (a sweep of 2,000 points at one step a trial spent half its time building
     /// the 5 m arena's grid, 0.4 ms each, before the cache).
-    pub(crate) fn new(arena: &Arena, body: f64, reach: f64) -> Self {
+    pub fn new(arena: &Arena, body: f64, reach: f64) -> Self {
         GRIDS.get_or_make(key(arena, body, reach), || Self::build(arena, body, reach))
     }
 
     /// The grid, built (see the module docs).
-    fn build(arena: &Arena, body: f64, reach: f64) -> Self {
+    pub fn build(arena: &Arena, body: f64, reach: f64) -> Self {
         let (lo, hi) = arena.bounds;
         let (w, h) = ((hi.x - lo.x).max(0.0), (hi.y - lo.y).max(0.0));
         let mut cell = body.max(1e-3);
@@ -127,8 +127,7 @@ impl FreeGrid {
     }
 
     /// A grid that proves nothing (every query says "not free"): the narrow phase everywhere.
-    #[cfg(test)]
-    pub(crate) fn nothing() -> Self {
+    pub fn nothing() -> Self {
         FreeGrid {
             origin: Vec2::new(0.0, 0.0),
             inv_cell: 1.0,
@@ -140,7 +139,7 @@ impl FreeGrid {
 
     /// The flags of the cell holding `p`; 0 (nothing proved) outside the grid.
     #[inline(always)]
-    fn flags(&self, p: Vec2) -> u8 {
+    pub fn flags(&self, p: Vec2) -> u8 {
         let fx = (p.x - self.origin.x) * self.inv_cell;
         let fy = (p.y - self.origin.y) * self.inv_cell;
         // `!(f >= 0)` also catches NaN.
@@ -156,105 +155,22 @@ impl FreeGrid {
 
     /// Whether the body centred at `p` surely overlaps nothing.
     #[inline(always)]
-    pub(crate) fn body_free(&self, p: Vec2) -> bool {
+    pub fn body_free(&self, p: Vec2) -> bool {
         self.flags(p) & BODY_FREE != 0
     }
 
     /// Whether surely no shape is within the sensors' reach of `p`.
     #[inline(always)]
-    pub(crate) fn sense_free(&self, p: Vec2) -> bool {
+    pub fn sense_free(&self, p: Vec2) -> bool {
         self.flags(p) & SENSE_FREE != 0
     }
 
     /// Share of cells marked (body-free, sense-free), for the tests.
-    #[cfg(test)]
-    pub(crate) fn shares(&self) -> (f64, f64) {
+    pub fn shares(&self) -> (f64, f64) {
         let n = self.cells.len() as f64;
         let count = |f: u8| self.cells.iter().filter(|&&c| c & f != 0).count() as f64 / n;
         (count(BODY_FREE), count(SENSE_FREE))
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use rand::{RngExt, SeedableRng};
-
-    #[test]
-    fn a_free_cell_is_free_everywhere_in_it() {
-        // Random points: wherever the grid claims freedom, the exact clearance agrees.
-        for (name, _) in crate::arena::PRESETS {
-            let arena = Arena::preset(name).unwrap();
-            let (body, reach) = (0.037, 0.107);
-            let g = FreeGrid::new(&arena, body, reach);
-            let (lo, hi) = arena.bounds;
-            let mut rng = crate::SimRng::seed_from_u64(5);
-            let mut claimed = 0;
-            for _ in 0..200_000 {
-                let p = Vec2::new(rng.random_range(lo.x..hi.x), rng.random_range(lo.y..hi.y));
-                let d = arena.clearance(p).unwrap_or(f64::INFINITY);
-                if g.body_free(p) {
-                    assert!(d >= body, "{name}: {p:?} claimed body-free at clearance {d}");
-                    claimed += 1;
-                }
-                if g.sense_free(p) {
-                    assert!(d >= reach, "{name}: {p:?} claimed sense-free at clearance {d}");
-                }
-            }
-            assert!(claimed > 0, "{name}: the grid proves nothing");
-        }
-    }
-
-    #[test]
-    fn a_cached_grid_is_the_grid_of_its_own_geometry() {
-        let same = |a: &FreeGrid, b: &FreeGrid| {
-            (a.origin, a.inv_cell.to_bits(), a.nx, a.ny, &a.cells[..])
-                == (b.origin, b.inv_cell.to_bits(), b.nx, b.ny, &b.cells[..])
-        };
-        let arena = Arena::preset("obstacles").unwrap();
-        let first = FreeGrid::new(&arena, 0.037, 0.107);
-        let again = FreeGrid::new(&arena, 0.037, 0.107);
-        assert!(
-            Arc::ptr_eq(&first.cells, &again.cells),
-            "the second grid was built again"
-        );
-        assert!(same(&again, &FreeGrid::build(&arena, 0.037, 0.107)));
-        // A cylinder moved by a micrometre, another reach, another body: other keys, their own
-        // grids.
-        let mut moved = arena.clone();
-        moved.cylinders[0].c.x += 1e-6;
-        assert_ne!(key(&moved, 0.037, 0.107), key(&arena, 0.037, 0.107));
-        assert!(same(
-            &FreeGrid::new(&moved, 0.037, 0.107),
-            &FreeGrid::build(&moved, 0.037, 0.107)
-        ));
-        for (body, reach) in [(0.037, 0.2), (0.05, 0.107)] {
-            let g = FreeGrid::new(&arena, body, reach);
-            assert!(!Arc::ptr_eq(&g.cells, &first.cells));
-            assert!(same(&g, &FreeGrid::build(&arena, body, reach)));
-        }
-    }
-
-    #[test]
-    fn most_of_the_open_arena_is_free_and_outside_is_not() {
-        let arena = Arena::preset("open-5m").unwrap();
-        let g = FreeGrid::new(&arena, 0.037, 0.107);
-        let (body, sense) = g.shares();
-        assert!(body > 0.9 && sense > 0.85, "{body} {sense}");
-        for p in [Vec2::new(-1.0, 2.0), Vec2::new(2.0, 7.0), Vec2::new(f64::NAN, 1.0)] {
-            assert!(!g.body_free(p) && !g.sense_free(p), "{p:?}");
-        }
-    }
-
-    #[test]
-    fn a_huge_arena_gets_larger_cells_not_more() {
-        let spec = "name = \"big\"\n[[rectangle]]\nmin = [0.0, 0.0]\nmax = [900.0, 900.0]\n[start]\nx = 1.0\ny = 1.0\n";
-        let arena = crate::ArenaSpec::from_toml(spec, "big")
-            .unwrap()
-            .compile("big", 0.037)
-            .unwrap();
-        let g = FreeGrid::new(&arena, 0.037, 0.107);
-        assert!(g.cells.len() <= MAX_CELLS, "{}", g.cells.len());
-        assert!(g.body_free(Vec2::new(450.0, 450.0)));
-    }
-}
+// The tests of this module: tests/integration/broad.rs.

@@ -22,7 +22,10 @@
 #![warn(missing_docs)]
 
 pub mod arena;
-mod broad;
+// Public for its tests only (tests/integration/broad.rs, sim.rs): not part of the API, hidden
+// from the docs.
+#[doc(hidden)]
+pub mod broad;
 pub mod error;
 pub mod geometry;
 pub mod input;

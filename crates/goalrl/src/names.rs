@@ -108,14 +108,4 @@ pub fn resolve_path(base: Option<&std::path::Path>, name: &str, builtin: bool) -
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn fixes_list_every_name() {
-        assert_eq!(one_of_names(&["x"]), "`x`");
-        assert_eq!(one_of_names(&["a", "b", "c"]), "`a`, `b` or `c`");
-        assert_eq!(keys(&[("a", 1), ("b", 2)]), ["a", "b"]);
-    }
-}
+// The tests of this module: tests/integration/names.rs.

@@ -180,12 +180,4 @@ impl Environment for DynaMaze {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn the_maze_passes_its_own_checker() {
-        check_env(&DynaMaze::new(), 500).unwrap();
-    }
-}
+// The tests of this module: tests/integration/check.rs.

@@ -26,7 +26,10 @@ pub mod dynaq;
 pub mod env;
 pub mod goal;
 pub mod metrics;
-mod model;
+// Public for its tests only (tests/integration/learn_model.rs and learn_dynaq.rs): not part of
+// the API, hidden from the docs.
+#[doc(hidden)]
+pub mod model;
 pub mod reward;
 pub mod space;
 pub mod trial;

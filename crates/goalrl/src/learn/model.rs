@@ -60,15 +60,15 @@ use crate::rng::{below, lemire, Rng};
 pub const DENSE_LIMIT: u64 = 1 << 24;
 
 /// Marks a model entry whose next state is terminal.
-pub(crate) const TERMINAL: u32 = u32::MAX;
+pub const TERMINAL: u32 = u32::MAX;
 /// Marks a model entry never filled.
-pub(crate) const UNSEEN: u32 = u32::MAX - 1;
+pub const UNSEEN: u32 = u32::MAX - 1;
 
 /// Planning samples drawn before they are replayed (see the module docs).
-const CHUNK: usize = 32;
+pub const CHUNK: usize = 32;
 
 /// The most actions whose positions fit an observed state's packed word (3 bits each in 24).
-const PACKED_ACTIONS: usize = 8;
+pub const PACKED_ACTIONS: usize = 8;
 
 /// How planning picks the `(S, A)` to replay.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -87,14 +87,14 @@ pub enum Planning {
 /// `u32::MAX` marks a state not seen yet: a packed `Option<u32>` (4 bytes a state instead of 8),
 /// never visible outside this type.
 #[derive(Debug, Clone)]
-pub(crate) enum StateIds {
+pub enum StateIds {
     Dense(Vec<u32>),
     Sparse(HashMap<u64, u32>),
 }
 
 impl StateIds {
     /// An empty map for a space of `num_states` states.
-    pub(crate) fn new(num_states: u64) -> Self {
+    pub fn new(num_states: u64) -> Self {
         if num_states <= DENSE_LIMIT {
             StateIds::Dense(vec![u32::MAX; num_states as usize])
         } else {
@@ -103,7 +103,7 @@ impl StateIds {
     }
 
     /// Forgets every state.
-    pub(crate) fn clear(&mut self) {
+    pub fn clear(&mut self) {
         match self {
             StateIds::Dense(v) => v.fill(u32::MAX),
             StateIds::Sparse(m) => m.clear(),
@@ -112,7 +112,7 @@ impl StateIds {
 
     /// The id of `s` when the table is dense and `s` was seen: the hot path.
     #[inline(always)]
-    pub(crate) fn dense_hit(&self, s: u64) -> Option<u32> {
+    pub fn dense_hit(&self, s: u64) -> Option<u32> {
         match self {
             StateIds::Dense(v) => Some(v[s as usize]).filter(|&id| id != u32::MAX),
             StateIds::Sparse(_) => None,
@@ -120,7 +120,7 @@ impl StateIds {
     }
 
     /// The id of `s`, if seen.
-    pub(crate) fn get(&self, s: u64) -> Option<u32> {
+    pub fn get(&self, s: u64) -> Option<u32> {
         let id = match self {
             StateIds::Dense(v) => *v.get(s as usize)?,
             StateIds::Sparse(m) => *m.get(&s)?,
@@ -129,7 +129,7 @@ impl StateIds {
     }
 
     /// The id of `s`, giving it `fresh` when unseen; whether it was new.
-    pub(crate) fn get_or_insert(&mut self, s: u64, fresh: u32) -> (u32, bool) {
+    pub fn get_or_insert(&mut self, s: u64, fresh: u32) -> (u32, bool) {
         let slot = match self {
             StateIds::Dense(v) => &mut v[s as usize],
             StateIds::Sparse(m) => m.entry(s).or_insert(u32::MAX),
@@ -142,7 +142,7 @@ impl StateIds {
     }
 
     /// Bytes in use (`len`) or reserved (`capacity`).
-    pub(crate) fn bytes(&self, capacity: bool) -> usize {
+    pub fn bytes(&self, capacity: bool) -> usize {
         match self {
             StateIds::Dense(v) => (if capacity { v.capacity() } else { v.len() }) * 4,
             StateIds::Sparse(m) => (if capacity { m.capacity() } else { m.len() }) * 16,
@@ -159,7 +159,7 @@ impl StateIds {
 /// `f32::max` fold took ~45% of a trial's time; this brings the whole trial from 1.17 M to the
 /// figure in `docs/PERFORMANCE.md`.
 #[inline(always)]
-pub(crate) fn max_row(row: &[f32]) -> f32 {
+pub fn max_row(row: &[f32]) -> f32 {
     #[inline(always)]
     fn mx(x: f32, y: f32) -> f32 {
         if y > x {
@@ -182,7 +182,7 @@ pub(crate) fn max_row(row: &[f32]) -> f32 {
 /// the hot path is unchanged.
 #[cold]
 #[inline(never)]
-pub(crate) fn greedy_nan(row: &[f32]) -> usize {
+pub fn greedy_nan(row: &[f32]) -> usize {
     let mut best: Option<(usize, f32)> = None;
     for (i, &q) in row.iter().enumerate() {
         if !q.is_nan() && best.is_none_or(|(_, b)| q > b) {
@@ -196,7 +196,7 @@ pub(crate) fn greedy_nan(row: &[f32]) -> usize {
 /// among the actions equal to the maximum, in ascending order (no draw when there is one). The
 /// protocol is part of the seeded results.
 #[inline]
-pub(crate) fn greedy(row: &[f32], rng: &mut Rng) -> usize {
+pub fn greedy(row: &[f32], rng: &mut Rng) -> usize {
     let best = max_row(row);
     let ties = row.iter().filter(|&&q| q == best).count();
     if ties == 0 {
@@ -217,7 +217,7 @@ pub(crate) fn greedy(row: &[f32], rng: &mut Rng) -> usize {
 /// The Q-learning target `R + γ max_a Q(S', a)` of S&B Eq. 6.8, `R` alone when `next` is
 /// [`TERMINAL`]; `table` holds rows of `na` values by compact id.
 #[inline(always)]
-pub(crate) fn td_target(r: f32, next: u32, table: &[f32], na: usize, gamma: f32) -> f32 {
+pub fn td_target(r: f32, next: u32, table: &[f32], na: usize, gamma: f32) -> f32 {
     let boot = if next == TERMINAL {
         0.0
     } else {
@@ -229,7 +229,7 @@ pub(crate) fn td_target(r: f32, next: u32, table: &[f32], na: usize, gamma: f32)
 /// `γ max_a Q(S', a)` for a next state `next` that is not [`TERMINAL`] (the all-goal learner's
 /// model has no terminal entries, so it skips the test of [`td_target`]).
 #[inline(always)]
-pub(crate) fn bootstrap(next: u32, table: &[f32], na: usize, gamma: f32) -> f32 {
+pub fn bootstrap(next: u32, table: &[f32], na: usize, gamma: f32) -> f32 {
     gamma * max_row(&table[next as usize * na..next as usize * na + na])
 }
 
@@ -242,7 +242,7 @@ pub(crate) fn bootstrap(next: u32, table: &[f32], na: usize, gamma: f32) -> f32 
 /// one of these for its learner's table ([`Model::record`] asserts that it is `TERMINAL` or an
 /// interned state, and a learner keeps a row per interned state).
 #[inline(always)]
-pub(crate) unsafe fn td_target_unchecked(r: f32, next: u32, table: &[f32], na: usize, gamma: f32) -> f32 {
+pub unsafe fn td_target_unchecked(r: f32, next: u32, table: &[f32], na: usize, gamma: f32) -> f32 {
     if next == TERMINAL {
         return r;
     }
@@ -255,12 +255,12 @@ pub(crate) unsafe fn td_target_unchecked(r: f32, next: u32, table: &[f32], na: u
 /// One update of a value toward its target: `v ← v + α (target − v)` (S&B Eq. 6.8 with the
 /// target of [`td_target`], or the reach tables' target).
 #[inline(always)]
-pub(crate) fn backup(v: &mut f32, alpha: f32, target: f32) {
+pub fn backup(v: &mut f32, alpha: f32, target: f32) {
     *v += alpha * (target - *v);
 }
 
 /// The `k`-th set bit of `mask`.
-pub(crate) fn nth_set_bit(mask: u64, k: u32) -> usize {
+pub fn nth_set_bit(mask: u64, k: u32) -> usize {
     let mut seen = 0;
     for a in 0..64 {
         if mask >> a & 1 == 1 {
@@ -277,7 +277,7 @@ pub(crate) fn nth_set_bit(mask: u64, k: u32) -> usize {
 /// bit is `(POSITIONS[mask] >> 3k) & 7`. Written into an observed state's packed record when its
 /// mask changes, so that the planning sample finds the action without a table or a bit loop
 /// (measured in `docs/PERFORMANCE.md`).
-const POSITIONS: [u32; 256] = {
+pub const POSITIONS: [u32; 256] = {
     let mut t = [0u32; 256];
     let mut m = 0;
     while m < 256 {
@@ -297,9 +297,9 @@ const POSITIONS: [u32; 256] = {
 /// The model's entry for one `(state, action)`: the learner's payload (a reward, or the goals'
 /// success bits) and the next state's id ([`TERMINAL`], or [`UNSEEN`] when never filled).
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct Entry<P> {
-    pub(crate) payload: P,
-    pub(crate) next: u32,
+pub struct Entry<P> {
+    pub payload: P,
+    pub next: u32,
 }
 
 /// A state in which at least one action was taken, with the mask of those actions.
@@ -316,7 +316,7 @@ struct Observed {
 /// The Dyna model over compact state ids (see the module docs); `P` is what an entry stores
 /// besides the next state.
 #[derive(Debug, Clone)]
-pub(crate) struct Model<P> {
+pub struct Model<P> {
     planning: Planning,
     num_actions: usize,
     map: StateIds,
@@ -333,13 +333,13 @@ pub(crate) struct Model<P> {
     packed: Vec<u64>,
     /// Observed `(id * A + a)` pairs in order of first observation, for
     /// [`Planning::UniformPairs`] only (empty otherwise).
-    pairs: Vec<u32>,
+    pub pairs: Vec<u32>,
 }
 
 impl<P: Copy + Default> Model<P> {
     /// An empty model for `num_states` states and `num_actions` actions (at most 64), with room
     /// reserved for `reserve` states.
-    pub(crate) fn new(planning: Planning, num_states: u64, num_actions: usize, reserve: usize) -> Self {
+    pub fn new(planning: Planning, num_states: u64, num_actions: usize, reserve: usize) -> Self {
         let pairs = if planning == Planning::UniformPairs {
             reserve * num_actions
         } else {
@@ -358,7 +358,7 @@ impl<P: Copy + Default> Model<P> {
     }
 
     /// Forgets every state and entry, keeping the memory.
-    pub(crate) fn clear(&mut self) {
+    pub fn clear(&mut self) {
         self.map.clear();
         self.entries.clear();
         self.slot.clear();
@@ -372,7 +372,7 @@ impl<P: Copy + Default> Model<P> {
     /// dense table) is one load; interning, and every lookup of a sparse table, is kept out of
     /// line.
     #[inline(always)]
-    pub(crate) fn id(&mut self, s: u64, add_rows: impl FnOnce()) -> u32 {
+    pub fn id(&mut self, s: u64, add_rows: impl FnOnce()) -> u32 {
         match self.map.dense_hit(s) {
             Some(id) => id,
             None => self.intern(s, add_rows),
@@ -396,14 +396,14 @@ impl<P: Copy + Default> Model<P> {
     }
 
     /// The id of `s`, if seen.
-    pub(crate) fn lookup(&self, s: u64) -> Option<u32> {
+    pub fn lookup(&self, s: u64) -> Option<u32> {
         self.map.get(s)
     }
 
     /// Model learning: `Model(S, A) ← entry` for state id `i` and action `a`, last seen; the
     /// first time `a` is taken in `i` it joins the observed states' actions.
     #[inline(always)]
-    pub(crate) fn record(&mut self, i: u32, a: usize, entry: Entry<P>) {
+    pub fn record(&mut self, i: u32, a: usize, entry: Entry<P>) {
         // What the planner's unchecked reads rely on ([`td_target_unchecked`], `Model::plan`).
         assert!(a < self.num_actions, "action {a} of {}", self.num_actions);
         assert!(
@@ -448,17 +448,17 @@ impl<P: Copy + Default> Model<P> {
 
     /// Entry `k = id * A + a`.
     #[inline(always)]
-    pub(crate) fn entry(&self, k: usize) -> Entry<P> {
+    pub fn entry(&self, k: usize) -> Entry<P> {
         self.entries[k]
     }
 
     /// Every entry, `[id * A + a]` (what [`replay`] reads).
-    pub(crate) fn entries(&self) -> &[Entry<P>] {
+    pub fn entries(&self) -> &[Entry<P>] {
         &self.entries
     }
 
     /// The actions taken so far in state id `id`, as a bit mask (0 when none).
-    pub(crate) fn mask(&self, id: u32) -> u64 {
+    pub fn mask(&self, id: u32) -> u64 {
         match self.slot[id as usize] {
             u32::MAX => 0,
             slot => self.observed[slot as usize].mask,
@@ -466,12 +466,12 @@ impl<P: Copy + Default> Model<P> {
     }
 
     /// Number of distinct states seen.
-    pub(crate) fn states_seen(&self) -> usize {
+    pub fn states_seen(&self) -> usize {
         self.slot.len()
     }
 
     /// Bytes of the model in use (`len`) or reserved (`capacity`), the state map included.
-    pub(crate) fn bytes(&self, capacity: bool) -> usize {
+    pub fn bytes(&self, capacity: bool) -> usize {
         let n = |len: usize, cap: usize| if capacity { cap } else { len };
         self.map.bytes(capacity)
             + n(self.entries.len(), self.entries.capacity()) * std::mem::size_of::<Entry<P>>()
@@ -487,7 +487,7 @@ impl<P: Copy + Default> Model<P> {
     /// docs). `NA` is the number of actions, or 0 for "read it at run time": the paper's action
     /// sets get loops compiled for their size.
     #[inline(always)]
-    pub(crate) fn plan<const NA: usize>(
+    pub fn plan<const NA: usize>(
         &self,
         table: &mut [f32],
         n: usize,
@@ -523,7 +523,7 @@ impl<P: Copy + Default> Model<P> {
     /// `n` planning samples into `out` (cleared first), drawn as [`Model::plan`] draws them: for
     /// replaying the same samples into several tables ([`replay`]).
     #[inline(always)]
-    pub(crate) fn sample_into<const NA: usize>(&self, out: &mut Vec<u32>, n: usize, rng: &mut Rng) {
+    pub fn sample_into<const NA: usize>(&self, out: &mut Vec<u32>, n: usize, rng: &mut Rng) {
         out.clear();
         self.check_sampling::<NA>(n);
         let mut local = rng.clone();
@@ -596,7 +596,7 @@ fn prefetch<T>(p: *const T) {
 /// Replays the entries `samples` into `table`: `table[k] ← table[k] + α (target(entry k, table)
 /// − table[k])` for each `k` in order.
 #[inline(always)]
-pub(crate) fn replay<P: Copy>(
+pub fn replay<P: Copy>(
     table: &mut [f32],
     entries: &[Entry<P>],
     samples: &[u32],
@@ -637,76 +637,4 @@ unsafe fn replay_unchecked<P: Copy>(
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn a_row_holding_nan_still_gives_an_action() {
-        // Before: `greedy` found no action equal to the NaN maximum and panicked.
-        assert_eq!(greedy_nan(&[f32::NAN, 1.0, 3.0, f32::NAN, 2.0]), 2);
-        assert_eq!(greedy_nan(&[f32::NAN; 5]), 0);
-        let mut rng = crate::rng::rng(1);
-        assert_eq!(greedy(&[f32::NAN, 0.5, f32::NAN, 0.1, 0.0], &mut rng), 1);
-        assert!(greedy(&[f32::NAN; 5], &mut rng) < 5);
-    }
-
-    #[test]
-    fn the_bit_table_agrees_with_the_bit_loop() {
-        for m in 0..256u64 {
-            for k in 0..m.count_ones() {
-                assert_eq!((POSITIONS[m as usize] >> (3 * k) & 7) as usize, nth_set_bit(m, k));
-            }
-        }
-    }
-
-    #[test]
-    fn the_model_keeps_the_last_entry_and_the_actions_taken() {
-        let mut m: Model<f32> = Model::new(Planning::UniformPairs, 10, 3, 4);
-        let mut rows = 0;
-        let i = m.id(7, || rows += 1);
-        assert_eq!((i, m.id(7, || rows += 1), m.id(2, || rows += 1)), (0, 0, 1));
-        assert_eq!(rows, 2, "rows added once per new state");
-        assert_eq!(m.mask(i), 0);
-        m.record(i, 2, Entry { payload: 1.0, next: 0 });
-        m.record(
-            i,
-            2,
-            Entry {
-                payload: -1.0,
-                next: TERMINAL,
-            },
-        );
-        m.record(i, 0, Entry { payload: 0.5, next: 0 });
-        assert_eq!(m.mask(i), 0b101);
-        let e = m.entry(2);
-        assert_eq!((e.payload, e.next), (-1.0, TERMINAL));
-        assert_eq!(m.pairs, vec![2, 0], "each pair once, in order of first observation");
-        assert_eq!(m.entry(1).next, UNSEEN);
-        m.clear();
-        assert_eq!((m.states_seen(), m.lookup(7)), (0, None));
-        assert_eq!(m.id(2, || {}), 0, "ids start again from 0");
-    }
-
-    #[test]
-    fn planning_samples_only_observed_entries() {
-        for planning in [Planning::Book, Planning::UniformPairs] {
-            let mut m: Model<f32> = Model::new(planning, 100, 5, 8);
-            for s in [3u64, 50, 99] {
-                let i = m.id(s, || {});
-                m.record(i, (s % 5) as usize, Entry { payload: 0.0, next: i });
-            }
-            let observed: Vec<usize> = [3u64, 50, 99]
-                .iter()
-                .map(|&s| m.lookup(s).unwrap() as usize * 5 + (s % 5) as usize)
-                .collect();
-            let mut rng = crate::rng::rng(9);
-            let mut out = Vec::new();
-            m.sample_into::<5>(&mut out, 300, &mut rng);
-            assert!(out.iter().all(|&k| observed.contains(&(k as usize))), "{planning:?}");
-            for k in &observed {
-                assert!(out.contains(&(*k as u32)), "{planning:?}: {k} never drawn");
-            }
-        }
-    }
-}
+// The tests of this module: tests/integration/learn_model.rs.

@@ -9,7 +9,8 @@ use crate::learn::space::StateSpace;
 
 /// A comparison operator.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) enum Op {
+#[doc(hidden)] // public for tests/integration/learn_reward_rulecheck.rs only, not part of the API
+pub enum Op {
     Eq,
     Ne,
     Lt,
@@ -20,7 +21,8 @@ pub(crate) enum Op {
 
 /// One comparison `attr op value`.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct Cmp {
+#[doc(hidden)] // public for tests/integration/learn_reward_rulecheck.rs only, not part of the API
+pub struct Cmp {
     pub(crate) attr: usize,
     pub(crate) op: Op,
     pub(crate) value: f64,

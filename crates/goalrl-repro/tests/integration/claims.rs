@@ -1,14 +1,16 @@
+//! Tests of `goalrl_repro::claims` (`crates/goalrl-repro/src/claims.rs`).
+
 //! The claims' verdicts follow the numbers: results constructed to say one thing, then the
 //! other, flip each verdict; missing experiments make a claim not testable, and adding them
 //! (the granularity runs) makes it testable.
 
-use super::paper::evaluate;
-use super::run::*;
-use super::*;
-use crate::agreement::Agreement;
-use crate::experiment::Spread;
-use crate::results::{ExperimentResult, Learned, RowResult, Verdict};
 use goalrl::learn::metrics::Summary;
+use goalrl_repro::agreement::Agreement;
+use goalrl_repro::claims::paper::evaluate;
+use goalrl_repro::claims::run::*;
+use goalrl_repro::claims::*;
+use goalrl_repro::experiment::Spread;
+use goalrl_repro::results::{ExperimentResult, Learned, RowResult, Verdict};
 use std::collections::BTreeMap;
 
 /// A row whose every trial has metric values `m` (learner) and `b` (random policy), learned or
@@ -316,8 +318,8 @@ fn the_order_of_the_goal_types_follows_their_steps_to_lead() {
 
 #[test]
 fn a_compound_claim_follows_its_behaviour_test_and_its_curve() {
-    use crate::agreement::welch;
-    use crate::results::BehaviourResult;
+    use goalrl_repro::agreement::welch;
+    use goalrl_repro::results::BehaviourResult;
     let t5 = |better: bool, curve: &[f64]| {
         let (a, b) = ([5.0, 6.0, 7.0, 8.0], [1.0, 2.0, 3.0]);
         let test = if better {

@@ -56,7 +56,7 @@ fn the_committed_generated_rules_are_what_their_command_lines_write() {
     assert!(files.len() >= 3, "{files:?}");
     let tmp = std::env::temp_dir().join(format!("goalrl-rules-regen-{}", std::process::id()));
     // Each file in a scratch folder of its own, with the recorded (relative) --out, so the header
-    // is the same; as many commands at once as there are cores (each takes about a second).
+    // is the same; as many commands at once as there are cores (each takes under half a second).
     let jobs: Vec<(&PathBuf, Vec<String>, PathBuf, PathBuf)> = files
         .iter()
         .enumerate()

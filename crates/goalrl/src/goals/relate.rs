@@ -47,7 +47,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
 use crate::learn::goal::{Catalog, GoalKind};
-use crate::learn::reward::{GoalType, Primitive, RewardParams};
+use crate::learn::model::StateIds;
+use crate::learn::reward::{GoalType, Primitive, RewardFunction, RewardParams};
 use crate::learn::space::StateSpace;
 
 /// The relation measures' parameters.
@@ -245,18 +246,22 @@ impl Bits {
 /// bit `t` is set when the transition `(S_{t−1}, S_t)` is rewarded. Computed in parallel, the
 /// same whatever the thread count.
 ///
-/// The state goals' distances `d(S_t, G)` are computed once per goal and step: maintenance,
-/// approach and avoidance of one goal read the same series ([`Primitive::same_distance`]), and a
-/// step's `d(S_t, G)` is the next step's `d(S_{t−1}, G)` (Equations 4–6). The judgement is the
-/// one [`Primitive::judge`] makes on the same two distances (maintenance reads only `d(S_t, G)`),
-/// so the bits are the same; computing
-/// the distances per candidate and transition made `goalrl rules generate` spend half its time
-/// in them.
+/// The state goals' distances `d(S_t, G)` are computed once per goal and *learning state*:
+/// maintenance, approach and avoidance of one goal read the same series
+/// ([`Primitive::same_distance`]), a step's `d(S_t, G)` is the next step's `d(S_{t−1}, G)`
+/// (Equations 4–6), and with rewards on the learning state of `space` (the default) the distance
+/// is a function of that state, so it is computed for the first step in each state and read for
+/// the others ([`RewardFunction::memo`], as a trial does). Achievement goals (Equation 7) read
+/// their event distance through the same memo, by the pair of states. The judgement is the one
+/// [`Primitive::judge`] makes on the same two distances, so the bits are the same. Computing the
+/// distances per candidate and transition made `goalrl rules generate` spend half its time in
+/// them, and per step (100,000 steps of the maze visit ~3,000 learning states) still 60 %.
 pub fn rewarded(candidates: &[Candidate], states: &[f64], space: &StateSpace) -> Vec<Bits> {
     let dim = space.len();
     let steps = states.len() / dim;
     let state = |t: usize| &states[t * dim..(t + 1) * dim];
     let measures_states = |c: &Candidate| c.reward.ty != GoalType::Achievement;
+    let (ids, first) = intern(states, space);
     // For each candidate, the first candidate whose distance series it shares (itself for an
     // achievement goal, which has none).
     let series_of: Vec<usize> = candidates
@@ -275,8 +280,13 @@ pub fn rewarded(candidates: &[Candidate], states: &[f64], space: &StateSpace) ->
         .par_iter()
         .enumerate()
         .map(|(i, c)| {
-            (measures_states(c) && series_of[i] == i)
-                .then(|| (0..steps).map(|t| c.reward.distance_to(state(t))).collect())
+            (measures_states(c) && series_of[i] == i).then(|| match c.reward.memo(space) {
+                Some(_) => {
+                    let per_state: Vec<f64> = first.iter().map(|&t| c.reward.distance_to(state(t))).collect();
+                    ids.iter().map(|&id| per_state[id as usize]).collect()
+                }
+                None => (0..steps).map(|t| c.reward.distance_to(state(t))).collect(),
+            })
         })
         .collect();
     candidates
@@ -284,10 +294,19 @@ pub fn rewarded(candidates: &[Candidate], states: &[f64], space: &StateSpace) ->
         .zip(&series_of)
         .map(|(c, &shared)| {
             let mut b = Bits::new(steps);
+            let mut memo = if series[shared].is_none() {
+                c.reward.memo(space)
+            } else {
+                None
+            };
             for t in 1..steps {
-                let success = match &series[shared] {
-                    Some(d) => c.reward.judge_distances(d[t - 1], d[t]).success,
-                    None => c.reward.judge(state(t - 1), state(t)).success,
+                let success = match (&series[shared], memo.as_mut()) {
+                    (Some(d), _) => c.reward.judge_distances(d[t - 1], d[t]).success,
+                    (None, Some(m)) => {
+                        let (prev, cur) = (ids[t - 1] as u64, ids[t] as u64);
+                        c.reward.evaluate_at(m, state(t - 1), state(t), prev, cur).success
+                    }
+                    (None, None) => c.reward.judge(state(t - 1), state(t)).success,
                 };
                 if success {
                     b.set(t);
@@ -296,6 +315,25 @@ pub fn rewarded(candidates: &[Candidate], states: &[f64], space: &StateSpace) ->
             b
         })
         .collect()
+}
+
+/// Each step's learning state as a compact id (numbered in order of first visit), and the first
+/// step of each id.
+fn intern(states: &[f64], space: &StateSpace) -> (Vec<u32>, Vec<usize>) {
+    let mut map = StateIds::new(space.num_states());
+    let mut first = Vec::new();
+    let ids = states
+        .chunks_exact(space.len())
+        .enumerate()
+        .map(|(t, v)| {
+            let (id, new) = map.get_or_insert(space.index(v), first.len() as u32);
+            if new {
+                first.push(t);
+            }
+            id
+        })
+        .collect();
+    (ids, first)
 }
 
 /// The verdict on a pair of goals.
@@ -352,16 +390,43 @@ pub struct Relation {
 /// with a full horizon after them. `within_b` is `b.within(k)` restricted alike (computed once
 /// per goal by [`relate`]).
 pub fn measure(a: &Bits, b: &Bits, within_a: &Bits, within_b: &Bits, p: &RelateParams) -> Relation {
-    let steps = a.len().saturating_sub(p.k as usize).saturating_sub(1).max(1) as f64;
-    let (n_a, n_b, n_ab) = (a.count(), b.count(), a.and_count(b));
+    let (n_ab, a_then_b, b_then_a) = pair_counts(a, b, within_a, within_b);
+    from_counts(
+        a.len(),
+        [a.count(), b.count()],
+        [within_a.count(), within_b.count()],
+        n_ab,
+        [a_then_b, b_then_a],
+        p,
+    )
+}
+
+/// `|a ∧ b|`, `|a ∧ within_b|` and `|b ∧ within_a|` in one pass over the four sets' words
+/// ([`relate`] counts each set once and only these per pair: a third of the bit counting of
+/// [`measure`]'s seven counts, which was a quarter of `goalrl rules generate`).
+fn pair_counts(a: &Bits, b: &Bits, within_a: &Bits, within_b: &Bits) -> (u64, u64, u64) {
+    let mut n = (0u64, 0u64, 0u64);
+    for (((a, b), wa), wb) in a.words.iter().zip(&b.words).zip(&within_a.words).zip(&within_b.words) {
+        n.0 += (a & b).count_ones() as u64;
+        n.1 += (a & wb).count_ones() as u64;
+        n.2 += (b & wa).count_ones() as u64;
+    }
+    n
+}
+
+/// The measures and the verdict from the counts: `n` the rewarded steps of `a` and `b`, `soon`
+/// those of their horizons, `n_ab` both at once, `then` `a` followed by `b` and `b` by `a`.
+fn from_counts(len: usize, n: [u64; 2], soon: [u64; 2], n_ab: u64, then: [u64; 2], p: &RelateParams) -> Relation {
+    let steps = len.saturating_sub(p.k as usize).saturating_sub(1).max(1) as f64;
+    let [n_a, n_b] = n;
     let ratio = |num: f64, den: f64| if den > 0.0 { num / den } else { 0.0 };
     let together = ratio(n_ab as f64 * steps, n_a as f64 * n_b as f64);
-    let follows = |x: &Bits, n_x: u64, w_y: &Bits| {
-        let p_soon = w_y.count() as f64 / steps;
-        ratio(ratio(x.and_count(w_y) as f64, n_x as f64), p_soon)
+    let follows = |x_then_y: u64, n_x: u64, soon_y: u64| {
+        let p_soon = soon_y as f64 / steps;
+        ratio(ratio(x_then_y as f64, n_x as f64), p_soon)
     };
-    let follows_ab = follows(a, n_a, within_b);
-    let follows_ba = follows(b, n_b, within_a);
+    let follows_ab = follows(then[0], n_a, soon[1]);
+    let follows_ba = follows(then[1], n_b, soon[0]);
     let excludes_ab = if n_a > 0 { 1.0 - n_ab as f64 / n_a as f64 } else { 0.0 };
     let excludes_ba = if n_b > 0 { 1.0 - n_ab as f64 / n_b as f64 } else { 0.0 };
     let lam = p.lift;
@@ -408,170 +473,22 @@ pub fn relate(rewarded: &[Bits], p: &RelateParams) -> Result<Vec<Relation>> {
     p.validate("relate")?;
     let (r, w) = prepare(rewarded, p);
     let n = r.len();
+    let counts: Vec<(u64, u64)> = r.iter().zip(&w).map(|(r, w)| (r.count(), w.count())).collect();
     Ok((0..n)
         .into_par_iter()
         .flat_map_iter(|a| {
-            let (r, w) = (&r, &w);
-            (a + 1..n).map(move |b| Relation {
-                a,
-                b,
-                ..measure(&r[a], &r[b], &w[a], &w[b], p)
+            let (r, w, counts) = (&r, &w, &counts);
+            (a + 1..n).map(move |b| {
+                let (n_ab, a_then_b, b_then_a) = pair_counts(&r[a], &r[b], &w[a], &w[b]);
+                let ((n_a, soon_a), (n_b, soon_b)) = (counts[a], counts[b]);
+                Relation {
+                    a,
+                    b,
+                    ..from_counts(r[a].len(), [n_a, n_b], [soon_a, soon_b], n_ab, [a_then_b, b_then_a], p)
+                }
             })
         })
         .collect())
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn bits(s: &str) -> Bits {
-        let mut b = Bits::new(s.len());
-        for (t, c) in s.chars().enumerate() {
-            if c == '1' {
-                b.set(t);
-            }
-        }
-        b
-    }
-
-    #[test]
-    fn the_horizon_marks_the_steps_before_each_rewarded_one() {
-        let b = bits("0000100001");
-        let w = b.within(2);
-        let s: String = (0..w.len()).map(|t| if w.get(t) { '1' } else { '0' }).collect();
-        assert_eq!(s, "0011000110");
-        assert_eq!(bits("1").within(3).count(), 0);
-    }
-
-    /// A hand-built sequence of 1,000 steps in blocks of 10: `a` is rewarded at the block's
-    /// step 1, `b` at step 3 (always 2 after `a`), `c` at step 1 of odd blocks only and `d` at
-    /// steps 5–9 of every block, `e` at step 1 of the even blocks (never with `c`).
-    fn sequence() -> Vec<Bits> {
-        let n = 1000;
-        let mut v = vec![Bits::new(n); 5];
-        for blk in 0..n / 10 {
-            let t0 = blk * 10;
-            v[0].set(t0 + 1);
-            v[1].set(t0 + 3);
-            if blk % 2 == 1 {
-                v[2].set(t0 + 1);
-            } else {
-                v[4].set(t0 + 1);
-            }
-            for u in 5..10 {
-                v[3].set(t0 + u);
-            }
-        }
-        v
-    }
-
-    #[test]
-    fn relations_on_a_hand_built_sequence() {
-        let p = RelateParams {
-            k: 3,
-            lift: 1.5,
-            min_count: 20,
-        };
-        let v = sequence();
-        let rel = relate(&v, &p).unwrap();
-        let get = |a: usize, b: usize| *rel.iter().find(|r| r.a == a && r.b == b).unwrap();
-        // a → b: b always follows within 3, against 3 of every 10 steps on average: f = 10/3.
-        let ab = get(0, 1);
-        assert_eq!(ab.n_ab, 0);
-        assert!((ab.follows_ab - 10.0 / 3.0).abs() < 0.05, "{ab:?}");
-        assert_eq!(ab.excludes_ab, 1.0);
-        assert_eq!(ab.verdict, Verdict::Complementary);
-        // a and c are rewarded together on every c step: c(a,c) = P(c)/(P(a)P(c)) = 1/P(a) = 10.
-        let ac = get(0, 2);
-        assert!((ac.together - 10.0).abs() < 0.2, "{ac:?}");
-        assert!((ac.excludes_ab - 0.5).abs() < 0.01 && ac.excludes_ba == 0.0, "{ac:?}");
-        assert_eq!(ac.verdict, Verdict::Complementary);
-        // c and e never together, and neither leads to the other within 3 steps (the next is
-        // 10 steps away): conflicting.
-        let ce = get(2, 4);
-        assert_eq!(ce.n_ab, 0);
-        assert_eq!(ce.follows_ab, 0.0);
-        assert_eq!(ce.verdict, Verdict::Conflicting);
-        // a and d: never together (d at 5-9, a at 1), but d at 8 and 9 are followed by a at 11
-        // within 3: f(d→a) = (2/5) / (3/10) = 4/3, f(a→d) = 0 (d comes 4 steps after a): neither
-        // complementary (< 1.5) nor conflicting (> 1/1.5): independent.
-        let ad = get(0, 3);
-        assert!((ad.follows_ba - 4.0 / 3.0).abs() < 0.02, "{ad:?}");
-        assert_eq!(ad.follows_ab, 0.0);
-        assert_eq!(ad.verdict, Verdict::Independent);
-        // Too little evidence: independent whatever the ratios.
-        let strict = RelateParams { min_count: 1000, ..p };
-        assert!(relate(&v, &strict)
-            .unwrap()
-            .iter()
-            .all(|r| r.verdict == Verdict::Independent));
-    }
-
-    #[test]
-    fn the_table_is_the_same_whatever_the_thread_count() {
-        let v = sequence();
-        let p = RelateParams::default();
-        let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
-        let four = rayon::ThreadPoolBuilder::new().num_threads(4).build().unwrap();
-        let a = one.install(|| relate(&v, &p).unwrap());
-        let b = four.install(|| relate(&v, &p).unwrap());
-        assert_eq!(format!("{a:?}"), format!("{b:?}"));
-    }
-
-    #[test]
-    fn shared_distance_series_give_the_bits_of_judging_each_transition() {
-        use crate::learn::reward::RewardOn;
-        use rand::RngExt;
-        let catalogs = [
-            Catalog::load("section5-goals").unwrap(),
-            Catalog::load("section5-events").unwrap(),
-        ];
-        let space = catalogs[0].state_space();
-        let mut rng = crate::rng::rng(7);
-        // Random states with long runs of repeats, so that distances below rho, rising and
-        // falling, and unchanged states (events) all occur.
-        let mut states = Vec::new();
-        let mut s: Vec<f64> = vec![0.0; space.len()];
-        for t in 0..3_000 {
-            if t % 3 == 0 {
-                let i = rng.random_range(0..space.len());
-                s[i] = rng.random_range(-1.5..1.5);
-            }
-            states.extend_from_slice(&s);
-        }
-        for on in [RewardOn::LearningState, RewardOn::StateVector] {
-            let params = RewardParams {
-                on,
-                ..RewardParams::default()
-            };
-            let cands = candidates(&catalogs, &params).unwrap();
-            assert!(cands.iter().any(|c| c.ty == GoalType::Achievement));
-            let fast = rewarded(&cands, &states, &space);
-            let dim = space.len();
-            let mut rewarded_somewhere = 0;
-            for (c, bits) in cands.iter().zip(&fast) {
-                for t in 1..states.len() / dim {
-                    let (prev, cur) = (&states[(t - 1) * dim..t * dim], &states[t * dim..(t + 1) * dim]);
-                    assert_eq!(
-                        bits.get(t),
-                        c.reward.judge(prev, cur).success,
-                        "{} at step {t}",
-                        c.label()
-                    );
-                }
-                rewarded_somewhere += usize::from(bits.count() > 0);
-            }
-            assert!(rewarded_somewhere >= 3, "{rewarded_somewhere} candidates rewarded");
-        }
-    }
-
-    #[test]
-    fn bad_parameters_name_the_field() {
-        let p = RelateParams {
-            lift: 1.0,
-            ..RelateParams::default()
-        };
-        assert!(p.validate("f").unwrap_err().to_string().contains("relate.lift"));
-    }
-}
+// The tests of this module: tests/integration/goals_relate.rs.

@@ -60,6 +60,15 @@ def journal_lines(out):
     return (out / "journal.jsonl").read_text().splitlines()
 
 
+@pytest.fixture(scope="module")
+def long_local(tmp_path_factory, cli):
+    """LONG run locally once for the two tests that interrupt it on Ray: its spec, its
+    results.json and the number of its journal lines."""
+    d = tmp_path_factory.mktemp("long")
+    spec = write(d, LONG)
+    return spec, local(cli, spec, d / "local"), len(journal_lines(d / "local"))
+
+
 def test_ray_gives_the_local_bytes_from_python_and_the_command_line(tmp_path, cli, ray_address):
     spec = write(tmp_path, SMALL)
     expected = local(cli, spec, tmp_path / "local")
@@ -92,9 +101,8 @@ def workers_running_a_batch():
 
 
 @pytest.mark.skipif(not pathlib.Path("/proc").is_dir(), reason="finds worker processes in /proc")
-def test_a_killed_worker_is_retried_and_nothing_is_lost_or_duplicated(tmp_path, cli, ray_address):
-    spec = write(tmp_path, LONG)
-    expected = local(cli, spec, tmp_path / "local")
+def test_a_killed_worker_is_retried_and_nothing_is_lost_or_duplicated(tmp_path, cli, ray_address, long_local):
+    spec, expected, local_lines = long_local
     p = ray_cli(cli, spec, tmp_path / "ray", "--address", ray_address, "--batch", "4")
     killed = None
     deadline = time.monotonic() + 120
@@ -110,12 +118,11 @@ def test_a_killed_worker_is_retried_and_nothing_is_lost_or_duplicated(tmp_path, 
     assert "will be retried" in log, f"Ray did not report the retry:\n{log}"
     assert (tmp_path / "ray" / "results.json").read_text() == expected
     lines = journal_lines(tmp_path / "ray")
-    assert len(lines) == len(set(lines)) == len(journal_lines(tmp_path / "local")), "each trial once"
+    assert len(lines) == len(set(lines)) == local_lines, "each trial once"
 
 
-def test_a_driver_killed_mid_sweep_resumes_from_its_journal(tmp_path, cli, ray_address):
-    spec = write(tmp_path, LONG)
-    expected = local(cli, spec, tmp_path / "local")
+def test_a_driver_killed_mid_sweep_resumes_from_its_journal(tmp_path, cli, ray_address, long_local):
+    spec, expected, local_lines = long_local
     out = tmp_path / "ray"
     p = ray_cli(cli, spec, out, "--address", ray_address, "--batch", "1", start_new_session=True)
     deadline = time.monotonic() + 120
@@ -128,7 +135,7 @@ def test_a_driver_killed_mid_sweep_resumes_from_its_journal(tmp_path, cli, ray_a
     os.killpg(p.pid, signal.SIGKILL)
     p.communicate(timeout=60)
     done = len(journal_lines(out))
-    assert 0 < done < len(journal_lines(tmp_path / "local")), done
+    assert 0 < done < local_lines, done
     again = ray_cli(cli, spec, out, "--address", ray_address)
     log, _ = again.communicate(timeout=300)
     assert again.returncode == 0, log
@@ -136,7 +143,7 @@ def test_a_driver_killed_mid_sweep_resumes_from_its_journal(tmp_path, cli, ray_a
     assert f"of {total} jobs" in log and f"ray: {total} of {total} jobs" not in log, log
     assert (out / "results.json").read_text() == expected
     lines = journal_lines(out)
-    assert len(lines) == len(set(lines)) == len(journal_lines(tmp_path / "local")), "each trial once"
+    assert len(lines) == len(set(lines)) == local_lines, "each trial once"
 
 
 class OtherFingerprint:

@@ -47,9 +47,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
 use crate::learn::goal::{Catalog, GoalKind};
-use crate::learn::model::StateIds;
 use crate::learn::reward::{GoalType, Primitive, RewardFunction, RewardParams};
 use crate::learn::space::StateSpace;
+use crate::learn::trial::Ids;
 
 /// The relation measures' parameters.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -317,23 +317,23 @@ pub fn rewarded(candidates: &[Candidate], states: &[f64], space: &StateSpace) ->
         .collect()
 }
 
-/// Each step's learning state as a compact id (numbered in order of first visit), and the first
-/// step of each id.
+/// Each step's learning state as a compact id (numbered in order of first visit, as a trial
+/// numbers them), and the first step of each id.
 fn intern(states: &[f64], space: &StateSpace) -> (Vec<u32>, Vec<usize>) {
-    let mut map = StateIds::new(space.num_states());
+    let mut ids = Ids::new(space);
     let mut first = Vec::new();
-    let ids = states
+    let per_step = states
         .chunks_exact(space.len())
         .enumerate()
         .map(|(t, v)| {
-            let (id, new) = map.get_or_insert(space.index(v), first.len() as u32);
-            if new {
+            let id = ids.of(space.index(v));
+            if id == first.len() as u64 {
                 first.push(t);
             }
-            id
+            id as u32
         })
         .collect();
-    (ids, first)
+    (per_step, first)
 }
 
 /// The verdict on a pair of goals.

@@ -132,14 +132,15 @@ where
 /// then holds one value per state visited) and the count of states visited
 /// ([`TrialResult::states`]). Interned whether or not a memo is used: one load per step from a
 /// table of `num_states` `u32`s (187 KB for Section 4's space), beside a simulator step that
-/// costs far more.
-struct Ids {
+/// costs far more. Goal relations intern an experience's states with it too
+/// (`goals::relate::rewarded`).
+pub(crate) struct Ids {
     map: crate::learn::model::StateIds,
     next: u32,
 }
 
 impl Ids {
-    fn new(space: &crate::learn::space::StateSpace) -> Self {
+    pub(crate) fn new(space: &crate::learn::space::StateSpace) -> Self {
         Ids {
             map: crate::learn::model::StateIds::new(space.num_states()),
             next: 0,
@@ -147,12 +148,13 @@ impl Ids {
     }
 
     /// States interned so far.
-    fn len(&self) -> u64 {
+    pub(crate) fn len(&self) -> u64 {
         u64::from(self.next)
     }
 
+    /// The id of dense state index `s`, a new one (`len()` before the call) on its first visit.
     #[inline]
-    fn of(&mut self, s: u64) -> u64 {
+    pub(crate) fn of(&mut self, s: u64) -> u64 {
         let map = &mut self.map;
         if let Some(id) = map.dense_hit(s) {
             return u64::from(id);

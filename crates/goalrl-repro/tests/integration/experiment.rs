@@ -292,26 +292,12 @@ fn the_baseline_acts_at_random_and_the_behaviour_is_measured() {
     let e = Experiment::load("table5-compound").unwrap();
     let row = e.row_index("obstacle-avoidance").unwrap();
     let steps = 3000;
-    let rnd = e
-        .run_row_trial(
-            row,
-            TrialId::Chain(0),
-            steps,
-            None,
-            Recording::default(),
-            Policy::Random,
-        )
-        .unwrap();
-    let learn = e
-        .run_row_trial(
-            row,
-            TrialId::Chain(0),
-            steps,
-            None,
-            Recording::default(),
-            Policy::Learner,
-        )
-        .unwrap();
+    let trial = |policy| {
+        e.run_row_trial(row, TrialId::Chain(0), steps, None, Recording::default(), policy)
+            .unwrap()
+    };
+    let rnd = trial(Policy::Random);
+    let learn = trial(Policy::Learner);
     assert_eq!((rnd.policy, learn.policy), (Policy::Random, Policy::Learner));
     assert_ne!(rnd.metrics, learn.metrics);
     let b = rnd.behaviour;
@@ -326,16 +312,7 @@ fn the_baseline_acts_at_random_and_the_behaviour_is_measured() {
     assert!(rnd.rule_steps.iter().all(|r| r[1] <= r[0]));
     assert_eq!(rnd.rule_steps.len(), 5);
     // Deterministic.
-    let again = e
-        .run_row_trial(
-            row,
-            TrialId::Chain(0),
-            steps,
-            None,
-            Recording::default(),
-            Policy::Random,
-        )
-        .unwrap();
+    let again = trial(Policy::Random);
     assert_eq!(again, rnd);
     // A trial without a wall beside the robot has no forward-along-wall steps: the open arena.
     let t1 = Experiment::load("table1-maintenance").unwrap();

@@ -89,15 +89,17 @@ fn a_given_target_is_held_where_it_can_be_and_an_unknown_one_is_refused() {
         target: Some(g.target.0.clone()),
         ..RuleGenParams::default()
     };
-    let given = generate(
-        &sim,
-        &StateSpace::section5(),
-        ActionSet::section5(),
-        "gen",
-        ["a.toml", "b.toml"],
-        &p,
-    )
-    .unwrap();
+    let with = |p: &RuleGenParams| {
+        generate(
+            &sim,
+            &StateSpace::section5(),
+            ActionSet::section5(),
+            "gen",
+            ["a.toml", "b.toml"],
+            p,
+        )
+    };
+    let given = with(&p).unwrap();
     // Naming the target the search found gives the same rules.
     assert_eq!(given.spec.rules, g.spec.rules);
     // The target's own rule, where there is one, is the target.
@@ -112,16 +114,7 @@ fn a_given_target_is_held_where_it_can_be_and_an_unknown_one_is_refused() {
         target: Some("maintain G9999".into()),
         ..p
     };
-    let e = generate(
-        &sim,
-        &StateSpace::section5(),
-        ActionSet::section5(),
-        "gen",
-        ["a.toml", "b.toml"],
-        &p,
-    )
-    .unwrap_err()
-    .to_string();
+    let e = with(&p).unwrap_err().to_string();
     assert!(e.contains("target = maintain G9999: is no candidate"), "{e}");
     assert!(!e.contains("--"), "the library names no flag: {e}");
 }
